@@ -1,0 +1,304 @@
+//! Equations of motion of the three-axle bogie: suspension forces Eqs.(11)-(12) and the
+//! equations of motion Eq.(10), with the contact forces of Eqs.(1)-(9) (`contact`).
+//!
+//! Derived in one frame (x forward, y left, z up, right-hand rule; see `contact`). Against the
+//! printed equations this changes, each said once where it is coded:
+//! - Eq.(10) wheelset yaw: the moments of the contact forces are -b(F_lx - F_rx) and
+//!   -b psi (F_ly - F_ry) (printed with +; the printed sign gives negative yaw creep damping),
+//!   PARAMETERS.md sign slip 1;
+//! - Eq.(10) frame roll: +b1 ΣF_zf (printed -b1 ΣF_zf, a negative primary roll stiffness),
+//!   PARAMETERS.md sign slip 2;
+//! - frame roll phi_t is positive left-side-up; the printed Eq.(11)-(12) and the roll equation
+//!   use the opposite sense for phi_t (their +h1 phi_t, +h2 phi_t, -h1 ΣF_yf, -h2 F_yt), so those
+//!   four signs flip here with no change to the motion;
+//! - Eq.(12): F_yt acts at the middle wheelset, so it carries -d_e psi_t (zero by default);
+//!   without it the printed +d_e F_yt yaw term would make the stiffness matrix unsymmetric.
+
+use crate::contact::{flange_force, wheel_forces, wheelset_roll, FlangePiece, WheelsetMotion};
+use crate::params::Params;
+use crate::scalar::{Dual, Scalar};
+use crate::state::*;
+use huntmap_system::{Linearize, Mode, Symmetric, VectorField};
+
+/// Which signs to use for the two terms PARAMETERS.md calls sign slips.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Equations {
+    /// Consistently derived (the default, and the only physical choice).
+    #[default]
+    Derived,
+    /// The printed sign of the wheelset-yaw contact moments (slip 1), kept only so that tests
+    /// can show what it does.
+    PrintedYaw,
+    /// The printed sign of the frame's primary roll moment (slip 2), for the same purpose.
+    PrintedRoll,
+}
+
+/// The bogie of the paper as a piecewise-smooth vector field on R^18 (state order Eq.(13)).
+///
+/// Switching functions (Eq.(9)'s surfaces |y_wi| = eta): g_{2i} = y_wi - eta and
+/// g_{2i+1} = y_wi + eta, i = 0, 1, 2 (leading, middle, trailing).
+#[derive(Clone, Debug)]
+pub struct Bogie {
+    pub params: Params,
+    pub equations: Equations,
+}
+
+/// Primary suspension forces of wheelset i, Eq.(11).
+#[derive(Clone, Copy, Debug)]
+pub struct PrimaryForces<T> {
+    pub fx: T,
+    pub fy: T,
+    pub fz: T,
+}
+
+/// Secondary suspension forces, Eq.(12).
+#[derive(Clone, Copy, Debug)]
+pub struct SecondaryForces<T> {
+    pub fx: T,
+    pub fy: T,
+    pub fz: T,
+}
+
+/// Frame displacements and velocities.
+#[derive(Clone, Copy, Debug)]
+struct Frame<T> {
+    y: T,
+    psi: T,
+    phi: T,
+    ydot: T,
+    psidot: T,
+    phidot: T,
+}
+
+/// Eq.(11): primary forces of wheelset i (0-based) on the frame:
+/// F_xfi = 2 K_px b1 (psi_wi - psi_t) + 2 C_px b1 (..)',
+/// F_yfi = 2 K_pyi (y_wi - y_t - x_i psi_t - h1 phi_t) + 2 C_py (..)' with x_i = l_b of Eq.(11)
+/// with its sign (l1 - d_e, -d_e, -(l1 + d_e)); -h1 phi_t where the printed equation has +h1 phi_t
+/// (roll sense, see the module doc),
+/// F_zfi = 2 K_pz b1 (phi_wi - phi_t) + 2 C_pz b1 (..)'.
+#[inline(always)]
+fn primary_forces<T: Scalar>(
+    p: &Params,
+    i: usize,
+    w: &WheelsetMotion<T>,
+    phi_w: T,
+    f: &Frame<T>,
+) -> PrimaryForces<T> {
+    let xi = p.x_wheelset(i);
+    let fx =
+        (w.psi - f.psi) * (2.0 * p.K_px * p.b1) + (w.psidot - f.psidot) * (2.0 * p.C_px * p.b1);
+    let dy = w.y - f.y - f.psi * xi - f.phi * p.h1;
+    let dydot = w.ydot - f.ydot - f.psidot * xi - f.phidot * p.h1;
+    let fy = dy * (2.0 * p.k_py(i)) + dydot * (2.0 * p.C_py);
+    let fz =
+        (phi_w - f.phi) * (2.0 * p.K_pz * p.b1) + (w.phidot - f.phidot) * (2.0 * p.C_pz * p.b1);
+    PrimaryForces { fx, fy, fz }
+}
+
+/// Eq.(12): secondary forces on the frame (the car body moves along the track centre line):
+/// F_xt = 2 K_sx b2 psi_t + 2 C_sx b2 psidot_t, F_yt = 2 K_sy (y_t - h2 phi_t - d_e psi_t) +
+/// 2 C_sy (..)' (printed +h2 phi_t: roll sense; -d_e psi_t added, see the module doc),
+/// F_zt = 2 K_sz b2 phi_t + 2 C_sz b2 phidot_t.
+#[inline(always)]
+fn secondary_forces<T: Scalar>(p: &Params, f: &Frame<T>) -> SecondaryForces<T> {
+    SecondaryForces {
+        fx: f.psi * (2.0 * p.K_sx * p.b2) + f.psidot * (2.0 * p.C_sx * p.b2),
+        fy: (f.y - f.phi * p.h2 - f.psi * p.d_e) * (2.0 * p.K_sy)
+            + (f.ydot - f.phidot * p.h2 - f.psidot * p.d_e) * (2.0 * p.C_sy),
+        fz: f.phi * (2.0 * p.K_sz * p.b2) + f.phidot * (2.0 * p.C_sz * p.b2),
+    }
+}
+
+/// The flange piece of wheelset i in `mode`.
+#[inline(always)]
+pub fn flange_piece(mode: Mode, i: usize) -> FlangePiece {
+    if mode & (1 << (2 * i)) != 0 {
+        FlangePiece::Right
+    } else if mode & (1 << (2 * i + 1)) == 0 {
+        FlangePiece::Left
+    } else {
+        FlangePiece::Free
+    }
+}
+
+impl Bogie {
+    pub fn new(params: Params) -> Self {
+        Bogie {
+            params,
+            equations: Equations::Derived,
+        }
+    }
+
+    /// Eq.(10): the right-hand side on piece `mode`, over any scalar.
+    #[inline(always)]
+    pub fn eval<T: Scalar>(&self, x: &[T; DIM], mode: Mode) -> [T; DIM] {
+        let p = &self.params;
+        let frame = Frame {
+            y: x[Y_T],
+            psi: x[PSI_T],
+            phi: x[PHI_T],
+            ydot: x[VY_T],
+            psidot: x[VPSI_T],
+            phidot: x[VPHI_T],
+        };
+        let mut out = [T::cst(0.0); DIM];
+        let zero = T::cst(0.0);
+        let (mut sum_fx, mut sum_fy, mut sum_fz, mut yaw_fy) = (zero, zero, zero, zero);
+        for i in 0..3 {
+            let (y, ydot) = (x[y_w(i)], x[vy_w(i)]);
+            let (phi_w, phidot_w) = wheelset_roll(p, y, ydot);
+            let w = WheelsetMotion {
+                y,
+                ydot,
+                psi: x[psi_w(i)],
+                psidot: x[vpsi_w(i)],
+                phidot: phidot_w,
+            };
+            let l = wheel_forces(p, 1.0, &w, phi_w);
+            let r = wheel_forces(p, -1.0, &w, phi_w);
+            let pf = primary_forces(p, i, &w, phi_w, &frame);
+            let ft = flange_force(p, y, flange_piece(mode, i));
+            // Eq.(10), wheelset lateral.
+            let lat = -pf.fy + l.fy + r.fy + l.ny + r.ny - ft;
+            // Eq.(10), wheelset yaw; N_x = 0 on a straight track (PARAMETERS.md).
+            // Derived: -b(F_lx - F_rx) - b psi (F_ly + N_ly - F_ry - N_ry); printed with + (slip 1).
+            let contact = (l.fx - r.fx) * p.b + w.psi * (l.fy + l.ny - r.fy - r.ny) * p.b;
+            let contact = if self.equations == Equations::PrintedYaw {
+                contact
+            } else {
+                -contact
+            };
+            let yaw = -pf.fx * p.b1 + contact + l.mz + r.mz - phidot_w * (p.I_wy * p.omega());
+            out[vy_w(i)] = lat / p.m_w;
+            out[vpsi_w(i)] = yaw / p.I_wz;
+            out[y_w(i)] = ydot;
+            out[psi_w(i)] = w.psidot;
+            sum_fx = sum_fx + pf.fx;
+            sum_fy = sum_fy + pf.fy;
+            sum_fz = sum_fz + pf.fz;
+            yaw_fy = yaw_fy + pf.fy * p.x_wheelset(i);
+        }
+        let s = secondary_forces(p, &frame);
+        // Eq.(10), frame lateral.
+        out[VY_T] = (-s.fy + sum_fy) / p.m_t;
+        // Eq.(10), frame yaw: -b2 F_xt + d_e F_yt + b1 ΣF_xf + Σ x_i F_yfi.
+        out[VPSI_T] = (-s.fx * p.b2 + s.fy * p.d_e + sum_fx * p.b1 + yaw_fy) / p.I_tz;
+        // Eq.(10), frame roll: +b1 ΣF_zf (printed -b1, slip 2) + h1 ΣF_yf - b2 F_zt + h2 F_yt
+        // (printed -h1, -h2: roll sense, see the module doc).
+        let primary_roll = if self.equations == Equations::PrintedRoll {
+            -sum_fz * p.b1
+        } else {
+            sum_fz * p.b1
+        };
+        out[VPHI_T] = (primary_roll + sum_fy * p.h1 - s.fz * p.b2 + s.fy * p.h2) / p.I_tx;
+        out[Y_T] = frame.ydot;
+        out[PSI_T] = frame.psidot;
+        out[PHI_T] = frame.phidot;
+        out
+    }
+
+    /// Largest beta of Eq.(5) over the six contacts (> 3: sliding), for diagnostics.
+    pub fn max_beta(&self, x: &[f64]) -> f64 {
+        let p = &self.params;
+        let mut m: f64 = 0.0;
+        for i in 0..3 {
+            let (phi, phidot) = wheelset_roll(p, x[y_w(i)], x[vy_w(i)]);
+            let w = WheelsetMotion {
+                y: x[y_w(i)],
+                ydot: x[vy_w(i)],
+                psi: x[psi_w(i)],
+                psidot: x[vpsi_w(i)],
+                phidot,
+            };
+            m = m
+                .max(wheel_forces(p, 1.0, &w, phi).beta)
+                .max(wheel_forces(p, -1.0, &w, phi).beta);
+        }
+        m
+    }
+
+    fn jv_dual<const N: usize>(
+        &self,
+        x: &[f64],
+        mode: Mode,
+        v: &[f64],
+        col0: usize,
+        m: usize,
+        f_out: &mut [f64],
+        jv_out: &mut [f64],
+    ) {
+        let mut xd = [Dual::<N>::cst(0.0); DIM];
+        for i in 0..DIM {
+            xd[i].re = x[i];
+            for k in 0..N.min(m - col0) {
+                xd[i].du[k] = v[i * m + col0 + k];
+            }
+        }
+        let fd = self.eval(&xd, mode);
+        for i in 0..DIM {
+            f_out[i] = fd[i].re;
+            for k in 0..N.min(m - col0) {
+                jv_out[i * m + col0 + k] = fd[i].du[k];
+            }
+        }
+    }
+}
+
+impl VectorField for Bogie {
+    fn dim(&self) -> usize {
+        DIM
+    }
+
+    fn rhs(&self, _t: f64, x: &[f64], mode: Mode, out: &mut [f64]) {
+        let mut xs = [0.0; DIM];
+        xs.copy_from_slice(&x[..DIM]);
+        out[..DIM].copy_from_slice(&self.eval(&xs, mode));
+    }
+
+    fn n_switch(&self) -> usize {
+        6
+    }
+
+    fn switch_fn(&self, k: usize, x: &[f64]) -> f64 {
+        let y = x[y_w(k / 2)];
+        if k % 2 == 0 {
+            y - self.params.eta
+        } else {
+            y + self.params.eta
+        }
+    }
+}
+
+impl Linearize for Bogie {
+    fn rhs_and_jv(
+        &self,
+        _t: f64,
+        x: &[f64],
+        mode: Mode,
+        v: &[f64],
+        m: usize,
+        f_out: &mut [f64],
+        jv_out: &mut [f64],
+    ) {
+        match m {
+            1 => self.jv_dual::<1>(x, mode, v, 0, 1, f_out, jv_out),
+            DIM => self.jv_dual::<DIM>(x, mode, v, 0, DIM, f_out, jv_out),
+            _ => {
+                let mut col = 0;
+                while col < m {
+                    self.jv_dual::<6>(x, mode, v, col, m, f_out, jv_out);
+                    col += 6;
+                }
+            }
+        }
+    }
+}
+
+impl Symmetric for Bogie {
+    /// The left-right reflection S = -I (Eq.(13) coordinates are all odd under it).
+    fn apply_symmetry(&self, x: &[f64], out: &mut [f64]) {
+        for (o, xi) in out.iter_mut().zip(x) {
+            *o = -xi;
+        }
+    }
+}

@@ -1,0 +1,274 @@
+//! Wheel-rail contact of one wheel: Eqs.(1)-(9) of the paper, one function per equation.
+//!
+//! Frame (used throughout the model): x forward, y lateral to the LEFT, z up, angles by the
+//! right-hand rule (yaw psi about z, roll phi about x). Eq.(1) puts the left wheel at +y
+//! (r_l = r0 + lambda y_w grows as the wheelset moves towards the left rail), which fixes this
+//! frame. Wheel side: `s = +1` for the left wheel, `s = -1` for the right one (the paper's
+//! upper/lower signs).
+
+use crate::params::Params;
+use crate::scalar::Scalar;
+
+/// Contact geometry of one wheel, Eq.(1).
+#[derive(Clone, Copy, Debug)]
+pub struct Geometry<T> {
+    /// Rolling radius r_(l,r) [m].
+    pub r: T,
+    /// Contact angle delta_(l,r) [rad].
+    pub delta: T,
+}
+
+/// Eq.(1): r_(l,r) = r0 ± lambda y_w, delta_(l,r) = delta0 ± eps0 y_w / b.
+#[inline(always)]
+pub fn contact_geometry<T: Scalar>(p: &Params, s: f64, y: T) -> Geometry<T> {
+    Geometry {
+        r: y * (s * p.lambda) + p.r0,
+        delta: y * (s * p.eps0 / p.b) + p.delta0,
+    }
+}
+
+/// Eq.(1): wheelset roll phi_w = sigma y_w / b, and its rate.
+#[inline(always)]
+pub fn wheelset_roll<T: Scalar>(p: &Params, y: T, ydot: T) -> (T, T) {
+    let k = p.sigma / p.b;
+    (y * k, ydot * k)
+}
+
+/// Creepages of one wheel.
+#[derive(Clone, Copy, Debug)]
+pub struct Creepages<T> {
+    pub xi_x: T,
+    pub xi_y: T,
+    /// Spin creepage [1/m].
+    pub xi_sp: T,
+}
+
+/// Kinematic state of a wheelset needed by the creepages.
+#[derive(Clone, Copy, Debug)]
+pub struct WheelsetMotion<T> {
+    pub y: T,
+    pub ydot: T,
+    pub psi: T,
+    pub psidot: T,
+    pub phidot: T,
+}
+
+/// Eq.(2): longitudinal, lateral and spin creepages of wheel `s`.
+/// The term v - r Omega is evaluated as -s lambda y v / r0 (exact, free of cancellation).
+#[inline(always)]
+pub fn creepages<T: Scalar>(
+    p: &Params,
+    s: f64,
+    m: &WheelsetMotion<T>,
+    g: &Geometry<T>,
+) -> Creepages<T> {
+    let v = p.v;
+    let omega = p.omega();
+    let xi_x = m.y * (-s * p.lambda / p.r0)
+        + (m.psi * m.ydot + g.r * m.psi * m.phidot - m.psidot * (s * p.b)) / v;
+    let xi_y = (m.psi * (-v) + m.ydot + g.r * m.phidot) / (g.delta.cos() * v);
+    let xi_sp = ((m.psi * m.phidot - omega) * (s) * g.delta.sin() + m.psidot * g.delta.cos()) / v;
+    Creepages { xi_x, xi_y, xi_sp }
+}
+
+/// Creep forces and spin moment of one wheel (contact axes or track axes).
+#[derive(Clone, Copy, Debug)]
+pub struct CreepForces<T> {
+    pub fx: T,
+    pub fy: T,
+    pub mz: T,
+}
+
+/// Eq.(3): Kalker's linear theory, F_x = -f11 xi_x, F_y = -f22 xi_y - f23 xi_sp,
+/// M_z = f23 xi_y - f33 xi_sp.
+#[inline(always)]
+pub fn kalker_linear<T: Scalar>(p: &Params, c: &Creepages<T>) -> CreepForces<T> {
+    CreepForces {
+        fx: c.xi_x * (-p.f11),
+        fy: c.xi_y * (-p.f22) - c.xi_sp * p.f23,
+        mz: c.xi_y * p.f23 - c.xi_sp * p.f33,
+    }
+}
+
+/// Eq.(5): normalised resultant creep force beta = sqrt(F_x^2 + F_y^2) / (mu N).
+#[inline(always)]
+pub fn normalized_creep<T: Scalar>(p: &Params, f: &CreepForces<T>, normal: T) -> T {
+    (f.fx * f.fx + f.fy * f.fy).sqrt() / (normal * p.mu)
+}
+
+/// Eq.(4): Shen-Hedrick-Elkins revision coefficient,
+/// eps = (beta - beta^2/3 + beta^3/27)/beta for beta <= 3 (written as 1 - beta/3 + beta^2/27,
+/// finite at beta = 0), 1/beta above.
+#[inline(always)]
+pub fn she_coefficient<T: Scalar>(beta: T) -> T {
+    if beta.re() <= 3.0 {
+        beta * beta * (1.0 / 27.0) - beta * (1.0 / 3.0) + 1.0
+    } else {
+        beta.recip()
+    }
+}
+
+/// Eq.(6): revised creep forces F' = eps F, M' = eps M.
+#[inline(always)]
+pub fn saturate<T: Scalar>(f: &CreepForces<T>, eps: T) -> CreepForces<T> {
+    CreepForces {
+        fx: f.fx * eps,
+        fy: f.fy * eps,
+        mz: f.mz * eps,
+    }
+}
+
+/// Eq.(7): from contact axes to track axes, with gamma = delta ± phi_w the tilt of the contact
+/// plane: F_x = cos(psi) F'_x - cos(gamma) sin(psi) F'_y, F_y = sin(psi) F'_x +
+/// cos(gamma) cos(psi) F'_y, M_z = cos(gamma) M'_z.
+#[inline(always)]
+pub fn to_track_axes<T: Scalar>(f: &CreepForces<T>, psi: T, gamma: T) -> CreepForces<T> {
+    let (cp, sp, cg) = (psi.cos(), psi.sin(), gamma.cos());
+    CreepForces {
+        fx: cp * f.fx - cg * sp * f.fy,
+        fy: sp * f.fx + cg * cp * f.fy,
+        mz: cg * f.mz,
+    }
+}
+
+/// Eq.(8): normal force of wheel `s` with N_z = W/2 on a straight track:
+/// returns (N, N_y) with N = N_z / cos(gamma) and N_y = ∓ N sin(gamma).
+#[inline(always)]
+pub fn normal_force<T: Scalar>(p: &Params, s: f64, gamma: T) -> (T, T) {
+    let nz = 0.5 * p.W;
+    let n = gamma.cos().recip() * nz;
+    (n, gamma.tan() * (-s * nz))
+}
+
+/// Which piece of the flange law Eq.(9) is active.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FlangePiece {
+    /// y_w < -eta: flange on the left... in the sense of Eq.(14), a left-side impact.
+    Left,
+    /// |y_w| <= eta: dead band.
+    Free,
+    /// y_w > eta: a right-side impact in the sense of Eq.(14).
+    Right,
+}
+
+/// Eq.(9): piecewise-linear flange force with a dead band, on the given piece (each piece
+/// extended past its boundary so the integrator can keep its order across the switch).
+#[inline(always)]
+pub fn flange_force<T: Scalar>(p: &Params, y: T, piece: FlangePiece) -> T {
+    match piece {
+        FlangePiece::Right => (y - p.eta) * p.K_r,
+        FlangePiece::Free => T::cst(0.0),
+        FlangePiece::Left => (y + p.eta) * p.K_r,
+    }
+}
+
+/// The piece of Eq.(9) that contains y.
+pub fn piece_of(p: &Params, y: f64) -> FlangePiece {
+    if y > p.eta {
+        FlangePiece::Right
+    } else if y < -p.eta {
+        FlangePiece::Left
+    } else {
+        FlangePiece::Free
+    }
+}
+
+/// Everything the wheelset equations need from the two contacts of one wheelset, in track
+/// axes: Eqs.(1)-(8) composed.
+#[derive(Clone, Copy, Debug)]
+pub struct WheelForces<T> {
+    pub fx: T,
+    pub fy: T,
+    pub mz: T,
+    /// Lateral component of the normal force, N_y.
+    pub ny: T,
+    /// beta of Eq.(5) (for diagnostics: > 3 is full sliding).
+    pub beta: f64,
+}
+
+/// Eqs.(1)-(8) for wheel `s` of a wheelset in motion `m` with roll `phi`.
+#[inline(always)]
+pub fn wheel_forces<T: Scalar>(
+    p: &Params,
+    s: f64,
+    m: &WheelsetMotion<T>,
+    phi: T,
+) -> WheelForces<T> {
+    let g = contact_geometry(p, s, m.y);
+    let c = creepages(p, s, m, &g);
+    let lin = kalker_linear(p, &c);
+    let gamma = g.delta + phi * s;
+    let (n, ny) = normal_force(p, s, gamma);
+    let beta = normalized_creep(p, &lin, n);
+    let rev = saturate(&lin, she_coefficient(beta));
+    let tr = to_track_axes(&rev, m.psi, gamma);
+    WheelForces {
+        fx: tr.fx,
+        fy: tr.fy,
+        mz: tr.mz,
+        ny,
+        beta: beta.re(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn she_coefficient_is_continuous_and_c1_at_three() {
+        let below = she_coefficient(3.0 - 1e-9) * (3.0 - 1e-9);
+        let above = she_coefficient(3.0 + 1e-9) * (3.0 + 1e-9);
+        assert!((below - 1.0).abs() < 1e-8 && (above - 1.0).abs() < 1e-8);
+        // d(eps beta)/d beta = (1 - beta/3)^2 -> 0 at 3, and 0 above.
+        let h = 1e-6;
+        let d = (she_coefficient(3.0 - h) * (3.0 - h)
+            - she_coefficient(3.0 - 2.0 * h) * (3.0 - 2.0 * h))
+            / h;
+        assert!(d.abs() < 1e-6);
+        assert_eq!(she_coefficient(0.0), 1.0);
+    }
+
+    #[test]
+    fn flange_force_is_continuous_with_dead_band() {
+        let p = Params::criterion();
+        assert_eq!(flange_force(&p, 0.005, FlangePiece::Free), 0.0);
+        assert!(flange_force(&p, p.eta, FlangePiece::Right).abs() < 1e-9);
+        assert!(flange_force(&p, -p.eta, FlangePiece::Left).abs() < 1e-9);
+        assert!(
+            (flange_force(&p, 0.01, FlangePiece::Right) - 146e6 * (0.01 - 0.0091)).abs() < 1e-6
+        );
+        assert_eq!(piece_of(&p, 0.0092), FlangePiece::Right);
+        assert_eq!(piece_of(&p, -0.0092), FlangePiece::Left);
+    }
+
+    #[test]
+    fn pure_lateral_slip_gives_restoring_force() {
+        // A wheelset sliding left (ydot > 0) feels creep forces to the right on both wheels.
+        let p = Params::criterion();
+        let m = WheelsetMotion {
+            y: 0.0,
+            ydot: 0.01,
+            psi: 0.0,
+            psidot: 0.0,
+            phidot: 0.0,
+        };
+        let l = wheel_forces(&p, 1.0, &m, 0.0);
+        let r = wheel_forces(&p, -1.0, &m, 0.0);
+        assert!(l.fy + r.fy < 0.0);
+        // Centred and at rest: the spin-creep lateral forces cancel, normal forces point inwards.
+        let m0 = WheelsetMotion {
+            y: 0.0,
+            ydot: 0.0,
+            psi: 0.0,
+            psidot: 0.0,
+            phidot: 0.0,
+        };
+        let (l, r) = (
+            wheel_forces(&p, 1.0, &m0, 0.0),
+            wheel_forces(&p, -1.0, &m0, 0.0),
+        );
+        assert!((l.fy + r.fy).abs() < 1e-9 && (l.mz + r.mz).abs() < 1e-9);
+        assert!(l.ny < 0.0 && r.ny > 0.0 && (l.ny + r.ny).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,25 @@
+//! The three-axle locomotive bogie of "Hunting patterns and bifurcation characteristics of a
+//! three-axle locomotive bogie system in the presence of the flange contact nonlinearity":
+//! 9 degrees of freedom (frame lateral/yaw/roll, three wheelsets lateral/yaw), Kalker creep with
+//! Shen-Hedrick-Elkins saturation, piecewise-linear flange force with a dead band.
+//!
+//! - `params`: the parameters (serde/TOML), presets `new` and `worn`;
+//! - `contact`: Eqs.(1)-(9), one function per equation;
+//! - `bogie`: Eqs.(10)-(12), the vector field, its exact Jacobian (dual numbers), the symmetry S;
+//! - `linear`: the linearisation about the centred equilibrium and the linear critical speed.
+//!
+//! Sign conventions: left/right follow Eq.(1) (the left wheel at +y); the impact classification
+//! elsewhere follows Eq.(14) (y_wi = +eta is called a right-side impact).
+
+pub mod bogie;
+pub mod contact;
+pub mod error;
+pub mod linear;
+pub mod params;
+pub mod scalar;
+pub mod state;
+
+pub use bogie::{Bogie, Equations};
+pub use error::ModelError;
+pub use params::{Param, Params, Preset};
+pub use state::DIM;

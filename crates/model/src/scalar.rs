@@ -1,0 +1,250 @@
+//! Scalars the equations of motion are written over: `f64` for the right-hand side and
+//! forward-mode dual numbers [`Dual<N>`] for the exact Jacobian (J·V for N tangent directions).
+//!
+//! Branches in the equations (flange piece, creep saturation law) are taken on the real part,
+//! so the derivative is the exact derivative of the smooth piece that is active.
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// What the equations of motion need of a number.
+pub trait Scalar:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
+{
+    /// A constant (zero derivative).
+    fn cst(v: f64) -> Self;
+    /// The real part.
+    fn re(self) -> f64;
+    fn sin(self) -> Self;
+    fn cos(self) -> Self;
+    fn tan(self) -> Self;
+    /// Square root; at exactly zero the derivative is taken as zero (a subgradient), which is
+    /// exact wherever the root is multiplied by a quantity that vanishes there.
+    fn sqrt(self) -> Self;
+    fn recip(self) -> Self {
+        Self::cst(1.0) / self
+    }
+}
+
+impl Scalar for f64 {
+    #[inline(always)]
+    fn cst(v: f64) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn re(self) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn sin(self) -> Self {
+        f64::sin(self)
+    }
+    #[inline(always)]
+    fn cos(self) -> Self {
+        f64::cos(self)
+    }
+    #[inline(always)]
+    fn tan(self) -> Self {
+        f64::tan(self)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+}
+
+/// A forward-mode dual number a + Σ b_k ε_k with N independent infinitesimals.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dual<const N: usize> {
+    pub re: f64,
+    pub du: [f64; N],
+}
+
+impl<const N: usize> Dual<N> {
+    #[inline(always)]
+    pub fn new(re: f64, du: [f64; N]) -> Self {
+        Dual { re, du }
+    }
+    #[inline(always)]
+    fn chain(self, f: f64, df: f64) -> Self {
+        let mut du = self.du;
+        for d in du.iter_mut() {
+            *d *= df;
+        }
+        Dual { re: f, du }
+    }
+}
+
+impl<const N: usize> Add for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        let mut du = self.du;
+        for k in 0..N {
+            du[k] += o.du[k];
+        }
+        Dual {
+            re: self.re + o.re,
+            du,
+        }
+    }
+}
+impl<const N: usize> Sub for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        let mut du = self.du;
+        for k in 0..N {
+            du[k] -= o.du[k];
+        }
+        Dual {
+            re: self.re - o.re,
+            du,
+        }
+    }
+}
+impl<const N: usize> Mul for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        let mut du = [0.0; N];
+        for k in 0..N {
+            du[k] = self.du[k] * o.re + self.re * o.du[k];
+        }
+        Dual {
+            re: self.re * o.re,
+            du,
+        }
+    }
+}
+impl<const N: usize> Div for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        let inv = 1.0 / o.re;
+        let q = self.re * inv;
+        let mut du = [0.0; N];
+        for k in 0..N {
+            du[k] = (self.du[k] - q * o.du[k]) * inv;
+        }
+        Dual { re: q, du }
+    }
+}
+impl<const N: usize> Neg for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        let mut du = self.du;
+        for d in du.iter_mut() {
+            *d = -*d;
+        }
+        Dual { re: -self.re, du }
+    }
+}
+impl<const N: usize> Add<f64> for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: f64) -> Self {
+        Dual {
+            re: self.re + o,
+            du: self.du,
+        }
+    }
+}
+impl<const N: usize> Sub<f64> for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: f64) -> Self {
+        Dual {
+            re: self.re - o,
+            du: self.du,
+        }
+    }
+}
+impl<const N: usize> Mul<f64> for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: f64) -> Self {
+        let mut du = self.du;
+        for d in du.iter_mut() {
+            *d *= o;
+        }
+        Dual {
+            re: self.re * o,
+            du,
+        }
+    }
+}
+impl<const N: usize> Div<f64> for Dual<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn div(self, o: f64) -> Self {
+        self * (1.0 / o)
+    }
+}
+
+impl<const N: usize> Scalar for Dual<N> {
+    #[inline(always)]
+    fn cst(v: f64) -> Self {
+        Dual {
+            re: v,
+            du: [0.0; N],
+        }
+    }
+    #[inline(always)]
+    fn re(self) -> f64 {
+        self.re
+    }
+    #[inline(always)]
+    fn sin(self) -> Self {
+        self.chain(self.re.sin(), self.re.cos())
+    }
+    #[inline(always)]
+    fn cos(self) -> Self {
+        self.chain(self.re.cos(), -self.re.sin())
+    }
+    #[inline(always)]
+    fn tan(self) -> Self {
+        let t = self.re.tan();
+        self.chain(t, 1.0 + t * t)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        let s = self.re.sqrt();
+        if s == 0.0 {
+            Dual::cst(0.0)
+        } else {
+            self.chain(s, 0.5 / s)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dual_derivatives_match_closed_form() {
+        // f(x) = sin(x) * sqrt(x) / (1 + tan(x)^2) + cos(2x); f'(x) by hand.
+        let x0 = 0.7;
+        let x = Dual::<1>::new(x0, [1.0]);
+        let f = x.sin() * x.sqrt() / (x.tan() * x.tan() + 1.0) + (x * 2.0).cos();
+        let df = {
+            let (s, c, r) = (x0.sin(), x0.cos(), x0.sqrt());
+            // sin x sqrt x cos^2 x + cos 2x
+            let g = s * r * c * c;
+            let dg = c * r * c * c + s * 0.5 / r * c * c + s * r * 2.0 * c * (-s);
+            let _ = g;
+            dg - 2.0 * (2.0 * x0).sin()
+        };
+        assert!((f.du[0] - df).abs() < 1e-14, "{} vs {}", f.du[0], df);
+    }
+}
