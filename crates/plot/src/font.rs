@@ -1,0 +1,33 @@
+//! The embedded font.
+//!
+//! DejaVu Sans is compiled into the crate and registered with plotters'
+//! `ab_glyph` text support under the family name `"sans-serif"` the first
+//! time anything is drawn, so no system font libraries (fontconfig,
+//! freetype) are needed. The SVG output refers to the family `sans-serif`
+//! and lets the viewer pick its own font.
+
+use std::sync::OnceLock;
+
+use plotters::style::FontStyle;
+
+use crate::PlotError;
+
+/// The raw bytes of the embedded DejaVu Sans font.
+pub static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+
+/// The family name the font is registered under.
+pub const FONT_FAMILY: &str = "sans-serif";
+
+static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
+
+/// Registers the embedded font with plotters (once per process; later calls
+/// return the first result).
+pub fn ensure_font() -> Result<(), PlotError> {
+    REGISTERED
+        .get_or_init(|| {
+            plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, FONT_BYTES)
+                .map_err(|_| "embedded DejaVuSans.ttf could not be parsed".to_string())
+        })
+        .clone()
+        .map_err(|reason| PlotError::Font { reason })
+}

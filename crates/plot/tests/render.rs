@@ -1,0 +1,526 @@
+//! End-to-end tests: every picture is written as PNG + SVG and checked.
+//!
+//! Files go to a unique folder under the system temp dir, removed at the end
+//! of each test unless `HUNTMAP_PLOT_KEEP` is set (to look at them).
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use huntmap_plot::*;
+
+static COUNTER: AtomicUsize = AtomicUsize::new(0);
+
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> TempDir {
+        let n = COUNTER.fetch_add(1, Ordering::SeqCst);
+        let dir = std::env::temp_dir().join(format!(
+            "huntmap-plot-test-{}-{name}-{n}",
+            std::process::id()
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        TempDir(dir)
+    }
+    fn path(&self, file: &str) -> PathBuf {
+        self.0.join(file)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        if std::env::var_os("HUNTMAP_PLOT_KEEP").is_none() {
+            let _ = std::fs::remove_dir_all(&self.0);
+        } else {
+            eprintln!("kept {}", self.0.display());
+        }
+    }
+}
+
+/// Decoded RGB(A) image: (width, height, bytes per pixel, data).
+fn decode_png(path: &Path) -> (u32, u32, usize, Vec<u8>) {
+    let bytes = std::fs::read(path).unwrap();
+    assert!(
+        bytes.starts_with(&[0x89, b'P', b'N', b'G', 0x0D, 0x0A, 0x1A, 0x0A]),
+        "{} lacks the PNG signature",
+        path.display()
+    );
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    let bpp = match info.color_type {
+        png::ColorType::Rgb => 3,
+        png::ColorType::Rgba => 4,
+        other => panic!("unexpected colour type {other:?}"),
+    };
+    assert_eq!(info.bit_depth, png::BitDepth::Eight);
+    (info.width, info.height, bpp, buf)
+}
+
+fn count_color(img: &(u32, u32, usize, Vec<u8>), c: (u8, u8, u8), tol: u8) -> usize {
+    let (_, _, bpp, data) = img;
+    data.chunks_exact(*bpp)
+        .filter(|p| {
+            p[0].abs_diff(c.0) <= tol && p[1].abs_diff(c.1) <= tol && p[2].abs_diff(c.2) <= tol
+        })
+        .count()
+}
+
+fn check_outputs(paths: &[PathBuf], base: &Path, size: (u32, u32), texts: &[&str]) -> String {
+    assert_eq!(paths.len(), 2);
+    assert_eq!(paths[0], base.with_extension("png"));
+    assert_eq!(paths[1], base.with_extension("svg"));
+    let img = decode_png(&paths[0]);
+    assert_eq!((img.0, img.1), size, "PNG size");
+    let svg = std::fs::read_to_string(&paths[1]).unwrap();
+    assert!(
+        svg.starts_with("<svg"),
+        "SVG header: {}",
+        &svg[..svg.len().min(80)]
+    );
+    assert!(svg.trim_end().ends_with("</svg>"));
+    for t in texts {
+        assert!(svg.contains(t), "SVG lacks {t:?}");
+    }
+    svg
+}
+
+fn sine(n: usize) -> Vec<(f64, f64)> {
+    (0..n)
+        .map(|i| {
+            let x = i as f64 / n as f64 * 10.0;
+            (x, x.sin())
+        })
+        .collect()
+}
+
+#[test]
+fn figure_with_all_styles() {
+    let dir = TempDir::new("styles");
+    let base = dir.path("all_styles");
+    let fig = Figure::new("Bifurcation diagram", "speed v [m/s]", "lateral y [mm]")
+        .with_series(Series::line(sine(200)).with_label("stable branch"))
+        .with_series(
+            Series::dashed((0..50).map(|i| (i as f64 * 0.2, 0.5)).collect())
+                .with_label("unstable branch"),
+        )
+        .with_series(Series::points(
+            (0..2000)
+                .map(|i| (i as f64 * 0.005, ((i * 7919) % 1000) as f64 / 1000.0 - 0.5))
+                .collect(),
+            2,
+        ))
+        .with_series(
+            Series::markers(vec![(3.0, 0.0), (7.0, 0.5)], 7)
+                .with_label("Hopf point")
+                .with_color((200, 0, 0)),
+        )
+        .with_annotation(Annotation::new(3.0, 0.0, "v_lin"));
+    let paths = save_figure(&fig, &base).unwrap();
+    let svg = check_outputs(
+        &paths,
+        &base,
+        (DEFAULT_WIDTH, DEFAULT_HEIGHT),
+        &[
+            "Bifurcation diagram",
+            "speed v [m/s]",
+            "lateral y [mm]",
+            "stable branch",
+            "Hopf point",
+            "v_lin",
+        ],
+    );
+    assert!(svg.contains("<polyline"), "line drawn as a polyline");
+    // The marker colour appears in the PNG.
+    let img = decode_png(&paths[0]);
+    assert!(count_color(&img, (200, 0, 0), 30) > 20);
+}
+
+#[test]
+fn custom_size_and_explicit_ranges() {
+    let dir = TempDir::new("size");
+    let base = dir.path("small");
+    let fig = Figure::new("Zoom", "x", "y")
+        .with_series(Series::line(sine(500)))
+        .with_x_range(2.0, 4.0)
+        .with_y_range(0.5, -0.5) // swapped on purpose
+        .with_size(640, 480);
+    let paths = save_figure(&fig, &base).unwrap();
+    check_outputs(&paths, &base, (640, 480), &["Zoom"]);
+    assert_eq!(fig.ranges(), ((2.0, 4.0), (-0.5, 0.5)));
+}
+
+#[test]
+fn non_finite_points_are_skipped() {
+    let dir = TempDir::new("nan");
+    let base = dir.path("nan");
+    let mut pts = sine(100);
+    pts[10] = (f64::NAN, 0.0);
+    pts[20] = (1.0, f64::INFINITY);
+    pts[30] = (f64::NEG_INFINITY, f64::NAN);
+    let fig = Figure::new("NaN test", "x", "y")
+        .with_series(Series::line(pts.clone()).with_label("line"))
+        .with_series(Series::dashed(pts.clone()))
+        .with_series(Series::points(pts.clone(), 1))
+        .with_series(Series::markers(pts, 4))
+        .with_annotation(Annotation::new(f64::NAN, 1.0, "hidden"));
+    let paths = save_figure(&fig, &base).unwrap();
+    let svg = check_outputs(&paths, &base, (1000, 700), &["NaN test"]);
+    assert!(!svg.contains("hidden"));
+    assert!(!svg.contains("NaN") || svg.contains("NaN test"));
+    let ((x0, x1), (y0, y1)) = fig.ranges();
+    assert!(x0.is_finite() && x1.is_finite() && y0.is_finite() && y1.is_finite());
+    assert!(x0 < 0.0 && x1 > 9.9, "x range {x0}..{x1}");
+}
+
+#[test]
+fn empty_and_degenerate_figures_render() {
+    let dir = TempDir::new("empty");
+    // No series at all.
+    let base = dir.path("empty");
+    let fig = Figure::new("Empty", "x", "y");
+    let paths = save_figure(&fig, &base).unwrap();
+    check_outputs(&paths, &base, (1000, 700), &["Empty", "no data"]);
+    assert_eq!(fig.ranges(), ((0.0, 1.0), (0.0, 1.0)));
+
+    // Only non-finite points.
+    let base = dir.path("all_nan");
+    let fig = Figure::new("All NaN", "x", "y")
+        .with_series(Series::points(vec![(f64::NAN, f64::NAN); 10], 1));
+    let paths = save_figure(&fig, &base).unwrap();
+    check_outputs(&paths, &base, (1000, 700), &["no data"]);
+
+    // A single point and a constant series: degenerate ranges.
+    let base = dir.path("single");
+    let fig = Figure::new("Single", "x", "y")
+        .with_series(Series::markers(vec![(2.0, 0.0)], 5))
+        .with_series(Series::line(vec![(2.0, 0.0), (2.0, 0.0)]));
+    let paths = save_figure(&fig, &base).unwrap();
+    check_outputs(&paths, &base, (1000, 700), &["Single"]);
+    let ((x0, x1), (y0, y1)) = fig.ranges();
+    assert!(x0 < 2.0 && x1 > 2.0 && y0 < 0.0 && y1 > 0.0);
+
+    // Huge values do not break the axes.
+    let base = dir.path("huge");
+    let fig = Figure::new("Huge", "x", "y").with_series(Series::line(vec![
+        (-1e308, 1e308),
+        (1e308, -1e308),
+        (0.0, 0.0),
+    ]));
+    save_figure(&fig, &base).unwrap();
+}
+
+#[test]
+fn output_path_rules() {
+    let [p, s] = output_paths(Path::new("out/fig"));
+    assert_eq!(p, PathBuf::from("out/fig.png"));
+    assert_eq!(s, PathBuf::from("out/fig.svg"));
+    let [p, s] = output_paths(Path::new("out/fig.PNG"));
+    assert_eq!(p, PathBuf::from("out/fig.png"));
+    assert_eq!(s, PathBuf::from("out/fig.svg"));
+    let [p, _] = output_paths(Path::new("run.v2"));
+    assert_eq!(p, PathBuf::from("run.v2.png"));
+}
+
+#[test]
+fn creates_parent_dirs_and_reports_write_errors() {
+    let dir = TempDir::new("dirs");
+    let base = dir.path("a/b/c/fig");
+    let fig = Figure::new("Nested", "x", "y").with_series(Series::line(sine(10)));
+    let paths = save_figure(&fig, &base).unwrap();
+    assert!(paths.iter().all(|p| p.exists()));
+
+    // A regular file where a directory should be.
+    std::fs::write(dir.path("blocker"), b"x").unwrap();
+    let err = save_figure(&fig, &dir.path("blocker/fig")).unwrap_err();
+    assert!(matches!(err, PlotError::Write { .. }), "{err:?}");
+    assert!(err.to_string().contains("blocker"), "{err}");
+}
+
+#[test]
+fn dense_point_cloud_is_bounded() {
+    // 200k points, all distinct in data space, in debug mode: must stay fast
+    // and the SVG must stay bounded.
+    let dir = TempDir::new("dense");
+    let base = dir.path("dense");
+    let n = 200_000;
+    let pts: Vec<(f64, f64)> = (0..n)
+        .map(|i| {
+            let t = i as f64 / n as f64;
+            (t, (t * 977.0).sin() * (1.0 - t))
+        })
+        .collect();
+    let fig = Figure::new("Dense", "v", "y").with_series(Series::points(pts, 1));
+    let t0 = std::time::Instant::now();
+    let paths = save_figure(&fig, &base).unwrap();
+    let dt = t0.elapsed();
+    check_outputs(&paths, &base, (1000, 700), &["Dense"]);
+    let svg_len = std::fs::metadata(&paths[1]).unwrap().len();
+    assert!(svg_len < 15_000_000, "SVG is {svg_len} bytes");
+    assert!(dt.as_secs_f64() < 20.0, "took {dt:?}");
+}
+
+#[test]
+fn svg_is_thinned_beyond_cap() {
+    // A checkerboard-like cloud that cannot be merged into runs.
+    let dir = TempDir::new("thin");
+    let base = dir.path("thin");
+    let mut pts = Vec::new();
+    for i in 0..1000 {
+        for j in 0..600 {
+            if (i + j) % 2 == 0 {
+                pts.push((i as f64, j as f64));
+            }
+        }
+    }
+    let fig = Figure::new("Thin", "x", "y")
+        .with_series(Series::points(pts, 1))
+        .with_size(1400, 800);
+    let paths = save_figure(&fig, &base).unwrap();
+    let svg = check_outputs(&paths, &base, (1400, 800), &["Thin"]);
+    let rects = svg.matches("<rect").count();
+    assert!(rects <= SVG_MAX_POINT_ELEMENTS + 100, "{rects} rects");
+    assert!(svg.contains("SVG thinned"));
+}
+
+#[test]
+fn panels_grid() {
+    let dir = TempDir::new("panels");
+    let base = dir.path("panels");
+    let figs: Vec<Figure> = (0..4)
+        .map(|k| {
+            Figure::new(format!("panel {k}"), format!("x{k}"), format!("y{k}"))
+                .with_series(Series::line(sine(50 + k * 10)))
+                .with_size(500, 350)
+        })
+        .collect();
+    let paths = save_panels(&figs, 2, "Four panels", &base).unwrap();
+    // 2 x 2 cells of 500 x 350 plus a title band.
+    let (w, h, _, _) = decode_png(&paths[0]);
+    assert!(w == 1000 && (710..=800).contains(&h), "{w} x {h}");
+    let svg = check_outputs(&paths, &base, (w, h), &["Four panels"]);
+    for t in [
+        "(a) panel 0",
+        "(b) panel 1",
+        "(c) panel 2",
+        "(d) panel 3",
+        "x3",
+        "y2",
+    ] {
+        assert!(svg.contains(t), "SVG lacks {t:?}");
+    }
+
+    // Three panels in two columns leave one cell empty; no title.
+    let base = dir.path("three");
+    let paths = save_panels(&figs[..3], 2, "", &base).unwrap();
+    check_outputs(&paths, &base, (1000, 700), &["(c) panel 2"]);
+
+    assert!(matches!(
+        save_panels(&[], 2, "t", &base),
+        Err(PlotError::Empty { .. })
+    ));
+    assert!(matches!(
+        save_panels(&figs, 0, "t", &base),
+        Err(PlotError::Invalid { .. })
+    ));
+}
+
+fn three_class_map() -> RegionMap {
+    let x: Vec<f64> = (0..30).map(|i| 40.0 + i as f64 * 2.0).collect();
+    let y: Vec<f64> = (0..20).map(|j| 0.1 + j as f64 * 0.05).collect();
+    let mut cells = Vec::new();
+    for j in 0..y.len() {
+        for i in 0..x.len() {
+            cells.push(if i < 15 {
+                0
+            } else if j < 10 {
+                1
+            } else {
+                2
+            });
+        }
+    }
+    let classes = vec![
+        ClassStyle::auto("SHM and 1-0-0"),
+        ClassStyle::auto("1-1-1"),
+        ClassStyle::auto("chaotic"),
+    ];
+    RegionMap::new(
+        "Hunting regions",
+        "speed v [m/s]",
+        "wheel-rail friction",
+        x,
+        y,
+        cells,
+        classes,
+    )
+    .with_boundary(vec![(60.0, 0.0), (60.0, 2.0)])
+    .with_boundary(vec![
+        (59.0, 0.575),
+        (f64::NAN, 0.5),
+        (200.0, 0.575),
+        (100.0, 0.575),
+    ])
+}
+
+#[test]
+fn region_map_renders_class_colors() {
+    let dir = TempDir::new("regions");
+    let base = dir.path("regions");
+    let map = three_class_map();
+    let paths = save_region_map(&map, &base).unwrap();
+    check_outputs(
+        &paths,
+        &base,
+        (1000, 700),
+        &[
+            "Hunting regions",
+            "speed v [m/s]",
+            "wheel-rail friction",
+            "SHM and 1-0-0",
+            "1-1-1",
+            "chaotic",
+        ],
+    );
+    let img = decode_png(&paths[0]);
+    let total = (img.0 * img.1) as usize;
+    let mut counts = Vec::new();
+    for cls in &map.classes {
+        let n = count_color(&img, cls.color, 2);
+        counts.push(n);
+        // Each class covers a sizeable part of the plot.
+        assert!(n > total / 20, "{}: only {n} pixels", cls.label);
+    }
+    // Class 0 covers half of the grid, classes 1 and 2 a quarter each.
+    assert!(counts[0] > counts[1] && counts[0] > counts[2], "{counts:?}");
+}
+
+#[test]
+fn region_map_unsorted_axes_blank_cells_and_errors() {
+    let dir = TempDir::new("regions2");
+    let base = dir.path("unsorted");
+    // Descending x, a single y row, an unknown class index.
+    let map = RegionMap::new(
+        "Unsorted",
+        "x",
+        "y",
+        vec![3.0, 2.0, 1.0],
+        vec![5.0],
+        vec![0, usize::MAX, 1],
+        vec![
+            ClassStyle::new("a", (10, 200, 10)),
+            ClassStyle::new("b", (10, 10, 200)),
+        ],
+    );
+    let paths = save_region_map_sized(&map, 600, 400, &base).unwrap();
+    let img = decode_png(&paths[0]);
+    assert_eq!((img.0, img.1), (600, 400));
+    assert!(count_color(&img, (10, 200, 10), 0) > 1000);
+    assert!(count_color(&img, (10, 10, 200), 0) > 1000);
+
+    let mut bad = map.clone();
+    bad.cells.pop();
+    assert!(matches!(
+        save_region_map(&bad, &base),
+        Err(PlotError::Invalid { .. })
+    ));
+    let mut bad = map.clone();
+    bad.x = vec![1.0, 1.0, 2.0];
+    assert!(matches!(
+        save_region_map(&bad, &base),
+        Err(PlotError::Invalid { .. })
+    ));
+    let mut bad = map.clone();
+    bad.x = vec![1.0, f64::NAN, 2.0];
+    assert!(matches!(
+        save_region_map(&bad, &base),
+        Err(PlotError::Invalid { .. })
+    ));
+    let mut bad = map;
+    bad.x.clear();
+    bad.cells.clear();
+    assert!(matches!(
+        save_region_map(&bad, &base),
+        Err(PlotError::Empty { .. })
+    ));
+}
+
+#[test]
+fn class_colors_are_deterministic_and_distinct() {
+    let labels = [
+        "SHM and 1-0-0",
+        "1-1-1",
+        "1-2-2",
+        "1-3-3",
+        "1-4-4",
+        "1-5-5",
+        "1-1-2",
+        "1-2-1",
+        "1-1-3",
+        "1-2-3",
+        "quasi-periodic",
+        "chaotic",
+        "unresolved",
+        "diverged",
+    ];
+    let colors: Vec<_> = labels.iter().map(|l| class_color(l)).collect();
+    for (i, a) in colors.iter().enumerate() {
+        assert_eq!(*a, class_color(labels[i]), "deterministic");
+        for (j, b) in colors.iter().enumerate().skip(i + 1) {
+            let d = (a.0 as i32 - b.0 as i32).abs()
+                + (a.1 as i32 - b.1 as i32).abs()
+                + (a.2 as i32 - b.2 as i32).abs();
+            assert!(
+                d > 40,
+                "{} and {} too similar: {a:?} {b:?}",
+                labels[i],
+                labels[j]
+            );
+        }
+    }
+    // Case / whitespace insensitive; 1-0-0 alone is the stationary colour.
+    assert_eq!(class_color(" Chaotic "), class_color("chaotic"));
+    assert_eq!(class_color("1-0-0"), class_color("SHM and 1-0-0"));
+    // Unknown labels still get a stable colour.
+    assert_eq!(class_color("something else"), class_color("something else"));
+}
+
+/// Timing check for a full-size bifurcation diagram (10^6 points); run with
+/// `cargo test --release -p huntmap-plot -- --ignored million --nocapture`.
+#[test]
+#[ignore]
+fn million_points_timing() {
+    let dir = TempDir::new("million");
+    let base = dir.path("million");
+    let n = 1_000_000;
+    // A logistic-map bifurcation diagram: realistic overlap structure.
+    let mut pts = Vec::with_capacity(n);
+    let steps = 2000;
+    for k in 0..steps {
+        let r = 2.8 + 1.2 * k as f64 / steps as f64;
+        let mut x = 0.5;
+        for _ in 0..200 {
+            x = r * x * (1.0 - x);
+        }
+        for _ in 0..n / steps {
+            x = r * x * (1.0 - x);
+            pts.push((r, x));
+        }
+    }
+    let fig = Figure::new("Logistic map", "r", "x").with_series(Series::points(pts.clone(), 1));
+    let t0 = std::time::Instant::now();
+    let paths = save_figure(&fig, &base).unwrap();
+    let dt = t0.elapsed();
+    let svg = std::fs::metadata(&paths[1]).unwrap().len();
+    eprintln!("1e6 points (size 1): {dt:?}, SVG {svg} bytes");
+
+    let fig = Figure::new("Logistic map", "r", "x").with_series(Series::points(pts, 2));
+    let t0 = std::time::Instant::now();
+    let paths = save_figure(&fig, &base).unwrap();
+    let dt = t0.elapsed();
+    let svg = std::fs::metadata(&paths[1]).unwrap().len();
+    eprintln!("1e6 points (size 2): {dt:?}, SVG {svg} bytes");
+}
