@@ -1,0 +1,53 @@
+//! `huntmap critical`: the linear critical speed.
+
+use crate::params::ParamArgs;
+use clap::Args;
+use huntmap_model::linear::critical_speed;
+
+#[derive(Args, Debug)]
+pub struct CriticalArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Lowest speed searched [m/s].
+    #[arg(long, default_value_t = 1.0)]
+    pub v_min: f64,
+    /// Highest speed searched [m/s].
+    #[arg(long, default_value_t = 500.0)]
+    pub v_max: f64,
+    /// Bisection tolerance [m/s].
+    #[arg(long, default_value_t = 1e-4)]
+    pub tol: f64,
+    /// Print JSON: {"v_linear": .., "frequency_hz": ..}.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(a: &CriticalArgs) -> Result<(), String> {
+    let p = a.params.resolve()?;
+    for (name, v) in [("--v-min", a.v_min), ("--v-max", a.v_max), ("--tol", a.tol)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(format!("{name} = {v}: must be a positive number"));
+        }
+    }
+    if a.v_max <= a.v_min {
+        return Err(format!(
+            "--v-max = {} must exceed --v-min = {}",
+            a.v_max, a.v_min
+        ));
+    }
+    let c = critical_speed(&p, a.v_min, a.v_max, 1.0, a.tol).map_err(|e| e.to_string())?;
+    if a.json {
+        println!(
+            "{}",
+            serde_json::json!({ "v_linear": c.v_linear, "frequency_hz": c.frequency_hz })
+        );
+    } else {
+        println!(
+            "linear critical speed v_L = {:.4} m/s ({:.2} km/h), hunting frequency {:.4} Hz",
+            c.v_linear,
+            c.v_linear * 3.6,
+            c.frequency_hz
+        );
+    }
+    Ok(())
+}

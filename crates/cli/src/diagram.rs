@@ -1,0 +1,242 @@
+//! `huntmap diagram`: brute-force bifurcation diagram by ramping one parameter (the paper's
+//! Fig. 3 and its kin), in either or both directions.
+
+use crate::output::{ensure_dir, f, opt, write_atomic, Csv};
+use crate::params::ParamArgs;
+use crate::simulate::parse_init;
+use clap::Args;
+use huntmap_model::Param;
+use huntmap_plot::{save_panels, Figure, Series};
+use huntmap_scan::diagram::{ramp, RampPoint, RampSpec};
+use huntmap_scan::{ClassifySettings, Side, SimSettings};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Args, Debug)]
+pub struct DiagramArgs {
+    /// The ramped parameter (a symbol of the paper: v, K_py, K_px, mu, lambda, K_py2, ...).
+    #[arg(long, default_value = "v")]
+    pub axis: String,
+    /// First value.
+    #[arg(long)]
+    pub from: f64,
+    /// Last value.
+    #[arg(long)]
+    pub to: f64,
+    /// Step.
+    #[arg(long)]
+    pub step: f64,
+    /// Ramp down, from --to to --from.
+    #[arg(long)]
+    pub down: bool,
+    /// Ramp up and down (in parallel).
+    #[arg(long, conflicts_with = "down")]
+    pub both: bool,
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Initial state at the first value (default y_w1 = 5 mm).
+    #[arg(long)]
+    pub init: Option<String>,
+    /// Transient at the first value [s].
+    #[arg(long, default_value_t = 40.0)]
+    pub first_transient: f64,
+    /// Transient at each following value [s].
+    #[arg(long, default_value_t = 10.0)]
+    pub transient: f64,
+    /// Time recorded at each value [s].
+    #[arg(long, default_value_t = 10.0)]
+    pub record: f64,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value_t = 1e-8)]
+    pub rtol: f64,
+    /// Output directory.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+pub fn run(a: &DiagramArgs) -> Result<(), String> {
+    let p = a.params.resolve()?;
+    let axis = Param::from_name(&a.axis).map_err(|e| format!("--axis: {e}"))?;
+    let x0 = parse_init(a.init.as_deref())?;
+    let sim = SimSettings {
+        transient: a.transient,
+        record: a.record,
+        rtol: a.rtol,
+        lyapunov: false,
+        ..SimSettings::default()
+    };
+    sim.validate().map_err(|e| e.to_string())?;
+    let (lo, hi) = (a.from.min(a.to), a.from.max(a.to));
+    let up = RampSpec {
+        axis,
+        from: lo,
+        to: hi,
+        step: a.step,
+        first_transient: a.first_transient,
+    };
+    let down = RampSpec {
+        axis,
+        from: hi,
+        to: lo,
+        step: a.step,
+        first_transient: a.first_transient,
+    };
+    let total = up.values().map_err(|e| e.to_string())?.len() * if a.both { 2 } else { 1 };
+    ensure_dir(&a.out)?;
+    let bar = ProgressBar::new(total as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {per_sec}  eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let progress = |_: usize, _: usize| bar.inc(1);
+    let cls = ClassifySettings::default();
+    let started = Instant::now();
+    let run_one =
+        |spec: &RampSpec| ramp(&p, spec, &x0, &sim, &cls, &progress).map_err(|e| e.to_string());
+    let mut ramps: Vec<(&str, Vec<RampPoint>)> = Vec::new();
+    if a.both {
+        let (u, d) = rayon::join(|| run_one(&up), || run_one(&down));
+        ramps.push(("up", u?));
+        ramps.push(("down", d?));
+    } else if a.down {
+        ramps.push(("down", run_one(&down)?));
+    } else {
+        ramps.push(("up", run_one(&up)?));
+    }
+    bar.finish_and_clear();
+    let wall = started.elapsed().as_secs_f64();
+    write_outputs(&a.out, axis, &ramps)?;
+    let meta = serde_json::json!({
+        "axis": axis.name(), "from": a.from, "to": a.to, "step": a.step,
+        "directions": ramps.iter().map(|r| r.0).collect::<Vec<_>>(),
+        "params": p, "simulation": sim, "first_transient": a.first_transient,
+        "huntmap_version": env!("CARGO_PKG_VERSION"), "wall_time_s": wall,
+    });
+    write_atomic(
+        &a.out.join("meta.json"),
+        serde_json::to_string_pretty(&meta)
+            .map_err(|e| e.to_string())?
+            .as_bytes(),
+    )?;
+    eprintln!(
+        "diagram: {} steps in {:.1} s, written to {}",
+        total,
+        wall,
+        a.out.display()
+    );
+    Ok(())
+}
+
+fn write_outputs(dir: &Path, axis: Param, ramps: &[(&str, Vec<RampPoint>)]) -> Result<(), String> {
+    let name = axis.name();
+    let mut sections = Csv::new(&["direction", name, "section", "wheelset", "side", "value"]);
+    let mut classes = Csv::new(&[
+        "direction",
+        name,
+        "kind",
+        "n",
+        "symmetric",
+        "symbol_w1",
+        "symbol_w2",
+        "symbol_w3",
+        "max_abs_y_w1",
+        "max_abs_y_w2",
+        "max_abs_y_w3",
+        "lyapunov",
+    ]);
+    for (dir_name, points) in ramps {
+        for pt in points {
+            for v in &pt.sigma_t {
+                sections.row([
+                    dir_name.to_string(),
+                    f(pt.value),
+                    "sigma_t".into(),
+                    String::new(),
+                    String::new(),
+                    f(*v),
+                ]);
+            }
+            for m in &pt.impacts {
+                let side = if m.side == Side::Left {
+                    "left"
+                } else {
+                    "right"
+                };
+                sections.row([
+                    dir_name.to_string(),
+                    f(pt.value),
+                    "sigma_w".into(),
+                    (m.wheelset + 1).to_string(),
+                    side.into(),
+                    f(m.velocity),
+                ]);
+            }
+            let at = &pt.attractor;
+            let mut row = vec![
+                dir_name.to_string(),
+                f(pt.value),
+                format!("{:?}", at.kind).to_lowercase(),
+                opt(at.n),
+                opt(at.symmetric),
+            ];
+            row.extend(at.wheelsets.iter().map(|w| w.symbol.clone()));
+            row.extend(at.wheelsets.iter().map(|w| f(w.max_abs_y)));
+            row.push(opt(at.lyapunov));
+            classes.row(row);
+        }
+    }
+    sections.write(&dir.join("sections.csv"))?;
+    classes.write(&dir.join("classes.csv"))?;
+    let (scale, unit) = axis.display();
+    let x_label = format!("{name} [{unit}]");
+    let colours = [(20, 60, 200), (200, 40, 40)];
+    let mut figs = vec![Figure::new(
+        "(a) sigma_t: frame crossing velocity",
+        &x_label,
+        "dy_t/dt at sigma_t [m/s]",
+    )];
+    for i in 0..3 {
+        figs.push(Figure::new(
+            &format!(
+                "({}) sigma_w{}: right-flange impact velocity",
+                ["b", "c", "d"][i],
+                i + 1
+            ),
+            &x_label,
+            "dy_w/dt at y_w = +eta [m/s]",
+        ));
+    }
+    for (k, (dir_name, points)) in ramps.iter().enumerate() {
+        let c = colours[k % 2];
+        let pts: Vec<(f64, f64)> = points
+            .iter()
+            .flat_map(|pt| pt.sigma_t.iter().map(move |v| (pt.value * scale, *v)))
+            .collect();
+        figs[0]
+            .series
+            .push(Series::points(pts, 2).with_color(c).with_label(*dir_name));
+        for i in 0..3 {
+            let pts: Vec<(f64, f64)> = points
+                .iter()
+                .flat_map(|pt| {
+                    pt.impacts
+                        .iter()
+                        .filter(move |m| m.wheelset == i && m.side == Side::Right)
+                        .map(move |m| (pt.value * scale, m.velocity))
+                })
+                .collect();
+            figs[i + 1]
+                .series
+                .push(Series::points(pts, 2).with_color(c).with_label(*dir_name));
+        }
+    }
+    save_panels(
+        &figs,
+        2,
+        &format!("Bifurcation diagram in {name}"),
+        &dir.join("diagram"),
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(())
+}

@@ -1,0 +1,46 @@
+//! `huntmap`: hunting of a three-axle locomotive bogie above its critical speed.
+//!
+//! Subcommands: `critical` (linear critical speed), `simulate` (one attractor, n-p-q per
+//! wheelset), `diagram` (brute-force bifurcation diagram by ramping a parameter).
+
+mod critical;
+mod diagram;
+mod output;
+mod params;
+mod simulate;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "huntmap",
+    version,
+    about = "Hunting patterns of a three-axle locomotive bogie with flange contact"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Linear critical speed v_L: Hopf of the centred equilibrium, by eigenvalues and bisection.
+    Critical(critical::CriticalArgs),
+    /// Simulate at one speed and classify the attractor (n-p-q per wheelset).
+    Simulate(simulate::SimulateArgs),
+    /// Brute-force bifurcation diagram: ramp a parameter, the attractor starting the next step.
+    Diagram(diagram::DiagramArgs),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Critical(a) => critical::run(&a),
+        Command::Simulate(a) => simulate::run(&a),
+        Command::Diagram(a) => diagram::run(&a),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {e}");
+        std::process::exit(2);
+    }
+}

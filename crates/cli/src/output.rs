@@ -1,0 +1,57 @@
+//! Writing result files: each file is written to a temporary name and renamed, so that a
+//! failed write never leaves a half-written file in place of a good one.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Creates `dir` (and parents); the error names it.
+pub fn ensure_dir(dir: &Path) -> Result<(), String> {
+    fs::create_dir_all(dir)
+        .map_err(|e| format!("cannot create output directory {}: {e}", dir.display()))
+}
+
+/// Writes `bytes` to `path` atomically (temporary file + rename).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    let tmp: PathBuf = path.with_extension(format!(
+        "{}.tmp",
+        path.extension().and_then(|e| e.to_str()).unwrap_or("")
+    ));
+    let mut f =
+        fs::File::create(&tmp).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+    f.write_all(bytes)
+        .and_then(|_| f.sync_all())
+        .map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+    fs::rename(&tmp, path)
+        .map_err(|e| format!("cannot rename {} to {}: {e}", tmp.display(), path.display()))
+}
+
+/// A small CSV builder.
+#[derive(Default)]
+pub struct Csv(String);
+
+impl Csv {
+    pub fn new(header: &[&str]) -> Self {
+        let mut c = Csv(String::new());
+        c.row(header.iter().map(|s| s.to_string()));
+        c
+    }
+    pub fn row<I: IntoIterator<Item = String>>(&mut self, cells: I) {
+        let line: Vec<String> = cells.into_iter().collect();
+        self.0.push_str(&line.join(","));
+        self.0.push('\n');
+    }
+    pub fn write(&self, path: &Path) -> Result<(), String> {
+        write_atomic(path, self.0.as_bytes())
+    }
+}
+
+/// Full-precision float for CSV (round-trips).
+pub fn f(v: f64) -> String {
+    format!("{v:e}")
+}
+
+/// Optional value for CSV (empty when absent).
+pub fn opt<T: ToString>(v: Option<T>) -> String {
+    v.map(|x| x.to_string()).unwrap_or_default()
+}
