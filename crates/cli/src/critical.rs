@@ -37,12 +37,12 @@ pub fn run(a: &CriticalArgs) -> Result<(), String> {
     }
     let c = critical_speed(&p, a.v_min, a.v_max, 1.0, a.tol).map_err(|e| e.to_string())?;
     if a.json {
-        println!(
+        crate::say!(
             "{}",
             serde_json::json!({ "v_linear": c.v_linear, "frequency_hz": c.frequency_hz })
         );
     } else {
-        println!(
+        crate::say!(
             "linear critical speed v_L = {:.4} m/s ({:.2} km/h), hunting frequency {:.4} Hz",
             c.v_linear,
             c.v_linear * 3.6,

@@ -192,7 +192,7 @@ fn write_outputs(dir: &Path, axis: Param, ramps: &[(&str, Vec<RampPoint>)]) -> R
     let x_label = format!("{name} [{unit}]");
     let colours = [(20, 60, 200), (200, 40, 40)];
     let mut figs = vec![Figure::new(
-        "(a) sigma_t: frame crossing velocity",
+        "sigma_t: frame crossing velocity",
         &x_label,
         "dy_t/dt at sigma_t [m/s]",
     )];

@@ -11,6 +11,18 @@ mod simulate;
 
 use clap::{Parser, Subcommand};
 
+/// Prints a line to stdout; a closed pipe (`huntmap ... | head`) ends the output quietly
+/// instead of panicking.
+#[macro_export]
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write;
+        if writeln!(std::io::stdout(), $($arg)*).is_err() {
+            std::process::exit(0);
+        }
+    }};
+}
+
 #[derive(Parser, Debug)]
 #[command(
     name = "huntmap",

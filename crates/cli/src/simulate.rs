@@ -109,7 +109,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         write_outputs(dir, a.v, bogie.params.eta, &att, &outcome)?;
     }
     if a.json {
-        println!(
+        crate::say!(
             "{}",
             serde_json::to_string_pretty(&attractor_json(a.v, &att)).map_err(|e| e.to_string())?
         );
@@ -125,7 +125,7 @@ fn print_human(v: f64, a: &Attractor) {
         Some(false) => " AS",
         None => "",
     };
-    println!(
+    crate::say!(
         "v = {v} m/s: {:?}{}{}",
         a.kind,
         a.n.map(|n| format!(", n = {n}")).unwrap_or_default(),
@@ -140,7 +140,7 @@ fn print_human(v: f64, a: &Attractor) {
                 .collect::<Vec<_>>()
                 .join(" ")
         };
-        println!(
+        crate::say!(
             "  {:<9} {}{sym}  max|y| = {:.3} mm  impacts right [{}] left [{}] m/s",
             ["leading", "middle", "trailing"][i],
             w.symbol,
@@ -150,10 +150,10 @@ fn print_human(v: f64, a: &Attractor) {
         );
     }
     if let Some(l) = a.lyapunov {
-        println!("  largest Lyapunov exponent {l:.4} 1/s");
+        crate::say!("  largest Lyapunov exponent {l:.4} 1/s");
     }
     if let Some(d) = &a.diverged {
-        println!("  diverged: {d}");
+        crate::say!("  diverged: {d}");
     }
 }
 

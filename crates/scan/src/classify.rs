@@ -123,12 +123,20 @@ pub struct Attractor {
     pub diverged: Option<String>,
 }
 
-/// Scales for comparing section points: per component the largest magnitude seen.
+/// Scales for comparing section points: per component the largest magnitude seen, but no less
+/// than 1e-3 of the largest of its group (velocities, displacements), so that a component that
+/// is zero on the section (y_t on sigma_t) does not turn round-off into a distance.
 fn scales(points: &[SectionPoint]) -> [f64; DIM] {
-    let mut s = [1e-12_f64; DIM];
+    let mut s = [0.0_f64; DIM];
     for p in points {
         for i in 0..DIM {
             s[i] = s[i].max(p.x[i].abs());
+        }
+    }
+    for group in [0..DOF, DOF..DIM] {
+        let floor = s[group.clone()].iter().fold(1e-12_f64, |m, v| m.max(*v)) * 1e-3;
+        for v in &mut s[group] {
+            *v = v.max(floor);
         }
     }
     s

@@ -1,0 +1,33 @@
+# huntmap: `make run` builds and runs the main job on the criterion parameters; `make test`
+# builds and runs the tests.
+CARGO ?= cargo
+BIN := target/release/huntmap
+
+.PHONY: build run test test-long bench fmt clippy clean-results
+
+build:
+	$(CARGO) build --release --bin huntmap
+
+# The criterion parameters, new wheels: linear critical speed and the bifurcation diagram in v
+# from 30 to 170 m/s, ramped up and down (the paper's Fig. 3).
+run: build
+	mkdir -p results/criterion-new
+	$(BIN) critical --preset new --json > results/criterion-new/critical.json
+	$(BIN) critical --preset worn --json > results/criterion-worn-critical.json
+	$(BIN) diagram --preset new --axis v --from 30 --to 170 --step 0.1 --both --out results/criterion-new
+
+test:
+	$(CARGO) test --workspace
+
+# Long checks (minutes): the #[ignore]d tests.
+test-long:
+	$(CARGO) test --workspace --release -- --ignored
+
+bench:
+	$(CARGO) bench --workspace
+
+fmt:
+	$(CARGO) fmt --all
+
+clippy:
+	$(CARGO) clippy --workspace --all-targets
