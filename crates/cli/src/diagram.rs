@@ -198,11 +198,7 @@ fn write_outputs(dir: &Path, axis: Param, ramps: &[(&str, Vec<RampPoint>)]) -> R
     )];
     for i in 0..3 {
         figs.push(Figure::new(
-            &format!(
-                "({}) sigma_w{}: right-flange impact velocity",
-                ["b", "c", "d"][i],
-                i + 1
-            ),
+            &format!("sigma_w{}: right-flange impact velocity", i + 1),
             &x_label,
             "dy_w/dt at y_w = +eta [m/s]",
         ));
