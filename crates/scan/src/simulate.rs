@@ -7,7 +7,10 @@
 //! Also recorded: the falling crossings of y_t = 0 (their mirror images are sigma_t points of
 //! a symmetric orbit), the local extrema of y_wi (ydot_wi = 0, for max |y_wi| and grazing),
 //! and optionally the largest Lyapunov exponent from the variational equation of one tangent
-//! vector, renormalised every `lyapunov_renorm` seconds.
+//! vector, renormalised every `lyapunov_renorm` seconds. The exponent is the growth rate of
+//! the tangent between the first and the last sigma_t crossing: on a periodic orbit both lie
+//! at the same phase, so the variation of |v| along the orbit (large at flange contacts)
+//! cancels instead of biasing a finite-time estimate.
 
 use crate::error::ScanError;
 use huntmap_model::state::*;
@@ -298,6 +301,9 @@ fn record<F: VectorField>(
     let mut next_sample = rec.t0;
     let mut next_renorm = rec.t0 + s.lyapunov_renorm;
     let mut log_growth = 0.0;
+    // (t, cumulative log |v|) at the first and the last sigma_t crossing.
+    let mut first_cross: Option<(f64, f64)> = None;
+    let mut last_cross: Option<(f64, f64)> = None;
     let mut buf = vec![0.0; st.field().dim()];
     for i in 0..3 {
         rec.max_abs_y[i] = st.state()[y_w(i)].abs();
@@ -339,6 +345,11 @@ fn record<F: VectorField>(
                 let x = st.event_state();
                 if section == SEC_YT {
                     let p = SectionPoint { t, x: to_array(x) };
+                    if rising && with_tangent {
+                        let l = log_growth + x[DIM..].iter().map(|v| v * v).sum::<f64>().sqrt().ln();
+                        first_cross.get_or_insert((t, l));
+                        last_cross = Some((t, l));
+                    }
                     if rising {
                         rec.sigma_t.push(p);
                     } else {
@@ -386,7 +397,10 @@ fn record<F: VectorField>(
     if with_tangent {
         let norm = st.state()[DIM..].iter().map(|v| v * v).sum::<f64>().sqrt();
         log_growth += norm.ln();
-        rec.lyapunov = Some(log_growth / (rec.t1 - rec.t0));
+        rec.lyapunov = Some(match (first_cross, last_cross) {
+            (Some((t0, l0)), Some((t1, l1))) if t1 - t0 > 0.25 * (rec.t1 - rec.t0) => (l1 - l0) / (t1 - t0),
+            _ => log_growth / (rec.t1 - rec.t0),
+        });
     }
     rec.final_state = to_array(st.state());
     let stats = st.stats();

@@ -1,0 +1,119 @@
+//! The bogie's attractors, classified: properties that must hold whatever the parameters'
+//! exact values (low-speed stationarity, the mirror symmetry of the classification, tolerance
+//! independence of the impact velocities, divergence as an outcome).
+
+use huntmap_model::state::*;
+use huntmap_model::{Bogie, Params, Preset};
+use huntmap_scan::diagram::attractor_at;
+use huntmap_scan::{classify, simulate, ClassifySettings, Kind, Outcome, SimSettings};
+
+fn bogie(v: f64) -> Bogie {
+    let mut p = Params::preset(Preset::New);
+    p.v = v;
+    Bogie::new(p)
+}
+
+fn x0() -> [f64; DIM] {
+    let mut x = [0.0; DIM];
+    x[y_w(0)] = 0.005;
+    x
+}
+
+fn quick() -> SimSettings {
+    SimSettings { transient: 40.0, record: 10.0, lyapunov: false, ..SimSettings::default() }
+}
+
+#[test]
+fn low_speed_decays_to_the_centre_line() {
+    let (a, _) = attractor_at(&bogie(30.0), &x0(), &quick(), &ClassifySettings::default()).unwrap();
+    assert_eq!(a.kind, Kind::Stationary);
+    assert!(a.wheelsets.iter().all(|w| w.symbol == "SHM" && w.max_abs_y < 1e-6), "{a:?}");
+}
+
+/// Symmetric period-1 hunting with flange contact: p = q on every wheelset and the left impact
+/// velocities mirror the right ones.
+#[test]
+fn symmetric_period_one_hunting_has_mirrored_impacts() {
+    let (a, _) = attractor_at(&bogie(114.0), &x0(), &quick(), &ClassifySettings::default()).unwrap();
+    assert_eq!((a.kind, a.n, a.symmetric), (Kind::Periodic, Some(1), Some(true)), "{a:?}");
+    for w in &a.wheelsets {
+        assert_eq!(w.p, w.q);
+        assert!(w.p.unwrap() >= 1, "flange contact expected: {w:?}");
+        for (r, l) in w.impact_velocities_right.iter().zip(&w.impact_velocities_left) {
+            assert!((r + l).abs() < 1e-6 * r.abs(), "{r} vs {l}");
+            assert!(*r > 0.0);
+        }
+        assert!(w.max_abs_y > 9.1e-3);
+    }
+    // Period near 1/(2.1 Hz): the hunting frequency of the linear analysis.
+    assert!((a.period.unwrap() - 0.47).abs() < 0.05, "{:?}", a.period);
+}
+
+/// The mirror image of an attractor (started from -x0) is classified with p and q exchanged and
+/// the impact velocities negated. The two runs are not bit-mirrored (the integrator's
+/// arithmetic is not odd to the last bit), so they agree to what is left of the transient.
+#[test]
+fn mirrored_start_gives_mirrored_classification() {
+    let b = bogie(140.0);
+    let x = x0();
+    let mx: [f64; DIM] = std::array::from_fn(|i| -x[i]);
+    let c = ClassifySettings::default();
+    let (a, _) = attractor_at(&b, &x, &quick(), &c).unwrap();
+    let (m, _) = attractor_at(&b, &mx, &quick(), &c).unwrap();
+    assert_eq!(a.kind, m.kind);
+    assert_eq!(a.n, m.n);
+    for (w, wm) in a.wheelsets.iter().zip(&m.wheelsets) {
+        assert_eq!((w.p, w.q), (wm.q, wm.p));
+        for (r, l) in w.impact_velocities_right.iter().zip(&wm.impact_velocities_left) {
+            assert!((r + l).abs() < 1e-5 * r.abs(), "{r} vs {l}");
+        }
+    }
+}
+
+/// The impact velocities of a periodic attractor do not depend on the integrator tolerance
+/// (the flange surfaces are located exactly).
+#[test]
+fn impact_velocities_are_tolerance_independent() {
+    let b = bogie(114.0);
+    let c = ClassifySettings::default();
+    let (a, _) = attractor_at(&b, &x0(), &SimSettings { rtol: 1e-7, ..quick() }, &c).unwrap();
+    let (f, _) = attractor_at(&b, &x0(), &SimSettings { rtol: 1e-11, atol: 1e-13, ..quick() }, &c).unwrap();
+    for (w, wf) in a.wheelsets.iter().zip(&f.wheelsets) {
+        assert_eq!(w.symbol, wf.symbol);
+        for (x, y) in w.impact_velocities_right.iter().zip(&wf.impact_velocities_right) {
+            assert!((x - y).abs() < 1e-6, "{x} vs {y}");
+        }
+    }
+}
+
+/// A state far past the rail is a `diverged` outcome, not a panic.
+#[test]
+fn derailment_is_an_outcome() {
+    let mut x = x0();
+    x[y_w(1)] = 0.5;
+    let out = simulate(&bogie(100.0), &x, &quick()).unwrap();
+    assert!(matches!(out, Outcome::Diverged { .. }));
+    let a = classify(&out, &ClassifySettings::default());
+    assert_eq!(a.kind, Kind::Diverged);
+    assert!(a.wheelsets.iter().all(|w| w.symbol == "diverged"));
+}
+
+/// The Lyapunov exponent of a stable periodic orbit is ~0 (the flow direction), of the
+/// stable centred equilibrium negative.
+#[test]
+fn lyapunov_exponents_have_the_right_sign() {
+    let s = SimSettings { lyapunov: true, ..quick() };
+    let Outcome::Finished(r) = simulate(&bogie(114.0), &x0(), &s).unwrap() else { panic!() };
+    let l = r.lyapunov.unwrap();
+    assert!(l.abs() < 0.05, "periodic orbit: {l}");
+    let Outcome::Finished(r) = simulate(&bogie(60.0), &x0(), &s).unwrap() else { panic!() };
+    assert!(r.lyapunov.unwrap() < -0.1, "stable equilibrium: {:?}", r.lyapunov);
+}
+
+#[test]
+fn bad_settings_are_named() {
+    let e = simulate(&bogie(100.0), &x0(), &SimSettings { record: -1.0, ..quick() }).unwrap_err().to_string();
+    assert!(e.contains("record") && e.contains("-1"), "{e}");
+    let e = simulate(&bogie(100.0), &x0(), &SimSettings { rtol: f64::NAN, ..quick() }).unwrap_err().to_string();
+    assert!(e.contains("rtol"), "{e}");
+}
