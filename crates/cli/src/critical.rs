@@ -5,6 +5,7 @@ use clap::Args;
 use huntmap_model::linear::critical_speed;
 
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct CriticalArgs {
     #[command(flatten)]
     pub params: ParamArgs,

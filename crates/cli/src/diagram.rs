@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct DiagramArgs {
     /// The ramped parameter (a symbol of the paper: v, K_py, K_px, mu, lambda, K_py2, ...).
     #[arg(long, default_value = "v")]

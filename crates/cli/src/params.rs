@@ -26,9 +26,8 @@ impl ParamArgs {
         if let Some(path) = &self.params_file {
             let text =
                 std::fs::read_to_string(path).map_err(|e| format!("--params {path}: {e}"))?;
-            let table: toml::Table = text
-                .parse()
-                .map_err(|e: toml::de::Error| format!("--params {path}: {}", e.message().trim()))?;
+            let table = huntmap_model::params::parse_toml(&text)
+                .map_err(|e| format!("--params {path}: {e}"))?;
             if let Some(v) = table.get("preset") {
                 if self.preset.is_none() {
                     let name = v.as_str().ok_or_else(|| {

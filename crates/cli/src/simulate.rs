@@ -11,6 +11,7 @@ use huntmap_scan::{Attractor, ClassifySettings, Outcome, SimSettings};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct SimulateArgs {
     /// Forward speed [m/s].
     #[arg(long)]

@@ -259,6 +259,27 @@ impl Param {
     }
 }
 
+/// Parses TOML text into a table; a syntax error becomes one line with its line number.
+pub fn parse_toml(text: &str) -> Result<toml::Table, ModelError> {
+    text.parse::<toml::Table>().map_err(|e| {
+        let line = e
+            .span()
+            .map(|s| text[..s.start.min(text.len())].lines().count().max(1));
+        let msg: Vec<&str> = e
+            .message()
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect();
+        ModelError::Syntax {
+            what: match line {
+                Some(l) => format!("line {l}: {}", msg.join(", ")),
+                None => msg.join(", "),
+            },
+        }
+    })
+}
+
 impl Params {
     /// A preset's parameters at speed `v`.
     pub fn preset(p: Preset) -> Self {

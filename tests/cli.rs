@@ -1,0 +1,221 @@
+//! The `huntmap` command as a user runs it: outputs, JSON fields, and bad input refused with a
+//! one-line error that names the field and the value (exit status 2), destroying nothing.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn huntmap(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_huntmap"))
+        .args(args)
+        .output()
+        .expect("run huntmap")
+}
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("huntmap-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    assert!(
+        o.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).expect("JSON on stdout")
+}
+
+#[test]
+fn critical_json_brackets_a_stability_change() {
+    let v: Vec<f64> = ["new", "worn"]
+        .iter()
+        .map(|p| {
+            let j = json(&huntmap(&["critical", "--preset", p, "--json"]));
+            assert!(j["frequency_hz"].as_f64().unwrap() > 0.5);
+            j["v_linear"].as_f64().unwrap()
+        })
+        .collect();
+    assert!(v[1] < v[0], "worn wheels hunt earlier: {v:?}");
+    // --set reaches the model: a softer primary yaw stiffness changes v_L.
+    let soft = json(&huntmap(&["critical", "--set", "K_px=2e7", "--json"]))["v_linear"]
+        .as_f64()
+        .unwrap();
+    assert!((soft - v[0]).abs() > 0.1, "{soft} vs {}", v[0]);
+}
+
+#[test]
+fn simulate_json_has_the_documented_fields() {
+    let j = json(&huntmap(&[
+        "simulate", "--v", "114", "--record", "10", "--json",
+    ]));
+    assert_eq!(j["n"], 1);
+    let w = j["wheelsets"].as_array().unwrap();
+    assert_eq!(w.len(), 3);
+    for ws in w {
+        let sym = ws["symbol"].as_str().unwrap();
+        let (p, q) = (ws["p"].as_u64().unwrap(), ws["q"].as_u64().unwrap());
+        assert_eq!(sym, format!("1-{p}-{q}"));
+        assert_eq!(ws["symmetric"], true);
+        assert_eq!(
+            ws["impact_velocities_right"].as_array().unwrap().len() as u64,
+            q
+        );
+        assert_eq!(
+            ws["impact_velocities_left"].as_array().unwrap().len() as u64,
+            p
+        );
+    }
+    assert!(j["lyapunov"].as_f64().unwrap().abs() < 0.1);
+}
+
+#[test]
+fn simulate_writes_time_series_and_phase_portraits() {
+    let d = tmpdir("sim");
+    let o = huntmap(&[
+        "simulate",
+        "--v",
+        "114",
+        "--transient",
+        "20",
+        "--record",
+        "2",
+        "--no-lyapunov",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let ts = std::fs::read_to_string(d.join("timeseries.csv")).unwrap();
+    assert!(ts.starts_with("t,ydot_w1"));
+    assert!(ts.lines().count() > 900, "2 s at 2 ms");
+    for f in ["phase.png", "phase.svg", "sections.csv", "attractor.json"] {
+        assert!(d.join(f).metadata().unwrap().len() > 100, "{f}");
+    }
+}
+
+#[test]
+fn diagram_writes_sections_classes_and_pictures() {
+    let d = tmpdir("diag");
+    let o = huntmap(&[
+        "diagram",
+        "--from",
+        "112",
+        "--to",
+        "116",
+        "--step",
+        "2",
+        "--both",
+        "--first-transient",
+        "20",
+        "--transient",
+        "3",
+        "--record",
+        "3",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let classes = std::fs::read_to_string(d.join("classes.csv")).unwrap();
+    assert_eq!(classes.lines().count(), 1 + 2 * 3, "{classes}");
+    let sections = std::fs::read_to_string(d.join("sections.csv")).unwrap();
+    assert!(
+        sections.lines().any(|l| l.contains("sigma_w"))
+            && sections.lines().any(|l| l.contains("sigma_t"))
+    );
+    for f in ["diagram.png", "diagram.svg", "meta.json"] {
+        assert!(d.join(f).exists(), "{f}");
+    }
+}
+
+/// Each case: arguments, a word the one-line error must contain.
+#[test]
+fn bad_input_gives_one_line_errors() {
+    let d = tmpdir("bad");
+    let write = |name: &str, text: &str| {
+        let p = d.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let malformed = write("malformed.toml", "K_py = [1, \n");
+    let unknown = write("unknown.toml", "K_pyy = 5e6\n");
+    let negative = write("negative.toml", "m_t = -24373\n");
+    let text = write("text.toml", "mu = \"high\"\n");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["critical", "--set", "K_py=-1"], "K_py"),
+        (vec!["critical", "--set", "mu=0"], "mu"),
+        (vec!["critical", "--set", "eta=-0.001"], "eta"),
+        (vec!["critical", "--set", "m_w=nan"], "m_w"),
+        (vec!["critical", "--set", "K_px=inf"], "K_px"),
+        (vec!["critical", "--set", "Kpy=5e6"], "Kpy"),
+        (vec!["critical", "--set", "K_py"], "NAME=VALUE"),
+        (vec!["critical", "--set", "K_py=abc"], "abc"),
+        (vec!["critical", "--preset", "old"], "old"),
+        (vec!["critical", "--params", &malformed], "malformed.toml"),
+        (vec!["critical", "--params", &unknown], "K_pyy"),
+        (vec!["critical", "--params", &negative], "m_t"),
+        (vec!["critical", "--params", &text], "mu"),
+        (
+            vec!["critical", "--params", "/nonexistent/p.toml"],
+            "/nonexistent/p.toml",
+        ),
+        (vec!["simulate", "--v", "0"], "v"),
+        (vec!["simulate", "--v", "-5"], "v"),
+        (vec!["simulate", "--v", "100", "--init", "yw9=0.1"], "yw9"),
+        (vec!["simulate", "--v", "100", "--init", "yw1=x"], "yw1"),
+        (vec!["simulate", "--v", "100", "--record", "0"], "record"),
+        (vec!["simulate", "--v", "100", "--rtol", "-1"], "rtol"),
+        (
+            vec![
+                "diagram", "--from", "30", "--to", "40", "--step", "0", "--out", "/tmp/x",
+            ],
+            "step",
+        ),
+        (
+            vec![
+                "diagram", "--axis", "speed", "--from", "30", "--to", "40", "--step", "1", "--out",
+                "/tmp/x",
+            ],
+            "speed",
+        ),
+        (
+            vec![
+                "diagram", "--axis", "mu", "--from", "-0.1", "--to", "0.2", "--step", "0.1",
+                "--out", "/tmp/x",
+            ],
+            "mu",
+        ),
+    ];
+    for (args, word) in cases {
+        let o = huntmap(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: ") && err.trim_end().lines().count() == 1,
+            "{args:?}: not one line: {err}"
+        );
+        assert!(err.contains(word), "{args:?}: {err:?} does not name {word}");
+    }
+}
+
+/// A failed write (an output path that is a file) reports the path and leaves the file alone.
+#[test]
+fn unwritable_output_is_reported_and_nothing_is_destroyed() {
+    let d = tmpdir("unwritable");
+    let file = d.join("results");
+    std::fs::write(&file, "precious").unwrap();
+    let o = huntmap(&[
+        "simulate",
+        "--v",
+        "60",
+        "--transient",
+        "1",
+        "--record",
+        "1",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("results"));
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "precious");
+}
