@@ -346,7 +346,8 @@ fn record<F: VectorField>(
                 if section == SEC_YT {
                     let p = SectionPoint { t, x: to_array(x) };
                     if rising && with_tangent {
-                        let l = log_growth + x[DIM..].iter().map(|v| v * v).sum::<f64>().sqrt().ln();
+                        let l =
+                            log_growth + x[DIM..].iter().map(|v| v * v).sum::<f64>().sqrt().ln();
                         first_cross.get_or_insert((t, l));
                         last_cross = Some((t, l));
                     }
@@ -398,7 +399,9 @@ fn record<F: VectorField>(
         let norm = st.state()[DIM..].iter().map(|v| v * v).sum::<f64>().sqrt();
         log_growth += norm.ln();
         rec.lyapunov = Some(match (first_cross, last_cross) {
-            (Some((t0, l0)), Some((t1, l1))) if t1 - t0 > 0.25 * (rec.t1 - rec.t0) => (l1 - l0) / (t1 - t0),
+            (Some((t0, l0)), Some((t1, l1))) if t1 - t0 > 0.25 * (rec.t1 - rec.t0) => {
+                (l1 - l0) / (t1 - t0)
+            }
             _ => log_growth / (rec.t1 - rec.t0),
         });
     }

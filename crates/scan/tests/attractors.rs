@@ -20,26 +20,45 @@ fn x0() -> [f64; DIM] {
 }
 
 fn quick() -> SimSettings {
-    SimSettings { transient: 40.0, record: 10.0, lyapunov: false, ..SimSettings::default() }
+    SimSettings {
+        transient: 40.0,
+        record: 10.0,
+        lyapunov: false,
+        ..SimSettings::default()
+    }
 }
 
 #[test]
 fn low_speed_decays_to_the_centre_line() {
     let (a, _) = attractor_at(&bogie(30.0), &x0(), &quick(), &ClassifySettings::default()).unwrap();
     assert_eq!(a.kind, Kind::Stationary);
-    assert!(a.wheelsets.iter().all(|w| w.symbol == "SHM" && w.max_abs_y < 1e-6), "{a:?}");
+    assert!(
+        a.wheelsets
+            .iter()
+            .all(|w| w.symbol == "SHM" && w.max_abs_y < 1e-6),
+        "{a:?}"
+    );
 }
 
 /// Symmetric period-1 hunting with flange contact: p = q on every wheelset and the left impact
 /// velocities mirror the right ones.
 #[test]
 fn symmetric_period_one_hunting_has_mirrored_impacts() {
-    let (a, _) = attractor_at(&bogie(114.0), &x0(), &quick(), &ClassifySettings::default()).unwrap();
-    assert_eq!((a.kind, a.n, a.symmetric), (Kind::Periodic, Some(1), Some(true)), "{a:?}");
+    let (a, _) =
+        attractor_at(&bogie(114.0), &x0(), &quick(), &ClassifySettings::default()).unwrap();
+    assert_eq!(
+        (a.kind, a.n, a.symmetric),
+        (Kind::Periodic, Some(1), Some(true)),
+        "{a:?}"
+    );
     for w in &a.wheelsets {
         assert_eq!(w.p, w.q);
         assert!(w.p.unwrap() >= 1, "flange contact expected: {w:?}");
-        for (r, l) in w.impact_velocities_right.iter().zip(&w.impact_velocities_left) {
+        for (r, l) in w
+            .impact_velocities_right
+            .iter()
+            .zip(&w.impact_velocities_left)
+        {
             assert!((r + l).abs() < 1e-6 * r.abs(), "{r} vs {l}");
             assert!(*r > 0.0);
         }
@@ -64,7 +83,11 @@ fn mirrored_start_gives_mirrored_classification() {
     assert_eq!(a.n, m.n);
     for (w, wm) in a.wheelsets.iter().zip(&m.wheelsets) {
         assert_eq!((w.p, w.q), (wm.q, wm.p));
-        for (r, l) in w.impact_velocities_right.iter().zip(&wm.impact_velocities_left) {
+        for (r, l) in w
+            .impact_velocities_right
+            .iter()
+            .zip(&wm.impact_velocities_left)
+        {
             assert!((r + l).abs() < 1e-5 * r.abs(), "{r} vs {l}");
         }
     }
@@ -76,11 +99,34 @@ fn mirrored_start_gives_mirrored_classification() {
 fn impact_velocities_are_tolerance_independent() {
     let b = bogie(114.0);
     let c = ClassifySettings::default();
-    let (a, _) = attractor_at(&b, &x0(), &SimSettings { rtol: 1e-7, ..quick() }, &c).unwrap();
-    let (f, _) = attractor_at(&b, &x0(), &SimSettings { rtol: 1e-11, atol: 1e-13, ..quick() }, &c).unwrap();
+    let (a, _) = attractor_at(
+        &b,
+        &x0(),
+        &SimSettings {
+            rtol: 1e-7,
+            ..quick()
+        },
+        &c,
+    )
+    .unwrap();
+    let (f, _) = attractor_at(
+        &b,
+        &x0(),
+        &SimSettings {
+            rtol: 1e-11,
+            atol: 1e-13,
+            ..quick()
+        },
+        &c,
+    )
+    .unwrap();
     for (w, wf) in a.wheelsets.iter().zip(&f.wheelsets) {
         assert_eq!(w.symbol, wf.symbol);
-        for (x, y) in w.impact_velocities_right.iter().zip(&wf.impact_velocities_right) {
+        for (x, y) in w
+            .impact_velocities_right
+            .iter()
+            .zip(&wf.impact_velocities_right)
+        {
             assert!((x - y).abs() < 1e-6, "{x} vs {y}");
         }
     }
@@ -102,18 +148,47 @@ fn derailment_is_an_outcome() {
 /// stable centred equilibrium negative.
 #[test]
 fn lyapunov_exponents_have_the_right_sign() {
-    let s = SimSettings { lyapunov: true, ..quick() };
-    let Outcome::Finished(r) = simulate(&bogie(114.0), &x0(), &s).unwrap() else { panic!() };
+    let s = SimSettings {
+        lyapunov: true,
+        ..quick()
+    };
+    let Outcome::Finished(r) = simulate(&bogie(114.0), &x0(), &s).unwrap() else {
+        panic!()
+    };
     let l = r.lyapunov.unwrap();
     assert!(l.abs() < 0.05, "periodic orbit: {l}");
-    let Outcome::Finished(r) = simulate(&bogie(60.0), &x0(), &s).unwrap() else { panic!() };
-    assert!(r.lyapunov.unwrap() < -0.1, "stable equilibrium: {:?}", r.lyapunov);
+    let Outcome::Finished(r) = simulate(&bogie(60.0), &x0(), &s).unwrap() else {
+        panic!()
+    };
+    assert!(
+        r.lyapunov.unwrap() < -0.1,
+        "stable equilibrium: {:?}",
+        r.lyapunov
+    );
 }
 
 #[test]
 fn bad_settings_are_named() {
-    let e = simulate(&bogie(100.0), &x0(), &SimSettings { record: -1.0, ..quick() }).unwrap_err().to_string();
+    let e = simulate(
+        &bogie(100.0),
+        &x0(),
+        &SimSettings {
+            record: -1.0,
+            ..quick()
+        },
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("record") && e.contains("-1"), "{e}");
-    let e = simulate(&bogie(100.0), &x0(), &SimSettings { rtol: f64::NAN, ..quick() }).unwrap_err().to_string();
+    let e = simulate(
+        &bogie(100.0),
+        &x0(),
+        &SimSettings {
+            rtol: f64::NAN,
+            ..quick()
+        },
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("rtol"), "{e}");
 }
