@@ -1,7 +1,7 @@
 //! `huntmap diagram`: brute-force bifurcation diagram by ramping one parameter (the paper's
 //! Fig. 3 and its kin), in either or both directions.
 
-use crate::output::{ensure_dir, f, opt, write_atomic, Csv};
+use crate::output::{ensure_dir, f, f7, opt, write_atomic, Csv};
 use crate::params::ParamArgs;
 use crate::simulate::parse_init;
 use clap::Args;
@@ -51,6 +51,10 @@ pub struct DiagramArgs {
     /// Relative tolerance of the integrator.
     #[arg(long, default_value_t = 1e-8)]
     pub rtol: f64,
+    /// Section points kept per step: the last N sigma_t crossings and the impacts since the
+    /// first of them (0 = all).
+    #[arg(long, default_value_t = 10)]
+    pub keep: usize,
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
@@ -75,6 +79,7 @@ pub fn run(a: &DiagramArgs) -> Result<(), String> {
         to: hi,
         step: a.step,
         first_transient: a.first_transient,
+        keep: a.keep,
     };
     let down = RampSpec {
         axis,
@@ -82,6 +87,7 @@ pub fn run(a: &DiagramArgs) -> Result<(), String> {
         to: lo,
         step: a.step,
         first_transient: a.first_transient,
+        keep: a.keep,
     };
     let total = up.values().map_err(|e| e.to_string())?.len() * if a.both { 2 } else { 1 };
     ensure_dir(&a.out)?;
@@ -151,11 +157,11 @@ fn write_outputs(dir: &Path, axis: Param, ramps: &[(&str, Vec<RampPoint>)]) -> R
             for v in &pt.sigma_t {
                 sections.row([
                     dir_name.to_string(),
-                    f(pt.value),
+                    pt.value.to_string(),
                     "sigma_t".into(),
                     String::new(),
                     String::new(),
-                    f(*v),
+                    f7(*v),
                 ]);
             }
             for m in &pt.impacts {
@@ -166,17 +172,17 @@ fn write_outputs(dir: &Path, axis: Param, ramps: &[(&str, Vec<RampPoint>)]) -> R
                 };
                 sections.row([
                     dir_name.to_string(),
-                    f(pt.value),
+                    pt.value.to_string(),
                     "sigma_w".into(),
                     (m.wheelset + 1).to_string(),
                     side.into(),
-                    f(m.velocity),
+                    f7(m.velocity),
                 ]);
             }
             let at = &pt.attractor;
             let mut row = vec![
                 dir_name.to_string(),
-                f(pt.value),
+                pt.value.to_string(),
                 format!("{:?}", at.kind).to_lowercase(),
                 opt(at.n),
                 opt(at.symmetric),

@@ -51,6 +51,11 @@ pub fn f(v: f64) -> String {
     format!("{v:e}")
 }
 
+/// Seven significant digits, for bulky section files.
+pub fn f7(v: f64) -> String {
+    format!("{v:.6e}")
+}
+
 /// Optional value for CSV (empty when absent).
 pub fn opt<T: ToString>(v: Option<T>) -> String {
     v.map(|x| x.to_string()).unwrap_or_default()

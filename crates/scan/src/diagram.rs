@@ -45,6 +45,9 @@ pub struct RampSpec {
     pub step: f64,
     /// Time discarded at the first value (from the initial state) [s].
     pub first_transient: f64,
+    /// Section points kept per value: the last `keep` sigma_t crossings and the impacts since
+    /// the first of them (0: all). Bounds the size of a diagram's files.
+    pub keep: usize,
 }
 
 impl RampSpec {
@@ -88,9 +91,9 @@ impl RampSpec {
 pub struct RampPoint {
     pub value: f64,
     pub attractor: Attractor,
-    /// ydot_t at every recorded sigma_t point [m/s].
+    /// ydot_t at the recorded sigma_t points kept (see `RampSpec::keep`) [m/s].
     pub sigma_t: Vec<f64>,
-    /// Every recorded impact.
+    /// The impacts recorded since the first sigma_t point kept.
     pub impacts: Vec<Impact>,
 }
 
@@ -122,12 +125,26 @@ pub fn ramp(
         let (sigma_t, impacts) = match &outcome {
             Outcome::Finished(rec) => {
                 x = rec.final_state;
+                let skip = if spec.keep == 0 {
+                    0
+                } else {
+                    rec.sigma_t.len().saturating_sub(spec.keep)
+                };
+                let t_from = if skip == 0 {
+                    f64::NEG_INFINITY
+                } else {
+                    rec.sigma_t[skip].t
+                };
                 (
-                    rec.sigma_t
+                    rec.sigma_t[skip..]
                         .iter()
                         .map(|p| p.x[huntmap_model::state::VY_T])
                         .collect(),
-                    rec.impacts.clone(),
+                    rec.impacts
+                        .iter()
+                        .filter(|m| m.t >= t_from)
+                        .copied()
+                        .collect(),
                 )
             }
             Outcome::Diverged { .. } => {
