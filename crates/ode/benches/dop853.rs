@@ -1,0 +1,61 @@
+//! Van der Pol (μ = 1) over 100 s at rtol 1e-8: the plain integration, with the dense output
+//! switched off and on, and with the variational equations (monodromy-style, m = n).
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::VanDerPol;
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use huntmap_ode::{Direction, Dop853, Section, Settings, Tangent};
+
+fn settings(dense: bool) -> Settings {
+    Settings {
+        rtol: 1e-8,
+        atol: 1e-10,
+        dense_output: dense,
+        ..Settings::default()
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let f = VanDerPol { mu: 1.0 };
+    c.bench_function("vdp_100s_rtol1e-8", |b| {
+        b.iter(|| {
+            let mut ode =
+                Dop853::new(f, 0.0, black_box(&[2.0, 0.0]), 100.0, settings(false)).unwrap();
+            ode.run_to_end().unwrap();
+            black_box(ode.state()[0])
+        })
+    });
+    c.bench_function("vdp_100s_rtol1e-8_dense", |b| {
+        b.iter(|| {
+            let mut ode =
+                Dop853::new(f, 0.0, black_box(&[2.0, 0.0]), 100.0, settings(true)).unwrap();
+            ode.run_to_end().unwrap();
+            black_box(ode.state()[0])
+        })
+    });
+    c.bench_function("vdp_100s_rtol1e-8_section", |b| {
+        b.iter(|| {
+            let mut ode = Dop853::new(f, 0.0, black_box(&[2.0, 0.0]), 100.0, settings(true))
+                .unwrap()
+                .with_sections(vec![Section::new(1, 0.0, Direction::Falling)])
+                .unwrap();
+            ode.run_to_end().unwrap();
+            black_box(ode.state()[0])
+        })
+    });
+    c.bench_function("vdp_100s_rtol1e-8_tangent", |b| {
+        let tan = Tangent::full(f);
+        let z0 = tan.initial_state(&[2.0, 0.0]).unwrap();
+        b.iter(|| {
+            let mut ode =
+                Dop853::new(tan.clone(), 0.0, black_box(&z0), 100.0, settings(false)).unwrap();
+            ode.run_to_end().unwrap();
+            black_box(ode.state()[0])
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

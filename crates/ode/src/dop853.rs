@@ -1,0 +1,1273 @@
+//! The DOP853 stepper: one accepted step of the Dormand–Prince 8(5,3) pair per call, with
+//! Hairer's error estimate (the 5th- and 3rd-order estimators combined) and step-size control,
+//! his initial-step heuristic `hinit`, first-same-as-last reuse of f, and the 7th-order dense
+//! output.
+//!
+//! Around the step it does what a piecewise-smooth field needs: a step that carries a switching
+//! function g_k across zero (seen at the step's end or at one of three interior dense-output
+//! points) is redone from its start, still on the old piece, with the step size shortened to
+//! the crossing, refined by Newton on g_k until the crossing is pinned to `event_tol` in t;
+//! there the mode bit flips and f is re-evaluated on the new piece. Terminal sections cut the
+//! step the same way. Crossings of the other sections are located on the dense output of the
+//! accepted step and queued, so that `step()` returns them one by one, in time order.
+//!
+//! All buffers are allocated in [`Dop853::new`] (and [`Dop853::set_sections`]); `step()` does
+//! not allocate.
+
+use crate::events::{crossing, illinois, Pending, PendingKind, Queue, Section, GRID};
+use crate::tableau as tb;
+use crate::{OdeError, Settings};
+use huntmap_system::{mode_of, Mode, VectorField, MAX_SWITCH};
+
+/// What a call to [`Dop853::step`] did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StopReason {
+    /// One step was accepted; nothing to report within it.
+    Step,
+    /// The step ended on switching surface `index` at time `t` (the state is on it, the mode
+    /// bit flipped); `rising` when g went from negative to positive.
+    Switch {
+        /// Crossing time (= [`Dop853::t`]).
+        t: f64,
+        /// Switching function index.
+        index: usize,
+        /// g from negative to positive.
+        rising: bool,
+    },
+    /// Section `section` was crossed at time `t`; [`Dop853::event_state`] holds the state
+    /// there. For a terminal section the stepper's state is that state.
+    Event {
+        /// Crossing time.
+        t: f64,
+        /// Index in the list given to [`Dop853::set_sections`].
+        section: usize,
+        /// `x[index]` − value went from negative to positive.
+        rising: bool,
+    },
+    /// t reached t_end exactly.
+    Done,
+}
+
+/// Work counters, cumulative over the stepper's life (see [`Dop853::reset_stats`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Accepted steps (including those cut at a switch or a terminal section).
+    pub accepted: u64,
+    /// Rejected step attempts.
+    pub rejected: u64,
+    /// Evaluations of the right-hand side.
+    pub rhs_evals: u64,
+    /// Steps redone to land on a switching surface or a terminal section.
+    pub redos: u64,
+}
+
+/// Hairer's safety factor.
+const SAFE: f64 = 0.9;
+/// Hairer's `fac1`: the step shrinks at most to this fraction...
+const FAC_MIN: f64 = 0.333;
+/// ... and grows at most by this factor (`fac2`).
+const FAC_MAX: f64 = 6.0;
+/// Error exponent 1/8 (Hairer's `expo1` with `beta = 0`).
+const EXPO: f64 = 0.125;
+/// Redos allowed to pin a crossing.
+const MAX_REDO: usize = 8;
+
+/// The surface on which a trial step is cut.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Cut {
+    Switch(usize),
+    Section(usize),
+}
+
+/// A crossing found on the dense output of a trial step: `theta` is its fraction of the step,
+/// `lo..hi` the sample interval that brackets it.
+#[derive(Debug, Clone, Copy)]
+struct Crossing {
+    cut: Cut,
+    theta: f64,
+    lo: f64,
+    hi: f64,
+    rising: bool,
+}
+
+/// out = x0 + h · Σ_j a_j k_j over the non-zero entries of one tableau row.
+#[inline(always)]
+fn combine<const L: usize>(
+    x0: &[f64],
+    k: &[f64],
+    h: f64,
+    row: &[(usize, f64); L],
+    out: &mut [f64],
+) {
+    let n = x0.len();
+    for (i, (o, &x)) in out[..n].iter_mut().zip(x0).enumerate() {
+        let mut acc = 0.0;
+        for &(j, a) in row.iter() {
+            acc += a * k[j * n + i];
+        }
+        *o = x + h * acc;
+    }
+}
+
+/// k_s = f(t + c_s h, x0 + h Σ_j a_sj k_j).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn stage<F: VectorField, const L: usize>(
+    field: &F,
+    mode: Mode,
+    t: f64,
+    h: f64,
+    s: usize,
+    row: &[(usize, f64); L],
+    x0: &[f64],
+    k: &mut [f64],
+    y: &mut [f64],
+) {
+    let n = x0.len();
+    let (done, rest) = k.split_at_mut(s * n);
+    combine(x0, done, h, row, y);
+    field.rhs(t + tb::C[s] * h, y, mode, &mut rest[..n]);
+}
+
+/// One DOP853 step of size h from (t, x0) with k_0 = f(t, x0) already in `k[..n]`: writes the
+/// stages 1..=11, the solution `x_new` and k_12 = f(t + h, x_new). 12 evaluations.
+#[allow(clippy::too_many_arguments)]
+fn rk_step<F: VectorField>(
+    field: &F,
+    mode: Mode,
+    t: f64,
+    h: f64,
+    x0: &[f64],
+    k: &mut [f64],
+    y: &mut [f64],
+    x_new: &mut [f64],
+) {
+    let n = x0.len();
+    stage(field, mode, t, h, 1, &tb::A1, x0, k, y);
+    stage(field, mode, t, h, 2, &tb::A2, x0, k, y);
+    stage(field, mode, t, h, 3, &tb::A3, x0, k, y);
+    stage(field, mode, t, h, 4, &tb::A4, x0, k, y);
+    stage(field, mode, t, h, 5, &tb::A5, x0, k, y);
+    stage(field, mode, t, h, 6, &tb::A6, x0, k, y);
+    stage(field, mode, t, h, 7, &tb::A7, x0, k, y);
+    stage(field, mode, t, h, 8, &tb::A8, x0, k, y);
+    stage(field, mode, t, h, 9, &tb::A9, x0, k, y);
+    stage(field, mode, t, h, 10, &tb::A10, x0, k, y);
+    stage(field, mode, t, h, 11, &tb::A11, x0, k, y);
+    combine(x0, &k[..12 * n], h, &tb::B, x_new);
+    field.rhs(t + h, x_new, mode, &mut k[12 * n..13 * n]);
+}
+
+/// Hairer's scaled error of a step: |h| · err5² / sqrt(n · (err5² + 0.01 err3²)) with the
+/// component scale atol + rtol · max(|x0_i|, |x1_i|).
+fn error_norm(k: &[f64], h: f64, x0: &[f64], x1: &[f64], rtol: f64, atol: f64) -> f64 {
+    let n = x0.len();
+    let (mut e5, mut e3) = (0.0, 0.0);
+    for (i, (&a, &b)) in x0.iter().zip(x1).enumerate() {
+        let sk = atol + rtol * a.abs().max(b.abs());
+        let (mut s5, mut s3) = (0.0, 0.0);
+        for (&(j, c5), &(_, c3)) in tb::E5.iter().zip(tb::E3.iter()) {
+            let kj = k[j * n + i];
+            s5 += c5 * kj;
+            s3 += c3 * kj;
+        }
+        e5 += (s5 / sk) * (s5 / sk);
+        e3 += (s3 / sk) * (s3 / sk);
+    }
+    let mut deno = e5 + 0.01 * e3;
+    if deno <= 0.0 {
+        deno = 1.0;
+    }
+    h.abs() * e5 * (1.0 / (n as f64 * deno)).sqrt()
+}
+
+/// The dense-output coefficients of the step (t, x0) → (t + h, x1), stored 8 per component.
+/// With `full`, the three extra stages are evaluated (7th order); otherwise the last four
+/// coefficients are zero and the polynomial is the cubic Hermite interpolant.
+#[allow(clippy::too_many_arguments)]
+fn dense_coeffs<F: VectorField>(
+    field: &F,
+    mode: Mode,
+    t: f64,
+    h: f64,
+    x0: &[f64],
+    x1: &[f64],
+    k: &mut [f64],
+    y: &mut [f64],
+    cont: &mut [f64],
+    full: bool,
+) {
+    let n = x0.len();
+    if full {
+        stage(field, mode, t, h, 13, &tb::A13, x0, k, y);
+        stage(field, mode, t, h, 14, &tb::A14, x0, k, y);
+        stage(field, mode, t, h, 15, &tb::A15, x0, k, y);
+    }
+    for i in 0..n {
+        let c = &mut cont[i * tb::N_CONT..(i + 1) * tb::N_CONT];
+        let dx = x1[i] - x0[i];
+        let bspl = h * k[i] - dx;
+        c[0] = x0[i];
+        c[1] = dx;
+        c[2] = bspl;
+        c[3] = dx - h * k[12 * n + i] - bspl;
+        for (r, row) in tb::D.iter().enumerate() {
+            c[4 + r] = if full {
+                h * row.iter().map(|&(j, d)| d * k[j * n + i]).sum::<f64>()
+            } else {
+                0.0
+            };
+        }
+    }
+}
+
+/// One component of the dense output at fraction θ of the step.
+#[inline(always)]
+fn dense_value(c: &[f64], theta: f64) -> f64 {
+    let th1 = 1.0 - theta;
+    let conpar = c[4] + theta * (c[5] + th1 * (c[6] + theta * c[7]));
+    c[0] + theta * (c[1] + th1 * (c[2] + theta * (c[3] + th1 * conpar)))
+}
+
+/// The dense output at fraction θ of the step, into `out`.
+fn dense_state(cont: &[f64], theta: f64, out: &mut [f64]) {
+    for (o, c) in out.iter_mut().zip(cont.chunks_exact(tb::N_CONT)) {
+        *o = dense_value(c, theta);
+    }
+}
+
+/// BlowUp for the first non-finite component, or the first of `0..dim_check` above `limit`.
+fn check_blowup(x: &[f64], limit: f64, dim_check: usize, t: f64) -> Result<(), OdeError> {
+    for (index, &value) in x.iter().enumerate() {
+        if !value.is_finite() || (index < dim_check && value.abs() > limit) {
+            return Err(OdeError::BlowUp { t, index, value });
+        }
+    }
+    Ok(())
+}
+
+/// The derivative of g along f at x, by a forward difference along the flow direction (exact
+/// up to rounding for the linear switching functions of coordinate planes). `y` is scratch.
+fn directional_derivative<F: VectorField>(
+    field: &F,
+    k: usize,
+    x: &[f64],
+    f: &[f64],
+    y: &mut [f64],
+) -> f64 {
+    let xn = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let fnorm = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if fnorm == 0.0 || !fnorm.is_finite() {
+        return 0.0;
+    }
+    let eps = 1e-7 * (1.0 + xn) / fnorm;
+    for ((yi, &xi), &fi) in y.iter_mut().zip(x).zip(f) {
+        *yi = xi + eps * fi;
+    }
+    (field.switch_fn(k, y) - field.switch_fn(k, x)) / eps
+}
+
+/// Adaptive (or fixed-step) DOP853 integrator of a [`VectorField`], stepping on demand.
+///
+/// ```
+/// use huntmap_ode::{Dop853, Settings, StopReason};
+/// use huntmap_system::{Mode, VectorField};
+///
+/// struct Osc;
+/// impl VectorField for Osc {
+///     fn dim(&self) -> usize { 2 }
+///     fn rhs(&self, _t: f64, x: &[f64], _m: Mode, out: &mut [f64]) {
+///         out[0] = x[1];
+///         out[1] = -x[0];
+///     }
+/// }
+///
+/// let mut ode = Dop853::new(Osc, 0.0, &[1.0, 0.0], std::f64::consts::PI, Settings::default())?;
+/// while ode.step()? != StopReason::Done {}
+/// assert!((ode.state()[0] + 1.0).abs() < 1e-8);
+/// # Ok::<(), huntmap_ode::OdeError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Dop853<F: VectorField> {
+    field: F,
+    settings: Settings,
+    n: usize,
+    n_switch: usize,
+    t: f64,
+    t_old: f64,
+    t_end: f64,
+    /// +1 forward, −1 backward.
+    dir: f64,
+    /// Signed size of the next step attempt.
+    h: f64,
+    /// Signed size of the step the dense output covers (0: none yet).
+    h_dense: f64,
+    mode: Mode,
+    x: Vec<f64>,
+    x_old: Vec<f64>,
+    x_new: Vec<f64>,
+    /// f(t, x) on the current mode (first same as last).
+    f: Vec<f64>,
+    /// Stages, 16 × n.
+    k: Vec<f64>,
+    /// Stage argument / scratch.
+    y: Vec<f64>,
+    /// Scratch for interior dense-output states.
+    scratch: Vec<f64>,
+    /// Dense-output coefficients, 8 per component.
+    cont: Vec<f64>,
+    event_x: Vec<f64>,
+    sections: Vec<Section>,
+    has_terminal: bool,
+    /// Section functions at the start of the next step (0 = just landed on it).
+    g_prev: Vec<f64>,
+    queue: Queue,
+    stats: Stats,
+    /// Attempts since the last new/reset/set_t_end.
+    steps_run: u64,
+    fsal_stale: bool,
+}
+
+impl<F: VectorField> Dop853<F> {
+    /// A stepper at (t0, x0) integrating toward `t_end` (which may lie before t0, or be
+    /// infinite: stop on a terminal section then). Evaluates f at x0, picks the initial mode
+    /// (bit k set iff g_k(x0) > 0; where g_k(x0) = 0 exactly, the side the flow moves to) and
+    /// the first step.
+    pub fn new(
+        field: F,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+        settings: Settings,
+    ) -> Result<Self, OdeError> {
+        settings.validate()?;
+        let n = field.dim();
+        let n_switch = field.n_switch();
+        if n_switch > MAX_SWITCH {
+            return Err(OdeError::InvalidSetting {
+                field: "n_switch",
+                value: n_switch as f64,
+                reason: "at most 64 switching functions",
+            });
+        }
+        if t_end.is_nan() {
+            return Err(OdeError::InvalidSetting {
+                field: "t_end",
+                value: t_end,
+                reason: "must not be NaN",
+            });
+        }
+        let mut s = Dop853 {
+            field,
+            settings,
+            n,
+            n_switch,
+            t: t0,
+            t_old: t0,
+            t_end,
+            dir: 1.0,
+            h: 0.0,
+            h_dense: 0.0,
+            mode: 0,
+            x: vec![0.0; n],
+            x_old: vec![0.0; n],
+            x_new: vec![0.0; n],
+            f: vec![0.0; n],
+            k: vec![0.0; tb::N_STAGES_EXTENDED * n],
+            y: vec![0.0; n],
+            scratch: vec![0.0; n],
+            cont: vec![0.0; tb::N_CONT * n],
+            event_x: vec![0.0; n],
+            sections: Vec::new(),
+            has_terminal: false,
+            g_prev: Vec::new(),
+            queue: Queue::with_capacity(2),
+            stats: Stats::default(),
+            steps_run: 0,
+            fsal_stale: false,
+        };
+        s.reset(t0, x0)?;
+        Ok(s)
+    }
+
+    /// Builder form of [`Dop853::set_sections`].
+    pub fn with_sections(mut self, sections: Vec<Section>) -> Result<Self, OdeError> {
+        self.set_sections(sections)?;
+        Ok(self)
+    }
+
+    /// Watches these sections from now on (replacing any before). A section on which the
+    /// current state lies (within `event_tol` in t) does not fire at the start.
+    pub fn set_sections(&mut self, sections: Vec<Section>) -> Result<(), OdeError> {
+        for s in &sections {
+            if s.index >= self.n {
+                return Err(OdeError::InvalidSetting {
+                    field: "section.index",
+                    value: s.index as f64,
+                    reason: "must be below the field's dimension",
+                });
+            }
+            if !s.value.is_finite() {
+                return Err(OdeError::InvalidSetting {
+                    field: "section.value",
+                    value: s.value,
+                    reason: "must be finite",
+                });
+            }
+        }
+        self.has_terminal = sections.iter().any(|s| s.terminal);
+        self.g_prev = vec![0.0; sections.len()];
+        // A section can cross at most once per sample interval; plus a switch and Done.
+        self.queue.reserve_total(4 * sections.len() + 2);
+        self.sections = sections;
+        self.init_section_signs();
+        Ok(())
+    }
+
+    /// The sections watched.
+    pub fn sections(&self) -> &[Section] {
+        &self.sections
+    }
+
+    fn init_section_signs(&mut self) {
+        let tol = 2.0 * self.settings.event_tol;
+        for (gp, s) in self.g_prev.iter_mut().zip(&self.sections) {
+            let g = s.g(&self.x);
+            *gp = if g.abs() <= tol * self.f[s.index].abs() {
+                0.0
+            } else {
+                g
+            };
+        }
+    }
+
+    /// Restarts from (t, x): recomputes the mode, f, the first step (as `new` does, so the
+    /// integration is a function of (t, x) alone, not of history) and the section signs;
+    /// drops queued reports. Statistics are kept.
+    pub fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), OdeError> {
+        if x.len() != self.n {
+            return Err(OdeError::DimensionMismatch {
+                expected: self.n,
+                found: x.len(),
+            });
+        }
+        if !t.is_finite() {
+            return Err(OdeError::InvalidSetting {
+                field: "t0",
+                value: t,
+                reason: "must be finite",
+            });
+        }
+        check_blowup(x, f64::INFINITY, 0, t)?;
+        self.x.copy_from_slice(x);
+        self.x_old.copy_from_slice(x);
+        self.event_x.copy_from_slice(x);
+        self.t = t;
+        self.t_old = t;
+        self.h_dense = 0.0;
+        self.dir = if self.t_end >= t { 1.0 } else { -1.0 };
+        self.queue.clear();
+        self.steps_run = 0;
+        self.fsal_stale = false;
+        self.mode = self.initial_mode();
+        self.field.rhs(t, &self.x, self.mode, &mut self.f);
+        self.stats.rhs_evals += 1;
+        for (i, c) in self.cont.chunks_exact_mut(tb::N_CONT).enumerate() {
+            c.fill(0.0);
+            c[0] = self.x[i];
+        }
+        self.init_section_signs();
+        self.h = self.initial_step();
+        Ok(())
+    }
+
+    /// mode_of(x), with the bits of the g_k that vanish exactly at x set to the side the flow
+    /// moves to.
+    fn initial_mode(&mut self) -> Mode {
+        let mut mode = mode_of(&self.field, &self.x);
+        let mut zero: Mode = 0;
+        for k in 0..self.n_switch {
+            if self.field.switch_fn(k, &self.x) == 0.0 {
+                zero |= 1 << k;
+            }
+        }
+        if zero != 0 {
+            self.field.rhs(self.t, &self.x, mode, &mut self.f);
+            self.stats.rhs_evals += 1;
+            for k in (0..self.n_switch).filter(|k| zero & (1 << k) != 0) {
+                let d = directional_derivative(&self.field, k, &self.x, &self.f, &mut self.y);
+                if d * self.dir > 0.0 {
+                    mode |= 1 << k;
+                }
+            }
+        }
+        mode
+    }
+
+    /// `h_init` if given, else Hairer's `hinit` for an 8th-order method. Needs f at x.
+    fn initial_step(&mut self) -> f64 {
+        let s = self.settings;
+        if s.h_init > 0.0 {
+            let h = if s.fixed_step {
+                s.h_init
+            } else {
+                s.h_init.min(s.h_max)
+            };
+            return self.dir * h;
+        }
+        self.hinit()
+    }
+
+    /// Hairer's `hinit` at the current state (1 evaluation).
+    fn hinit(&mut self) -> f64 {
+        let s = self.settings;
+        let (mut dnf, mut dny) = (0.0, 0.0);
+        for (&x, &f) in self.x.iter().zip(&self.f) {
+            let sk = s.atol + s.rtol * x.abs();
+            dnf += (f / sk) * (f / sk);
+            dny += (x / sk) * (x / sk);
+        }
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf).sqrt() * 0.01
+        };
+        h = h.min(s.h_max);
+        let hs = self.dir * h;
+        for ((y, &x), &f) in self.y.iter_mut().zip(&self.x).zip(&self.f) {
+            *y = x + hs * f;
+        }
+        let n = self.n;
+        let f1 = &mut self.k[n..2 * n];
+        self.field.rhs(self.t + hs, &self.y, self.mode, f1);
+        self.stats.rhs_evals += 1;
+        let mut der2 = 0.0;
+        for ((&f1, &f0), &x) in f1.iter().zip(&self.f).zip(&self.x) {
+            let sk = s.atol + s.rtol * x.abs();
+            der2 += ((f1 - f0) / sk) * ((f1 - f0) / sk);
+        }
+        let der2 = der2.sqrt() / h;
+        let der12 = der2.abs().max(dnf.sqrt());
+        let h1 = if der12 <= 1e-15 {
+            (h * 1e-3).max(1e-6)
+        } else {
+            (0.01 / der12).powf(EXPO)
+        };
+        let h = (100.0 * h).min(h1).min(s.h_max);
+        self.dir * h
+    }
+
+    /// Current time.
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// Start of the last accepted step (the dense output covers `t_prev()..t()`).
+    pub fn t_prev(&self) -> f64 {
+        self.t_old
+    }
+
+    /// The end of the integration.
+    pub fn t_end(&self) -> f64 {
+        self.t_end
+    }
+
+    /// Current state.
+    pub fn state(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// f(t, x) on the current mode.
+    pub fn derivative(&self) -> &[f64] {
+        &self.f
+    }
+
+    /// Current mode (bit k set: g_k taken positive).
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// Signed size of the next step attempt.
+    pub fn h(&self) -> f64 {
+        self.h
+    }
+
+    /// The field.
+    pub fn field(&self) -> &F {
+        &self.field
+    }
+
+    /// The field, for changing parameters. f is re-evaluated before the next step; a changed
+    /// switching function is noticed by the next step (the mode heals at its start).
+    pub fn field_mut(&mut self) -> &mut F {
+        self.fsal_stale = true;
+        &mut self.field
+    }
+
+    /// Gives the field back.
+    pub fn into_field(self) -> F {
+        self.field
+    }
+
+    /// The settings in force.
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// Work counters.
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// Zeroes the work counters.
+    pub fn reset_stats(&mut self) {
+        self.stats = Stats::default();
+    }
+
+    /// The state at the last reported `Event` or `Switch`.
+    pub fn event_state(&self) -> &[f64] {
+        &self.event_x
+    }
+
+    /// Moves the end of the integration (either side of t; infinite allowed) and renews the
+    /// `max_steps` budget. A `Done` still queued is dropped.
+    pub fn set_t_end(&mut self, t_end: f64) -> Result<(), OdeError> {
+        if t_end.is_nan() {
+            return Err(OdeError::InvalidSetting {
+                field: "t_end",
+                value: t_end,
+                reason: "must not be NaN",
+            });
+        }
+        self.t_end = t_end;
+        let dir = if t_end >= self.t { 1.0 } else { -1.0 };
+        if dir != self.dir {
+            self.dir = dir;
+            self.h = -self.h;
+        }
+        self.queue.remove_done();
+        self.steps_run = 0;
+        Ok(())
+    }
+
+    /// The dense output of the last accepted step at time t (7th order; cubic Hermite when
+    /// `dense_output` is off and nothing else needed it). Extrapolates outside
+    /// `t_prev()..t()`. Before any step it is the current state.
+    ///
+    /// # Panics
+    /// If `out` is shorter than the dimension.
+    pub fn interpolate(&self, t: f64, out: &mut [f64]) {
+        let out = &mut out[..self.n];
+        if self.h_dense == 0.0 {
+            out.copy_from_slice(&self.x);
+        } else {
+            dense_state(&self.cont, (t - self.t_old) / self.h_dense, out);
+        }
+    }
+
+    /// One component of [`Dop853::interpolate`].
+    pub fn interpolate_component(&self, t: f64, index: usize) -> f64 {
+        if self.h_dense == 0.0 {
+            self.x[index]
+        } else {
+            let c = &self.cont[index * tb::N_CONT..(index + 1) * tb::N_CONT];
+            dense_value(c, (t - self.t_old) / self.h_dense)
+        }
+    }
+
+    /// Steps until section `section` is crossed: `Some(t)` (for a terminal section the state
+    /// is then on it; otherwise see [`Dop853::event_state`]), or `None` at t_end. Switches and
+    /// other sections' events pass by.
+    pub fn step_to_event(&mut self, section: usize) -> Result<Option<f64>, OdeError> {
+        loop {
+            match self.step()? {
+                StopReason::Event { t, section: s, .. } if s == section => return Ok(Some(t)),
+                StopReason::Done => return Ok(None),
+                _ => {}
+            }
+        }
+    }
+
+    /// Steps until t_end, passing by all reports.
+    pub fn run_to_end(&mut self) -> Result<(), OdeError> {
+        while self.step()? != StopReason::Done {}
+        Ok(())
+    }
+
+    /// Turns a queued report into a StopReason, setting the event state.
+    fn report(&mut self, p: Pending) -> StopReason {
+        match p.kind {
+            PendingKind::Done => StopReason::Done,
+            PendingKind::Switch { index, rising } => {
+                self.event_x.copy_from_slice(&self.x);
+                StopReason::Switch {
+                    t: p.t,
+                    index,
+                    rising,
+                }
+            }
+            PendingKind::Event {
+                section,
+                rising,
+                at_state,
+            } => {
+                if at_state || self.h_dense == 0.0 {
+                    self.event_x.copy_from_slice(&self.x);
+                } else {
+                    let theta = (p.t - self.t_old) / self.h_dense;
+                    dense_state(&self.cont, theta, &mut self.event_x);
+                }
+                StopReason::Event {
+                    t: p.t,
+                    section,
+                    rising,
+                }
+            }
+        }
+    }
+
+    /// Takes one accepted step, or returns the next queued report. See the module docs.
+    pub fn step(&mut self) -> Result<StopReason, OdeError> {
+        if let Some(p) = self.queue.pop() {
+            return Ok(self.report(p));
+        }
+        if self.t == self.t_end {
+            return Ok(StopReason::Done);
+        }
+        let n = self.n;
+        if self.fsal_stale {
+            self.field.rhs(self.t, &self.x, self.mode, &mut self.f);
+            self.stats.rhs_evals += 1;
+            self.fsal_stale = false;
+        }
+        self.x_old.copy_from_slice(&self.x);
+        let (h, last) = self.attempt()?;
+        check_blowup(
+            &self.x_new,
+            self.settings.blowup,
+            self.blowup_dim(),
+            self.t + h,
+        )?;
+        let full = self.settings.dense_output || self.n_switch > 0 || !self.sections.is_empty();
+        self.dense(h, full);
+
+        // Cut the step at the earliest switch or terminal-section crossing.
+        let mut cut = None;
+        let mut h_step = h;
+        let mut theta_end = 1.0;
+        if self.n_switch > 0 || self.has_terminal {
+            if let Some(c) = self.find_cut(h) {
+                match self.refine_cut(&c, h, last) {
+                    None => {
+                        // The crossing is at the start: no step, only the flip / report.
+                        self.t_old = self.t;
+                        self.h_dense = 0.0;
+                        self.x_new.copy_from_slice(&self.x);
+                        self.apply_cut(&c);
+                        if let Cut::Section(s) = c.cut {
+                            self.g_prev[s] = 0.0;
+                        }
+                        return Ok(self
+                            .queue
+                            .pop()
+                            .map_or(StopReason::Step, |p| self.report(p)));
+                    }
+                    Some(theta) => {
+                        h_step = theta * h;
+                        theta_end = theta;
+                        check_blowup(
+                            &self.x_new,
+                            self.settings.blowup,
+                            self.blowup_dim(),
+                            self.t + h_step,
+                        )?;
+                        self.dense(h_step, full);
+                        cut = Some(c);
+                    }
+                }
+            }
+        }
+
+        // Accept.
+        let reached_end = last && theta_end >= 1.0;
+        self.t_old = self.t;
+        self.t = if reached_end {
+            self.t_end
+        } else {
+            self.t + h_step
+        };
+        self.h_dense = h_step;
+        std::mem::swap(&mut self.x, &mut self.x_new);
+        self.f.copy_from_slice(&self.k[12 * n..13 * n]);
+        self.stats.accepted += 1;
+
+        let cut_section = match cut {
+            Some(c) => {
+                self.apply_cut(&c);
+                match c.cut {
+                    Cut::Section(s) => Some(s),
+                    Cut::Switch(_) => None,
+                }
+            }
+            None => None,
+        };
+        self.locate_section_events(cut_section);
+        if reached_end {
+            self.queue.push(
+                Pending {
+                    t: self.t,
+                    kind: PendingKind::Done,
+                },
+                self.dir,
+            );
+        }
+        Ok(self
+            .queue
+            .pop()
+            .map_or(StopReason::Step, |p| self.report(p)))
+    }
+
+    /// `event_tol` as a fraction of a step of size h (at least a few ulps of θ).
+    fn theta_tol(&self, h: f64) -> f64 {
+        (self.settings.event_tol / h.abs()).max(4.0 * f64::EPSILON)
+    }
+
+    fn blowup_dim(&self) -> usize {
+        if self.settings.blowup_dim == 0 {
+            self.n
+        } else {
+            self.settings.blowup_dim.min(self.n)
+        }
+    }
+
+    /// Step attempts until one is accepted (always, with fixed steps): leaves the step in
+    /// `x_new` and `k`, returns its signed size and whether it ends at t_end.
+    fn attempt(&mut self) -> Result<(f64, bool), OdeError> {
+        let n = self.n;
+        let s = self.settings;
+        let mut rejected = false;
+        loop {
+            if self.steps_run >= s.max_steps {
+                return Err(OdeError::MaxSteps {
+                    t: self.t,
+                    steps: self.steps_run,
+                });
+            }
+            self.steps_run += 1;
+            let mut h = self.h;
+            if !s.fixed_step {
+                let floor = s.h_min.max(10.0 * f64::EPSILON * self.t.abs());
+                if h.is_nan() || h == 0.0 || h.abs() < floor {
+                    return Err(OdeError::StepSizeUnderflow { t: self.t, h });
+                }
+            }
+            let last = self.dir * (self.t + 1.01 * h - self.t_end) > 0.0;
+            if last {
+                h = self.t_end - self.t;
+            }
+            self.k[..n].copy_from_slice(&self.f);
+            rk_step(
+                &self.field,
+                self.mode,
+                self.t,
+                h,
+                &self.x_old,
+                &mut self.k,
+                &mut self.y,
+                &mut self.x_new,
+            );
+            self.stats.rhs_evals += 12;
+            if s.fixed_step {
+                return Ok((h, last));
+            }
+            let err = error_norm(&self.k, h, &self.x_old, &self.x_new, s.rtol, s.atol);
+            let fac11 = err.powf(EXPO);
+            if err <= 1.0 {
+                let fac = (fac11 / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                let mut h_new = (h / fac).abs().min(s.h_max);
+                if rejected {
+                    h_new = h_new.min(h.abs());
+                }
+                self.h = self.dir * h_new;
+                return Ok((h, last));
+            }
+            self.h = h / (1.0 / FAC_MIN).min(fac11 / SAFE);
+            self.stats.rejected += 1;
+            rejected = true;
+        }
+    }
+
+    /// Dense-output coefficients of the step of size h held in `x_old`, `x_new`, `k`.
+    fn dense(&mut self, h: f64, full: bool) {
+        dense_coeffs(
+            &self.field,
+            self.mode,
+            self.t,
+            h,
+            &self.x_old,
+            &self.x_new,
+            &mut self.k,
+            &mut self.y,
+            &mut self.cont,
+            full,
+        );
+        if full {
+            self.stats.rhs_evals += 3;
+        }
+    }
+
+    /// The earliest crossing, within the trial step of size h, of a switching surface (g_k
+    /// taking the sign opposite to mode bit k) or of a terminal section (in its direction),
+    /// tested at the step's end and its interior sample points, located on the dense output.
+    fn find_cut(&mut self, h: f64) -> Option<Crossing> {
+        let tol = self.theta_tol(h);
+        let mut best: Option<Crossing> = None;
+        let mut consider = |c: Crossing| {
+            if best.is_none_or(|b| c.theta < b.theta) {
+                best = Some(c);
+            }
+        };
+
+        if self.n_switch > 0 {
+            let sigma = |mode: Mode, k: usize| if mode & (1 << k) != 0 { 1.0 } else { -1.0 };
+            let mut prev = [0.0f64; MAX_SWITCH];
+            for (k, p) in prev.iter_mut().enumerate().take(self.n_switch) {
+                *p = sigma(self.mode, k) * self.field.switch_fn(k, &self.x_old);
+            }
+            let mut cur = [0.0f64; MAX_SWITCH];
+            for j in 1..GRID.len() {
+                let xj: &[f64] = if j == GRID.len() - 1 {
+                    &self.x_new
+                } else {
+                    dense_state(&self.cont, GRID[j], &mut self.scratch);
+                    &self.scratch
+                };
+                let mut any = false;
+                for (k, c) in cur.iter_mut().enumerate().take(self.n_switch) {
+                    *c = sigma(self.mode, k) * self.field.switch_fn(k, xj);
+                    any |= *c < 0.0;
+                }
+                if any {
+                    for k in 0..self.n_switch {
+                        if cur[k] >= 0.0 {
+                            continue;
+                        }
+                        let (lo, hi) = (GRID[j - 1], GRID[j]);
+                        let theta = if prev[k] <= 0.0 {
+                            // Already on the wrong side at the step's start: cross there.
+                            lo
+                        } else {
+                            let (field, cont, scratch, mode) =
+                                (&self.field, &self.cont, &mut self.scratch, self.mode);
+                            illinois(
+                                |th| {
+                                    dense_state(cont, th, scratch);
+                                    sigma(mode, k) * field.switch_fn(k, scratch)
+                                },
+                                lo,
+                                prev[k],
+                                hi,
+                                cur[k],
+                                tol,
+                            )
+                        };
+                        consider(Crossing {
+                            cut: Cut::Switch(k),
+                            theta,
+                            lo,
+                            hi,
+                            rising: self.mode & (1 << k) == 0,
+                        });
+                    }
+                    break;
+                }
+                prev[..self.n_switch].copy_from_slice(&cur[..self.n_switch]);
+            }
+        }
+
+        if self.has_terminal {
+            for (s, sec) in self.sections.iter().enumerate() {
+                if !sec.terminal {
+                    continue;
+                }
+                let c = &self.cont[sec.index * tb::N_CONT..(sec.index + 1) * tb::N_CONT];
+                let mut gl = self.g_prev[s];
+                for j in 1..GRID.len() {
+                    let gr = if j == GRID.len() - 1 {
+                        sec.g(&self.x_new)
+                    } else {
+                        dense_value(c, GRID[j]) - sec.value
+                    };
+                    if let Some(rising) = crossing(gl, gr) {
+                        if sec.direction.accepts(rising) {
+                            let (lo, hi) = (GRID[j - 1], GRID[j]);
+                            let theta =
+                                illinois(|th| dense_value(c, th) - sec.value, lo, gl, hi, gr, tol);
+                            consider(Crossing {
+                                cut: Cut::Section(s),
+                                theta,
+                                lo,
+                                hi,
+                                rising,
+                            });
+                            break;
+                        }
+                    }
+                    gl = gr;
+                }
+            }
+        }
+        best
+    }
+
+    /// The function whose zero is the crossing, positive before it.
+    fn cut_fn(&self, c: &Crossing, x: &[f64]) -> f64 {
+        match c.cut {
+            Cut::Switch(k) => {
+                let sigma = if self.mode & (1 << k) != 0 { 1.0 } else { -1.0 };
+                sigma * self.field.switch_fn(k, x)
+            }
+            Cut::Section(s) => {
+                let g = self.sections[s].g(x);
+                if c.rising {
+                    -g
+                } else {
+                    g
+                }
+            }
+        }
+    }
+
+    /// Redoes the trial step of size h with sizes θh, Newton on the crossing function of the
+    /// step's end (its slope along f), until θ is pinned to `event_tol` in t; bisection of the
+    /// sample bracket where Newton has no usable slope (grazing). Leaves the step at the
+    /// returned θ in `x_new`, `k`; `None` when the crossing is at the step's start (no step to
+    /// take).
+    fn refine_cut(&mut self, c: &Crossing, h: f64, last: bool) -> Option<f64> {
+        let tol = self.theta_tol(h);
+        // Past the trial step only slightly, and never past t_end.
+        let theta_max = if last { 1.0 } else { 1.0 + 1e-3 };
+        let n = self.n;
+        let (mut lo, mut hi) = (c.lo, c.hi);
+        let mut theta = c.theta;
+        let mut theta_state = f64::NAN;
+        for _ in 0..MAX_REDO {
+            if theta * h.abs() <= self.settings.event_tol {
+                return None;
+            }
+            rk_step(
+                &self.field,
+                self.mode,
+                self.t,
+                theta * h,
+                &self.x_old,
+                &mut self.k,
+                &mut self.y,
+                &mut self.x_new,
+            );
+            self.stats.rhs_evals += 12;
+            self.stats.redos += 1;
+            theta_state = theta;
+            let p = self.cut_fn(c, &self.x_new);
+            let f_new = &self.k[12 * n..13 * n];
+            // d(cut_fn)/dθ at the step's end.
+            let d = h * match c.cut {
+                Cut::Switch(k) => {
+                    let sigma = if self.mode & (1 << k) != 0 { 1.0 } else { -1.0 };
+                    sigma * directional_derivative(&self.field, k, &self.x_new, f_new, &mut self.y)
+                }
+                Cut::Section(s) => {
+                    let i = self.sections[s].index;
+                    if c.rising {
+                        -f_new[i]
+                    } else {
+                        f_new[i]
+                    }
+                }
+            };
+            if p > 0.0 {
+                lo = lo.max(theta);
+            } else {
+                hi = hi.min(theta);
+            }
+            let newton = if d < 0.0 && d.is_finite() {
+                -p / d
+            } else {
+                f64::NAN
+            };
+            if newton.abs() <= tol {
+                break;
+            }
+            let mut next = theta + newton;
+            if next <= 0.0 {
+                // The crossing lies at (or, within rounding, before) the step's start.
+                return None;
+            }
+            // Newton may step slightly past the trial step when the crossing is at its end;
+            // beyond that (or without a usable slope: grazing) bisect the bracket.
+            if next.is_nan() || next > theta_max {
+                next = 0.5 * (lo + hi);
+            }
+            if (next - theta).abs() <= tol {
+                break;
+            }
+            theta = next;
+        }
+        if theta_state.is_nan() {
+            return None;
+        }
+        Some(theta_state)
+    }
+
+    /// Acts on a crossing the step has landed on: flips the mode bit and re-evaluates f, or
+    /// queues the terminal event.
+    fn apply_cut(&mut self, c: &Crossing) {
+        match c.cut {
+            Cut::Switch(k) => {
+                let rising = self.mode & (1 << k) == 0;
+                self.mode ^= 1 << k;
+                self.field.rhs(self.t, &self.x, self.mode, &mut self.f);
+                self.stats.rhs_evals += 1;
+                if !self.settings.fixed_step {
+                    // The controller knows only the old piece: cap its proposal by the
+                    // initial-step estimate on the new one (1 evaluation, saves rejections).
+                    let h0 = self.hinit();
+                    if h0.abs() < self.h.abs() {
+                        self.h = h0;
+                    }
+                }
+                self.queue.push(
+                    Pending {
+                        t: self.t,
+                        kind: PendingKind::Switch { index: k, rising },
+                    },
+                    self.dir,
+                );
+            }
+            Cut::Section(s) => {
+                self.queue.push(
+                    Pending {
+                        t: self.t,
+                        kind: PendingKind::Event {
+                            section: s,
+                            rising: c.rising,
+                            at_state: true,
+                        },
+                    },
+                    self.dir,
+                );
+            }
+        }
+    }
+
+    /// Queues the crossings of the sections (but the one the step was cut on) within the
+    /// accepted step, located on its dense output; updates the section signs.
+    fn locate_section_events(&mut self, cut_section: Option<usize>) {
+        if self.sections.is_empty() {
+            return;
+        }
+        let tol = self.theta_tol(self.h_dense);
+        for (s, sec) in self.sections.iter().enumerate() {
+            let g_end = sec.g(&self.x);
+            if Some(s) == cut_section {
+                self.g_prev[s] = 0.0;
+                continue;
+            }
+            let c = &self.cont[sec.index * tb::N_CONT..(sec.index + 1) * tb::N_CONT];
+            let mut gl = self.g_prev[s];
+            for j in 1..GRID.len() {
+                let gr = if j == GRID.len() - 1 {
+                    g_end
+                } else {
+                    dense_value(c, GRID[j]) - sec.value
+                };
+                if let Some(rising) = crossing(gl, gr) {
+                    if sec.direction.accepts(rising) {
+                        let theta = illinois(
+                            |th| dense_value(c, th) - sec.value,
+                            GRID[j - 1],
+                            gl,
+                            GRID[j],
+                            gr,
+                            tol,
+                        );
+                        let t = if theta >= 1.0 {
+                            self.t
+                        } else {
+                            self.t_old + theta * self.h_dense
+                        };
+                        self.queue.push(
+                            Pending {
+                                t,
+                                kind: PendingKind::Event {
+                                    section: s,
+                                    rising,
+                                    at_state: false,
+                                },
+                            },
+                            self.dir,
+                        );
+                    }
+                }
+                gl = gr;
+            }
+            self.g_prev[s] = g_end;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y' = (p+1) t^p: y = t^(p+1).
+    struct Monomial(i32);
+    impl VectorField for Monomial {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&self, t: f64, _x: &[f64], _m: Mode, out: &mut [f64]) {
+            out[0] = (self.0 + 1) as f64 * t.powi(self.0);
+        }
+    }
+
+    #[test]
+    fn one_step_is_exact_for_degree_eight() {
+        let mut ode = Dop853::new(Monomial(7), 0.0, &[0.0], 1.0, Settings::fixed(1.0)).unwrap();
+        assert_eq!(ode.step().unwrap(), StopReason::Done);
+        assert!((ode.state()[0] - 1.0).abs() < 1e-14, "{}", ode.state()[0]);
+    }
+
+    #[test]
+    fn dense_output_is_exact_for_degree_seven() {
+        let mut ode = Dop853::new(Monomial(6), 0.0, &[0.0], 1.0, Settings::fixed(1.0)).unwrap();
+        ode.step().unwrap();
+        for j in 0..=10 {
+            let t = j as f64 / 10.0;
+            let y = ode.interpolate_component(t, 0);
+            assert!((y - t.powi(7)).abs() < 1e-14, "t = {t}: {y}");
+        }
+    }
+
+    #[test]
+    fn cubic_hermite_without_dense_output() {
+        let s = Settings {
+            dense_output: false,
+            ..Settings::fixed(1.0)
+        };
+        // Cubic Hermite reproduces cubics.
+        let mut ode = Dop853::new(Monomial(2), 0.0, &[0.0], 1.0, s).unwrap();
+        ode.step().unwrap();
+        assert_eq!(ode.stats().rhs_evals, 1 + 12);
+        let y = ode.interpolate_component(0.3, 0);
+        assert!((y - 0.027).abs() < 1e-15, "{y}");
+    }
+
+    #[test]
+    fn error_norm_vanishes_on_exact_steps() {
+        let mut ode = Dop853::new(Monomial(3), 0.0, &[0.0], 10.0, Settings::default()).unwrap();
+        ode.run_to_end().unwrap();
+        assert_eq!(ode.stats().rejected, 0);
+        assert!((ode.state()[0] - 1e4).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,56 @@
+//! The failures of an integration, as values: every way a step can go wrong is an [`OdeError`]
+//! variant carrying the numbers that locate it (time, step, component, setting).
+
+use thiserror::Error;
+
+/// Why an integration could not go on. The stepper keeps the last good state when it returns
+/// one of these, so the caller may inspect it, change settings and retry.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum OdeError {
+    /// The controller asked for a step below `h_min` (or below what the floating-point
+    /// resolution of t allows): the solution is probably singular near `t`.
+    #[error("step size underflow at t = {t}: h = {h}")]
+    StepSizeUnderflow {
+        /// Time of the last good state.
+        t: f64,
+        /// The step size that was refused.
+        h: f64,
+    },
+    /// A state component became non-finite or larger in magnitude than `Settings::blowup`.
+    #[error("blow-up at t = {t}: x[{index}] = {value}")]
+    BlowUp {
+        /// Time at which the offending state was computed.
+        t: f64,
+        /// Component index.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// `Settings::max_steps` step attempts (accepted and rejected) since the last
+    /// `new`/`reset`/`set_t_end`.
+    #[error("maximum number of steps ({steps}) reached at t = {t}")]
+    MaxSteps {
+        /// Time of the last good state.
+        t: f64,
+        /// Attempts made.
+        steps: u64,
+    },
+    /// A setting (or a section definition, or an initial condition) is out of range.
+    #[error("invalid setting {field} = {value}: {reason}")]
+    InvalidSetting {
+        /// Name of the offending field.
+        field: &'static str,
+        /// Its value (indices are given as f64).
+        value: f64,
+        /// What it must be.
+        reason: &'static str,
+    },
+    /// A state vector has the wrong length.
+    #[error("dimension mismatch: expected {expected}, found {found}")]
+    DimensionMismatch {
+        /// The field's dimension.
+        expected: usize,
+        /// The length given.
+        found: usize,
+    },
+}

@@ -1,0 +1,235 @@
+//! Tolerances and limits of the integrator ([`Settings`]) and their validation: each setting
+//! out of range is reported as [`OdeError::InvalidSetting`] naming the field and its value.
+
+use crate::OdeError;
+
+/// Tolerances and limits of [`crate::Dop853`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// Relative tolerance of the local error (per component, scaled by max(|x_old|, |x_new|)).
+    pub rtol: f64,
+    /// Absolute tolerance of the local error.
+    pub atol: f64,
+    /// First step size; 0 = automatic (Hairer's `hinit`). With `fixed_step` it is *the* step.
+    pub h_init: f64,
+    /// Largest step size (may be infinite).
+    pub h_max: f64,
+    /// Smallest step size the controller may ask for before giving up with
+    /// [`OdeError::StepSizeUnderflow`]. Steps clipped to `t_end` or to an event may be smaller.
+    pub h_min: f64,
+    /// Step attempts (accepted + rejected) allowed between `new`/`reset`/`set_t_end` calls.
+    pub max_steps: u64,
+    /// Tolerance in t of event and switch location.
+    pub event_tol: f64,
+    /// |x_i| above this (or non-finite) is a blow-up.
+    pub blowup: f64,
+    /// Only components `0..blowup_dim` are compared with `blowup` (0 = all). Non-finite values
+    /// are caught in every component. Useful for [`crate::Tangent`], whose tangent block may
+    /// legitimately grow large: set it to the base dimension.
+    pub blowup_dim: usize,
+    /// Take steps of exactly `h_init` without error control (convergence studies).
+    pub fixed_step: bool,
+    /// Compute the 7th-order dense output on every step (3 extra evaluations per step). When
+    /// false, and no section or switching surface needs it, [`crate::Dop853::interpolate`]
+    /// falls back to the cubic Hermite interpolant.
+    pub dense_output: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            rtol: 1e-8,
+            atol: 1e-10,
+            h_init: 0.0,
+            h_max: f64::INFINITY,
+            h_min: 1e-14,
+            max_steps: 1_000_000,
+            event_tol: 1e-12,
+            blowup: 1e6,
+            blowup_dim: 0,
+            fixed_step: false,
+            dense_output: true,
+        }
+    }
+}
+
+fn invalid(field: &'static str, value: f64, reason: &'static str) -> OdeError {
+    OdeError::InvalidSetting {
+        field,
+        value,
+        reason,
+    }
+}
+
+impl Settings {
+    /// Settings with the given tolerances and the defaults otherwise.
+    pub fn with_tol(rtol: f64, atol: f64) -> Self {
+        Settings {
+            rtol,
+            atol,
+            ..Settings::default()
+        }
+    }
+
+    /// Fixed steps of size `h`, no error control.
+    pub fn fixed(h: f64) -> Self {
+        Settings {
+            h_init: h,
+            fixed_step: true,
+            ..Settings::default()
+        }
+    }
+
+    /// Checks every field; the first one out of range is returned as
+    /// [`OdeError::InvalidSetting`], e.g. `rtol = -1: must be positive and finite`.
+    pub fn validate(&self) -> Result<(), OdeError> {
+        if !(self.rtol > 0.0 && self.rtol.is_finite()) {
+            return Err(invalid("rtol", self.rtol, "must be positive and finite"));
+        }
+        if self.rtol < 1e-15 {
+            return Err(invalid(
+                "rtol",
+                self.rtol,
+                "must be at least 1e-15 (double precision)",
+            ));
+        }
+        if !(self.atol > 0.0 && self.atol.is_finite()) {
+            return Err(invalid("atol", self.atol, "must be positive and finite"));
+        }
+        if !(self.h_init >= 0.0 && self.h_init.is_finite()) {
+            return Err(invalid(
+                "h_init",
+                self.h_init,
+                "must be finite and non-negative (0 = automatic)",
+            ));
+        }
+        if self.fixed_step && self.h_init <= 0.0 {
+            return Err(invalid(
+                "h_init",
+                self.h_init,
+                "must be positive when fixed_step is set",
+            ));
+        }
+        if self.h_max.is_nan() || self.h_max <= 0.0 {
+            return Err(invalid(
+                "h_max",
+                self.h_max,
+                "must be positive (may be infinite)",
+            ));
+        }
+        if !(self.h_min >= 0.0 && self.h_min.is_finite()) {
+            return Err(invalid(
+                "h_min",
+                self.h_min,
+                "must be finite and non-negative",
+            ));
+        }
+        if self.h_min > self.h_max {
+            return Err(invalid("h_min", self.h_min, "must not exceed h_max"));
+        }
+        if self.max_steps == 0 {
+            return Err(invalid("max_steps", 0.0, "must be at least 1"));
+        }
+        if !(self.event_tol > 0.0 && self.event_tol.is_finite()) {
+            return Err(invalid(
+                "event_tol",
+                self.event_tol,
+                "must be positive and finite",
+            ));
+        }
+        if self.blowup.is_nan() || self.blowup <= 0.0 {
+            return Err(invalid(
+                "blowup",
+                self.blowup,
+                "must be positive (may be infinite)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid() {
+        Settings::default().validate().unwrap();
+        Settings::fixed(0.1).validate().unwrap();
+    }
+
+    #[test]
+    fn message_names_field_and_value() {
+        let s = Settings {
+            rtol: -1.0,
+            ..Settings::default()
+        };
+        let e = s.validate().unwrap_err();
+        assert_eq!(
+            e,
+            OdeError::InvalidSetting {
+                field: "rtol",
+                value: -1.0,
+                reason: "must be positive and finite"
+            }
+        );
+        assert_eq!(
+            e.to_string(),
+            "invalid setting rtol = -1: must be positive and finite"
+        );
+    }
+
+    #[test]
+    fn each_field_is_checked() {
+        let d = Settings::default();
+        let cases: [(Settings, &str); 10] = [
+            (Settings { atol: 0.0, ..d }, "atol"),
+            (
+                Settings {
+                    rtol: f64::NAN,
+                    ..d
+                },
+                "rtol",
+            ),
+            (Settings { rtol: 1e-17, ..d }, "rtol"),
+            (Settings { h_init: -1.0, ..d }, "h_init"),
+            (
+                Settings {
+                    fixed_step: true,
+                    ..d
+                },
+                "h_init",
+            ),
+            (Settings { h_max: 0.0, ..d }, "h_max"),
+            (
+                Settings {
+                    h_min: 1.0,
+                    h_max: 0.5,
+                    ..d
+                },
+                "h_min",
+            ),
+            (Settings { max_steps: 0, ..d }, "max_steps"),
+            (
+                Settings {
+                    event_tol: f64::INFINITY,
+                    ..d
+                },
+                "event_tol",
+            ),
+            (
+                Settings {
+                    blowup: f64::NAN,
+                    ..d
+                },
+                "blowup",
+            ),
+        ];
+        for (s, name) in cases {
+            match s.validate() {
+                Err(OdeError::InvalidSetting { field, .. }) => assert_eq!(field, name),
+                other => panic!("{name}: {other:?}"),
+            }
+        }
+    }
+}

@@ -1,0 +1,308 @@
+//! Switching surfaces: the stepper lands on each crossing, flips the mode and keeps its
+//! order; the dead-band oscillator is checked against its closed form over many contacts.
+
+mod common;
+
+use common::{DeadBand, DeadBandBlind, DeadBandExact, HarmonicWithSurface};
+use huntmap_ode::{Dop853, Settings, StopReason};
+
+const K: f64 = 4.0;
+const E: f64 = 0.5;
+const V0: f64 = 1.0;
+
+fn exact() -> DeadBandExact {
+    DeadBandExact { k: K, e: E, v0: V0 }
+}
+
+#[test]
+fn dead_band_matches_closed_form_over_many_contacts() {
+    let ex = exact();
+    let periods = 25.0;
+    // End inside the free flight, away from a switch.
+    let t_end = periods * ex.period() + 0.3;
+    let s = Settings::with_tol(1e-11, 1e-12);
+    let mut ode = Dop853::new(DeadBand { k: K, e: E }, 0.0, &[0.0, V0], t_end, s).unwrap();
+    let expected = ex.switches(t_end);
+    let mut got = Vec::new();
+    let mut worst_state = 0.0f64;
+    loop {
+        match ode.step().unwrap() {
+            StopReason::Switch { t, index, rising } => {
+                got.push((t, index, rising));
+                // On the surface, and the mode says the new side.
+                let x = ode.state();
+                let g = if index == 0 { x[0] - E } else { -x[0] - E };
+                assert!(g.abs() < 1e-11, "g = {g} at switch {}", got.len());
+                assert_eq!(ode.mode() & (1 << index) != 0, rising);
+                let xe = ex.state(t);
+                worst_state = worst_state.max((x[1] - xe[1]).abs());
+            }
+            StopReason::Done => break,
+            StopReason::Step => {}
+            r => panic!("{r:?}"),
+        }
+    }
+    let entries = got.iter().filter(|s| s.2).count();
+    assert!(entries >= 50, "{entries} contact entries");
+    assert_eq!(got.len(), expected.len());
+    let mut worst_t = 0.0f64;
+    for (g, e) in got.iter().zip(&expected) {
+        assert_eq!((g.1, g.2), (e.1, e.2));
+        worst_t = worst_t.max((g.0 - e.0).abs());
+    }
+    let x = ode.state();
+    let xe = ex.state(t_end);
+    let err = (x[0] - xe[0]).abs().max((x[1] - xe[1]).abs());
+    println!(
+        "{} switches ({entries} entries): worst switch-time error {worst_t:e}, worst velocity \
+         error at switches {worst_state:e}, final state error {err:e}, stats {:?}",
+        got.len(),
+        ode.stats()
+    );
+    assert!(worst_t < 1e-9, "switch times off by {worst_t}");
+    assert!(err < 1e-8, "final state off by {err}");
+}
+
+/// Final-state error and evaluations of the dead band integrated with the given settings,
+/// with switching surfaces (`switched`) or blindly across the kink.
+fn dead_band_error(switched: bool, s: Settings, t_end: f64) -> (f64, u64) {
+    let ex = exact();
+    let x0 = [0.0, V0];
+    let (x, evals) = if switched {
+        let mut ode = Dop853::new(DeadBand { k: K, e: E }, 0.0, &x0, t_end, s).unwrap();
+        ode.run_to_end().unwrap();
+        (ode.state().to_vec(), ode.stats().rhs_evals)
+    } else {
+        let mut ode = Dop853::new(DeadBandBlind { k: K, e: E }, 0.0, &x0, t_end, s).unwrap();
+        ode.run_to_end().unwrap();
+        (ode.state().to_vec(), ode.stats().rhs_evals)
+    };
+    let xe = ex.state(t_end);
+    ((x[0] - xe[0]).abs().max((x[1] - xe[1]).abs()), evals)
+}
+
+#[test]
+fn switching_beats_stepping_blindly_across_the_kink() {
+    let t_end = 25.0 * exact().period() + 0.3;
+    // Same tolerance: stepping blindly over the kink (the third derivative jumps) costs ~3x the
+    // evaluations in rejected and shortened steps and still ends ~100x less accurate.
+    for rtol in [1e-8, 1e-10, 1e-12] {
+        let s = Settings::with_tol(rtol, rtol);
+        let (e_sw, n_sw) = dead_band_error(true, s, t_end);
+        let (e_bl, n_bl) = dead_band_error(false, s, t_end);
+        println!(
+            "rtol {rtol:e}: switched error {e_sw:.2e} ({n_sw} evals), \
+             blind error {e_bl:.2e} ({n_bl} evals)"
+        );
+        assert!(e_bl > 20.0 * e_sw, "blind {e_bl} vs switched {e_sw}");
+        assert!(
+            n_bl > 2 * n_sw,
+            "blind {n_bl} vs switched {n_sw} evaluations"
+        );
+    }
+    // Same fixed step: switching keeps the 8th order, stepping blindly drops to the kink's.
+    let s = Settings::fixed(0.05);
+    let (e_sw, _) = dead_band_error(true, s, t_end);
+    let (e_bl, _) = dead_band_error(false, s, t_end);
+    println!("fixed h = 0.05: switched error {e_sw:.2e}, blind error {e_bl:.2e}");
+    assert!(e_sw < 1e-10, "{e_sw}");
+    assert!(e_bl > 1e-4, "{e_bl}");
+}
+
+#[test]
+fn grazing_excursion_within_one_step_is_caught() {
+    // x = cos(t − 0.5) exceeds 0.9 on 0.5 ± acos(0.9) = [0.049, 0.951]: inside one fixed step
+    // of size 1, invisible at both step ends; the interior dense points see it.
+    let level = 0.9;
+    let x0 = [(-0.5f64).cos(), (0.5f64).sin()];
+    let s = Settings {
+        h_init: 1.0,
+        fixed_step: true,
+        ..Settings::default()
+    };
+    let mut ode = Dop853::new(HarmonicWithSurface { level }, 0.0, &x0, 1.0, s).unwrap();
+    let mut got = Vec::new();
+    loop {
+        match ode.step().unwrap() {
+            StopReason::Switch { t, index, rising } => got.push((t, index, rising)),
+            StopReason::Done => break,
+            _ => {}
+        }
+    }
+    let a = level.acos();
+    assert_eq!(got.len(), 2, "{got:?}");
+    assert!(got[0].2 && !got[1].2);
+    // A fixed step of ~1 is only ~1e-6 accurate; the crossings are pinned on the step's own
+    // solution, so they are as good as the step.
+    assert!((got[0].0 - (0.5 - a)).abs() < 1e-6, "{got:?}");
+    assert!((got[1].0 - (0.5 + a)).abs() < 1e-6, "{got:?}");
+    assert_eq!(ode.mode(), 0);
+}
+
+#[test]
+fn switch_times_of_dummy_surface_are_exact() {
+    // g = x − 0.3 on x = cos t: crossings at ±acos(0.3) + 2πk, the field unchanged.
+    use std::f64::consts::PI;
+    let level = 0.3;
+    let s = Settings::with_tol(1e-12, 1e-13);
+    let mut ode = Dop853::new(
+        HarmonicWithSurface { level },
+        0.0,
+        &[1.0, 0.0],
+        20.0 * PI,
+        s,
+    )
+    .unwrap();
+    let a = f64::acos(level);
+    let mut i = 0;
+    let mut worst = 0.0f64;
+    loop {
+        match ode.step().unwrap() {
+            StopReason::Switch { t, rising, .. } => {
+                let k = (i / 2) as f64;
+                let expect = if i % 2 == 0 {
+                    a + 2.0 * PI * k
+                } else {
+                    2.0 * PI * (k + 1.0) - a
+                };
+                assert_eq!(rising, i % 2 == 1);
+                worst = worst.max((t - expect).abs());
+                i += 1;
+            }
+            StopReason::Done => break,
+            _ => {}
+        }
+    }
+    println!("dummy surface: {i} switches, worst time error {worst:e}");
+    assert_eq!(i, 20);
+    assert!(worst < 1e-10);
+}
+
+#[test]
+fn start_on_surface_takes_side_of_flow() {
+    // x = e exactly, moving outward: contact mode from the start.
+    let f = DeadBand { k: K, e: E };
+    let ode = Dop853::new(f, 0.0, &[E, 1.0], 1.0, Settings::default()).unwrap();
+    assert_eq!(ode.mode(), 1);
+    let ode = Dop853::new(f, 0.0, &[E, -1.0], 1.0, Settings::default()).unwrap();
+    assert_eq!(ode.mode(), 0);
+    // Starting on the surface moving outward: the exit comes after π/ω.
+    let mut ode = Dop853::new(f, 0.0, &[E, 1.0], 10.0, Settings::with_tol(1e-12, 1e-12)).unwrap();
+    loop {
+        if let StopReason::Switch { t, index, rising } = ode.step().unwrap() {
+            assert_eq!((index, rising), (0, false));
+            assert!((t - std::f64::consts::PI / 2.0).abs() < 1e-10, "{t}");
+            break;
+        }
+    }
+}
+
+#[test]
+fn shooting_the_dead_band_to_its_section() {
+    // From (0, v0) on the section x = 0 (rising), the return comes after one period, across
+    // four contacts, to the same state.
+    use huntmap_ode::{Direction, Section};
+    let ex = exact();
+    let s = Settings::with_tol(1e-12, 1e-13);
+    let mut ode = Dop853::new(DeadBand { k: K, e: E }, 0.0, &[0.0, V0], f64::INFINITY, s)
+        .unwrap()
+        .with_sections(vec![Section::terminal(0, 0.0, Direction::Rising)])
+        .unwrap();
+    for p in 1..=5 {
+        let mut switches = 0;
+        let t = loop {
+            match ode.step().unwrap() {
+                StopReason::Switch { .. } => switches += 1,
+                StopReason::Event { t, section: 0, .. } => break t,
+                r => assert_eq!(r, StopReason::Step),
+            }
+        };
+        assert_eq!(switches, 4);
+        assert!((t - p as f64 * ex.period()).abs() < 1e-10, "{t}");
+        assert!(ode.state()[0].abs() < 1e-12 && (ode.state()[1] - V0).abs() < 1e-10);
+        assert_eq!(ode.mode(), 0);
+    }
+}
+
+#[test]
+fn changed_parameters_refresh_the_derivative() {
+    use common::VanDerPol;
+    // Fixed steps, so that a stale f would not be healed by rejections: the run must equal a
+    // fresh start at t = 1 with the new parameter, step for step.
+    let s = Settings::fixed(0.1);
+    let mut ode = Dop853::new(VanDerPol { mu: 1.0 }, 0.0, &[2.0, 0.0], 1.0, s).unwrap();
+    ode.run_to_end().unwrap();
+    let mid = ode.state().to_vec();
+    ode.field_mut().mu = 2.0;
+    ode.set_t_end(2.0).unwrap();
+    ode.run_to_end().unwrap();
+    let reference = common::flow(VanDerPol { mu: 2.0 }, 1.0, &mid, 2.0, s);
+    assert!((ode.state()[0] - reference[0]).abs() < 1e-13);
+    assert!((ode.state()[1] - reference[1]).abs() < 1e-13);
+}
+
+#[test]
+fn crossing_exactly_at_a_step_end() {
+    // Fixed steps of 0.5 on x = cos t with g = x − cos(0.5 j): the crossing falls on a step
+    // end, where the sign of g at the end is rounding noise. One switch, not zero or two.
+    use common::HarmonicWithSurface;
+    for j in 1..6 {
+        let tc = 0.5 * j as f64;
+        let s = Settings::fixed(0.5);
+        let field = HarmonicWithSurface { level: tc.cos() };
+        let mut ode = Dop853::new(field, 0.0, &[1.0, 0.0], 3.0, s).unwrap();
+        let mut got = Vec::new();
+        loop {
+            match ode.step().unwrap() {
+                StopReason::Switch { t, rising, .. } => got.push((t, rising)),
+                StopReason::Done => break,
+                _ => {}
+            }
+        }
+        assert_eq!(got.len(), 1, "j = {j}: {got:?}");
+        assert!(
+            (got[0].0 - tc).abs() < 1e-8 && !got[0].1,
+            "j = {j}: {got:?}"
+        );
+        assert!(ode.stats().redos <= 3, "{:?}", ode.stats());
+        assert!((ode.state()[0] - 3.0f64.cos()).abs() < 1e-8);
+    }
+}
+
+#[test]
+fn tangential_grazing_does_not_break_the_run() {
+    // x = cos t touches (or barely passes) g = x − level = 0 at t = 2πk: the surface is met
+    // tangentially. Whatever the stepper decides about such a touch, the run must go on, the
+    // switches must pair up, and the solution must stay accurate.
+    use common::HarmonicWithSurface;
+    use std::f64::consts::PI;
+    for level in [1.0, 1.0 - 1e-12, 1.0 - 1e-8, 1.0 - 1e-4, 1.0 - 1e-2] {
+        let s = Settings::with_tol(1e-10, 1e-12);
+        // Start away from the touch, at t = 1 on x = cos t.
+        let (t0, t_end) = (1.0f64, 20.0 * PI + 2.0);
+        let x0 = [t0.cos(), -t0.sin()];
+        let mut ode = Dop853::new(HarmonicWithSurface { level }, t0, &x0, t_end, s).unwrap();
+        let mut n = 0;
+        loop {
+            match ode.step().unwrap() {
+                StopReason::Switch { .. } => n += 1,
+                StopReason::Done => break,
+                _ => {}
+            }
+        }
+        println!(
+            "level 1 - {:e}: {n} switches, {:?}",
+            1.0 - level,
+            ode.stats()
+        );
+        assert_eq!(ode.mode(), 0, "level {level}");
+        assert_eq!(n % 2, 0);
+        assert!((ode.state()[0] - t_end.cos()).abs() < 1e-8);
+        if level <= 1.0 - 1e-2 {
+            // An excursion of width 0.28, wider than the sample spacing: 10 in-and-out pairs.
+            // (Narrower ones are caught only when a sample point falls inside: h_max bounds
+            // the width that can be missed.)
+            assert_eq!(n, 20, "level {level}");
+        }
+    }
+}
