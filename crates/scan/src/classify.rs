@@ -170,6 +170,23 @@ fn decaying(points: &[SectionPoint]) -> bool {
     a.len() >= 4 && a.windows(2).all(|w| w[1] < w[0]) && a[a.len() - 1] < 0.9 * a[0]
 }
 
+/// True when the leading wheelset's extrema grow over the record (by more than 5 %).
+fn growing(rec: &Recording) -> bool {
+    let e: Vec<f64> = rec
+        .extrema
+        .iter()
+        .filter(|(_, i, _)| *i == 0)
+        .map(|(_, _, y)| y.abs())
+        .collect();
+    if e.len() < 8 {
+        return false;
+    }
+    let k = e.len() / 4;
+    let first = e[..k].iter().sum::<f64>() / k as f64;
+    let last = e[e.len() - k..].iter().sum::<f64>() / k as f64;
+    last > 1.05 * first
+}
+
 /// Classifies a simulation outcome.
 pub fn classify(outcome: &Outcome, c: &ClassifySettings) -> Attractor {
     match outcome {
@@ -211,6 +228,10 @@ fn uniform(kind: Kind, symbol: &str, rec: &Recording) -> Attractor {
 pub fn classify_recording(rec: &Recording, c: &ClassifySettings) -> Attractor {
     let amplitude = rec.max_abs_y.iter().fold(0.0_f64, |m, v| m.max(*v));
     if amplitude < c.stationary_amplitude || (rec.sigma_t.len() < 2 && rec.impacts.is_empty()) {
+        // A tiny motion that keeps growing is an unstable equilibrium being left, not SHM.
+        if growing(rec) {
+            return uniform(Kind::Unresolved, "unresolved", rec);
+        }
         return uniform(Kind::Stationary, "SHM", rec);
     }
     let Some(n) = detect_period(&rec.sigma_t, c.n_max, c.period_tol) else {

@@ -192,3 +192,32 @@ fn bad_settings_are_named() {
     .to_string();
     assert!(e.contains("rtol"), "{e}");
 }
+
+/// Just above v_L, a tiny perturbation of the centred state grows: that is not SHM.
+#[test]
+fn a_growing_tiny_motion_is_not_stationary() {
+    let mut x = [0.0; DIM];
+    x[y_w(0)] = 1e-9;
+    let (a, _) = attractor_at(
+        &bogie(109.0),
+        &x,
+        &SimSettings {
+            transient: 0.0,
+            ..quick()
+        },
+        &ClassifySettings::default(),
+    )
+    .unwrap();
+    assert_ne!(a.kind, Kind::Stationary, "{a:?}");
+    let (a, _) = attractor_at(
+        &bogie(100.0),
+        &x,
+        &SimSettings {
+            transient: 0.0,
+            ..quick()
+        },
+        &ClassifySettings::default(),
+    )
+    .unwrap();
+    assert_eq!(a.kind, Kind::Stationary, "{a:?}");
+}
