@@ -1,0 +1,14 @@
+//! Pseudo-arclength continuation of solutions of F(u, p) = 0 in any parameter: the stepper
+//! (`palc`), the problems it follows (`problem`; equilibria of a vector field in `equilibrium`),
+//! branch storage (`branch`).
+
+pub mod error;
+pub mod linalg;
+pub mod palc;
+pub mod problem;
+pub mod settings;
+
+pub use error::ContError;
+pub use palc::{EndReason, Palc, Point, Step};
+pub use problem::Problem;
+pub use settings::ContSettings;

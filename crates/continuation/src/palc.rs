@@ -1,0 +1,376 @@
+//! Pseudo-arclength continuation (Keller): follow F(u, p) = 0 through folds by taking the
+//! arclength s as the parameter. Predictor: the unit tangent tau of the branch, the null vector of
+//! [F_u F_p] oriented like the previous one; corrector: Newton on the bordered system
+//! [F(w) = 0; tau·(w - w_0) - ds = 0]; step control by the number of Newton iterations. The
+//! continuation is a stepper: `step()` returns the next point or why the branch ended.
+//!
+//! Unknowns and parameter are continued in scaled form w = (u / u_scale, p / p_scale), so that
+//! the arclength weighs them comparably.
+
+use crate::error::ContError;
+use crate::linalg::{dot, norm, solve};
+use crate::problem::Problem;
+use crate::settings::ContSettings;
+use serde::{Deserialize, Serialize};
+
+/// A converged point of a branch.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    pub p: f64,
+    pub u: Vec<f64>,
+    /// Unit tangent in scaled coordinates (n + 1 components, the last is the parameter's).
+    pub tangent: Vec<f64>,
+    /// The step that reached it.
+    pub ds: f64,
+    /// Newton iterations of its corrector.
+    pub iterations: usize,
+}
+
+/// Why a branch ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EndReason {
+    /// p left [p_min, p_max].
+    ParameterBound,
+    /// max_steps points.
+    MaxSteps,
+}
+
+/// What `step()` did.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Step {
+    Point(Point),
+    Done(EndReason),
+}
+
+/// The continuation stepper.
+pub struct Palc<P: Problem> {
+    pub problem: P,
+    settings: ContSettings,
+    u_scale: Vec<f64>,
+    current: Point,
+    ds: f64,
+    steps: usize,
+    done: Option<EndReason>,
+}
+
+impl<P: Problem> Palc<P> {
+    /// Corrects (u0, p0) at fixed p0 and starts the branch there; `u_scale` (length n, or empty
+    /// for ones) scales the unknowns in the arclength.
+    pub fn new(
+        mut problem: P,
+        u0: &[f64],
+        p0: f64,
+        u_scale: &[f64],
+        settings: ContSettings,
+    ) -> Result<Self, ContError> {
+        settings.validate()?;
+        let n = problem.dim();
+        let u_scale = if u_scale.is_empty() {
+            vec![1.0; n]
+        } else {
+            u_scale.to_vec()
+        };
+        if u0.len() != n
+            || u_scale.len() != n
+            || u_scale.iter().any(|s| !(s.is_finite() && *s > 0.0))
+        {
+            return Err(ContError::InvalidSetting {
+                field: "u0/u_scale",
+                value: u0.len() as f64,
+                reason: "must have the problem's dimension and positive scales",
+            });
+        }
+        let (u, iterations) = newton_fixed_p(&mut problem, u0, p0, &settings)?;
+        let mut seed = vec![0.0; n + 1];
+        seed[n] = settings.direction;
+        let tangent = tangent(&mut problem, &u, p0, &u_scale, settings.p_scale, &seed)?;
+        let ds = settings.ds0;
+        Ok(Palc {
+            problem,
+            settings,
+            u_scale,
+            current: Point {
+                p: p0,
+                u,
+                tangent,
+                ds: 0.0,
+                iterations,
+            },
+            ds,
+            steps: 0,
+            done: None,
+        })
+    }
+
+    /// The last converged point.
+    pub fn current(&self) -> &Point {
+        &self.current
+    }
+
+    pub fn settings(&self) -> &ContSettings {
+        &self.settings
+    }
+
+    /// Next point of the branch.
+    pub fn step(&mut self) -> Result<Step, ContError> {
+        if let Some(r) = self.done {
+            return Ok(Step::Done(r));
+        }
+        if self.steps >= self.settings.max_steps {
+            self.done = Some(EndReason::MaxSteps);
+            return Ok(Step::Done(EndReason::MaxSteps));
+        }
+        loop {
+            match self.correct_from(&self.current.clone(), self.ds) {
+                Ok(pt) => {
+                    self.steps += 1;
+                    // Grow the step when Newton was quick, shrink when it was slow.
+                    let f = if pt.iterations <= 2 {
+                        1.5
+                    } else if pt.iterations <= 4 {
+                        1.0
+                    } else {
+                        0.6
+                    };
+                    self.ds = (self.ds * f).clamp(self.settings.ds_min, self.settings.ds_max);
+                    if pt.p < self.settings.p_min || pt.p > self.settings.p_max {
+                        self.done = Some(EndReason::ParameterBound);
+                        return Ok(Step::Done(EndReason::ParameterBound));
+                    }
+                    self.current = pt.clone();
+                    return Ok(Step::Point(pt));
+                }
+                Err(e) => {
+                    self.ds *= 0.5;
+                    if self.ds < self.settings.ds_min {
+                        return Err(match e {
+                            ContError::NewtonDiverged { .. } | ContError::Singular { .. } => {
+                                ContError::StepTooSmall {
+                                    p: self.current.p,
+                                    ds_min: self.settings.ds_min,
+                                }
+                            }
+                            other => other,
+                        });
+                    }
+                }
+            }
+        }
+    }
+
+    /// Predicts from `from` along its tangent by `ds` and corrects on the hyperplane
+    /// tau·(w - w_pred) = 0. Used by `step()` and by special-point location.
+    pub fn correct_from(&mut self, from: &Point, ds: f64) -> Result<Point, ContError> {
+        let n = self.problem.dim();
+        let sp = self.settings.p_scale;
+        let tau = &from.tangent;
+        let mut w: Vec<f64> = (0..n)
+            .map(|i| from.u[i] / self.u_scale[i])
+            .chain(std::iter::once(from.p / sp))
+            .collect();
+        for (wi, ti) in w.iter_mut().zip(tau) {
+            *wi += ds * ti;
+        }
+        let w_pred = w.clone();
+        let (mut f, mut ju, mut jp) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
+        let mut a = vec![0.0; (n + 1) * (n + 1)];
+        for it in 1..=self.settings.max_newton {
+            let u: Vec<f64> = (0..n).map(|i| w[i] * self.u_scale[i]).collect();
+            let p = w[n] * sp;
+            self.problem.jacobian(&u, p, &mut f, &mut ju, &mut jp)?;
+            // Bordered system in scaled unknowns.
+            for r in 0..n {
+                for c in 0..n {
+                    a[r * (n + 1) + c] = ju[r * n + c] * self.u_scale[c];
+                }
+                a[r * (n + 1) + n] = jp[r] * sp;
+            }
+            a[n * (n + 1)..].copy_from_slice(tau);
+            let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
+            rhs.push(-(0..=n).map(|i| tau[i] * (w[i] - w_pred[i])).sum::<f64>());
+            let delta = solve(&a, &rhs).ok_or(ContError::Singular { p })?;
+            for (wi, d) in w.iter_mut().zip(&delta) {
+                *wi += d;
+            }
+            let fnorm = f.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let dnorm = delta.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            if !w.iter().all(|v| v.is_finite()) {
+                break;
+            }
+            if dnorm <= self.settings.newton_tol * (1.0 + norm(&w))
+                && fnorm <= self.settings.newton_tol.sqrt()
+            {
+                let u: Vec<f64> = (0..n).map(|i| w[i] * self.u_scale[i]).collect();
+                let p = w[n] * sp;
+                let tangent = tangent(&mut self.problem, &u, p, &self.u_scale, sp, tau)?;
+                return Ok(Point {
+                    p,
+                    u,
+                    tangent,
+                    ds,
+                    iterations: it,
+                });
+            }
+        }
+        let u: Vec<f64> = (0..n).map(|i| w[i] * self.u_scale[i]).collect();
+        let p = w[n] * sp;
+        let residual = if self.problem.residual(&u, p, &mut f).is_ok() {
+            f.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+        } else {
+            f64::NAN
+        };
+        Err(ContError::NewtonDiverged {
+            p,
+            iterations: self.settings.max_newton,
+            residual,
+        })
+    }
+}
+
+/// Newton on F(u, p0) = 0 at fixed p0.
+fn newton_fixed_p<P: Problem>(
+    problem: &mut P,
+    u0: &[f64],
+    p0: f64,
+    s: &ContSettings,
+) -> Result<(Vec<f64>, usize), ContError> {
+    let n = problem.dim();
+    let mut u = u0.to_vec();
+    let (mut f, mut ju, mut jp) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
+    for it in 1..=s.max_newton * 2 {
+        problem.jacobian(&u, p0, &mut f, &mut ju, &mut jp)?;
+        let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
+        let delta = solve(&ju, &rhs).ok_or(ContError::Singular { p: p0 })?;
+        for (ui, d) in u.iter_mut().zip(&delta) {
+            *ui += d;
+        }
+        if norm(&delta) <= s.newton_tol * (1.0 + norm(&u)) {
+            return Ok((u, it));
+        }
+    }
+    problem.residual(&u, p0, &mut f)?;
+    Err(ContError::NewtonDiverged {
+        p: p0,
+        iterations: s.max_newton * 2,
+        residual: norm(&f),
+    })
+}
+
+/// The unit null vector of the scaled [F_u F_p], oriented along `previous`.
+fn tangent<P: Problem>(
+    problem: &mut P,
+    u: &[f64],
+    p: f64,
+    u_scale: &[f64],
+    p_scale: f64,
+    previous: &[f64],
+) -> Result<Vec<f64>, ContError> {
+    let n = problem.dim();
+    let (mut f, mut ju, mut jp) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
+    problem.jacobian(u, p, &mut f, &mut ju, &mut jp)?;
+    let mut a = vec![0.0; (n + 1) * (n + 1)];
+    for r in 0..n {
+        for c in 0..n {
+            a[r * (n + 1) + c] = ju[r * n + c] * u_scale[c];
+        }
+        a[r * (n + 1) + n] = jp[r] * p_scale;
+    }
+    a[n * (n + 1)..].copy_from_slice(previous);
+    let mut rhs = vec![0.0; n + 1];
+    rhs[n] = 1.0;
+    let mut t = solve(&a, &rhs).ok_or(ContError::Singular { p })?;
+    let len = norm(&t);
+    t.iter_mut().for_each(|v| *v /= len);
+    if dot(&t, previous) < 0.0 {
+        t.iter_mut().for_each(|v| *v = -*v);
+    }
+    Ok(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// F(u, p) = u^2 + p^2 - 1: the unit circle, with folds at p = ±1.
+    struct Circle;
+    impl Problem for Circle {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn residual(&mut self, u: &[f64], p: f64, f: &mut [f64]) -> Result<(), ContError> {
+            f[0] = u[0] * u[0] + p * p - 1.0;
+            Ok(())
+        }
+        fn jacobian(
+            &mut self,
+            u: &[f64],
+            p: f64,
+            f: &mut [f64],
+            ju: &mut [f64],
+            jp: &mut [f64],
+        ) -> Result<(), ContError> {
+            self.residual(u, p, f)?;
+            ju[0] = 2.0 * u[0];
+            jp[0] = 2.0 * p;
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn goes_round_the_folds_of_a_circle() {
+        let s = ContSettings {
+            ds0: 0.05,
+            ds_max: 0.1,
+            max_steps: 200,
+            ..ContSettings::default()
+        };
+        let mut c = Palc::new(Circle, &[0.9], 0.0, &[], s).unwrap();
+        let mut pts = vec![];
+        while let Step::Point(pt) = c.step().unwrap() {
+            assert!((pt.u[0].powi(2) + pt.p.powi(2) - 1.0).abs() < 1e-9);
+            pts.push(pt);
+        }
+        // It passes p = 1 (the fold) and comes back: p rises to 1 then falls.
+        let pmax = pts.iter().map(|p| p.p).fold(f64::MIN, f64::max);
+        assert!((pmax - 1.0).abs() < 0.01, "{pmax}");
+        assert!(pts.iter().any(|p| p.u[0] < -0.5), "turned the fold");
+        // The tangent's parameter component changes sign exactly once per fold passed.
+        let flips = pts
+            .windows(2)
+            .filter(|w| w[0].tangent[1] * w[1].tangent[1] < 0.0)
+            .count();
+        assert!(flips >= 1);
+    }
+
+    #[test]
+    fn bad_settings_are_named() {
+        let e = Palc::new(
+            Circle,
+            &[0.9],
+            0.0,
+            &[],
+            ContSettings {
+                ds0: -1.0,
+                ..ContSettings::default()
+            },
+        )
+        .err()
+        .unwrap();
+        assert!(e.to_string().contains("ds0"));
+        let e = Palc::new(
+            Circle,
+            &[0.9],
+            0.0,
+            &[],
+            ContSettings {
+                p_min: 2.0,
+                p_max: 1.0,
+                ..ContSettings::default()
+            },
+        )
+        .err()
+        .unwrap();
+        assert!(e.to_string().contains("p_max"));
+    }
+}
