@@ -2,12 +2,14 @@
 //! (`palc`), the problems it follows (`problem`; equilibria of a vector field in `equilibrium`),
 //! branch storage (`branch`).
 
+pub mod equilibrium;
 pub mod error;
 pub mod linalg;
 pub mod palc;
 pub mod problem;
 pub mod settings;
 
+pub use equilibrium::Equilibrium;
 pub use error::ContError;
 pub use palc::{EndReason, Palc, Point, Step};
 pub use problem::Problem;

@@ -1,0 +1,67 @@
+//! Location of a special point between two consecutive branch points: the test function
+//! changes sign between them; the arclength step from the first point is bisected (Illinois
+//! regula falsi on the test value), each trial point corrected onto the branch, until the
+//! bracket is narrower than `tol` in the parameter.
+
+use huntmap_continuation::{ContError, Palc, Point, Problem};
+
+/// A test function evaluated at a converged point.
+pub type TestFn<'a, P> = dyn FnMut(&mut P, &Point) -> Result<f64, ContError> + 'a;
+
+/// Locates the zero of `test` between `from` (value `t_from`) and the point reached from it by
+/// a step of `ds` (value `t_to`, of the other sign). Returns the point and the bracket width in p.
+pub fn locate<P: Problem>(
+    palc: &mut Palc<P>,
+    from: &Point,
+    ds: f64,
+    t_from: f64,
+    t_to: f64,
+    test: &mut TestFn<'_, P>,
+    tol: f64,
+) -> Result<(Point, f64), ContError> {
+    let (mut a, mut b) = (0.0_f64, ds);
+    let (mut fa, mut fb) = (t_from, t_to);
+    let mut pa = from.p;
+    let mut best = palc.correct_from(from, ds)?;
+    let mut pb = best.p;
+    let mut side = 0i8;
+    for _ in 0..60 {
+        if (pb - pa).abs() <= tol {
+            break;
+        }
+        // Illinois: a secant step on the test value, halving a stale end's weight.
+        let mut s = if fa.is_finite() && fb.is_finite() && fa != fb {
+            b - fb * (b - a) / (fb - fa)
+        } else {
+            0.5 * (a + b)
+        };
+        if !(s > a.min(b) && s < a.max(b)) {
+            s = 0.5 * (a + b);
+        }
+        let pt = palc.correct_from(from, s)?;
+        let fs = test(&mut palc.problem, &pt)?;
+        if fs == 0.0 {
+            return Ok((pt, 0.0));
+        }
+        if fs.signum() == fb.signum() {
+            b = s;
+            fb = fs;
+            pb = pt.p;
+            best = pt;
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        } else {
+            a = s;
+            fa = fs;
+            pa = pt.p;
+            best = pt;
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    Ok((best, (pb - pa).abs()))
+}

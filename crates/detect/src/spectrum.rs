@@ -1,0 +1,103 @@
+//! Eigenvalues and the test functions built on them.
+//!
+//! Trap: Floquet multipliers must be compared sorted by modulus, and the trivial multiplier
+//! (exactly 1 for an autonomous flow) must be left out before testing for folds; the return map
+//! on a Poincaré section has no trivial multiplier, which is why the periodic problems here
+//! test the eigenvalues of DP.
+
+use faer::Mat;
+
+/// Eigenvalues of a real n×n row-major matrix as (re, im), sorted by modulus, largest first.
+pub fn eigenvalues(a: &[f64], n: usize) -> Option<Vec<(f64, f64)>> {
+    let m = Mat::<f64>::from_fn(n, n, |r, c| a[r * n + c]);
+    let ev = m.eigenvalues().ok()?;
+    let mut v: Vec<(f64, f64)> = ev.iter().map(|z| (z.re, z.im)).collect();
+    v.sort_by(|a, b| (b.0.hypot(b.1)).total_cmp(&a.0.hypot(a.1)));
+    Some(v)
+}
+
+/// Imaginary parts below this (relative to the modulus) count as real.
+const REAL_TOL: f64 = 1e-7;
+
+fn is_real(z: (f64, f64)) -> bool {
+    z.1.abs() <= REAL_TOL * (1.0 + z.0.hypot(z.1))
+}
+
+/// Test functions of a map's multipliers; each changes sign at its bifurcation.
+/// Fold: prod over real multipliers of (mu - 1); period doubling: prod over real of (mu + 1);
+/// Neimark-Sacker: prod over complex pairs of (|mu|^2 - 1) (each pair counted once).
+pub fn map_tests(mults: &[(f64, f64)]) -> [f64; 3] {
+    let (mut fold, mut pd, mut ns) = (1.0_f64, 1.0_f64, 1.0_f64);
+    for &z in mults {
+        if is_real(z) {
+            fold *= (z.0 - 1.0).signum();
+            pd *= (z.0 + 1.0).signum();
+        } else if z.1 > 0.0 {
+            ns *= (z.0 * z.0 + z.1 * z.1 - 1.0).signum();
+        }
+    }
+    // Magnitudes for the location: the distance of the nearest multiplier to the point.
+    let nearest = |f: &dyn Fn((f64, f64)) -> Option<f64>| {
+        mults
+            .iter()
+            .filter_map(|z| f(*z))
+            .fold(f64::INFINITY, |m, d| m.min(d.abs()))
+    };
+    let d_fold = nearest(&|z| is_real(z).then_some(z.0 - 1.0));
+    let d_pd = nearest(&|z| is_real(z).then_some(z.0 + 1.0));
+    let d_ns = nearest(&|z| (!is_real(z)).then_some(z.0.hypot(z.1) - 1.0));
+    [
+        fold * d_fold.min(1e3),
+        pd * d_pd.min(1e3),
+        ns * d_ns.min(1e3),
+    ]
+}
+
+/// Hopf test of an equilibrium: the largest real part among complex eigenvalues (a pair
+/// through the imaginary axis changes its sign).
+pub fn hopf_test(eigs: &[(f64, f64)]) -> f64 {
+    eigs.iter()
+        .filter(|z| !is_real(**z))
+        .map(|z| z.0)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Number of multipliers outside the unit circle.
+pub fn unstable_count(mults: &[(f64, f64)]) -> usize {
+    mults.iter().filter(|z| z.0.hypot(z.1) > 1.0).count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn test_functions_change_sign_at_their_crossings() {
+        let base = [(0.5, 0.0), (0.2, 0.3), (0.2, -0.3)];
+        let t0 = map_tests(&base);
+        assert!(t0.iter().all(|v| *v != 0.0));
+        let through = |z: [(f64, f64); 3]| map_tests(&z);
+        let t_fold = through([(1.2, 0.0), (0.2, 0.3), (0.2, -0.3)]);
+        assert!(t_fold[0].signum() != t0[0].signum() && t_fold[1].signum() == t0[1].signum());
+        let t_pd = through([(-1.2, 0.0), (0.2, 0.3), (0.2, -0.3)]);
+        assert!(t_pd[1].signum() != t0[1].signum() && t_pd[0].signum() == t0[0].signum());
+        let t_ns = through([(0.5, 0.0), (0.8, 0.9), (0.8, -0.9)]);
+        assert!(t_ns[2].signum() != t0[2].signum());
+        assert_eq!(unstable_count(&[(0.8, 0.9), (0.8, -0.9), (0.1, 0.0)]), 2);
+    }
+
+    #[test]
+    fn eigenvalues_sorted_by_modulus() {
+        let ev = eigenvalues(
+            &[
+                0.0, -4.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0, 3.0,
+            ],
+            4,
+        )
+        .unwrap();
+        let m: Vec<f64> = ev.iter().map(|z| z.0.hypot(z.1)).collect();
+        assert!(
+            (m[0] - 3.0).abs() < 1e-12 && (m[1] - 2.0).abs() < 1e-12 && (m[3] - 0.5).abs() < 1e-12
+        );
+    }
+}
