@@ -6,11 +6,13 @@ pub mod equilibrium;
 pub mod error;
 pub mod linalg;
 pub mod palc;
+pub mod periodic;
 pub mod problem;
 pub mod settings;
 
 pub use equilibrium::Equilibrium;
 pub use error::ContError;
 pub use palc::{EndReason, Palc, Point, Step};
+pub use periodic::PeriodicProblem;
 pub use problem::Problem;
 pub use settings::ContSettings;

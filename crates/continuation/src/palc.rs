@@ -187,20 +187,26 @@ impl<P: Problem> Palc<P> {
                 a[r * (n + 1) + n] = jp[r] * sp;
             }
             a[n * (n + 1)..].copy_from_slice(tau);
-            let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
-            rhs.push(-(0..=n).map(|i| tau[i] * (w[i] - w_pred[i])).sum::<f64>());
-            let delta = solve(&a, &rhs).ok_or(ContError::Singular { p })?;
-            for (wi, d) in w.iter_mut().zip(&delta) {
-                *wi += d;
-            }
+            let tol = self.settings.newton_tol;
             let fnorm = f.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            let dnorm = delta.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-            if !w.iter().all(|v| v.is_finite()) {
-                break;
+            let constraint: f64 = (0..=n).map(|i| tau[i] * (w[i] - w_pred[i])).sum();
+            // F at round-off level on the hyperplane: converged as it stands (near a branch
+            // point the bordered matrix is nearly singular and a further step is only noise).
+            let at_roundoff = fnorm <= 1e-2 * tol && constraint.abs() <= tol;
+            let mut dnorm = 0.0;
+            if !at_roundoff {
+                let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
+                rhs.push(-constraint);
+                let delta = solve(&a, &rhs).ok_or(ContError::Singular { p })?;
+                for (wi, d) in w.iter_mut().zip(&delta) {
+                    *wi += d;
+                }
+                dnorm = delta.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+                if !w.iter().all(|v| v.is_finite()) {
+                    break;
+                }
             }
-            if dnorm <= self.settings.newton_tol * (1.0 + norm(&w))
-                && fnorm <= self.settings.newton_tol.sqrt()
-            {
+            if at_roundoff || (dnorm <= tol * (1.0 + norm(&w)) && fnorm <= tol.sqrt()) {
                 let u: Vec<f64> = (0..n).map(|i| w[i] * self.u_scale[i]).collect();
                 let p = w[n] * sp;
                 let tangent = tangent(&mut self.problem, &u, p, &self.u_scale, sp, tau)?;

@@ -3,6 +3,7 @@
 
 pub mod equilibria;
 pub mod locate;
+pub mod orbits;
 pub mod special;
 pub mod spectrum;
 

@@ -23,34 +23,34 @@ fn is_real(z: (f64, f64)) -> bool {
     z.1.abs() <= REAL_TOL * (1.0 + z.0.hypot(z.1))
 }
 
-/// Test functions of a map's multipliers; each changes sign at its bifurcation.
-/// Fold: prod over real multipliers of (mu - 1); period doubling: prod over real of (mu + 1);
-/// Neimark-Sacker: prod over complex pairs of (|mu|^2 - 1) (each pair counted once).
+/// Test functions of a map's multipliers; each changes sign at its bifurcation and is
+/// continuous in the multipliers (so two real multipliers colliding into a complex pair do not
+/// change any sign):
+/// fold psi_F = prod (mu_i - 1), period doubling psi_PD = prod (mu_i + 1),
+/// Neimark-Sacker psi_NS = prod_{i<j} (mu_i mu_j - 1) (zero also at a neutral saddle, two real
+/// multipliers with product 1: the caller checks that the crossing pair is complex).
 pub fn map_tests(mults: &[(f64, f64)]) -> [f64; 3] {
-    let (mut fold, mut pd, mut ns) = (1.0_f64, 1.0_f64, 1.0_f64);
-    for &z in mults {
-        if is_real(z) {
-            fold *= (z.0 - 1.0).signum();
-            pd *= (z.0 + 1.0).signum();
-        } else if z.1 > 0.0 {
-            ns *= (z.0 * z.0 + z.1 * z.1 - 1.0).signum();
+    let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+    let (mut fold, mut pd, mut ns) = ((1.0, 0.0), (1.0, 0.0), (1.0, 0.0));
+    for (i, &z) in mults.iter().enumerate() {
+        fold = mul(fold, (z.0 - 1.0, z.1));
+        pd = mul(pd, (z.0 + 1.0, z.1));
+        for &w in &mults[i + 1..] {
+            let zw = mul(z, w);
+            ns = mul(ns, (zw.0 - 1.0, zw.1));
         }
     }
-    // Magnitudes for the location: the distance of the nearest multiplier to the point.
-    let nearest = |f: &dyn Fn((f64, f64)) -> Option<f64>| {
-        mults
-            .iter()
-            .filter_map(|z| f(*z))
-            .fold(f64::INFINITY, |m, d| m.min(d.abs()))
-    };
-    let d_fold = nearest(&|z| is_real(z).then_some(z.0 - 1.0));
-    let d_pd = nearest(&|z| is_real(z).then_some(z.0 + 1.0));
-    let d_ns = nearest(&|z| (!is_real(z)).then_some(z.0.hypot(z.1) - 1.0));
-    [
-        fold * d_fold.min(1e3),
-        pd * d_pd.min(1e3),
-        ns * d_ns.min(1e3),
-    ]
+    // The products are real (the multipliers come in conjugate pairs); keep the real part.
+    [fold.0, pd.0, ns.0]
+}
+
+/// The multiplier nearest the unit circle among the complex ones: (modulus - 1, imaginary part).
+pub fn nearest_complex_to_circle(mults: &[(f64, f64)]) -> Option<(f64, f64)> {
+    mults
+        .iter()
+        .filter(|z| !is_real(**z))
+        .map(|z| (z.0.hypot(z.1) - 1.0, z.1))
+        .min_by(|a, b| a.0.abs().total_cmp(&b.0.abs()))
 }
 
 /// Hopf test of an equilibrium: the largest real part among complex eigenvalues (a pair
