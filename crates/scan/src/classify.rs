@@ -12,7 +12,7 @@
 use crate::error::ScanError;
 use crate::simulate::{Outcome, Recording, SectionPoint, Side};
 use huntmap_model::state::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Tolerances of the classification.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -72,7 +72,7 @@ impl ClassifySettings {
 }
 
 /// The kind of attractor.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Kind {
     /// Stationary hunting motion: decays to the centre line.
@@ -86,7 +86,7 @@ pub enum Kind {
 }
 
 /// One wheelset's class.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WheelsetClass {
     /// "1-2-2", "SHM", "1-0-0", "quasi-periodic", "chaotic", "unresolved", "diverged".
     pub symbol: String,
@@ -105,7 +105,7 @@ pub struct WheelsetClass {
 }
 
 /// The classified attractor.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Attractor {
     pub kind: Kind,
     /// Period in sigma_t points, for periodic attractors.

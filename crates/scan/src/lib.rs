@@ -1,15 +1,29 @@
 //! Simulation and classification of the bogie's attractors, one-parameter ramps (brute-force
-//! bifurcation diagrams) and, later, parameter-plane scans.
+//! bifurcation diagrams) and parameter-plane scans.
 //!
 //! - `simulate`: event-exact integration with the Poincaré sections of Eqs.(14)-(15);
 //! - `classify`: the paper's n-p-q symbol per wheelset, SHM, S/AS, quasi-periodic vs chaotic;
-//! - `diagram`: the paper's ramp, the attractor at one parameter value starting the next.
+//! - `diagram`: the paper's ramp, the attractor at one parameter value starting the next;
+//! - `scanfile`: scan files (TOML): two axes, the sweep, tolerances, the initial state;
+//! - `grid`: a plane as warm-started lines swept in parallel;
+//! - `refine`: bisection of class changes along the ramped axis;
+//! - `store`: the map and checkpoint file (bincode with a checksum).
 
 pub mod classify;
 pub mod diagram;
 pub mod error;
+pub mod grid;
+pub mod refine;
+pub mod scanfile;
 pub mod simulate;
+pub mod store;
 
 pub use classify::{classify, Attractor, ClassifySettings, Kind, WheelsetClass};
 pub use error::ScanError;
-pub use simulate::{simulate, Impact, Outcome, Recording, SectionPoint, Side, SimSettings};
+pub use grid::{region_label, run_line, run_scan, Cell, Control, LineResult};
+pub use refine::Boundary;
+pub use scanfile::{ScanSpec, SpecError};
+pub use simulate::{
+    simulate, EarlyStop, Impact, Outcome, Recording, SectionPoint, Side, SimSettings,
+};
+pub use store::StoredMap;

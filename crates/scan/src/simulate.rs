@@ -38,6 +38,19 @@ pub struct SimSettings {
     pub derail: f64,
     /// Sampling interval of the recorded trajectory (0: none) [s].
     pub sample_dt: f64,
+    /// Stop early on a periodic attractor (off by default; ignored with `lyapunov`).
+    pub early_stop: Option<EarlyStop>,
+}
+
+/// Early recognition of a periodic attractor: the transient ends as soon as the sigma_t points
+/// repeat (to `tol`, scaled as in the classification, with period n <= `n_max`), and the record
+/// ends once it holds enough repeating points for the classification (n + max(n, 3) + 1).
+/// `tol` should be well below the classification's `period_tol`, so that a cell stopped early
+/// is classified as the full record would be.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct EarlyStop {
+    pub tol: f64,
+    pub n_max: usize,
 }
 
 impl Default for SimSettings {
@@ -51,6 +64,7 @@ impl Default for SimSettings {
             lyapunov_renorm: 0.5,
             derail: 0.1,
             sample_dt: 0.0,
+            early_stop: None,
         }
     }
 }
@@ -87,6 +101,18 @@ impl SimSettings {
         pos("lyapunov_renorm", self.lyapunov_renorm)?;
         pos("derail", self.derail)?;
         nonneg("sample_dt", self.sample_dt)?;
+        if let Some(e) = &self.early_stop {
+            if !(e.tol.is_finite() && e.tol > 0.0 && e.tol < 1.0) {
+                return Err(bad("early_stop.tol", e.tol, "must lie in (0, 1)"));
+            }
+            if e.n_max == 0 || e.n_max > 1000 {
+                return Err(bad(
+                    "early_stop.n_max",
+                    e.n_max as f64,
+                    "must be between 1 and 1000",
+                ));
+            }
+        }
         if self.rtol >= 1e-2 {
             return Err(bad("rtol", self.rtol, "must be below 1e-2"));
         }
@@ -215,12 +241,29 @@ pub fn simulate(bogie: &Bogie, x0: &[f64; DIM], s: &SimSettings) -> Result<Outco
     };
     // Transient: the plain field.
     let mut x = *x0;
+    let early = if s.lyapunov { None } else { s.early_stop };
+    let mut t_start = s.transient;
     if s.transient > 0.0 {
         let mut st = Dop853::new(bogie.clone(), 0.0, x0, s.transient, s.ode())?;
+        if early.is_some() {
+            st.set_sections(vec![Section::new(Y_T, 0.0, Direction::Rising)])?;
+        }
+        let mut crossings: Vec<SectionPoint> = Vec::new();
+        let mut settled: Option<SectionPoint> = None;
         loop {
             match st.step() {
                 Ok(StopReason::Done) => break,
-                Ok(_) => {
+                Ok(r) => {
+                    if let (Some(e), StopReason::Event { t, .. }) = (early, r) {
+                        crossings.push(SectionPoint {
+                            t,
+                            x: to_array(st.event_state()),
+                        });
+                        if repeating(&crossings, &e).is_some() {
+                            settled = crossings.last().copied();
+                            break;
+                        }
+                    }
                     if let Some(i) = derailed(st.state(), s.derail) {
                         rec.final_state = to_array(st.state());
                         return Ok(Outcome::Diverged {
@@ -246,6 +289,13 @@ pub fn simulate(bogie: &Bogie, x0: &[f64; DIM], s: &SimSettings) -> Result<Outco
             }
         }
         x = to_array(st.state());
+        if let Some(p) = settled {
+            // Periodic already: the record starts at the last sigma_t crossing.
+            x = p.x;
+            t_start = p.t;
+            rec.t0 = p.t;
+            rec.t1 = p.t + s.record;
+        }
         let stats = st.stats();
         rec.steps = stats.accepted;
         rec.rhs_evals = stats.rhs_evals;
@@ -260,19 +310,13 @@ pub fn simulate(bogie: &Bogie, x0: &[f64; DIM], s: &SimSettings) -> Result<Outco
         let norm = v0.iter().map(|v| v * v).sum::<f64>().sqrt();
         v0.iter_mut().for_each(|v| *v /= norm);
         let z0 = tangent.state_with(&x, &v0)?;
-        let st = Dop853::new(tangent, s.transient, &z0, s.transient + s.record, s.ode())?
+        let st = Dop853::new(tangent, t_start, &z0, t_start + s.record, s.ode())?
             .with_sections(sections())?;
-        record(st, s, &mut rec)
+        record(st, s, None, &mut rec)
     } else {
-        let st = Dop853::new(
-            bogie.clone(),
-            s.transient,
-            &x,
-            s.transient + s.record,
-            s.ode(),
-        )?
-        .with_sections(sections())?;
-        record(st, s, &mut rec)
+        let st = Dop853::new(bogie.clone(), t_start, &x, t_start + s.record, s.ode())?
+            .with_sections(sections())?;
+        record(st, s, early, &mut rec)
     };
     match result {
         Ok(None) => Ok(Outcome::Finished(rec)),
@@ -285,6 +329,14 @@ pub fn simulate(bogie: &Bogie, x0: &[f64; DIM], s: &SimSettings) -> Result<Outco
     }
 }
 
+/// The period n when the last sigma_t points repeat to the early-stop tolerance, judged on the
+/// last few periods only (the scales then come from the settled part of the orbit).
+fn repeating(points: &[SectionPoint], e: &EarlyStop) -> Option<usize> {
+    let window = 2 * e.n_max + 4;
+    let recent = &points[points.len().saturating_sub(window)..];
+    crate::classify::detect_period(recent, e.n_max, e.tol)
+}
+
 fn derailed(x: &[f64], limit: f64) -> Option<usize> {
     (0..3).find(|&i| x[y_w(i)].abs() > limit || !x[y_w(i)].is_finite())
 }
@@ -294,6 +346,7 @@ fn derailed(x: &[f64], limit: f64) -> Option<usize> {
 fn record<F: VectorField>(
     mut st: Dop853<F>,
     s: &SimSettings,
+    early: Option<EarlyStop>,
     rec: &mut Recording,
 ) -> Result<Option<(f64, String)>, ScanError> {
     let with_tangent = st.field().dim() == 2 * DIM;
@@ -353,6 +406,19 @@ fn record<F: VectorField>(
                     }
                     if rising {
                         rec.sigma_t.push(p);
+                        if let Some(e) = early {
+                            let k = rec.sigma_t.len();
+                            if let Some(n) = repeating(&rec.sigma_t, &e) {
+                                if k > n + n.max(3) {
+                                    rec.t1 = t;
+                                    rec.final_state = p.x;
+                                    let stats = st.stats();
+                                    rec.steps += stats.accepted - start_stats.accepted;
+                                    rec.rhs_evals += stats.rhs_evals - start_stats.rhs_evals;
+                                    return Ok(None);
+                                }
+                            }
+                        }
                     } else {
                         rec.sigma_t_falling.push(p);
                     }

@@ -1,0 +1,91 @@
+//! Boundary refinement by bisection along the ramped axis: where two neighbouring cells of a
+//! line differ in a mapped wheelset's region label, the interval [a, b] (in ramp order) is halved
+//! until it is no longer than the scan's tolerance, keeping a label change inside it:
+//! label(m) = label(a) moves a to m, anything else moves b to m. Every evaluation starts from
+//! the attractor of cell a (a ramp step from a straight to m), so the value m alone determines
+//! it and evaluations are shared between the wheelsets of one interval.
+
+use crate::error::ScanError;
+use crate::grid::{evaluate, params_at, region_label, warm_start, Cell};
+use crate::scanfile::ScanSpec;
+use serde::{Deserialize, Serialize};
+
+/// A located class change of one wheelset on one line.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Boundary {
+    /// 0-based wheelset.
+    pub wheelset: usize,
+    /// The line axis' value.
+    pub line_value: f64,
+    /// The final interval along the ramped axis, in ramp order: `from` has label `before`.
+    pub from: f64,
+    pub to: f64,
+    pub before: String,
+    pub after: String,
+}
+
+impl Boundary {
+    /// The boundary's location: the middle of the final interval.
+    pub fn at(&self) -> f64 {
+        0.5 * (self.from + self.to)
+    }
+}
+
+/// Refines every label change of the line; returns the boundaries and the evaluations spent.
+pub fn refine_line(
+    spec: &ScanSpec,
+    line_value: f64,
+    cells: &[Cell],
+) -> Result<(Vec<Boundary>, usize), ScanError> {
+    let mut order: Vec<usize> = (0..cells.len()).collect();
+    if !spec.up {
+        order.reverse();
+    }
+    let mut out = Vec::new();
+    let mut evals = 0;
+    for w in order.windows(2) {
+        let (a, b) = (&cells[w[0]], &cells[w[1]]);
+        // Evaluations in this interval, by value (each depends only on the value).
+        let mut memo: Vec<Cell> = Vec::new();
+        for &ws in &spec.wheelsets {
+            let (la, lb) = (
+                region_label(&a.attractor, ws),
+                region_label(&b.attractor, ws),
+            );
+            if la == lb {
+                continue;
+            }
+            let (mut lo, mut hi) = (a.value, b.value);
+            let mut l_hi = lb;
+            while spec.refine_tol > 0.0 && (hi - lo).abs() > spec.refine_tol {
+                let m = 0.5 * (lo + hi);
+                let c = match memo.iter().find(|c| c.value.to_bits() == m.to_bits()) {
+                    Some(c) => c.clone(),
+                    None => {
+                        let p = params_at(spec, line_value, m)?;
+                        let c = evaluate(spec, &p, m, warm_start(a))?;
+                        evals += 1;
+                        memo.push(c.clone());
+                        c
+                    }
+                };
+                let lm = region_label(&c.attractor, ws);
+                if lm == la {
+                    lo = m;
+                } else {
+                    hi = m;
+                    l_hi = lm;
+                }
+            }
+            out.push(Boundary {
+                wheelset: ws,
+                line_value,
+                from: lo,
+                to: hi,
+                before: la,
+                after: l_hi,
+            });
+        }
+    }
+    Ok((out, evals))
+}

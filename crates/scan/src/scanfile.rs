@@ -1,0 +1,542 @@
+//! Scan files: one TOML file per parameter plane (DESIGN.md, "Results"). A scan names two axes
+//! (any model parameter), which of them is ramped with warm starts and in which direction, the
+//! simulation and classification tolerances, the initial state, the wheelsets mapped and the
+//! boundary-refinement tolerance. Unknown keys, empty or reversed ranges and non-physical values
+//! are refused with one line naming the key.
+//!
+//! ```toml
+//! name = "quick-vkpy"
+//! preset = "new"              # or "worn"
+//! wheelsets = [1, 2, 3]       # which wheelsets get a map
+//! [params]                    # overrides, the paper's symbols
+//! K_px = 4.113e7
+//! [x]
+//! param = "v"
+//! from = 90.0
+//! to = 130.0
+//! points = 9
+//! [y]
+//! param = "K_py"
+//! from = 4e6
+//! to = 8e6
+//! points = 3
+//! [sweep]
+//! axis = "x"                  # the ramped axis: "x" or "y"
+//! direction = "up"            # or "down"
+//! [simulation]
+//! first_transient = 40.0      # at the first cell of a line [s]
+//! transient = 10.0            # at each following cell [s]
+//! record = 10.0               # [s]
+//! rtol = 1e-8
+//! atol = 1e-10
+//! early_stop = 1e-6           # stop on section points repeating to this (0: off)
+//! lyapunov = false            # true: at every cell; false: only where not periodic
+//! [classify]
+//! n_max = 16
+//! period_tol = 1e-4
+//! stationary_amplitude = 1e-6
+//! chaos_threshold = 0.1
+//! [refine]
+//! tolerance = 0.05            # boundaries located to this along the ramped axis (0: off)
+//! [init]                      # initial state (Eq.(13) names), default y_w1 = 5 mm
+//! y_w1 = 0.005
+//! ```
+
+use crate::classify::ClassifySettings;
+use crate::simulate::{EarlyStop, SimSettings};
+use huntmap_model::state::{self, DIM};
+use huntmap_model::{Param, Params, Preset};
+use serde::Serialize;
+use thiserror::Error;
+
+/// A scan file that cannot be used; the message names the key.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SpecError {
+    #[error("{key}: {reason}")]
+    Key { key: String, reason: String },
+    #[error("{0}")]
+    Syntax(String),
+}
+
+fn key_err(key: &str, reason: impl Into<String>) -> SpecError {
+    SpecError::Key {
+        key: key.to_string(),
+        reason: reason.into(),
+    }
+}
+
+/// One axis of the plane: `points` values evenly spaced from `from` to `to`, both included.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Axis {
+    pub param: Param,
+    pub from: f64,
+    pub to: f64,
+    pub points: usize,
+}
+
+impl Axis {
+    pub fn values(&self) -> Vec<f64> {
+        let n = self.points;
+        (0..n)
+            .map(|k| {
+                if k + 1 == n {
+                    self.to
+                } else {
+                    self.from + (self.to - self.from) * k as f64 / (n - 1) as f64
+                }
+            })
+            .collect()
+    }
+    /// Distance between neighbouring values.
+    pub fn spacing(&self) -> f64 {
+        (self.to - self.from) / (self.points - 1) as f64
+    }
+}
+
+/// Which axis is ramped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Which {
+    X,
+    Y,
+}
+
+/// A parsed, checked scan.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ScanSpec {
+    pub name: String,
+    pub description: String,
+    pub preset: Preset,
+    /// The base parameters: the preset with the `[params]` overrides.
+    pub params: Params,
+    pub x: Axis,
+    pub y: Axis,
+    /// The ramped axis; the other one numbers the lines.
+    pub ramp: Which,
+    /// Ramp from `from` to `to` (true) or back (false).
+    pub up: bool,
+    /// Transient at the first cell of a line (and after a diverged cell) [s].
+    pub first_transient: f64,
+    pub sim: SimSettings,
+    pub cls: ClassifySettings,
+    pub init: [f64; DIM],
+    /// Mapped wheelsets, 0-based.
+    pub wheelsets: Vec<usize>,
+    /// Boundary tolerance along the ramped axis, in its units (0: no refinement).
+    pub refine_tol: f64,
+}
+
+impl ScanSpec {
+    /// The ramped axis and the line axis.
+    pub fn axes(&self) -> (&Axis, &Axis) {
+        match self.ramp {
+            Which::X => (&self.x, &self.y),
+            Which::Y => (&self.y, &self.x),
+        }
+    }
+
+    /// A 64-bit fingerprint of everything that determines the results (not the name or the
+    /// description): a checkpoint is resumed only under the same fingerprint.
+    pub fn fingerprint(&self) -> u64 {
+        let mut s = self.clone();
+        s.name.clear();
+        s.description.clear();
+        let text = serde_json::to_string(&s).unwrap_or_default();
+        crate::store::fnv1a64(text.as_bytes())
+    }
+}
+
+/// Pulls keys out of one table; whatever is left at the end is an unknown key.
+struct Table {
+    prefix: String,
+    t: toml::Table,
+}
+
+impl Table {
+    fn new(prefix: &str, t: toml::Table) -> Self {
+        Table {
+            prefix: prefix.to_string(),
+            t,
+        }
+    }
+    fn key(&self, k: &str) -> String {
+        if self.prefix.is_empty() {
+            k.to_string()
+        } else {
+            format!("{}.{k}", self.prefix)
+        }
+    }
+    fn take(&mut self, k: &str) -> Option<toml::Value> {
+        self.t.remove(k)
+    }
+    fn number(&mut self, k: &str, default: Option<f64>) -> Result<f64, SpecError> {
+        match self.take(k) {
+            None => default.ok_or_else(|| key_err(&self.key(k), "missing")),
+            Some(toml::Value::Float(f)) => Ok(f),
+            Some(toml::Value::Integer(i)) => Ok(i as f64),
+            Some(v) => Err(key_err(&self.key(k), format!("{v} is not a number"))),
+        }
+    }
+    fn positive(&mut self, k: &str, default: f64) -> Result<f64, SpecError> {
+        let v = self.number(k, Some(default))?;
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(key_err(
+                &self.key(k),
+                format!("{v} must be a positive number"),
+            ))
+        }
+    }
+    fn nonneg(&mut self, k: &str, default: f64) -> Result<f64, SpecError> {
+        let v = self.number(k, Some(default))?;
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(key_err(&self.key(k), format!("{v} must be a number >= 0")))
+        }
+    }
+    fn count(&mut self, k: &str, default: Option<usize>) -> Result<usize, SpecError> {
+        match self.take(k) {
+            None => default.ok_or_else(|| key_err(&self.key(k), "missing")),
+            Some(toml::Value::Integer(i)) if i >= 0 => Ok(i as usize),
+            Some(v) => Err(key_err(
+                &self.key(k),
+                format!("{v} is not a whole number >= 0"),
+            )),
+        }
+    }
+    fn string(&mut self, k: &str, default: Option<&str>) -> Result<String, SpecError> {
+        match self.take(k) {
+            None => default
+                .map(str::to_string)
+                .ok_or_else(|| key_err(&self.key(k), "missing")),
+            Some(toml::Value::String(s)) => Ok(s),
+            Some(v) => Err(key_err(&self.key(k), format!("{v} is not a string"))),
+        }
+    }
+    fn boolean(&mut self, k: &str, default: bool) -> Result<bool, SpecError> {
+        match self.take(k) {
+            None => Ok(default),
+            Some(toml::Value::Boolean(b)) => Ok(b),
+            Some(v) => Err(key_err(&self.key(k), format!("{v} is not true or false"))),
+        }
+    }
+    fn table(&mut self, k: &str, required: bool) -> Result<Table, SpecError> {
+        let key = self.key(k);
+        match self.take(k) {
+            None if required => Err(key_err(&key, "missing table")),
+            None => Ok(Table::new(&key, toml::Table::new())),
+            Some(toml::Value::Table(t)) => Ok(Table::new(&key, t)),
+            Some(v) => Err(key_err(&key, format!("{v} is not a table"))),
+        }
+    }
+    /// Refuses whatever keys were not taken.
+    fn done(self) -> Result<(), SpecError> {
+        match self.t.keys().next() {
+            Some(k) => Err(key_err(&self.key(k), "unknown key")),
+            None => Ok(()),
+        }
+    }
+}
+
+fn axis(t: &mut Table, which: &str) -> Result<Axis, SpecError> {
+    let mut a = t.table(which, true)?;
+    let name = a.string("param", None)?;
+    let param = Param::from_name(&name).map_err(|e| key_err(&a.key("param"), e.to_string()))?;
+    let from = a.number("from", None)?;
+    let to = a.number("to", None)?;
+    let points = a.count("points", None)?;
+    for (k, v) in [("from", from), ("to", to)] {
+        param
+            .check(v)
+            .map_err(|e| key_err(&a.key(k), e.to_string()))?;
+    }
+    if from >= to {
+        return Err(key_err(
+            &a.key("to"),
+            format!("{to} must be above from = {from} (empty or reversed range)"),
+        ));
+    }
+    if !(2..=100_000).contains(&points) {
+        return Err(key_err(
+            &a.key("points"),
+            format!("{points} must be between 2 and 100000"),
+        ));
+    }
+    a.done()?;
+    Ok(Axis {
+        param,
+        from,
+        to,
+        points,
+    })
+}
+
+/// Parses and checks a scan file's text.
+pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
+    let table =
+        huntmap_model::params::parse_toml(text).map_err(|e| SpecError::Syntax(e.to_string()))?;
+    let mut t = Table::new("", table);
+    let name = t.string("name", None)?;
+    if name.is_empty()
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
+        return Err(key_err(
+            "name",
+            format!("{name:?} must be non-empty letters, digits, - and _"),
+        ));
+    }
+    let description = t.string("description", Some(""))?;
+    let preset_name = t.string("preset", Some("new"))?;
+    let preset = Preset::from_name(&preset_name).map_err(|e| key_err("preset", e.to_string()))?;
+    let mut params = Params::preset(preset);
+    if let Some(v) = t.take("params") {
+        let toml::Value::Table(p) = v else {
+            return Err(key_err("params", "is not a table"));
+        };
+        if p.contains_key("preset") {
+            return Err(key_err("params.preset", "give the preset at the top level"));
+        }
+        params
+            .apply_table(&p)
+            .map_err(|e| SpecError::Syntax(format!("params: {e}")))?;
+    }
+    let wheelsets = match t.take("wheelsets") {
+        None => vec![0],
+        Some(toml::Value::Array(a)) => {
+            let mut w = Vec::new();
+            for v in &a {
+                match v.as_integer() {
+                    Some(i @ 1..=3) if !w.contains(&((i - 1) as usize)) => w.push((i - 1) as usize),
+                    _ => {
+                        return Err(key_err(
+                            "wheelsets",
+                            format!("{v} must be 1, 2 or 3, each once"),
+                        ))
+                    }
+                }
+            }
+            if w.is_empty() {
+                return Err(key_err("wheelsets", "must name at least one wheelset"));
+            }
+            w.sort_unstable();
+            w
+        }
+        Some(v) => return Err(key_err("wheelsets", format!("{v} is not a list"))),
+    };
+    let x = axis(&mut t, "x")?;
+    let y = axis(&mut t, "y")?;
+    if x.param == y.param {
+        return Err(key_err(
+            "y.param",
+            format!("{} is the x axis too", y.param.name()),
+        ));
+    }
+    let mut sw = t.table("sweep", false)?;
+    let ramp = match sw.string("axis", Some("x"))?.as_str() {
+        "x" => Which::X,
+        "y" => Which::Y,
+        other => {
+            return Err(key_err(
+                "sweep.axis",
+                format!("{other:?} must be \"x\" or \"y\""),
+            ))
+        }
+    };
+    let up = match sw.string("direction", Some("up"))?.as_str() {
+        "up" => true,
+        "down" => false,
+        other => {
+            return Err(key_err(
+                "sweep.direction",
+                format!("{other:?} must be \"up\" or \"down\""),
+            ))
+        }
+    };
+    sw.done()?;
+
+    let mut s = t.table("simulation", false)?;
+    let d = SimSettings::default();
+    let first_transient = s.nonneg("first_transient", 40.0)?;
+    let early = s.nonneg("early_stop", 1e-6)?;
+    let cls_d = ClassifySettings::default();
+    let sim = SimSettings {
+        transient: s.nonneg("transient", 10.0)?,
+        record: s.positive("record", 10.0)?,
+        rtol: s.positive("rtol", d.rtol)?,
+        atol: s.positive("atol", d.atol)?,
+        lyapunov: s.boolean("lyapunov", false)?,
+        lyapunov_renorm: s.positive("lyapunov_renorm", d.lyapunov_renorm)?,
+        derail: s.positive("derail", d.derail)?,
+        sample_dt: 0.0,
+        early_stop: None,
+    };
+    s.done()?;
+    let mut c = t.table("classify", false)?;
+    let cls = ClassifySettings {
+        n_max: c.count("n_max", Some(cls_d.n_max))?,
+        period_tol: c.positive("period_tol", cls_d.period_tol)?,
+        stationary_amplitude: c.positive("stationary_amplitude", cls_d.stationary_amplitude)?,
+        chaos_threshold: c.nonneg("chaos_threshold", cls_d.chaos_threshold)?,
+    };
+    c.done()?;
+    let sim = SimSettings {
+        early_stop: (early > 0.0).then_some(EarlyStop {
+            tol: early,
+            n_max: cls.n_max,
+        }),
+        ..sim
+    };
+    let named = |e: crate::ScanError, table: &str| match e {
+        crate::ScanError::InvalidSetting {
+            field,
+            value,
+            reason,
+        } => key_err(&format!("{table}.{field}"), format!("{value} {reason}")),
+        other => SpecError::Syntax(other.to_string()),
+    };
+    sim.validate().map_err(|e| named(e, "simulation"))?;
+    cls.validate().map_err(|e| named(e, "classify"))?;
+    if early >= cls.period_tol {
+        return Err(key_err(
+            "simulation.early_stop",
+            format!(
+                "{early} must be below classify.period_tol = {} (or 0 for off)",
+                cls.period_tol
+            ),
+        ));
+    }
+
+    let mut r = t.table("refine", false)?;
+    let refine_tol = r.nonneg("tolerance", 0.0)?;
+    r.done()?;
+    let ramp_axis = if ramp == Which::X { &x } else { &y };
+    if refine_tol > 0.0 && refine_tol >= ramp_axis.spacing() {
+        return Err(key_err(
+            "refine.tolerance",
+            format!(
+                "{refine_tol} must be below the ramped axis' spacing {} (or 0 for off)",
+                ramp_axis.spacing()
+            ),
+        ));
+    }
+
+    let mut init = [0.0; DIM];
+    init[state::y_w(0)] = 0.005;
+    if let Some(v) = t.take("init") {
+        let toml::Value::Table(tab) = v else {
+            return Err(key_err("init", "is not a table"));
+        };
+        init = [0.0; DIM];
+        for (k, v) in tab {
+            let key = format!("init.{k}");
+            let i = state::index_of(&k).ok_or_else(|| {
+                key_err(
+                    &key,
+                    format!(
+                        "unknown state component (one of {})",
+                        state::NAMES.join(", ")
+                    ),
+                )
+            })?;
+            init[i] = match v {
+                toml::Value::Float(f) if f.is_finite() => f,
+                toml::Value::Integer(n) => n as f64,
+                other => return Err(key_err(&key, format!("{other} is not a finite number"))),
+            };
+        }
+    }
+    t.done()?;
+    Ok(ScanSpec {
+        name,
+        description,
+        preset,
+        params,
+        x,
+        y,
+        ramp,
+        up,
+        first_transient,
+        sim,
+        cls,
+        init,
+        wheelsets,
+        refine_tol,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const OK: &str = r#"
+name = "t"
+[x]
+param = "v"
+from = 90
+to = 130
+points = 5
+[y]
+param = "K_py"
+from = 4e6
+to = 8e6
+points = 3
+[refine]
+tolerance = 0.5
+"#;
+
+    fn err(extra: &str) -> String {
+        parse(&format!("{OK}{extra}")).unwrap_err().to_string()
+    }
+    /// Top-level keys go before the first table.
+    fn top(extra: &str) -> String {
+        parse(&format!("{extra}{OK}")).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn parses_and_defaults() {
+        let s = parse(OK).unwrap();
+        assert_eq!(s.x.values(), vec![90.0, 100.0, 110.0, 120.0, 130.0]);
+        assert_eq!(s.y.values(), vec![4e6, 6e6, 8e6]);
+        assert_eq!(s.ramp, Which::X);
+        assert!(s.up);
+        assert_eq!(s.wheelsets, vec![0]);
+        assert!(s.sim.early_stop.is_some());
+        assert_eq!(s.refine_tol, 0.5);
+    }
+
+    #[test]
+    fn refuses_by_key() {
+        assert!(err("[sweep]\nfoo = 1\n").contains("sweep.foo: unknown key"));
+        assert!(
+            top("bar = 1\n").starts_with("bar: unknown key"),
+            "{}",
+            top("bar = 1\n")
+        );
+        assert!(err("[simulation]\nrtol = -1\n").contains("simulation.rtol"));
+        assert!(err("[simulation]\nrecord = 0\n").contains("simulation.record"));
+        assert!(err("[sweep]\ndirection = \"sideways\"\n").contains("sweep.direction"));
+        let rev = OK.replace("from = 90", "from = 140");
+        assert!(parse(&rev).unwrap_err().to_string().contains("x.to"));
+        let neg = OK.replace("from = 4e6", "from = -4e6");
+        assert!(parse(&neg).unwrap_err().to_string().contains("y.from"));
+        let one = OK.replace("points = 5", "points = 1");
+        assert!(parse(&one).unwrap_err().to_string().contains("x.points"));
+        let unknown = OK.replace("param = \"v\"", "param = \"speed\"");
+        assert!(parse(&unknown).unwrap_err().to_string().contains("x.param"));
+        let params = format!("{OK}[params]\nmu = 0\n");
+        assert!(parse(&params).unwrap_err().to_string().contains("mu"));
+        assert!(err("[init]\nzz = 1\n").contains("init.zz"));
+        assert!(top("wheelsets = [4]\n").contains("wheelsets"));
+        let coarse = OK.replace("tolerance = 0.5", "tolerance = 20");
+        assert!(parse(&coarse)
+            .unwrap_err()
+            .to_string()
+            .contains("refine.tolerance"));
+        // one line each
+        assert!(!err("[sweep]\nfoo = 1\n").contains('\n'));
+    }
+}
