@@ -1,12 +1,15 @@
 //! `huntmap`: hunting of a three-axle locomotive bogie above its critical speed.
 //!
 //! Subcommands: `critical` (linear critical speed), `simulate` (one attractor, n-p-q per
-//! wheelset), `diagram` (brute-force bifurcation diagram by ramping a parameter).
+//! wheelset), `diagram` (brute-force bifurcation diagram by ramping a parameter), `scan` (a
+//! parameter plane into region maps, from a scan file), `plot` (redraw a scan's maps).
 
 mod critical;
 mod diagram;
 mod output;
 mod params;
+mod plot_cmd;
+mod scan;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -42,6 +45,10 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Brute-force bifurcation diagram: ramp a parameter, the attractor starting the next step.
     Diagram(diagram::DiagramArgs),
+    /// Scan a parameter plane from a scan file into region maps (resumable).
+    Scan(scan::ScanArgs),
+    /// Redraw a scan's region maps from its stored map (results/<name>/map.bin).
+    Plot(plot_cmd::PlotArgs),
 }
 
 fn main() {
@@ -64,6 +71,8 @@ fn main() {
         Command::Critical(a) => critical::run(&a),
         Command::Simulate(a) => simulate::run(&a),
         Command::Diagram(a) => diagram::run(&a),
+        Command::Scan(a) => scan::run(&a),
+        Command::Plot(a) => plot_cmd::run(&a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

@@ -1,0 +1,164 @@
+//! `huntmap scan` and `huntmap plot` as a user runs them: a quick scan stopped (by a line budget,
+//! and by a kill) and rerun ends with the same bytes as an uninterrupted run on another thread
+//! count; a damaged checkpoint is reported and recomputed; a bad scan file is refused with one
+//! line naming the key.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn huntmap(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_huntmap"))
+        .args(args)
+        .output()
+        .expect("run huntmap")
+}
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("huntmap-scan-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn quick() -> String {
+    format!("{}/../../scans/quick-test.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn ok(o: &Output) -> String {
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert!(o.status.success(), "stderr: {err}");
+    err
+}
+
+fn scan(out: &Path, extra: &[&str]) -> String {
+    let file = quick();
+    let mut args = vec!["scan", file.as_str(), "--out", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    ok(&huntmap(&args))
+}
+
+fn same_results(a: &Path, b: &Path) {
+    for f in ["map.bin", "cells.csv", "boundaries.csv"] {
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
+        assert!(
+            x == y,
+            "{f} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+}
+
+#[test]
+fn stopped_and_killed_scans_resume_to_identical_bytes() {
+    let root = tmpdir("resume");
+    let (a, b, c) = (root.join("a"), root.join("b"), root.join("c"));
+    let msg = scan(&a, &["--threads", "1"]);
+    assert!(msg.contains("refinement evaluations"), "{msg}");
+    for f in [
+        "cells.csv",
+        "boundaries.csv",
+        "meta.json",
+        "regions_w1.png",
+        "regions_w1.svg",
+        "regions_w2.png",
+    ] {
+        assert!(a.join(f).exists(), "{f} missing");
+    }
+    let meta: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(a.join("meta.json")).unwrap()).unwrap();
+    assert_eq!(meta["evaluations"]["grid_cells"], 12);
+    assert!(meta["evaluations"]["uniform_equivalent"].as_u64().unwrap() > 12);
+    let cells = std::fs::read_to_string(a.join("cells.csv")).unwrap();
+    assert_eq!(
+        cells.lines().count(),
+        1 + 12 * 2,
+        "one row per cell and wheelset"
+    );
+
+    // A line budget stops it; the same command (other thread count) resumes.
+    let msg = scan(&b, &["--threads", "2", "--max-lines", "1"]);
+    assert!(msg.contains("stopped with 1 of 2 lines"), "{msg}");
+    assert!(!b.join("cells.csv").exists());
+    let msg = scan(&b, &["--threads", "2"]);
+    assert!(msg.contains("resuming"), "{msg}");
+    same_results(&a, &b);
+
+    // Killed once its first line is checkpointed.
+    let file = quick();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_huntmap"))
+        .args([
+            "scan",
+            &file,
+            "--threads",
+            "1",
+            "--out",
+            c.to_str().unwrap(),
+        ])
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while !c.join("map.bin").exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    scan(&c, &[]);
+    same_results(&a, &c);
+
+    // A damaged checkpoint is reported and recomputed.
+    let bytes = std::fs::read(c.join("map.bin")).unwrap();
+    std::fs::write(c.join("map.bin"), &bytes[..bytes.len() / 2]).unwrap();
+    let msg = scan(&c, &[]);
+    assert!(
+        msg.contains("damaged") && msg.contains("truncated"),
+        "{msg}"
+    );
+    same_results(&a, &c);
+
+    // plot redraws from the stored map.
+    std::fs::remove_file(a.join("regions_w1.png")).unwrap();
+    let o = huntmap(&["plot", a.to_str().unwrap()]);
+    ok(&o);
+    assert!(a.join("regions_w1.png").exists());
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn bad_scan_files_are_refused_by_key() {
+    let root = tmpdir("bad");
+    let text = std::fs::read_to_string(quick()).unwrap();
+    for (edit, key) in [
+        (
+            text.replace("[refine]", "[refine]\nspeed = 3"),
+            "refine.speed",
+        ),
+        (text.replace("from = 100", "from = 130"), "x.to"),
+        (text.replace("from = 5.2e6", "from = -1"), "y.from"),
+        (
+            text.replace("record = 5", "record = -5"),
+            "simulation.record",
+        ),
+        (text.replace("param = \"v\"", "param = \"vv\""), "x.param"),
+    ] {
+        let f = root.join("bad.toml");
+        std::fs::write(&f, edit).unwrap();
+        let o = huntmap(&[
+            "scan",
+            f.to_str().unwrap(),
+            "--out",
+            root.join("o").to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2));
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(e.trim().lines().count(), 1, "{e}");
+        assert!(e.starts_with("error: ") && e.contains(key), "{key}: {e}");
+    }
+    let o = huntmap(&["plot", root.join("nothing").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&root);
+}
