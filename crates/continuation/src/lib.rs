@@ -13,6 +13,6 @@ pub mod settings;
 pub use equilibrium::Equilibrium;
 pub use error::ContError;
 pub use palc::{EndReason, Palc, Point, Step};
-pub use periodic::PeriodicProblem;
+pub use periodic::{HalfPeriodProblem, PeriodicProblem};
 pub use problem::Problem;
 pub use settings::ContSettings;

@@ -24,6 +24,10 @@ pub struct Point {
     pub ds: f64,
     /// Newton iterations of its corrector.
     pub iterations: usize,
+    /// The scaled Jacobian [F_u F_p] at the point (n×(n+1) row-major), kept for chord
+    /// (simplified) Newton from it; not stored with branches.
+    #[serde(skip)]
+    pub jac: Vec<f64>,
 }
 
 /// Why a branch ended.
@@ -84,7 +88,7 @@ impl<P: Problem> Palc<P> {
         let (u, iterations) = newton_fixed_p(&mut problem, u0, p0, &settings)?;
         let mut seed = vec![0.0; n + 1];
         seed[n] = settings.direction;
-        let tangent = tangent(&mut problem, &u, p0, &u_scale, settings.p_scale, &seed)?;
+        let (tangent, jac) = tangent(&mut problem, &u, p0, &u_scale, settings.p_scale, &seed)?;
         let ds = settings.ds0;
         Ok(Palc {
             problem,
@@ -96,6 +100,7 @@ impl<P: Problem> Palc<P> {
                 tangent,
                 ds: 0.0,
                 iterations,
+                jac,
             },
             ds,
             steps: 0,
@@ -161,76 +166,116 @@ impl<P: Problem> Palc<P> {
 
     /// Predicts from `from` along its tangent by `ds` and corrects on the hyperplane
     /// tau·(w - w_pred) = 0. Used by `step()` and by special-point location.
+    ///
+    /// The corrector first runs chord Newton with the Jacobian kept at `from` (one residual, no
+    /// variational integration, per iteration); only if that stalls does it fall back to full
+    /// Newton, re-evaluating the Jacobian at every iterate.
     pub fn correct_from(&mut self, from: &Point, ds: f64) -> Result<Point, ContError> {
         let n = self.problem.dim();
         let sp = self.settings.p_scale;
-        let tau = &from.tangent;
-        let mut w: Vec<f64> = (0..n)
+        let tau = from.tangent.clone();
+        let mut w_pred: Vec<f64> = (0..n)
             .map(|i| from.u[i] / self.u_scale[i])
             .chain(std::iter::once(from.p / sp))
             .collect();
-        for (wi, ti) in w.iter_mut().zip(tau) {
+        for (wi, ti) in w_pred.iter_mut().zip(&tau) {
             *wi += ds * ti;
         }
-        let w_pred = w.clone();
+        if from.jac.len() == n * (n + 1) {
+            let mut a = from.jac.clone();
+            a.extend_from_slice(&tau);
+            if let Ok(Some(pt)) = self.newton(&w_pred, &tau, ds, Some(&a)) {
+                return Ok(pt);
+            }
+        }
+        match self.newton(&w_pred, &tau, ds, None)? {
+            Some(pt) => Ok(pt),
+            None => {
+                let (u, p) = self.unscale(&w_pred);
+                let mut f = vec![0.0; n];
+                let residual = if self.problem.residual(&u, p, &mut f).is_ok() {
+                    f.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+                } else {
+                    f64::NAN
+                };
+                Err(ContError::NewtonDiverged {
+                    p,
+                    iterations: self.settings.max_newton,
+                    residual,
+                })
+            }
+        }
+    }
+
+    fn unscale(&self, w: &[f64]) -> (Vec<f64>, f64) {
+        let n = w.len() - 1;
+        (
+            (0..n).map(|i| w[i] * self.u_scale[i]).collect(),
+            w[n] * self.settings.p_scale,
+        )
+    }
+
+    /// Newton on [F(w) = 0; tau·(w - w_pred) = 0] from w_pred: with the fixed bordered matrix
+    /// `chord` when given, else with the Jacobian at each iterate. Ok(None) when it does not
+    /// converge in `max_newton` iterations.
+    fn newton(
+        &mut self,
+        w_pred: &[f64],
+        tau: &[f64],
+        ds: f64,
+        chord: Option<&[f64]>,
+    ) -> Result<Option<Point>, ContError> {
+        let n = self.problem.dim();
+        let sp = self.settings.p_scale;
+        let tol = self.settings.newton_tol;
+        let mut w = w_pred.to_vec();
         let (mut f, mut ju, mut jp) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
         let mut a = vec![0.0; (n + 1) * (n + 1)];
-        for it in 1..=self.settings.max_newton {
-            let u: Vec<f64> = (0..n).map(|i| w[i] * self.u_scale[i]).collect();
-            let p = w[n] * sp;
-            self.problem.jacobian(&u, p, &mut f, &mut ju, &mut jp)?;
-            // Bordered system in scaled unknowns.
-            for r in 0..n {
-                for c in 0..n {
-                    a[r * (n + 1) + c] = ju[r * n + c] * self.u_scale[c];
+        for it in 1..=self.settings.max_newton + 1 {
+            let (u, p) = self.unscale(&w);
+            match chord {
+                Some(_) => self.problem.residual(&u, p, &mut f)?,
+                None => {
+                    self.problem.jacobian(&u, p, &mut f, &mut ju, &mut jp)?;
+                    for r in 0..n {
+                        for c in 0..n {
+                            a[r * (n + 1) + c] = ju[r * n + c] * self.u_scale[c];
+                        }
+                        a[r * (n + 1) + n] = jp[r] * sp;
+                    }
+                    a[n * (n + 1)..].copy_from_slice(tau);
                 }
-                a[r * (n + 1) + n] = jp[r] * sp;
             }
-            a[n * (n + 1)..].copy_from_slice(tau);
-            let tol = self.settings.newton_tol;
             let fnorm = f.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             let constraint: f64 = (0..=n).map(|i| tau[i] * (w[i] - w_pred[i])).sum();
-            // F at round-off level on the hyperplane: converged as it stands (near a branch
-            // point the bordered matrix is nearly singular and a further step is only noise).
-            let at_roundoff = fnorm <= 1e-2 * tol && constraint.abs() <= tol;
-            let mut dnorm = 0.0;
-            if !at_roundoff {
-                let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
-                rhs.push(-constraint);
-                let delta = solve(&a, &rhs).ok_or(ContError::Singular { p })?;
-                for (wi, d) in w.iter_mut().zip(&delta) {
-                    *wi += d;
-                }
-                dnorm = delta.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-                if !w.iter().all(|v| v.is_finite()) {
-                    break;
-                }
-            }
-            if at_roundoff || (dnorm <= tol * (1.0 + norm(&w)) && fnorm <= tol.sqrt()) {
-                let u: Vec<f64> = (0..n).map(|i| w[i] * self.u_scale[i]).collect();
-                let p = w[n] * sp;
-                let tangent = tangent(&mut self.problem, &u, p, &self.u_scale, sp, tau)?;
-                return Ok(Point {
+            // Converged when F is below the tolerance on the hyperplane (near a branch point the
+            // bordered matrix is nearly singular and a further step is only noise; near a
+            // grazing the map is barely C^1 and Newton converges only linearly).
+            if fnorm <= tol && constraint.abs() <= tol {
+                let (tangent, jac) = tangent(&mut self.problem, &u, p, &self.u_scale, sp, tau)?;
+                return Ok(Some(Point {
                     p,
                     u,
                     tangent,
                     ds,
-                    iterations: it,
-                });
+                    iterations: it - 1,
+                    jac,
+                }));
+            }
+            if it > self.settings.max_newton {
+                break;
+            }
+            let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
+            rhs.push(-constraint);
+            let delta = solve(chord.unwrap_or(&a), &rhs).ok_or(ContError::Singular { p })?;
+            for (wi, d) in w.iter_mut().zip(&delta) {
+                *wi += d;
+            }
+            if !w.iter().all(|v| v.is_finite()) {
+                break;
             }
         }
-        let u: Vec<f64> = (0..n).map(|i| w[i] * self.u_scale[i]).collect();
-        let p = w[n] * sp;
-        let residual = if self.problem.residual(&u, p, &mut f).is_ok() {
-            f.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
-        } else {
-            f64::NAN
-        };
-        Err(ContError::NewtonDiverged {
-            p,
-            iterations: self.settings.max_newton,
-            residual,
-        })
+        Ok(None)
     }
 }
 
@@ -271,7 +316,7 @@ fn tangent<P: Problem>(
     u_scale: &[f64],
     p_scale: f64,
     previous: &[f64],
-) -> Result<Vec<f64>, ContError> {
+) -> Result<(Vec<f64>, Vec<f64>), ContError> {
     let n = problem.dim();
     let (mut f, mut ju, mut jp) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
     problem.jacobian(u, p, &mut f, &mut ju, &mut jp)?;
@@ -291,7 +336,8 @@ fn tangent<P: Problem>(
     if dot(&t, previous) < 0.0 {
         t.iter_mut().for_each(|v| *v = -*v);
     }
-    Ok(t)
+    a.truncate(n * (n + 1));
+    Ok((t, a))
 }
 
 #[cfg(test)]

@@ -1,32 +1,85 @@
-//! Periodic orbits as a continuation problem: fixed points of the n-th return map P^n of a
-//! Poincaré section x_k = c, F(u, p) = reduce(P^n(embed(u); p)) - u on the n - 1 free
-//! coordinates u of the section. F_u = DP^n restricted to the section minus I, with DP^n from
-//! the monodromy (exact across switching surfaces, the field being continuous); F_p by central
-//! differences. The eigenvalues of F_u + I are the non-trivial Floquet multipliers.
+//! Periodic orbits as continuation problems on a Poincaré section x_k = c.
+//!
+//! - [`PeriodicProblem`]: fixed points of the n-th return map P^n,
+//!   F(u, p) = reduce(P^n(embed(u); p)) - u on the n - 1 free coordinates u of the section;
+//!   F_u = DP^n restricted to the section minus I, with DP^n from the monodromy (exact across
+//!   switching surfaces, the field being continuous). The eigenvalues of F_u + I are the
+//!   non-trivial Floquet multipliers.
+//! - [`HalfPeriodProblem`]: symmetric orbits x(t + T/2) = S x(t) as fixed points of the
+//!   half-period map H = S ∘ P_half.
+//!
+//! Both evaluate the residual with the plain flow (n equations) and integrate the variational
+//! equations (n + n^2) only for F_u; F_p is a central difference of plain flows.
 
 use crate::error::ContError;
 use crate::problem::Problem;
-use huntmap_shooting::{Return, ReturnMap};
-use huntmap_system::Linearize;
+use huntmap_ode::{Dop853, Section, Settings, StopReason};
+use huntmap_shooting::{PoincareSection, Return, ReturnMap};
+use huntmap_system::{Linearize, Symmetric};
 
-/// The periodic-orbit problem.
-pub struct PeriodicProblem<F: Linearize, S> {
-    pub map: ReturnMap<F>,
+/// The n-th crossing of `section` from x0 with the plain flow: (state, time).
+fn plain_return<F: Linearize + Clone>(
+    field: &F,
+    x0: &[f64],
+    section: &PoincareSection,
+    n_returns: usize,
+    s: &Settings,
+    t_max: f64,
+    p: f64,
+) -> Result<(Vec<f64>, f64), ContError> {
+    let err = |reason: String| ContError::Evaluation { p, reason };
+    let mut st = Dop853::new(field.clone(), 0.0, x0, t_max, *s)
+        .and_then(|st| {
+            st.with_sections(vec![Section::terminal(
+                section.index,
+                section.value,
+                section.direction,
+            )])
+        })
+        .map_err(|e| err(e.to_string()))?;
+    let mut hits = 0;
+    loop {
+        match st.step().map_err(|e| err(e.to_string()))? {
+            StopReason::Event { section: 0, .. } => {
+                hits += 1;
+                if hits == n_returns {
+                    return Ok((st.state().to_vec(), st.t()));
+                }
+            }
+            StopReason::Done => {
+                return Err(err(format!("no return to the section within {t_max} s")))
+            }
+            _ => {}
+        }
+    }
+}
+
+/// What both problems share: the variational return map of one section, the parameter setter,
+/// the plain-flow settings and a cache of the last variational evaluation.
+struct Core<F: Linearize, S> {
+    map: ReturnMap<F>,
     set: S,
-    /// Returns to the section per period (period-n hunting: n).
-    pub n_returns: usize,
-    /// Relative step of the parameter difference.
-    pub dp_rel: f64,
+    n_returns: usize,
+    dp_rel: f64,
+    plain: Settings,
+    t_max: f64,
     cache: Option<(Vec<f64>, f64, Return)>,
 }
 
-impl<F: Linearize, S: FnMut(&mut F, f64) -> Result<(), String>> PeriodicProblem<F, S> {
-    pub fn new(map: ReturnMap<F>, set: S, n_returns: usize) -> Self {
-        PeriodicProblem {
+impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Core<F, S> {
+    fn new(map: ReturnMap<F>, set: S, n_returns: usize) -> Self {
+        Core {
             map,
             set,
             n_returns,
             dp_rel: 1e-6,
+            plain: Settings {
+                rtol: 1e-11,
+                atol: 1e-12,
+                max_steps: 10_000_000,
+                ..Settings::default()
+            },
+            t_max: 1e4,
             cache: None,
         }
     }
@@ -36,43 +89,130 @@ impl<F: Linearize, S: FnMut(&mut F, f64) -> Result<(), String>> PeriodicProblem<
             .map_err(|reason| ContError::Evaluation { p, reason })
     }
 
-    /// The return (P^n, period, fundamental matrix, DP^n) from the section point with free
-    /// coordinates u, at parameter p (cached for the last (u, p)).
-    pub fn orbit(&mut self, u: &[f64], p: f64) -> Result<&Return, ContError> {
-        let hit = matches!(&self.cache, Some((cu, cp, _)) if cu.as_slice() == u && *cp == p);
+    /// Variational return from x0 at p (cached for the last (x0, p)).
+    fn variational(&mut self, x0: &[f64], p: f64) -> Result<&Return, ContError> {
+        let hit = matches!(&self.cache, Some((cx, cp, _)) if cx.as_slice() == x0 && *cp == p);
         if !hit {
             self.at(p)?;
-            let x0 = self.map.section().embed(u);
             let r = self
                 .map
-                .eval(&x0, self.n_returns)
+                .eval(x0, self.n_returns)
                 .map_err(|e| ContError::Evaluation {
                     p,
                     reason: e.to_string(),
                 })?;
-            self.cache = Some((u.to_vec(), p, r));
+            self.cache = Some((x0.to_vec(), p, r));
         }
         Ok(&self.cache.as_ref().expect("cached").2)
     }
 
-    /// The full section point of u.
-    pub fn embed(&self, u: &[f64]) -> Vec<f64> {
-        self.map.section().embed(u)
+    /// Plain return from x0 at p: (state, time).
+    fn plain(&mut self, x0: &[f64], p: f64) -> Result<(Vec<f64>, f64), ContError> {
+        if let Some((cx, cp, r)) = &self.cache {
+            if cx.as_slice() == x0 && *cp == p {
+                return Ok((r.x.clone(), r.time));
+            }
+        }
+        self.at(p)?;
+        let field = self.map.flow().field().clone();
+        let section = *self.map.section();
+        plain_return(
+            &field,
+            x0,
+            &section,
+            self.n_returns,
+            &self.plain,
+            self.t_max,
+            p,
+        )
     }
 
-    fn reduced_image(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError> {
-        let x = self.orbit(u, p)?.x.clone();
-        Ok(self.map.section().reduce(&x))
+    fn field(&self) -> &F {
+        self.map.flow().field()
     }
 }
 
-impl<F: Linearize, S: FnMut(&mut F, f64) -> Result<(), String>> Problem for PeriodicProblem<F, S> {
+/// The periodic-orbit problem of the n-th return map.
+pub struct PeriodicProblem<F: Linearize, S> {
+    core: Core<F, S>,
+}
+
+impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> PeriodicProblem<F, S> {
+    pub fn new(map: ReturnMap<F>, set: S, n_returns: usize) -> Self {
+        PeriodicProblem {
+            core: Core::new(map, set, n_returns),
+        }
+    }
+
+    /// Returns to the section per period.
+    pub fn n_returns(&self) -> usize {
+        self.core.n_returns
+    }
+
+    /// The section.
+    pub fn section(&self) -> &PoincareSection {
+        self.core.map.section()
+    }
+
+    /// The variational return (P^n, period, fundamental matrix, DP^n) from the section point
+    /// with free coordinates u, at p.
+    pub fn orbit(&mut self, u: &[f64], p: f64) -> Result<&Return, ContError> {
+        let x0 = self.embed(u);
+        self.core.variational(&x0, p)
+    }
+
+    /// The full section point of u.
+    pub fn embed(&self, u: &[f64]) -> Vec<f64> {
+        self.core.map.section().embed(u)
+    }
+
+    /// The shooting flow (for half-period maps and symmetry checks).
+    pub fn flow_mut(&mut self) -> &mut huntmap_shooting::Flow<F> {
+        self.core.map.flow_mut()
+    }
+
+    /// The field at the parameter last evaluated.
+    pub fn field(&self) -> &F {
+        self.core.field()
+    }
+
+    fn image(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError> {
+        let x0 = self.embed(u);
+        let (x, _) = self.core.plain(&x0, p)?;
+        Ok(self.core.map.section().reduce(&x))
+    }
+}
+
+fn fill_jacobian(
+    u: &[f64],
+    img: &[f64],
+    plus: &[f64],
+    minus: &[f64],
+    h: f64,
+    dmap: &[f64],
+    f: &mut [f64],
+    ju: &mut [f64],
+    jp: &mut [f64],
+) {
+    let m = u.len();
+    for i in 0..m {
+        jp[i] = (plus[i] - minus[i]) / (2.0 * h);
+        f[i] = img[i] - u[i];
+        for j in 0..m {
+            ju[i * m + j] = dmap[i * m + j] - if i == j { 1.0 } else { 0.0 };
+        }
+    }
+}
+
+impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Problem
+    for PeriodicProblem<F, S>
+{
     fn dim(&self) -> usize {
-        self.map.dim() - 1
+        self.core.map.dim() - 1
     }
 
     fn residual(&mut self, u: &[f64], p: f64, f: &mut [f64]) -> Result<(), ContError> {
-        let img = self.reduced_image(u, p)?;
+        let img = self.image(u, p)?;
         for i in 0..u.len() {
             f[i] = img[i] - u[i];
         }
@@ -87,23 +227,123 @@ impl<F: Linearize, S: FnMut(&mut F, f64) -> Result<(), String>> Problem for Peri
         ju: &mut [f64],
         jp: &mut [f64],
     ) -> Result<(), ContError> {
-        let m = u.len();
-        let h = self.dp_rel * (1.0 + p.abs());
-        let plus = self.reduced_image(u, p + h)?;
-        let minus = self.reduced_image(u, p - h)?;
-        for i in 0..m {
-            jp[i] = (plus[i] - minus[i]) / (2.0 * h);
-        }
-        let n = self.map.dim();
+        let h = self.core.dp_rel * (1.0 + p.abs());
+        let plus = self.image(u, p + h)?;
+        let minus = self.image(u, p - h)?;
+        let n = self.core.map.dim();
         let jac = self.orbit(u, p)?.jacobian.clone();
-        let dp = self.map.section().reduce_matrix(&jac, n);
-        let img = self.reduced_image(u, p)?;
-        for i in 0..m {
-            f[i] = img[i] - u[i];
-            for j in 0..m {
-                ju[i * m + j] = dp[i * m + j] - if i == j { 1.0 } else { 0.0 };
+        let dp = self.core.map.section().reduce_matrix(&jac, n);
+        let img = self.image(u, p)?;
+        fill_jacobian(u, &img, &plus, &minus, h, &dp, f, ju, jp);
+        Ok(())
+    }
+}
+
+/// Symmetric periodic orbits, x(t + T/2) = S x(t), as fixed points of the half-period map
+/// H = S ∘ P_half, where P_half takes a point of the section x_k = c (crossed in one direction)
+/// to the next crossing of the same plane in the opposite direction (S = -I, c = 0).
+/// F(u, p) = reduce(H(embed(u))) - u.
+///
+/// H is regular where the full return map is not: at a symmetry-breaking pitchfork an
+/// eigenvalue of DH passes -1 (the full map's +1), so this formulation continues the symmetric
+/// branch straight through it; its eigenvalues squared are the full map's multipliers.
+pub struct HalfPeriodProblem<F: Linearize, S> {
+    /// The variational map of the opposite-direction section.
+    core: Core<F, S>,
+    /// The section u lives on.
+    pub section: PoincareSection,
+}
+
+impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), String>>
+    HalfPeriodProblem<F, S>
+{
+    /// `map` must be the return map of the opposite-direction section; `section` the one u lives on.
+    pub fn new(map: ReturnMap<F>, set: S, section: PoincareSection) -> Self {
+        HalfPeriodProblem {
+            core: Core::new(map, set, 1),
+            section,
+        }
+    }
+
+    fn mirror(&self, x: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; x.len()];
+        self.core.field().apply_symmetry(x, &mut out);
+        out
+    }
+
+    /// S applied to each column of an n×n row-major matrix.
+    fn mirror_columns(&self, m: &[f64], n: usize) -> Vec<f64> {
+        let mut out = vec![0.0; n * n];
+        for j in 0..n {
+            let col: Vec<f64> = (0..n).map(|i| m[i * n + j]).collect();
+            for (i, v) in self.mirror(&col).into_iter().enumerate() {
+                out[i * n + j] = v;
             }
         }
+        out
+    }
+
+    /// H(x0) (on the section of u), DH (n×n row-major), the half period, and S·Phi(T/2)
+    /// (n×n row-major, whose eigenvalue nearest +1 is the trivial one).
+    pub fn half_map(
+        &mut self,
+        u: &[f64],
+        p: f64,
+    ) -> Result<(Vec<f64>, Vec<f64>, f64, Vec<f64>), ContError> {
+        let x0 = self.section.embed(u);
+        let n = x0.len();
+        let r = self.core.variational(&x0, p)?.clone();
+        Ok((
+            self.mirror(&r.x),
+            self.mirror_columns(&r.jacobian, n),
+            r.time,
+            self.mirror_columns(&r.fundamental, n),
+        ))
+    }
+
+    /// The field at the parameter last evaluated.
+    pub fn field(&self) -> &F {
+        self.core.field()
+    }
+
+    fn image(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError> {
+        let x0 = self.section.embed(u);
+        let (x, _) = self.core.plain(&x0, p)?;
+        Ok(self.section.reduce(&self.mirror(&x)))
+    }
+}
+
+impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Problem
+    for HalfPeriodProblem<F, S>
+{
+    fn dim(&self) -> usize {
+        self.core.map.dim() - 1
+    }
+
+    fn residual(&mut self, u: &[f64], p: f64, f: &mut [f64]) -> Result<(), ContError> {
+        let img = self.image(u, p)?;
+        for i in 0..u.len() {
+            f[i] = img[i] - u[i];
+        }
+        Ok(())
+    }
+
+    fn jacobian(
+        &mut self,
+        u: &[f64],
+        p: f64,
+        f: &mut [f64],
+        ju: &mut [f64],
+        jp: &mut [f64],
+    ) -> Result<(), ContError> {
+        let h = self.core.dp_rel * (1.0 + p.abs());
+        let plus = self.image(u, p + h)?;
+        let minus = self.image(u, p - h)?;
+        let (_, dh, _, _) = self.half_map(u, p)?;
+        let n = self.core.map.dim();
+        let dh = self.section.reduce_matrix(&dh, n);
+        let img = self.image(u, p)?;
+        fill_jacobian(u, &img, &plus, &minus, h, &dh, f, ju, jp);
         Ok(())
     }
 }

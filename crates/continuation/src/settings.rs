@@ -34,7 +34,7 @@ impl Default for ContSettings {
             ds_max: 0.1,
             max_steps: 2000,
             newton_tol: 1e-10,
-            max_newton: 8,
+            max_newton: 10,
             p_min: f64::NEG_INFINITY,
             p_max: f64::INFINITY,
             p_scale: 1.0,

@@ -9,7 +9,9 @@
 use crate::locate::{locate, TestFn};
 use crate::special::{Kind, SpecialPoint};
 use crate::spectrum::{eigenvalues, map_tests, unstable_count};
-use huntmap_continuation::{ContError, ContSettings, Palc, PeriodicProblem, Point, Step};
+use huntmap_continuation::{
+    ContError, ContSettings, HalfPeriodProblem, Palc, PeriodicProblem, Point, Step,
+};
 use huntmap_ode::{Direction, Dop853, Section, Settings, StopReason};
 use huntmap_shooting::floquet::half_period;
 use huntmap_shooting::PeriodicOrbit;
@@ -66,12 +68,14 @@ pub struct OrbitPoint {
     pub stable: bool,
     /// x(T/2) = S x(0).
     pub symmetric: bool,
-    /// Multipliers of H (symmetric orbits), the trivial one included.
+    /// Non-trivial multipliers of H (symmetric orbits).
     pub h_multipliers: Option<Vec<(f64, f64)>>,
     /// Per grazing surface: extrema of x[coord] beyond the level in one period (contacts).
     pub contacts: Vec<usize>,
     /// Per grazing surface: signed distance of the extremum nearest the level (> 0: beyond).
     pub nearest: Vec<f64>,
+    /// Per grazing surface: the signed distances of all extrema of its side, in time order.
+    pub extrema: Vec<Vec<f64>>,
     /// Per grazing surface: max |x[coord]| on the orbit.
     pub max_abs: Vec<f64>,
     /// Distance of the full monodromy's multiplier nearest 1 from 1 (quality figure).
@@ -94,7 +98,7 @@ fn observe<F: Linearize + Clone>(
     period: f64,
     surfaces: &[GrazingSurface],
     rtol: f64,
-) -> Result<(Vec<usize>, Vec<f64>, Vec<f64>), String> {
+) -> Result<(Vec<Vec<f64>>, Vec<f64>), String> {
     let mut rates: Vec<usize> = surfaces.iter().map(|s| s.rate).collect();
     rates.sort_unstable();
     rates.dedup();
@@ -102,99 +106,193 @@ fn observe<F: Linearize + Clone>(
         .iter()
         .map(|&r| Section::new(r, 0.0, Direction::Both))
         .collect();
+    // One period, shifted by 5 % so that an extremum at the section point (t = 0) is seen at
+    // t = T instead of being lost at the start.
+    let shift = 0.05 * period;
     let mut st = Dop853::new(
         field.clone(),
         0.0,
         x0,
-        period,
+        period + shift,
         Settings::with_tol(rtol, rtol * 1e-2),
     )
     .map_err(|e| e.to_string())?
     .with_sections(sections)
     .map_err(|e| e.to_string())?;
     let n = surfaces.len();
-    let (mut contacts, mut nearest, mut max_abs) =
-        (vec![0usize; n], vec![f64::INFINITY; n], vec![0.0_f64; n]);
+    let (mut extrema, mut max_abs) = (vec![Vec::new(); n], vec![0.0_f64; n]);
     let mut visit = |x: &[f64]| {
         for (k, s) in surfaces.iter().enumerate() {
-            let y = x[s.coord];
-            max_abs[k] = max_abs[k].max(y.abs());
+            max_abs[k] = max_abs[k].max(x[s.coord].abs());
         }
     };
     visit(x0);
     loop {
         match st.step().map_err(|e| e.to_string())? {
             StopReason::Done => break,
-            StopReason::Event { section, .. } => {
+            StopReason::Event { section, t, rising } => {
+                if t < shift {
+                    continue;
+                }
                 let x = st.event_state().to_vec();
                 visit(&x);
                 let rate = rates[section];
                 for (k, s) in surfaces.iter().enumerate().filter(|(_, s)| s.rate == rate) {
-                    // Maxima count for a positive level, minima for a negative one.
-                    let d = s.level.signum() * x[s.coord] - s.level.abs();
-                    let is_extremum_of_side = s.level.signum() * x[s.coord] > 0.0;
-                    if is_extremum_of_side {
-                        if d > 0.0 {
-                            contacts[k] += 1;
-                        }
-                        if d.abs() < nearest[k].abs() {
-                            nearest[k] = d;
-                        }
+                    // Maxima (the rate falls through 0) for a positive level, minima for a
+                    // negative one: d > 0 is beyond the level.
+                    if rising == (s.level < 0.0) {
+                        extrema[k].push(s.level.signum() * x[s.coord] - s.level.abs());
                     }
                 }
             }
             _ => visit(st.state()),
         }
     }
-    Ok((contacts, nearest, max_abs))
+    Ok((extrema, max_abs))
 }
 
-type Prob<F, S> = PeriodicProblem<F, S>;
+/// What the detectors need of an orbit at (u, p).
+#[derive(Clone, Debug)]
+pub struct OrbitInfo {
+    pub x0: Vec<f64>,
+    pub period: f64,
+    /// Non-trivial multipliers of the full period map, by modulus.
+    pub multipliers: Vec<(f64, f64)>,
+    /// Non-trivial multipliers of the half-period map, for symmetric orbits.
+    pub h_multipliers: Option<Vec<(f64, f64)>>,
+    pub symmetric: bool,
+    pub trivial_multiplier_error: f64,
+}
 
-fn orbit_point<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), String>>(
-    pr: &mut Prob<F, S>,
+/// A continuation problem whose solutions are periodic orbits.
+pub trait OrbitProblem: huntmap_continuation::Problem {
+    type Field: Linearize + Clone;
+    fn info(&mut self, u: &[f64], p: f64, symmetry_tol: f64) -> Result<OrbitInfo, ContError>;
+    /// The field at the parameter of the last `info` call.
+    fn field(&self) -> &Self::Field;
+}
+
+fn eval_err(p: f64) -> impl Fn(huntmap_shooting::ShootingError) -> ContError {
+    move |e| ContError::Evaluation {
+        p,
+        reason: e.to_string(),
+    }
+}
+
+impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> OrbitProblem
+    for PeriodicProblem<F, S>
+{
+    type Field = F;
+
+    fn info(&mut self, u: &[f64], p: f64, symmetry_tol: f64) -> Result<OrbitInfo, ContError> {
+        let r = self.orbit(u, p)?.clone();
+        let x0 = self.embed(u);
+        let n = x0.len();
+        let dp = self.section().reduce_matrix(&r.jacobian, n);
+        let multipliers = eigenvalues(&dp, n - 1).ok_or(ContError::Evaluation {
+            p,
+            reason: "eigenvalues of DP failed".into(),
+        })?;
+        let orbit = PeriodicOrbit::from_monodromy(
+            x0.clone(),
+            r.time,
+            self.n_returns(),
+            r.fundamental.clone(),
+            0,
+            0.0,
+        )
+        .map_err(eval_err(p))?;
+        let h = half_period(self.flow_mut(), &orbit).map_err(eval_err(p))?;
+        let symmetric = h.symmetry_error < symmetry_tol;
+        let hm: Vec<(f64, f64)> = h.multipliers.iter().map(|z| (z.re, z.im)).collect();
+        Ok(OrbitInfo {
+            x0,
+            period: r.time,
+            multipliers,
+            h_multipliers: symmetric.then(|| h_nontrivial(&hm)),
+            symmetric,
+            trivial_multiplier_error: orbit.trivial_multiplier_error,
+        })
+    }
+
+    fn field(&self) -> &F {
+        PeriodicProblem::field(self)
+    }
+}
+
+impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> OrbitProblem
+    for HalfPeriodProblem<F, S>
+{
+    type Field = F;
+
+    fn info(&mut self, u: &[f64], p: f64, _symmetry_tol: f64) -> Result<OrbitInfo, ContError> {
+        let (hx, dh, t_half, sphi) = self.half_map(u, p)?;
+        let n = hx.len();
+        let x0 = self.section.embed(u);
+        let dh_red = self.section.reduce_matrix(&dh, n);
+        let h = eigenvalues(&dh_red, n - 1).ok_or(ContError::Evaluation {
+            p,
+            reason: "eigenvalues of DH failed".into(),
+        })?;
+        let mut multipliers: Vec<(f64, f64)> = h
+            .iter()
+            .map(|z| (z.0 * z.0 - z.1 * z.1, 2.0 * z.0 * z.1))
+            .collect();
+        multipliers.sort_by(|a, b| b.0.hypot(b.1).total_cmp(&a.0.hypot(a.1)));
+        // Quality figure: the eigenvalue of S·Phi(T/2) nearest +1 (the flow direction).
+        let full = eigenvalues(&sphi, n).unwrap_or_default();
+        let trivial = full
+            .iter()
+            .map(|z| (z.0 - 1.0).hypot(z.1))
+            .fold(f64::INFINITY, f64::min);
+        Ok(OrbitInfo {
+            x0,
+            period: 2.0 * t_half,
+            multipliers,
+            h_multipliers: Some(h),
+            symmetric: true,
+            trivial_multiplier_error: trivial,
+        })
+    }
+
+    fn field(&self) -> &F {
+        HalfPeriodProblem::field(self)
+    }
+}
+
+fn orbit_point<P: OrbitProblem>(
+    pr: &mut P,
     pt: &Point,
     s: &OrbitSettings,
 ) -> Result<OrbitPoint, ContError> {
     let p = pt.p;
-    let n = pr.map.dim();
-    let r = pr.orbit(&pt.u, p)?.clone();
-    let x0 = pr.embed(&pt.u);
-    let dp = pr.map.section().reduce_matrix(&r.jacobian, n);
-    let multipliers = eigenvalues(&dp, n - 1).ok_or(ContError::Evaluation {
-        p,
-        reason: "eigenvalues of DP failed".into(),
-    })?;
-    let eval_err = |e: huntmap_shooting::ShootingError| ContError::Evaluation {
-        p,
-        reason: e.to_string(),
-    };
-    let orbit = PeriodicOrbit::from_monodromy(
-        x0.clone(),
-        r.time,
-        pr.n_returns,
-        r.fundamental.clone(),
-        0,
-        0.0,
-    )
-    .map_err(eval_err)?;
-    let h = half_period(pr.map.flow_mut(), &orbit).map_err(eval_err)?;
-    let symmetric = h.symmetry_error < s.symmetry_tol;
-    let (contacts, nearest, max_abs) =
-        observe(pr.map.flow().field(), &x0, r.time, &s.surfaces, s.rtol)
-            .map_err(|reason| ContError::Evaluation { p, reason })?;
+    let info = pr.info(&pt.u, p, s.symmetry_tol)?;
+    let (extrema, max_abs) = observe(pr.field(), &info.x0, info.period, &s.surfaces, s.rtol)
+        .map_err(|reason| ContError::Evaluation { p, reason })?;
     Ok(OrbitPoint {
         p,
-        x: x0,
-        period: r.time,
-        stable: unstable_count(&multipliers) == 0,
-        multipliers,
-        symmetric,
-        h_multipliers: symmetric.then(|| h.multipliers.iter().map(|z| (z.re, z.im)).collect()),
-        contacts,
-        nearest,
+        x: info.x0,
+        period: info.period,
+        stable: unstable_count(&info.multipliers) == 0,
+        multipliers: info.multipliers,
+        symmetric: info.symmetric,
+        h_multipliers: info.h_multipliers,
+        contacts: extrema
+            .iter()
+            .map(|e| e.iter().filter(|d| **d > 0.0).count())
+            .collect(),
+        nearest: extrema
+            .iter()
+            .map(|e| {
+                e.iter()
+                    .copied()
+                    .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+                    .unwrap_or(f64::NAN)
+            })
+            .collect(),
+        extrema,
         max_abs,
-        trivial_multiplier_error: orbit.trivial_multiplier_error,
+        trivial_multiplier_error: info.trivial_multiplier_error,
     })
 }
 
@@ -224,11 +322,8 @@ fn tests(o: &OrbitPoint) -> [f64; 5] {
 }
 
 /// Continues the periodic orbit from the section point with free coordinates u0 at p0.
-pub fn continue_orbit<
-    F: Linearize + Symmetric + Clone,
-    S: FnMut(&mut F, f64) -> Result<(), String>,
->(
-    problem: Prob<F, S>,
+pub fn continue_orbit<P: OrbitProblem>(
+    problem: P,
     u0: &[f64],
     p0: f64,
     u_scale: &[f64],
@@ -285,8 +380,8 @@ pub fn continue_orbit<
 }
 
 #[allow(clippy::too_many_arguments)]
-fn detect_between<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), String>>(
-    palc: &mut Palc<Prob<F, S>>,
+fn detect_between<P: OrbitProblem>(
+    palc: &mut Palc<P>,
     from: &Point,
     to: &Point,
     a: &OrbitPoint,
@@ -325,20 +420,31 @@ fn detect_between<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Res
         }
     }
     for (kind, which, label) in found {
-        let mut test = |pr: &mut Prob<F, S>, pt: &Point| -> Result<f64, ContError> {
-            let o = orbit_point(pr, pt, s)?;
-            Ok(if which < 5 {
-                tests(&o)[which]
-            } else {
-                o.nearest[which - 5]
+        // Grazing: follow the extremum (by its place in time order) whose distance changes
+        // sign, so that the test function stays continuous.
+        let track = (which >= 5)
+            .then(|| {
+                let (ea, eb) = (&a.extrema[which - 5], &b.extrema[which - 5]);
+                (ea.len() == eb.len())
+                    .then(|| (0..ea.len()).find(|&j| ea[j].signum() != eb[j].signum()))
+                    .flatten()
             })
+            .flatten();
+        let value = |o: &OrbitPoint| -> f64 {
+            if which < 5 {
+                tests(o)[which]
+            } else {
+                match track {
+                    Some(j) if o.extrema[which - 5].len() > j => o.extrema[which - 5][j],
+                    _ => o.nearest[which - 5],
+                }
+            }
         };
-        let (t_a, t_b) = if which < 5 {
-            (ta[which], tb[which])
-        } else {
-            (a.nearest[which - 5], b.nearest[which - 5])
+        let mut test = |pr: &mut P, pt: &Point| -> Result<f64, ContError> {
+            Ok(value(&orbit_point(pr, pt, s)?))
         };
-        let test: &mut TestFn<'_, Prob<F, S>> = &mut test;
+        let (t_a, t_b) = (value(a), value(b));
+        let test: &mut TestFn<'_, P> = &mut test;
         let (at, precision) = match locate(palc, from, to.ds, t_a, t_b, test, s.tol) {
             Ok(r) => r,
             Err(e) => {

@@ -1,47 +1,39 @@
-//! The bogie's symmetric period-1 hunting branch continued in v.
+//! The bogie's symmetric period-1 hunting branch continued in v (new wheels): both formulations
+//! (the full return map and the half-period map H = S·P_half) find the same symmetry-breaking
+//! pitchfork; the orbits' trivial multipliers are within 1e-8 of 1; simulation confirms the
+//! stability change; the two flange sides of a symmetric orbit graze at the same speed.
 
-use huntmap_continuation::{ContSettings, PeriodicProblem};
-use huntmap_detect::orbits::{continue_orbit, GrazingSurface, OrbitSettings};
+use huntmap_continuation::{ContSettings, HalfPeriodProblem, PeriodicProblem};
+use huntmap_detect::orbits::{continue_orbit, GrazingSurface, OrbitBranch, OrbitSettings};
+use huntmap_detect::Kind;
 use huntmap_model::state::*;
 use huntmap_model::{Bogie, Param, Params};
 use huntmap_ode::{Direction, Dop853, Section, Settings};
 use huntmap_shooting::{shoot, PoincareSection, ReturnMap, ShootingSettings};
 
+fn bogie(v: f64) -> Bogie {
+    let mut p = Params::criterion();
+    p.v = v;
+    Bogie::new(p)
+}
+
+/// The sigma_t point after 60 s from y_w1 = 5 mm.
 fn attractor_point(b: &Bogie) -> Vec<f64> {
     let mut x0 = [0.0; DIM];
     x0[y_w(0)] = 0.005;
-    let mut st = Dop853::new(b.clone(), 0.0, &x0, 1e9, Settings::default())
+    let mut st = Dop853::new(b.clone(), 0.0, &x0, 60.0, Settings::default())
         .unwrap()
         .with_sections(vec![Section::terminal(Y_T, 0.0, Direction::Rising)])
         .unwrap();
-    st.set_t_end(60.0).unwrap();
     st.run_to_end().unwrap();
     st.set_t_end(1e9).unwrap();
     st.step_to_event(0).unwrap();
     st.state().to_vec()
 }
 
-#[test]
-fn symmetric_branch_from_114() {
-    let mut p = Params::criterion();
-    p.v = 114.0;
-    let b = Bogie::new(p);
-    let guess = attractor_point(&b);
-    let sec = PoincareSection::rising(Y_T, 0.0);
-    let ss = ShootingSettings::default();
-    let orbit = shoot(b.clone(), sec, &guess, 1, &ss).unwrap();
-    eprintln!(
-        "period {} trivial err {:e}",
-        orbit.period, orbit.trivial_multiplier_error
-    );
-    let map = ReturnMap::new(b, sec, &ss).unwrap();
-    let problem = PeriodicProblem::new(
-        map,
-        |b: &mut Bogie, v| b.params.set(Param::v, v).map_err(|e| e.to_string()),
-        1,
-    );
-    let eta = 0.0091;
-    let surfaces: Vec<GrazingSurface> = (0..3)
+fn surfaces() -> Vec<GrazingSurface> {
+    let eta = Params::criterion().eta;
+    (0..3)
         .flat_map(|i| {
             [
                 GrazingSurface {
@@ -58,55 +50,100 @@ fn symmetric_branch_from_114() {
                 },
             ]
         })
-        .collect();
-    let scale: Vec<f64> = sec
-        .reduce(&orbit.x0)
-        .iter()
-        .map(|v| v.abs().max(1e-3))
-        .collect();
+        .collect()
+}
+
+fn branch(half: bool) -> OrbitBranch {
+    let b = bogie(114.0);
+    let sec = PoincareSection::rising(Y_T, 0.0);
+    let ss = ShootingSettings::default();
+    let orbit = shoot(b.clone(), sec, &attractor_point(&b), 1, &ss).unwrap();
+    let set = |b: &mut Bogie, v| b.params.set(Param::v, v).map_err(|e| e.to_string());
+    let u0 = sec.reduce(&orbit.x0);
+    let scale: Vec<f64> = u0.iter().map(|v| v.abs().max(1e-3)).collect();
     let s = OrbitSettings {
         cont: ContSettings {
             ds0: 0.02,
             ds_max: 0.05,
-            p_min: 80.0,
-            p_max: 130.0,
+            p_min: 110.0,
+            p_max: 117.0,
             p_scale: 100.0,
-            max_steps: 400,
+            newton_tol: 1e-12,
             ..ContSettings::default()
         },
-        surfaces,
+        surfaces: surfaces(),
         ..OrbitSettings::default()
     };
-    let t0 = std::time::Instant::now();
-    let br = continue_orbit(
-        problem,
-        &sec.reduce(&orbit.x0),
-        114.0,
-        &scale,
-        &s,
-        &mut |o| {
-            eprintln!(
-                "v {:.4} T {:.5} stable {} sym {} contacts {:?} |mu|max {:.4}",
-                o.p,
-                o.period,
-                o.stable,
-                o.symmetric,
-                o.contacts,
-                o.multipliers[0].0.hypot(o.multipliers[0].1)
-            )
-        },
-    )
-    .unwrap();
-    eprintln!(
-        "{} points in {:?}, end {}",
-        br.points.len(),
-        t0.elapsed(),
-        br.end
-    );
-    for sp in &br.special {
-        eprintln!(
-            "{:?} at {:.6} (±{:e}) wheelset {:?}",
-            sp.kind, sp.param, sp.precision, sp.wheelset
-        );
+    let mut quiet = |_: &huntmap_detect::orbits::OrbitPoint| {};
+    if half {
+        let map = ReturnMap::new(b, PoincareSection::falling(Y_T, 0.0), &ss).unwrap();
+        continue_orbit(
+            HalfPeriodProblem::new(map, set, sec),
+            &u0,
+            114.0,
+            &scale,
+            &s,
+            &mut quiet,
+        )
+        .unwrap()
+    } else {
+        let map = ReturnMap::new(b, sec, &ss).unwrap();
+        continue_orbit(
+            PeriodicProblem::new(map, set, 1),
+            &u0,
+            114.0,
+            &scale,
+            &s,
+            &mut quiet,
+        )
+        .unwrap()
     }
+}
+
+fn first(br: &OrbitBranch, kind: Kind) -> f64 {
+    br.special
+        .iter()
+        .find(|s| s.kind == kind)
+        .unwrap_or_else(|| panic!("no {kind:?} in {:?}", br.special))
+        .param
+}
+
+#[test]
+fn symmetric_branch_loses_symmetry_at_one_pitchfork() {
+    let full = branch(false);
+    let half = branch(true);
+    let (pf_full, pf_half) = (first(&full, Kind::Pitchfork), first(&half, Kind::Pitchfork));
+    assert!(
+        (pf_full - pf_half).abs() < 1e-5,
+        "full {pf_full} vs half-period {pf_half}"
+    );
+    for br in [&full, &half] {
+        assert!(br.points.iter().all(|o| o.symmetric));
+        assert!(
+            br.points.iter().all(|o| o.trivial_multiplier_error < 1e-8),
+            "trivial multiplier"
+        );
+        // Stable below the pitchfork, unstable above.
+        for o in &br.points {
+            if o.p < pf_half - 1e-3 {
+                assert!(o.stable, "v = {} below the pitchfork", o.p);
+            }
+            if o.p > pf_half + 1e-3 {
+                assert!(!o.stable, "v = {} above the pitchfork", o.p);
+            }
+        }
+    }
+    // The flange sides of a symmetric orbit graze together.
+    let grazing: Vec<f64> = half
+        .special
+        .iter()
+        .filter(|s| s.kind == Kind::Grazing && s.wheelset == Some(0))
+        .map(|s| s.param)
+        .collect();
+    assert_eq!(grazing.len(), 2, "{:?}", half.special);
+    assert!((grazing[0] - grazing[1]).abs() < 1e-5, "{grazing:?}");
+    eprintln!(
+        "pitchfork at {pf_half:.6} m/s, grazing of the leading wheelset at {:.6} m/s",
+        grazing[0]
+    );
 }
