@@ -322,24 +322,30 @@ fn tests(o: &OrbitPoint) -> [f64; 5] {
 }
 
 /// Continues the periodic orbit from the section point with free coordinates u0 at p0.
+/// `on_point(point, special points found since the previous point)` sees every point; it
+/// returns false to stop the branch there.
 pub fn continue_orbit<P: OrbitProblem>(
     problem: P,
     u0: &[f64],
     p0: f64,
     u_scale: &[f64],
     s: &OrbitSettings,
-    on_point: &mut dyn FnMut(&OrbitPoint),
+    on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
 ) -> Result<OrbitBranch, ContError> {
     let mut palc = Palc::new(problem, u0, p0, u_scale, s.cont.clone())?;
     let first = palc.current().clone();
     let o = orbit_point(&mut palc.problem, &first, s)?;
-    on_point(&o);
+    let go_on = on_point(&o, &[]);
     let mut branch = OrbitBranch {
         points: vec![o],
         special: vec![],
         end: String::new(),
     };
     let mut prev_pt = first;
+    if !go_on {
+        branch.end = "stopped".into();
+        return Ok(branch);
+    }
     loop {
         let pt = match palc.step() {
             Ok(Step::Point(pt)) => pt,
@@ -360,6 +366,7 @@ pub fn continue_orbit<P: OrbitProblem>(
             }
         };
         let a = branch.points.last().expect("a point").clone();
+        let before = branch.special.len();
         if s.locate {
             detect_between(
                 &mut palc,
@@ -372,9 +379,13 @@ pub fn continue_orbit<P: OrbitProblem>(
                 &mut branch.special,
             )?;
         }
-        on_point(&o);
+        let go_on = on_point(&o, &branch.special[before..]);
         branch.points.push(o);
         prev_pt = pt;
+        if !go_on {
+            branch.end = "stopped".into();
+            break;
+        }
     }
     Ok(branch)
 }

@@ -74,7 +74,8 @@ fn branch(half: bool) -> OrbitBranch {
         surfaces: surfaces(),
         ..OrbitSettings::default()
     };
-    let mut quiet = |_: &huntmap_detect::orbits::OrbitPoint| {};
+    let mut quiet =
+        |_: &huntmap_detect::orbits::OrbitPoint, _: &[huntmap_detect::SpecialPoint]| true;
     if half {
         let map = ReturnMap::new(b, PoincareSection::falling(Y_T, 0.0), &ss).unwrap();
         continue_orbit(

@@ -1,0 +1,155 @@
+//! Period-1 branches of the bogie: a start orbit found by simulation and shooting, and its
+//! continuation in one parameter with the bogie's grazing surfaces |y_wi| = eta watched.
+
+use huntmap_continuation::{ContSettings, HalfPeriodProblem, PeriodicProblem};
+use huntmap_detect::orbits::{
+    continue_orbit, GrazingSurface, OrbitBranch, OrbitPoint, OrbitSettings,
+};
+use huntmap_detect::SpecialPoint;
+use huntmap_model::state::*;
+use huntmap_model::{Bogie, Param, Params};
+use huntmap_ode::{Direction, Dop853, Section, Settings, StopReason};
+use huntmap_shooting::floquet::symmetry_error;
+use huntmap_shooting::{shoot, Flow, PeriodicOrbit, PoincareSection, ReturnMap, ShootingSettings};
+
+/// The section sigma_t of Eq.(15): y_t = 0 with ydot_t > 0.
+pub fn sigma_t() -> PoincareSection {
+    PoincareSection::rising(Y_T, 0.0)
+}
+
+/// The grazing surfaces y_wi = ±eta of the three wheelsets (label = wheelset).
+pub fn bogie_surfaces(eta: f64) -> Vec<GrazingSurface> {
+    (0..3)
+        .flat_map(|i| {
+            [
+                GrazingSurface {
+                    coord: y_w(i),
+                    rate: vy_w(i),
+                    level: eta,
+                    label: i,
+                },
+                GrazingSurface {
+                    coord: y_w(i),
+                    rate: vy_w(i),
+                    level: -eta,
+                    label: i,
+                },
+            ]
+        })
+        .collect()
+}
+
+/// A start orbit: shot from a simulated state.
+#[derive(Clone, Debug)]
+pub struct Start {
+    pub orbit: PeriodicOrbit,
+    pub symmetric: bool,
+    pub p: f64,
+}
+
+/// Integrates `t` seconds from x0 and returns the state at the next sigma_t crossing.
+pub fn section_point(b: &Bogie, x0: &[f64], t: f64) -> Result<Vec<f64>, String> {
+    let mut st = Dop853::new(b.clone(), 0.0, x0, t, Settings::default())
+        .map_err(|e| e.to_string())?
+        .with_sections(vec![Section::terminal(Y_T, 0.0, Direction::Rising)])
+        .map_err(|e| e.to_string())?;
+    // Pass the transient (terminal crossings on the way just cut steps).
+    loop {
+        match st.step().map_err(|e| e.to_string())? {
+            StopReason::Done => break,
+            _ => {}
+        }
+    }
+    st.set_t_end(st.t() + 100.0).map_err(|e| e.to_string())?;
+    match st.step_to_event(0).map_err(|e| e.to_string())? {
+        Some(_) => Ok(st.state().to_vec()),
+        None => Err("no sigma_t crossing: the motion is stationary".into()),
+    }
+}
+
+/// Shoots the period-1 orbit through sigma_t near `guess` and tells whether it is symmetric.
+pub fn start_orbit(b: &Bogie, guess: &[f64], p: f64) -> Result<Start, String> {
+    let ss = ShootingSettings::default();
+    let orbit = shoot(b.clone(), sigma_t(), guess, 1, &ss).map_err(|e| e.to_string())?;
+    let mut flow = Flow::new(b.clone(), &ss).map_err(|e| e.to_string())?;
+    let symmetric = symmetry_error(&mut flow, &orbit).map_err(|e| e.to_string())? < 1e-7;
+    Ok(Start {
+        orbit,
+        symmetric,
+        p,
+    })
+}
+
+/// Which map the branch is continued on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Formulation {
+    /// The half-period map H = S·P_half (symmetric orbits; continues through their pitchfork).
+    Symmetric,
+    /// The full return map (any orbit).
+    Full,
+}
+
+/// Follows the branch through `start` in `axis` within [p_min, p_max] in `direction` (+1/-1).
+#[allow(clippy::too_many_arguments)]
+pub fn follow(
+    base: &Params,
+    axis: Param,
+    start: &Start,
+    formulation: Formulation,
+    direction: f64,
+    (p_min, p_max): (f64, f64),
+    surfaces: Vec<GrazingSurface>,
+    on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
+) -> Result<OrbitBranch, String> {
+    let mut params = base.clone();
+    params.set(axis, start.p).map_err(|e| e.to_string())?;
+    let b = Bogie::new(params);
+    let sec = sigma_t();
+    let ss = ShootingSettings::default();
+    let u0 = sec.reduce(&start.orbit.x0);
+    let scale: Vec<f64> = u0.iter().map(|v| v.abs().max(1e-3)).collect();
+    let p_scale = start.p.abs().max(1e-6);
+    let s = OrbitSettings {
+        cont: ContSettings {
+            ds0: 0.005,
+            ds_min: 1e-9,
+            ds_max: 0.03,
+            p_min,
+            p_max,
+            p_scale,
+            newton_tol: 1e-11,
+            direction,
+            max_steps: 2000,
+            ..ContSettings::default()
+        },
+        surfaces,
+        ..OrbitSettings::default()
+    };
+    let set = move |b: &mut Bogie, v: f64| b.params.set(axis, v).map_err(|e| e.to_string());
+    let r = match formulation {
+        Formulation::Symmetric => {
+            let map = ReturnMap::new(b, PoincareSection::falling(Y_T, 0.0), &ss)
+                .map_err(|e| e.to_string())?;
+            continue_orbit(
+                HalfPeriodProblem::new(map, set, sec),
+                &u0,
+                start.p,
+                &scale,
+                &s,
+                on_point,
+            )
+        }
+        Formulation::Full => {
+            let map = ReturnMap::new(b, sec, &ss).map_err(|e| e.to_string())?;
+            continue_orbit(
+                PeriodicProblem::new(map, set, 1),
+                &u0,
+                start.p,
+                &scale,
+                &s,
+                on_point,
+            )
+        }
+    };
+    r.map_err(|e| e.to_string())
+}

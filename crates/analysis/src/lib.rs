@@ -1,0 +1,9 @@
+//! Bogie-level analyses built on shooting, continuation and detection: following the period-1
+//! hunting family of the bogie in any parameter (`branches`), and the paper's instability speed
+//! of period-1 hunting with the symmetry-breaking and nonlinear critical speeds (`instability`).
+
+pub mod branches;
+pub mod instability;
+
+pub use branches::{bogie_surfaces, follow, start_orbit, Formulation, Start};
+pub use instability::{instability, ramp_check, Instability, InstabilitySettings, RampCheck};

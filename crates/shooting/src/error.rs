@@ -1,0 +1,77 @@
+//! The failures of shooting, as values: every way a periodic-orbit computation can go wrong is
+//! a [`ShootingError`] variant carrying the numbers that locate it (iteration, residual, time,
+//! setting). Nothing in this crate panics on a user's input.
+
+use huntmap_ode::OdeError;
+use thiserror::Error;
+
+/// Why a periodic orbit could not be computed.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ShootingError {
+    /// Newton's method stopped without reaching `newton_tol`: either `max_iter` iterations were
+    /// used, or no damped step (down to `min_damping`) decreased the residual.
+    #[error("Newton did not converge: scaled residual {residual:e} after {iterations} iterations")]
+    NewtonDiverged {
+        /// Iterations made (Jacobian evaluations after the first).
+        iterations: usize,
+        /// Scaled residual (max-norm, see [`crate::newton`]) at the last accepted iterate.
+        residual: f64,
+    },
+    /// The trajectory did not come back to the section (as many times as asked) before
+    /// `t_max`.
+    #[error("no return to the section before t_max: integrated to t = {t}")]
+    NoReturn {
+        /// Time reached (= `t_max`).
+        t: f64,
+    },
+    /// The Newton matrix is singular (or numerically so): its solution is not finite. Happens
+    /// at a fold, or on a family of orbits (a conservative system) when the guess is not
+    /// already a solution.
+    #[error("singular Newton matrix at iteration {iteration}")]
+    SingularJacobian {
+        /// Iteration at which the linear solve failed.
+        iteration: usize,
+    },
+    /// Newton converged, but to a point whose monodromy has no multiplier near 1: not a
+    /// periodic orbit. Typically an equilibrium lying on the section (the return map of the
+    /// spiral round it is linear, with the fixed point 0); the multipliers are then
+    /// exp(λ T) of its eigenvalues λ.
+    #[error(
+        "Newton converged to a degenerate solution (an equilibrium on the section?): \
+         no multiplier within {trivial_multiplier_error:e} of 1, period {period}"
+    )]
+    Degenerate {
+        /// Distance from 1 of the multiplier closest to it.
+        trivial_multiplier_error: f64,
+        /// The return time found.
+        period: f64,
+    },
+    /// A setting (or an argument such as a section index or a time) is out of range.
+    #[error("invalid setting {field} = {value}: {reason}")]
+    InvalidSetting {
+        /// Name of the offending field.
+        field: &'static str,
+        /// Its value (counts and indices given as f64).
+        value: f64,
+        /// What it must be.
+        reason: &'static str,
+    },
+    /// A state vector or matrix has the wrong length.
+    #[error("dimension mismatch: expected {expected}, found {found}")]
+    DimensionMismatch {
+        /// The length required.
+        expected: usize,
+        /// The length given.
+        found: usize,
+    },
+    /// The eigenvalue solver did not converge on an n×n matrix (or it held non-finite
+    /// entries).
+    #[error("eigenvalue computation failed on a {n}×{n} matrix")]
+    Eigenvalues {
+        /// Matrix dimension.
+        n: usize,
+    },
+    /// The integrator failed (step-size underflow, blow-up, step budget...).
+    #[error("integration failed: {0}")]
+    Integration(#[from] OdeError),
+}
