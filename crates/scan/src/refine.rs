@@ -4,7 +4,12 @@
 //! label(m) = label(a) moves a to m, anything else moves b to m. Every evaluation starts from
 //! the attractor of cell a (a ramp step from a straight to m), so the value m alone determines
 //! it and evaluations are shared between the wheelsets of one interval.
+//!
+//! Changes between two of the paper's gray classes (quasi-periodic, chaotic, unresolved) and
+//! diverged are not refined: inside a chaotic region the label flips from cell to cell and
+//! bisection would only chase that.
 
+use crate::classify::Kind;
 use crate::error::ScanError;
 use crate::grid::{evaluate, params_at, region_label, warm_start, Cell};
 use crate::scanfile::ScanSpec;
@@ -31,6 +36,11 @@ impl Boundary {
     }
 }
 
+/// Neither periodic nor stationary.
+fn gray(a: &crate::classify::Attractor) -> bool {
+    !matches!(a.kind, Kind::Periodic | Kind::Stationary)
+}
+
 /// Refines every label change of the line; returns the boundaries and the evaluations spent.
 pub fn refine_line(
     spec: &ScanSpec,
@@ -52,7 +62,7 @@ pub fn refine_line(
                 region_label(&a.attractor, ws),
                 region_label(&b.attractor, ws),
             );
-            if la == lb {
+            if la == lb || (gray(&a.attractor) && gray(&b.attractor)) {
                 continue;
             }
             let (mut lo, mut hi) = (a.value, b.value);
