@@ -4,17 +4,23 @@
 //! output.
 //!
 //! Around the step it does what a piecewise-smooth field needs: a step that carries a switching
-//! function g_k across zero (seen at the step's end or at one of three interior dense-output
-//! points) is redone from its start, still on the old piece, with the step size shortened to
-//! the crossing, refined by Newton on g_k until the crossing is pinned to `event_tol` in t;
-//! there the mode bit flips and f is re-evaluated on the new piece. Terminal sections cut the
-//! step the same way. Crossings of the other sections are located on the dense output of the
-//! accepted step and queued, so that `step()` returns them one by one, in time order.
+//! function g_k across zero is redone from its start, still on the old piece, with the step
+//! size shortened to the crossing, refined by Newton on g_k until the crossing is pinned to
+//! `event_tol` in t; there the mode bit flips and f is re-evaluated on the new piece. A
+//! crossing is seen as a sign change at the step's end or at one of three interior
+//! dense-output points, or, for an excursion across the surface and back between them
+//! (grazing), by minimising g_k on the dense output where its samples come close to zero
+//! (see `find_switch_cut`). Only the first [`Settings::switch_dim`] components are
+//! interpolated for these tests. Terminal sections cut the step the same way. Crossings of the
+//! other sections are located on the dense output of the accepted step and queued, so that
+//! `step()` returns them one by one, in time order.
 //!
 //! All buffers are allocated in [`Dop853::new`] (and [`Dop853::set_sections`]); `step()` does
 //! not allocate.
 
-use crate::events::{crossing, illinois, Pending, PendingKind, Queue, Section, GRID};
+use crate::events::{
+    brent_min, crossing, illinois, Pending, PendingKind, Queue, Section, GRAZE_REL, GRID,
+};
 use crate::tableau as tb;
 use crate::{OdeError, Settings};
 use huntmap_system::{mode_of, Mode, VectorField, MAX_SWITCH};
@@ -267,6 +273,41 @@ fn directional_derivative<F: VectorField>(
     (field.switch_fn(k, y) - field.switch_fn(k, x)) / eps
 }
 
+/// The side mode bit k says: +1 when g_k is taken positive, −1 otherwise.
+#[inline]
+fn sigma(mode: Mode, k: usize) -> f64 {
+    if mode & (1 << k) != 0 {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
+/// s·g_k on the dense output of a trial step, interpolating only the components `x` holds
+/// (the first `switch_dim`).
+struct Probe<'a, F> {
+    field: &'a F,
+    cont: &'a [f64],
+    x: &'a mut [f64],
+    mode: Mode,
+}
+
+impl<F: VectorField> Probe<'_, F> {
+    #[inline]
+    fn at(&mut self, k: usize, theta: f64) -> f64 {
+        dense_state(self.cont, theta, self.x);
+        sigma(self.mode, k) * self.field.switch_fn(k, self.x)
+    }
+}
+
+/// The vertex of the parabola with value `v0` and slope `s0` at 0 and value `v1` at `w`, if it
+/// lies strictly inside (0, w).
+fn vertex(v0: f64, s0: f64, v1: f64, w: f64) -> Option<f64> {
+    let c = (v1 - v0 - s0 * w) / (w * w);
+    let t = -s0 / (2.0 * c);
+    (t > 0.0 && t < w).then_some(t)
+}
+
 /// Adaptive (or fixed-step) DOP853 integrator of a [`VectorField`], stepping on demand.
 ///
 /// ```
@@ -303,6 +344,11 @@ pub struct Dop853<F: VectorField> {
     /// Signed size of the step the dense output covers (0: none yet).
     h_dense: f64,
     mode: Mode,
+    /// Switching surfaces the state lies on by construction (landed on, or g_k(x0) = 0 at
+    /// the start), on the side the mode says.
+    on_surface: Mode,
+    /// Components the switching functions read.
+    switch_dim: usize,
     x: Vec<f64>,
     x_old: Vec<f64>,
     x_new: Vec<f64>,
@@ -314,6 +360,8 @@ pub struct Dop853<F: VectorField> {
     y: Vec<f64>,
     /// Scratch for interior dense-output states.
     scratch: Vec<f64>,
+    /// s·g_k at the sample points of a trial step, per switching function.
+    samples: Vec<[f64; GRID.len()]>,
     /// Dense-output coefficients, 8 per component.
     cont: Vec<f64>,
     event_x: Vec<f64>,
@@ -369,6 +417,12 @@ impl<F: VectorField> Dop853<F> {
             h: 0.0,
             h_dense: 0.0,
             mode: 0,
+            on_surface: 0,
+            switch_dim: if settings.switch_dim == 0 {
+                n
+            } else {
+                settings.switch_dim.min(n)
+            },
             x: vec![0.0; n],
             x_old: vec![0.0; n],
             x_new: vec![0.0; n],
@@ -376,6 +430,7 @@ impl<F: VectorField> Dop853<F> {
             k: vec![0.0; tb::N_STAGES_EXTENDED * n],
             y: vec![0.0; n],
             scratch: vec![0.0; n],
+            samples: vec![[0.0; GRID.len()]; n_switch],
             cont: vec![0.0; tb::N_CONT * n],
             event_x: vec![0.0; n],
             sections: Vec::new(),
@@ -469,7 +524,7 @@ impl<F: VectorField> Dop853<F> {
         self.queue.clear();
         self.steps_run = 0;
         self.fsal_stale = false;
-        self.mode = self.initial_mode();
+        (self.mode, self.on_surface) = self.initial_mode();
         self.field.rhs(t, &self.x, self.mode, &mut self.f);
         self.stats.rhs_evals += 1;
         for (i, c) in self.cont.chunks_exact_mut(tb::N_CONT).enumerate() {
@@ -482,12 +537,13 @@ impl<F: VectorField> Dop853<F> {
     }
 
     /// mode_of(x), with the bits of the g_k that vanish exactly at x set to the side the flow
-    /// moves to.
-    fn initial_mode(&mut self) -> Mode {
-        let mut mode = mode_of(&self.field, &self.x);
+    /// moves to; and the mask of those g_k (the surfaces the state lies on).
+    fn initial_mode(&mut self) -> (Mode, Mode) {
+        let d = self.switch_dim;
+        let mut mode = mode_of(&self.field, &self.x[..d]);
         let mut zero: Mode = 0;
         for k in 0..self.n_switch {
-            if self.field.switch_fn(k, &self.x) == 0.0 {
+            if self.field.switch_fn(k, &self.x[..d]) == 0.0 {
                 zero |= 1 << k;
             }
         }
@@ -495,13 +551,19 @@ impl<F: VectorField> Dop853<F> {
             self.field.rhs(self.t, &self.x, mode, &mut self.f);
             self.stats.rhs_evals += 1;
             for k in (0..self.n_switch).filter(|k| zero & (1 << k) != 0) {
-                let d = directional_derivative(&self.field, k, &self.x, &self.f, &mut self.y);
-                if d * self.dir > 0.0 {
+                let dg = directional_derivative(
+                    &self.field,
+                    k,
+                    &self.x[..d],
+                    &self.f[..d],
+                    &mut self.y[..d],
+                );
+                if dg * self.dir > 0.0 {
                     mode |= 1 << k;
                 }
             }
         }
-        mode
+        (mode, zero)
     }
 
     /// `h_init` if given, else Hairer's `hinit` for an 8th-order method. Needs f at x.
@@ -601,6 +663,8 @@ impl<F: VectorField> Dop853<F> {
     /// switching function is noticed by the next step (the mode heals at its start).
     pub fn field_mut(&mut self) -> &mut F {
         self.fsal_stale = true;
+        // The surfaces may move.
+        self.on_surface = 0;
         &mut self.field
     }
 
@@ -800,6 +864,8 @@ impl<F: VectorField> Dop853<F> {
         std::mem::swap(&mut self.x, &mut self.x_new);
         self.f.copy_from_slice(&self.k[12 * n..13 * n]);
         self.stats.accepted += 1;
+        // Off every surface but the one the step may be cut on (apply_cut marks it).
+        self.on_surface = 0;
 
         let cut_section = match cut {
             Some(c) => {
@@ -929,59 +995,8 @@ impl<F: VectorField> Dop853<F> {
         };
 
         if self.n_switch > 0 {
-            let sigma = |mode: Mode, k: usize| if mode & (1 << k) != 0 { 1.0 } else { -1.0 };
-            let mut prev = [0.0f64; MAX_SWITCH];
-            for (k, p) in prev.iter_mut().enumerate().take(self.n_switch) {
-                *p = sigma(self.mode, k) * self.field.switch_fn(k, &self.x_old);
-            }
-            let mut cur = [0.0f64; MAX_SWITCH];
-            for j in 1..GRID.len() {
-                let xj: &[f64] = if j == GRID.len() - 1 {
-                    &self.x_new
-                } else {
-                    dense_state(&self.cont, GRID[j], &mut self.scratch);
-                    &self.scratch
-                };
-                let mut any = false;
-                for (k, c) in cur.iter_mut().enumerate().take(self.n_switch) {
-                    *c = sigma(self.mode, k) * self.field.switch_fn(k, xj);
-                    any |= *c < 0.0;
-                }
-                if any {
-                    for k in 0..self.n_switch {
-                        if cur[k] >= 0.0 {
-                            continue;
-                        }
-                        let (lo, hi) = (GRID[j - 1], GRID[j]);
-                        let theta = if prev[k] <= 0.0 {
-                            // Already on the wrong side at the step's start: cross there.
-                            lo
-                        } else {
-                            let (field, cont, scratch, mode) =
-                                (&self.field, &self.cont, &mut self.scratch, self.mode);
-                            illinois(
-                                |th| {
-                                    dense_state(cont, th, scratch);
-                                    sigma(mode, k) * field.switch_fn(k, scratch)
-                                },
-                                lo,
-                                prev[k],
-                                hi,
-                                cur[k],
-                                tol,
-                            )
-                        };
-                        consider(Crossing {
-                            cut: Cut::Switch(k),
-                            theta,
-                            lo,
-                            hi,
-                            rising: self.mode & (1 << k) == 0,
-                        });
-                    }
-                    break;
-                }
-                prev[..self.n_switch].copy_from_slice(&cur[..self.n_switch]);
+            if let Some(c) = self.find_switch_cut(h, tol) {
+                consider(c);
             }
         }
 
@@ -1020,13 +1035,213 @@ impl<F: VectorField> Dop853<F> {
         best
     }
 
+    /// The earliest crossing of a switching surface within the trial step of size h.
+    ///
+    /// s·g_k (s = ±1 the side mode bit k says, so s·g_k > 0 on the current side) is sampled
+    /// at the step's start, its end and three interior points of the dense output, up to the
+    /// first sample at which some s·g_k is negative. A sign change is located by Illinois.
+    /// Between the samples, an excursion across the surface and back (grazing) is looked for
+    /// where the samples of s·g_k have a local minimum (an interior one, or one at an end of
+    /// the step with the slope there saying that the minimum lies inside) that is small: within
+    /// [`GRAZE_REL`] of the range of the samples, or below `atol`. There s·g_k is minimised on
+    /// the dense output (Brent); a minimum below zero brackets the crossing, the earliest root
+    /// between the sample before and the minimiser.
+    ///
+    /// A surface the step starts on (landed on by the last step, flipping the mode) is left on
+    /// the side the mode says: if its s·g_k is negative at the first interior sample, the flow
+    /// has come back within it; the crossing back is bracketed after the maximum of s·g_k
+    /// there (Brent), or is at the start when the maximum is not positive.
+    fn find_switch_cut(&mut self, h: f64, tol: f64) -> Option<Crossing> {
+        let dim = self.switch_dim;
+        let mode = self.mode;
+        let end = GRID.len() - 1;
+        // v[k][j] = s·g_k at GRID[j], for j up to `last`.
+        let v = &mut self.samples;
+        for (k, vk) in v.iter_mut().enumerate() {
+            vk[0] = sigma(mode, k) * self.field.switch_fn(k, &self.x_old[..dim]);
+        }
+        let mut last = end;
+        for j in 1..GRID.len() {
+            let xj: &[f64] = if j == end {
+                &self.x_new[..dim]
+            } else {
+                dense_state(&self.cont, GRID[j], &mut self.scratch[..dim]);
+                &self.scratch[..dim]
+            };
+            let mut any = false;
+            for (k, vk) in v.iter_mut().enumerate() {
+                vk[j] = sigma(mode, k) * self.field.switch_fn(k, xj);
+                any |= vk[j] < 0.0;
+            }
+            if any {
+                last = j;
+                break;
+            }
+        }
+
+        let n = self.n;
+        let atol = self.settings.atol;
+        let on_surface = self.on_surface;
+        let field = &self.field;
+        let x_old = &self.x_old[..dim];
+        let x_new = &self.x_new[..dim];
+        let f_old = &self.f[..dim];
+        let f_new = &self.k[12 * n..12 * n + dim];
+        let y = &mut self.y[..dim];
+        let mut probe = Probe {
+            field,
+            cont: &self.cont,
+            x: &mut self.scratch[..dim],
+            mode,
+        };
+        // d(s·g_k)/dθ at the step's start or end.
+        let mut slope = |k: usize, at_end: bool| {
+            let (x, f) = if at_end {
+                (x_new, f_new)
+            } else {
+                (x_old, f_old)
+            };
+            sigma(mode, k) * h * directional_derivative(field, k, x, f, y)
+        };
+
+        let mut best: Option<Crossing> = None;
+        for (k, &vk) in self.samples.iter().enumerate() {
+            let landed = on_surface & (1 << k) != 0;
+            let rising = mode & (1 << k) == 0;
+            let make = |theta: f64, lo: f64, hi: f64| Crossing {
+                cut: Cut::Switch(k),
+                theta,
+                lo,
+                hi,
+                rising,
+            };
+            let mut found: Option<Crossing> = None;
+
+            // A sign change at the samples.
+            if vk[last] < 0.0 {
+                let (lo, hi) = (GRID[last - 1], GRID[last]);
+                found = Some(if last == 1 && landed {
+                    // Left the surface at the start and came back before the first sample:
+                    // the crossing back lies after the maximum in between.
+                    let s0 = slope(k, false);
+                    let guess = vertex(vk[0], s0, vk[1], hi).filter(|_| s0 > 0.0);
+                    let tm = guess.unwrap_or(0.381_966 * hi).clamp(tol, hi - tol);
+                    let vm = probe.at(k, tm);
+                    let (tm, vmax) = brent_min(
+                        |th| -probe.at(k, th),
+                        (0.0, -vk[0]),
+                        (tm, -vm),
+                        (hi, -vk[1]),
+                        tol,
+                        f64::NEG_INFINITY,
+                    );
+                    let vmax = -vmax;
+                    if vmax > 0.0 {
+                        let theta = illinois(|th| probe.at(k, th), tm, vmax, hi, vk[1], tol);
+                        make(theta, tm, hi)
+                    } else {
+                        // Never on the mode's side: flip back at the start.
+                        make(0.0, 0.0, hi)
+                    }
+                } else if vk[last - 1] <= 0.0 {
+                    // Already on the wrong side at the step's start (or exactly on the
+                    // surface at a sample): cross there.
+                    make(lo, lo, hi)
+                } else {
+                    let theta = illinois(|th| probe.at(k, th), lo, vk[last - 1], hi, vk[last], tol);
+                    make(theta, lo, hi)
+                });
+            }
+
+            // Grazing: a small local minimum of the samples before the sign change (if any).
+            let (vmin, vmax) = vk[..=last]
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                    (a.min(x), b.max(x))
+                });
+            let small = |x: f64| x <= GRAZE_REL * (vmax - vmin) || x <= atol;
+            let nonneg = |j: usize| j <= last && vk[j] >= 0.0;
+            // Each candidate is at least the smallest sample (most steps stop here).
+            let candidates = if small(vmin) { end + 1 } else { 0 };
+            for i in 0..candidates {
+                if found.is_some_and(|c| c.theta <= GRID[i.saturating_sub(1)]) {
+                    break;
+                }
+                // The bracket (lo, hi) of the minimum, the starting point and its value.
+                let bracket = if i == 0 {
+                    if landed || !(vk[0] > 0.0 && nonneg(1) && vk[0] <= vk[1] && small(vk[0])) {
+                        continue;
+                    }
+                    let s0 = slope(k, false);
+                    if s0.is_nan() || s0 >= 0.0 {
+                        continue;
+                    }
+                    let hi = GRID[1];
+                    let t = vertex(vk[0], s0, vk[1], hi).unwrap_or(0.5 * hi);
+                    ((0.0, vk[0]), t.clamp(tol, hi - tol), (hi, vk[1]))
+                } else if i == end {
+                    if !(last == end
+                        && vk[end] >= 0.0
+                        && vk[end - 1] > 0.0
+                        && vk[end] <= vk[end - 1]
+                        && small(vk[end]))
+                    {
+                        continue;
+                    }
+                    let s1 = slope(k, true);
+                    if s1.is_nan() || s1 <= 0.0 {
+                        continue;
+                    }
+                    let w = 1.0 - GRID[end - 1];
+                    let u = vertex(vk[end], -s1, vk[end - 1], w).unwrap_or(0.5 * w);
+                    (
+                        (GRID[end - 1], vk[end - 1]),
+                        (1.0 - u).clamp(GRID[end - 1] + tol, 1.0 - tol),
+                        (1.0, vk[end]),
+                    )
+                } else {
+                    if !(nonneg(i + 1)
+                        && vk[i - 1] > 0.0
+                        && !(landed && i == 1)
+                        && vk[i] >= 0.0
+                        && vk[i] <= vk[i - 1]
+                        && vk[i] <= vk[i + 1]
+                        && small(vk[i]))
+                    {
+                        continue;
+                    }
+                    ((GRID[i - 1], vk[i - 1]), GRID[i], (GRID[i + 1], vk[i + 1]))
+                };
+                let (lo, (t0, hi)) = (bracket.0, (bracket.1, bracket.2));
+                let g0 = if t0 == GRID[i] && i > 0 && i < end {
+                    vk[i]
+                } else {
+                    probe.at(k, t0)
+                };
+                let (tm, gm) = brent_min(|th| probe.at(k, th), lo, (t0, g0), hi, tol, 0.0);
+                if gm < 0.0 {
+                    let theta = illinois(|th| probe.at(k, th), lo.0, lo.1, tm, gm, tol);
+                    let c = make(theta, lo.0, tm);
+                    if found.is_none_or(|f| c.theta < f.theta) {
+                        found = Some(c);
+                    }
+                    break;
+                }
+            }
+
+            if let Some(c) = found {
+                if best.is_none_or(|b| c.theta < b.theta) {
+                    best = Some(c);
+                }
+            }
+        }
+        best
+    }
+
     /// The function whose zero is the crossing, positive before it.
     fn cut_fn(&self, c: &Crossing, x: &[f64]) -> f64 {
         match c.cut {
-            Cut::Switch(k) => {
-                let sigma = if self.mode & (1 << k) != 0 { 1.0 } else { -1.0 };
-                sigma * self.field.switch_fn(k, x)
-            }
+            Cut::Switch(k) => sigma(self.mode, k) * self.field.switch_fn(k, &x[..self.switch_dim]),
             Cut::Section(s) => {
                 let g = self.sections[s].g(x);
                 if c.rising {
@@ -1073,8 +1288,15 @@ impl<F: VectorField> Dop853<F> {
             // d(cut_fn)/dθ at the step's end.
             let d = h * match c.cut {
                 Cut::Switch(k) => {
-                    let sigma = if self.mode & (1 << k) != 0 { 1.0 } else { -1.0 };
-                    sigma * directional_derivative(&self.field, k, &self.x_new, f_new, &mut self.y)
+                    let d = self.switch_dim;
+                    sigma(self.mode, k)
+                        * directional_derivative(
+                            &self.field,
+                            k,
+                            &self.x_new[..d],
+                            &f_new[..d],
+                            &mut self.y[..d],
+                        )
                 }
                 Cut::Section(s) => {
                     let i = self.sections[s].index;
@@ -1126,6 +1348,7 @@ impl<F: VectorField> Dop853<F> {
             Cut::Switch(k) => {
                 let rising = self.mode & (1 << k) == 0;
                 self.mode ^= 1 << k;
+                self.on_surface |= 1 << k;
                 self.field.rhs(self.t, &self.x, self.mode, &mut self.f);
                 self.stats.rhs_evals += 1;
                 if !self.settings.fixed_step {

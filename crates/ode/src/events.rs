@@ -1,8 +1,9 @@
 //! Event location: the Poincaré sections `x[index]` = value watched during an integration, the
 //! sign tests that detect their crossings (and the crossings of switching surfaces) at the
 //! ends and three interior points of a step, the bracketing root finder (Illinois) that
-//! locates a crossing on the dense output, and the queue through which the stepper reports
-//! the events of one step in time order.
+//! locates a crossing on the dense output, the bracketed minimiser (Brent) that looks for a
+//! grazing excursion across a switching surface between the sample points, and the queue
+//! through which the stepper reports the events of one step in time order.
 
 /// Which crossings of a section are reported. "Rising" means the section function
 /// g = `x[index]` − value goes from negative to positive along the direction of integration.
@@ -74,9 +75,17 @@ impl Section {
 }
 
 /// The fractions of a step at which signs are tested: its start, three interior points and
-/// its end. A crossing in and back out of a surface within one step is caught when it spans
-/// one of the interior points.
+/// its end. A crossing of a section in and back out within one step is caught when it spans
+/// one of the interior points; for switching surfaces the stepper also minimises the sampled
+/// function between the samples where it comes close to zero (see [`brent_min`]).
 pub(crate) const GRID: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
+
+/// A sampled local minimum of s·g (s·g > 0: the side the mode says) is searched for a hidden
+/// crossing when it lies within this fraction of the range of s·g over the step's samples...
+pub(crate) const GRAZE_REL: f64 = 0.1;
+
+/// ... (or below `atol`); the search stops after this many evaluations.
+const BRENT_MAX_EVAL: usize = 64;
 
 /// The orientation of a sign change of g between two samples, if any: rising when g goes from
 /// negative to non-negative, falling when from positive to non-positive. A zero at the left
@@ -145,6 +154,98 @@ pub(crate) fn illinois(
         }
     }
     0.5 * (a + b)
+}
+
+/// Brent's minimiser (golden section with parabolic steps) of g on `[lo.0, hi.0]`, started
+/// from the interior point `mid.0`; each argument pairs a point with its value of g. Stops as
+/// soon as a value below `below` is found (returning that point), when the minimiser is
+/// pinned to about `tol` (plus 1e-9 relative), or after a few dozen evaluations. Returns the
+/// lowest point seen and its value.
+///
+/// The endpoints seed the parabolic model, so that a quadratic dip is located by the first
+/// evaluation.
+pub(crate) fn brent_min(
+    mut g: impl FnMut(f64) -> f64,
+    lo: (f64, f64),
+    mid: (f64, f64),
+    hi: (f64, f64),
+    tol: f64,
+    below: f64,
+) -> (f64, f64) {
+    const CGOLD: f64 = 0.381_966_011_250_105_1;
+    let (mut a, mut b) = (lo.0, hi.0);
+    let (mut x, mut fx) = mid;
+    // w: the second-best point, v: the previous w.
+    let ((mut w, mut fw), (mut v, mut fv)) = if lo.1 <= hi.1 { (lo, hi) } else { (hi, lo) };
+    // The step before last: a full bracket allows a parabolic first step.
+    let mut e = b - a;
+    let mut d = 0.0f64;
+    for _ in 0..BRENT_MAX_EVAL {
+        if fx < below {
+            break;
+        }
+        let xm = 0.5 * (a + b);
+        let tol1 = 1e-9 * x.abs() + tol;
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            // The parabola through (x, w, v).
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            if p.abs() < (0.5 * q * e).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                golden = false;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(xm - x);
+                }
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = CGOLD * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
+        };
+        let fu = g(u);
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv) = (w, fw);
+            (w, fw) = (x, fx);
+            (x, fx) = (u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv) = (w, fw);
+                (w, fw) = (u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    (x, fx)
 }
 
 /// What a queued report is.
@@ -274,6 +375,39 @@ mod tests {
             assert!((r - root).abs() <= tol, "{r} vs {root}");
             assert!(evals < 100, "{evals} evaluations");
         }
+    }
+
+    #[test]
+    fn brent_finds_minima_and_stops_below() {
+        let tol = 1e-12;
+        // A quadratic: pinned by the first parabolic step.
+        let q = |x: f64| 0.4 * (x - 0.37).powi(2) + 1e-9;
+        let mut evals = 0;
+        let (x, fx) = brent_min(
+            |x| {
+                evals += 1;
+                q(x)
+            },
+            (0.0, q(0.0)),
+            (0.25, q(0.25)),
+            (0.5, q(0.5)),
+            tol,
+            0.0,
+        );
+        assert!(
+            (x - 0.37).abs() < 1e-8 && (fx - 1e-9).abs() < 1e-18,
+            "{x} {fx}"
+        );
+        assert!(evals < 20, "{evals} evaluations");
+        // Not quadratic, minimum near an end.
+        let f = |x: f64| (3.0 * x).cos() + 0.1 * x;
+        let xmin = (std::f64::consts::PI - (0.1f64 / 3.0).asin()) / 3.0;
+        let (x, _) = brent_min(f, (0.5, f(0.5)), (1.2, f(1.2)), (1.3, f(1.3)), tol, -10.0);
+        assert!((x - xmin).abs() < 1e-8, "{x} vs {xmin}");
+        // Early stop on the first value below the threshold.
+        let q = |x: f64| 0.4 * (x - 0.37).powi(2) - 1e-9;
+        let (x, fx) = brent_min(q, (0.0, q(0.0)), (0.25, q(0.25)), (0.5, q(0.5)), tol, 0.0);
+        assert!(fx < 0.0 && (x - 0.37).abs() < 5e-5, "{x} {fx}");
     }
 
     #[test]

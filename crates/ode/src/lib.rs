@@ -6,7 +6,8 @@
 //! * Piecewise-smooth fields ([`huntmap_system::VectorField`] with switching functions): the
 //!   stepper integrates each piece as its own smooth field, stops exactly on a switching
 //!   surface (the step is redone, shortened to the crossing), flips the mode bit and restarts,
-//!   so that it keeps its order across the kink.
+//!   so that it keeps its order across the kink. Grazing excursions across a surface within
+//!   one step are caught (bracketed minimisation of g_k on the dense output).
 //! * Poincaré sections ([`Section`], coordinate planes `x[i]` = c): crossings are located on the
 //!   dense output to `event_tol` in t; a *terminal* section stops the integration on itself.
 //! * [`Tangent`] — the variational equations (x, V)' = (f, J·V) as a vector field, for flow
@@ -68,6 +69,14 @@
 //! * A section the state lies on at the start (or after landing on it) does not fire there.
 //! * [`Settings::blowup`] applies to every component unless [`Settings::blowup_dim`] limits
 //!   it (set it to n for [`Tangent`] states, whose V block may grow large).
+//! * Switching functions may read only `x[..switch_dim]` when [`Settings::switch_dim`] is set
+//!   (set it to n for [`Tangent`] states: the switch tests then interpolate n components of the
+//!   dense output instead of n + n²).
+//! * A switching surface crossed and recrossed within one step is found even when no sample
+//!   point falls inside the excursion, down to excursions of about `event_tol` in t: where
+//!   the samples of g_k come close to zero, g_k is minimised on the dense output. An exact
+//!   tangency is decided by the computed solution: it may give a pair of switches at the
+//!   touch, which then lies within the integration error of the surface.
 //! * After changing parameters through [`Dop853::field_mut`], f is re-evaluated before the
 //!   next step; call [`Dop853::reset`] to restart cleanly from a new state.
 

@@ -27,6 +27,13 @@ pub struct Settings {
     /// are caught in every component. Useful for [`crate::Tangent`], whose tangent block may
     /// legitimately grow large: set it to the base dimension.
     pub blowup_dim: usize,
+    /// Switching functions read only `x[..switch_dim]` (0 = all components; values above the
+    /// dimension mean all). The switch tests then interpolate only these components of the
+    /// dense output, and every call of [`huntmap_system::VectorField::switch_fn`] made by the
+    /// stepper gets the slice `x[..switch_dim]`: a switching function that reads beyond it
+    /// panics. For [`crate::Tangent`] states set it to the base dimension n (the tangent block
+    /// is never read by the switching functions, and is most of the state).
+    pub switch_dim: usize,
     /// Take steps of exactly `h_init` without error control (convergence studies).
     pub fixed_step: bool,
     /// Compute the 7th-order dense output on every step (3 extra evaluations per step). When
@@ -47,6 +54,7 @@ impl Default for Settings {
             event_tol: 1e-12,
             blowup: 1e6,
             blowup_dim: 0,
+            switch_dim: 0,
             fixed_step: false,
             dense_output: true,
         }

@@ -2,7 +2,8 @@
 //! into the field on R^(n + n·m) of the state and an n×m block of tangent vectors,
 //! (x, V)' = (f(x), J(x)·V), so that integrating it from (x0, I) gives the flow and its
 //! Jacobian (the monodromy matrix after a period). The switching surfaces are the base
-//! field's, read from the first n components: the field being continuous across them, the
+//! field's, read from the first n components (set [`crate::Settings::switch_dim`] to n so
+//! that the switch tests interpolate only those): the field being continuous across them, the
 //! saltation matrix is the identity and V needs no jump when the mode flips.
 
 use crate::OdeError;

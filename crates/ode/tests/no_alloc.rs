@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{DeadBand, VanDerPol};
+use common::{DeadBand, HarmonicWithSurface, VanDerPol};
 use huntmap_ode::{Direction, Dop853, Section, Settings, StopReason, Tangent};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -79,6 +79,35 @@ fn stepping_does_not_allocate() {
         "{switches} switches, {events} events"
     );
     assert_eq!(during, 0, "step() allocated {during} times");
+
+    // Grazing touches (found by minimising g between the samples), and the switch tests of
+    // a tangent state reading x[..2] only.
+    let mut graze = Dop853::new(
+        HarmonicWithSurface { level: 1.0 - 1e-8 },
+        1.0,
+        &[1f64.cos(), -1f64.sin()],
+        60.0,
+        Settings::with_tol(1e-10, 1e-12),
+    )
+    .unwrap();
+    let tan = Tangent::full(DeadBand { k: 4.0, e: 0.5 });
+    let s = Settings {
+        switch_dim: 2,
+        ..Settings::with_tol(1e-10, 1e-12)
+    };
+    let mut sliced = Dop853::new(tan, 0.0, &z0, 100.0, s).unwrap();
+    let before = allocs();
+    let mut grazes = 0;
+    loop {
+        match graze.step().unwrap() {
+            StopReason::Switch { .. } => grazes += 1,
+            StopReason::Done => break,
+            _ => {}
+        }
+    }
+    sliced.run_to_end().unwrap();
+    assert_eq!(allocs() - before, 0);
+    assert!(grazes >= 16, "{grazes} grazing switches");
 
     let mut vdp = Dop853::new(
         VanDerPol { mu: 1.0 },

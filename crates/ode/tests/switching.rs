@@ -300,9 +300,227 @@ fn tangential_grazing_does_not_break_the_run() {
         assert!((ode.state()[0] - t_end.cos()).abs() < 1e-8);
         if level <= 1.0 - 1e-2 {
             // An excursion of width 0.28, wider than the sample spacing: 10 in-and-out pairs.
-            // (Narrower ones are caught only when a sample point falls inside: h_max bounds
-            // the width that can be missed.)
             assert_eq!(n, 20, "level {level}");
         }
+        if (1.0 - 1e-8..=1.0 - 1e-4).contains(&level) {
+            // Excursions of width 2.8e-2 and 2.8e-4 (depth 1e-4, 1e-8), narrower than the
+            // sample spacing, found by the minimisation between the samples. (Shallower ones
+            // lie within the integration error: touches, counted or not.)
+            assert_eq!(n, 20, "level {level}");
+        }
+    }
+}
+
+/// x'' = 2a on g = x > 0 (mode bit 0 set), x'' = 2a + extra in contact (x < 0). From
+/// x(0) = a tc² − depth, x'(0) = −2a tc: the parabola x = a(t − tc)² − depth, whose minimum
+/// −depth at tc dips across g = 0 for |t − tc| < δ = sqrt(depth/a) when depth > 0 (and misses
+/// it by −depth when depth < 0). In contact the acceleration is 2a + extra: the exit comes at
+/// t1 + 4aδ/(2a + extra), t1 = tc − δ the entry.
+#[derive(Debug, Clone, Copy)]
+struct Parabola {
+    a: f64,
+    tc: f64,
+    depth: f64,
+    extra: f64,
+}
+
+impl Parabola {
+    fn x0(&self) -> [f64; 2] {
+        [
+            self.a * self.tc * self.tc - self.depth,
+            -2.0 * self.a * self.tc,
+        ]
+    }
+    /// Entry and exit times, when the parabola crosses.
+    fn switches(&self) -> Option<(f64, f64)> {
+        (self.depth > 0.0).then(|| {
+            let d = (self.depth / self.a).sqrt();
+            let t1 = self.tc - d;
+            (t1, t1 + 4.0 * self.a * d / (2.0 * self.a + self.extra))
+        })
+    }
+    /// The state at a time after the excursion.
+    fn state_after(&self, t: f64) -> [f64; 2] {
+        match self.switches() {
+            None => [
+                self.a * (t - self.tc).powi(2) - self.depth,
+                2.0 * self.a * (t - self.tc),
+            ],
+            Some((t1, t2)) => {
+                let v2 = 2.0 * self.a * (self.tc - t1);
+                let u = t - t2;
+                [v2 * u + self.a * u * u, v2 + 2.0 * self.a * u]
+            }
+        }
+    }
+}
+
+impl huntmap_system::VectorField for Parabola {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, _t: f64, x: &[f64], mode: huntmap_system::Mode, out: &mut [f64]) {
+        out[0] = x[1];
+        out[1] = if mode & 1 != 0 {
+            2.0 * self.a
+        } else {
+            2.0 * self.a + self.extra
+        };
+    }
+    fn n_switch(&self) -> usize {
+        1
+    }
+    fn switch_fn(&self, _k: usize, x: &[f64]) -> f64 {
+        x[0]
+    }
+}
+
+/// The switches (t, rising) of a run of `p` from 0 to t_end, and the final state.
+fn run_parabola(p: Parabola, t_end: f64, s: Settings) -> (Vec<(f64, bool)>, Vec<f64>) {
+    let mut ode = Dop853::new(p, 0.0, &p.x0(), t_end, s).unwrap();
+    assert_eq!(ode.mode(), 1);
+    let mut got = Vec::new();
+    loop {
+        match ode.step().unwrap() {
+            StopReason::Switch { t, rising, .. } => got.push((t, rising)),
+            StopReason::Done => break,
+            _ => {}
+        }
+    }
+    (got, ode.state().to_vec())
+}
+
+#[test]
+fn grazing_excursion_of_depth_1e9_within_one_step_is_caught() {
+    // Depth 1e-9, a = 0.4: below g = 0 for 1e-4 (2.5e-5 with the stiffer contact piece),
+    // within one fixed step of size 1, the dip's minimum anywhere in it: in the first and last
+    // quarter (minimum of the samples at an end of the step), between the samples, and on a
+    // sample.
+    let s = Settings::fixed(1.0);
+    let mut worst = 0.0f64;
+    for extra in [0.0, 2.4] {
+        for tc in [0.02, 0.1, 0.37, 0.5, 0.62, 0.9, 0.98] {
+            let p = Parabola {
+                a: 0.4,
+                tc,
+                depth: 1e-9,
+                extra,
+            };
+            let (got, x) = run_parabola(p, 1.0, s);
+            let (t1, t2) = p.switches().unwrap();
+            assert_eq!(got.len(), 2, "tc = {tc}, extra = {extra}: {got:?}");
+            assert!(!got[0].1 && got[1].1, "{got:?}");
+            let err = (got[0].0 - t1).abs().max((got[1].0 - t2).abs());
+            assert!(
+                err < 1e-10,
+                "tc = {tc}, extra = {extra}: {got:?} vs {t1}, {t2}"
+            );
+            // The time in contact is pinned to event_tol (1e-12): the velocity after it to
+            // about extra · 1e-12.
+            let xe = p.state_after(1.0);
+            assert!(
+                (x[0] - xe[0]).abs() < 1e-10 && (x[1] - xe[1]).abs() < 1e-10,
+                "{x:?} vs {xe:?}"
+            );
+            worst = worst.max(err);
+        }
+    }
+    println!("depth 1e-9 excursions: worst switch-time error {worst:e}");
+    // Adaptive steps (the field is exact for DOP853: the steps grow to h_max).
+    let p = Parabola {
+        a: 0.4,
+        tc: 1.3,
+        depth: 1e-9,
+        extra: 2.4,
+    };
+    let s = Settings {
+        h_max: 1.0,
+        ..Settings::default()
+    };
+    let (got, _) = run_parabola(p, 3.0, s);
+    let (t1, t2) = p.switches().unwrap();
+    assert_eq!(got.len(), 2, "{got:?}");
+    assert!((got[0].0 - t1).abs() < 1e-10 && (got[1].0 - t2).abs() < 1e-10);
+}
+
+#[test]
+fn grazing_near_miss_is_not_a_switch() {
+    // The same parabolas, with the minimum at +1e-9: never across, never reported.
+    for s in [
+        Settings::fixed(1.0),
+        Settings {
+            h_max: 1.0,
+            ..Settings::default()
+        },
+    ] {
+        for tc in [0.02, 0.1, 0.37, 0.5, 0.62, 0.9, 0.98, 1.3] {
+            let p = Parabola {
+                a: 0.4,
+                tc,
+                depth: -1e-9,
+                extra: 2.4,
+            };
+            let (got, x) = run_parabola(p, 2.0, s);
+            assert!(got.is_empty(), "tc = {tc}: {got:?}");
+            let xe = p.state_after(2.0);
+            assert!((x[0] - xe[0]).abs() < 1e-12 && (x[1] - xe[1]).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn switch_dim_limits_what_switching_functions_see() {
+    // The variational dead band with switch_dim = 2: the switching functions get x[..2] only
+    // (checked by the wrapper), and the run matches the one with switch_dim = 0.
+    use common::DeadBand;
+    use huntmap_ode::Tangent;
+    use huntmap_system::{Mode, VectorField};
+    #[derive(Clone)]
+    struct Checked(Tangent<DeadBand>, usize);
+    impl VectorField for Checked {
+        fn dim(&self) -> usize {
+            self.0.dim()
+        }
+        fn rhs(&self, t: f64, x: &[f64], mode: Mode, out: &mut [f64]) {
+            self.0.rhs(t, x, mode, out)
+        }
+        fn n_switch(&self) -> usize {
+            2
+        }
+        fn switch_fn(&self, k: usize, x: &[f64]) -> f64 {
+            assert_eq!(x.len(), self.1);
+            self.0.switch_fn(k, x)
+        }
+    }
+    let tan = Tangent::full(DeadBand { k: K, e: E });
+    let z0 = tan.initial_state(&[0.0, V0]).unwrap();
+    let t_end = 10.0 * exact().period() + 0.3;
+    let mut runs = Vec::new();
+    for (switch_dim, seen) in [(0, 6), (2, 2)] {
+        let s = Settings {
+            switch_dim,
+            blowup_dim: 2,
+            ..Settings::with_tol(1e-11, 1e-12)
+        };
+        let f = Checked(tan.clone(), seen);
+        let mut ode = Dop853::new(f, 0.0, &z0, t_end, s).unwrap();
+        let mut ts = Vec::new();
+        loop {
+            match ode.step().unwrap() {
+                StopReason::Switch { t, .. } => ts.push(t),
+                StopReason::Done => break,
+                _ => {}
+            }
+        }
+        runs.push((ts, ode.state().to_vec()));
+    }
+    let (a, b) = (&runs[0], &runs[1]);
+    assert_eq!(a.0.len(), b.0.len());
+    assert!(a.0.len() >= 40);
+    for (ta, tb) in a.0.iter().zip(&b.0) {
+        assert!((ta - tb).abs() < 1e-12, "{ta} vs {tb}");
+    }
+    for (xa, xb) in a.1.iter().zip(&b.1) {
+        assert!((xa - xb).abs() < 1e-9 * (1.0 + xa.abs()), "{xa} vs {xb}");
     }
 }

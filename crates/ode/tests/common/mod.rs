@@ -286,3 +286,94 @@ pub fn flow<F: VectorField>(
     ode.run_to_end().unwrap();
     ode.state().to_vec()
 }
+
+/// A damped, forced chain of three unit masses (state q1..q3, p1..p3) whose first mass hits a
+/// dead-band spring: q'' = −L q − c q' − F(q1) e1 + A cos(ωt) e1, L the path Laplacian
+/// (tridiagonal 2, −1), F = kc(q1 − e) for q1 > e, kc(q1 + e) for q1 < −e, 0 in the band.
+/// Switching functions g0 = q1 − e, g1 = −q1 − e (read only x[..6]). Linear plus dead band, 6
+/// dimensions: the benchmark of the variational equations with switches.
+#[derive(Debug, Clone, Copy)]
+pub struct DeadBandChain {
+    pub c: f64,
+    pub kc: f64,
+    pub e: f64,
+    pub amp: f64,
+    pub omega: f64,
+}
+
+impl DeadBandChain {
+    pub fn bench() -> Self {
+        DeadBandChain {
+            c: 0.05,
+            kc: 50.0,
+            e: 0.5,
+            amp: 1.5,
+            omega: 1.2,
+        }
+    }
+
+    /// Contact force and stiffness on q1.
+    fn contact(&self, q1: f64, mode: Mode) -> (f64, f64) {
+        let (mut f, mut df) = (0.0, 0.0);
+        if mode & 1 != 0 {
+            f += self.kc * (q1 - self.e);
+            df += self.kc;
+        }
+        if mode & 2 != 0 {
+            f += self.kc * (q1 + self.e);
+            df += self.kc;
+        }
+        (f, df)
+    }
+}
+
+impl VectorField for DeadBandChain {
+    fn dim(&self) -> usize {
+        6
+    }
+    fn rhs(&self, t: f64, x: &[f64], mode: Mode, out: &mut [f64]) {
+        let (q, p) = x.split_at(3);
+        let fc = self.contact(q[0], mode).0;
+        out[..3].copy_from_slice(p);
+        out[3] = -2.0 * q[0] + q[1] - self.c * p[0] - fc + self.amp * (self.omega * t).cos();
+        out[4] = q[0] - 2.0 * q[1] + q[2] - self.c * p[1];
+        out[5] = q[1] - 2.0 * q[2] - self.c * p[2];
+    }
+    fn n_switch(&self) -> usize {
+        2
+    }
+    fn switch_fn(&self, k: usize, x: &[f64]) -> f64 {
+        if k == 0 {
+            x[0] - self.e
+        } else {
+            -x[0] - self.e
+        }
+    }
+}
+
+impl Linearize for DeadBandChain {
+    fn rhs_and_jv(
+        &self,
+        t: f64,
+        x: &[f64],
+        mode: Mode,
+        v: &[f64],
+        m: usize,
+        f_out: &mut [f64],
+        jv_out: &mut [f64],
+    ) {
+        self.rhs(t, x, mode, f_out);
+        let dfc = self.contact(x[0], mode).1;
+        let c = self.c;
+        for j in 0..m {
+            let vq = [v[j], v[m + j], v[2 * m + j]];
+            let vp = [v[3 * m + j], v[4 * m + j], v[5 * m + j]];
+            jv_out[j] = vp[0];
+            jv_out[m + j] = vp[1];
+            jv_out[2 * m + j] = vp[2];
+            jv_out[3 * m + j] = -(2.0 + dfc) * vq[0] + vq[1] - c * vp[0];
+            jv_out[4 * m + j] = vq[0] - 2.0 * vq[1] + vq[2] - c * vp[1];
+            jv_out[5 * m + j] = vq[1] - 2.0 * vq[2] - c * vp[2];
+        }
+    }
+}
