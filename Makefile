@@ -3,7 +3,7 @@
 CARGO ?= cargo
 BIN := target/release/huntmap
 
-.PHONY: build run test test-long bench fmt clippy clean-results
+.PHONY: build run scans test test-long bench fmt clippy clean-results
 
 build:
 	$(CARGO) build --release --bin huntmap
@@ -15,6 +15,13 @@ run: build
 	$(BIN) critical --preset new --json > results/criterion-new/critical.json
 	$(BIN) critical --preset worn --json > results/criterion-worn-critical.json
 	$(BIN) diagram --preset new --axis v --from 30 --to 170 --step 0.1 --both --out results/criterion-new
+	$(BIN) scan scans/quick-vkpy.toml --out results/quick-vkpy
+
+# Every figure scan (Figs. 12, 15, 17, 19, 21; about 10 minutes each on 2 cores). A stopped
+# scan resumes where it stopped when this is run again.
+FIGURE_SCANS := $(filter-out %-full.toml scans/quick-%,$(wildcard scans/*.toml))
+scans: build
+	for f in $(FIGURE_SCANS); do $(BIN) scan $$f || exit 1; done
 
 test:
 	$(CARGO) test --workspace

@@ -2,7 +2,7 @@
 //! one picture per mapped wheelset: cells coloured by class, the refined boundaries as lines.
 
 use clap::Args;
-use huntmap_plot::{save_region_map, ClassStyle, RegionMap};
+use huntmap_plot::{save_region_map_sized, ClassStyle, RegionMap, DEFAULT_HEIGHT, DEFAULT_WIDTH};
 use huntmap_scan::scanfile::{parse, Which};
 use huntmap_scan::{region_label, store, LineResult, ScanSpec};
 use std::path::{Path, PathBuf};
@@ -93,6 +93,8 @@ pub fn draw(
                     .unwrap_or(usize::MAX);
             }
         }
+        // Tall enough for the legend: about 28 px a class.
+        let height = DEFAULT_HEIGHT.max(140 + 28 * labels.len() as u32);
         let classes = labels
             .iter()
             .map(|l| ClassStyle::auto(l.as_str()))
@@ -110,8 +112,13 @@ pub fn draw(
             map = map.with_boundary(line.into_iter().map(|(r, l)| point(r, l)).collect());
         }
         files.extend(
-            save_region_map(&map, &dir.join(format!("regions_w{}", w + 1)))
-                .map_err(|e| e.to_string())?,
+            save_region_map_sized(
+                &map,
+                DEFAULT_WIDTH,
+                height,
+                &dir.join(format!("regions_w{}", w + 1)),
+            )
+            .map_err(|e| e.to_string())?,
         );
     }
     Ok(files)
