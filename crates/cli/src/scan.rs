@@ -2,7 +2,7 @@
 //! in parallel, each finished line is checkpointed in `map.bin`; a stopped scan rerun with the
 //! same command resumes and ends with the same bytes as an uninterrupted one.
 
-use crate::output::{ensure_dir, f, opt, write_atomic, Csv};
+use crate::output::{ensure_dir, f, f7, opt, write_atomic, Csv};
 use clap::Args;
 use huntmap_scan::grid::{evaluations, run_scan, Control};
 use huntmap_scan::scanfile::parse;
@@ -183,10 +183,11 @@ fn git_commit() -> String {
 }
 
 fn joined(v: &[f64]) -> String {
-    v.iter().map(|x| f(*x)).collect::<Vec<_>>().join(";")
+    v.iter().map(|x| f7(*x)).collect::<Vec<_>>().join(";")
 }
 
-/// `cells.csv`: one row per cell and mapped wheelset.
+/// `cells.csv`: one row per cell and mapped wheelset (the lists of values with 7 digits; map.bin
+/// has them in full).
 fn write_cells(dir: &Path, spec: &ScanSpec, lines: &[Option<LineResult>]) -> Result<(), String> {
     let (ramp, line) = spec.axes();
     let mut csv = Csv::new(&[
