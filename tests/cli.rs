@@ -219,3 +219,64 @@ fn unwritable_output_is_reported_and_nothing_is_destroyed() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("results"));
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "precious");
 }
+
+#[test]
+fn instability_json_has_the_documented_fields() {
+    let j = json(&huntmap(&["instability", "--json"]));
+    for k in ["v_instability", "v_nonlinear_critical", "v_linear"] {
+        assert!(j[k].as_f64().is_some(), "{k}: {j}");
+    }
+    assert!(j.get("v_symmetry_breaking").is_some());
+    let kind = j["instability_kind"].as_str().unwrap();
+    assert!(
+        ["period-doubling", "fold", "neimark-sacker", "pitchfork"].contains(&kind),
+        "{kind}"
+    );
+    assert!(j["v_nonlinear_critical"].as_f64() < j["v_instability"].as_f64());
+}
+
+#[test]
+fn continue_writes_branch_special_points_and_plot() {
+    let d = tmpdir("cont");
+    let j = json(&huntmap(&[
+        "continue",
+        "--from",
+        "114",
+        "--to",
+        "116",
+        "--json",
+        "--out",
+        d.to_str().unwrap(),
+    ]));
+    let kinds: Vec<&str> = j["special"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["kind"].as_str().unwrap())
+        .collect();
+    assert!(
+        kinds.contains(&"pitchfork") && kinds.contains(&"grazing"),
+        "{kinds:?}"
+    );
+    for f in [
+        "branch.json",
+        "branch.csv",
+        "special.csv",
+        "branch.png",
+        "branch.svg",
+    ] {
+        assert!(d.join(f).metadata().unwrap().len() > 50, "{f}");
+    }
+    let e = huntmap(&[
+        "continue",
+        "--axis",
+        "speed",
+        "--from",
+        "114",
+        "--to",
+        "116",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert_eq!(e.status.code(), Some(2));
+}

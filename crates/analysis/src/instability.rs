@@ -124,12 +124,14 @@ fn loss_kind(o: &OrbitPoint) -> Kind {
     }
 }
 
-/// Follows a branch up until its first unstable point; returns (branch, the special points
-/// found in the step that lost stability, the last stable and the first unstable point).
-fn up_until_unstable(
+/// Follows a branch in direction `dir` until its first unstable point; returns (branch, the
+/// special points found in the step that lost stability, the last stable and the first
+/// unstable point).
+fn until_unstable(
     base: &Params,
     start: &Start,
     f: Formulation,
+    dir: f64,
     s: &InstabilitySettings,
 ) -> Result<
     (
@@ -146,7 +148,7 @@ fn up_until_unstable(
         Param::v,
         start,
         f,
-        1.0,
+        dir,
         (s.v_min, s.v_max),
         vec![],
         &mut |o, sp| {
@@ -226,58 +228,26 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
     } else {
         Formulation::Full
     };
-    // Up.
-    let (br, sp, pair) = up_until_unstable(base, &start, form, s)?;
-    out.branches.push((
-        if start.symmetric {
-            "symmetric"
-        } else {
-            "asymmetric"
-        }
-        .into(),
-        br,
-    ));
+    // Up to the instability speed, down to the nonlinear critical speed.
     let mut precision: f64 = 0.0;
-    if let Some(pair) = pair {
-        let (kind, v, prec) = explain(&sp, &pair, &mut out.notes);
-        precision = precision.max(prec);
-        if kind == Kind::Pitchfork {
-            out.v_symmetry_breaking = Some(v);
-            match switch_to_asymmetric(base, &pair.1, v) {
-                Ok(asym) => {
-                    let (br, sp, pair) = up_until_unstable(base, &asym, Formulation::Full, s)?;
-                    out.branches.push(("asymmetric".into(), br));
-                    match pair {
-                        Some(pair) => {
-                            let (kind, v, prec) = explain(&sp, &pair, &mut out.notes);
-                            precision = precision.max(prec);
-                            out.v_instability = Some(v);
-                            out.instability_kind = Some(kind_name(kind));
-                        }
-                        None => out.notes.push(format!(
-                            "the asymmetric branch stays stable up to {} m/s",
-                            s.v_max
-                        )),
-                    }
-                }
-                Err(e) => {
-                    out.notes.push(format!("no stable asymmetric period-1 orbit beyond the pitchfork ({e}): hunting leaves period 1 there"));
-                    out.v_instability = Some(v);
-                    out.instability_kind = Some(kind_name(Kind::Pitchfork));
-                }
-            }
-        } else {
+    let up = chase(base, &start, form, 1.0, s, &mut out)?;
+    match up {
+        Some((kind, v, prec)) => {
             out.v_instability = Some(v);
             out.instability_kind = Some(kind_name(kind));
+            precision = precision.max(prec);
         }
-    } else {
-        out.notes.push(format!(
+        None => out.notes.push(format!(
             "period-1 hunting stays stable up to {} m/s",
             s.v_max
-        ));
+        )),
     }
-    // Down: to the fold where the family turns back.
+    // Down: to the fold where the family turns back (the nonlinear critical speed); where there
+    // is none (the family goes on, unstable), the lowest speed of the stable part reached from
+    // the start.
     let mut fold: Option<(f64, f64)> = None;
+    let mut lowest_stable = start.p;
+    let mut stable_so_far = true;
     let br = follow(
         base,
         Param::v,
@@ -286,10 +256,14 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
         -1.0,
         (s.v_min, s.v_max),
         vec![],
-        &mut |_, sp| {
+        &mut |o, sp| {
             if let Some(f) = sp.iter().find(|p| p.kind == Kind::Fold) {
                 fold = Some((f.param, f.precision));
                 return false;
+            }
+            stable_so_far &= o.stable;
+            if stable_so_far {
+                lowest_stable = lowest_stable.min(o.p);
             }
             true
         },
@@ -300,12 +274,8 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
             precision = precision.max(prec);
         }
         None => {
-            let lowest = br.points.iter().map(|o| o.p).fold(f64::INFINITY, f64::min);
-            out.notes.push(format!(
-                "the period-1 family going down ended without a fold at {lowest:.4} m/s ({})",
-                br.end
-            ));
-            out.v_nonlinear_critical = Some(lowest);
+            out.notes.push(format!("the period-1 family going down has no fold down to {:.4} m/s ({}); the lowest speed of its stable part is given", br.points.iter().map(|o| o.p).fold(f64::INFINITY, f64::min), br.end));
+            out.v_nonlinear_critical = Some(lowest_stable);
         }
     }
     out.branches.push(("down".into(), br));
@@ -313,22 +283,85 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
     Ok(out)
 }
 
-/// Beyond a pitchfork: simulate from the (now unstable) symmetric orbit, slightly perturbed,
-/// a little above the pitchfork, and shoot the asymmetric orbit it settles on.
-fn switch_to_asymmetric(base: &Params, beyond: &OrbitPoint, v_pf: f64) -> Result<Start, String> {
-    let v = beyond.p.max(v_pf + 1e-3 * v_pf.abs().max(1.0) * 0.1);
+/// Follows the stable period-1 family from `start` in direction `dir`; where it loses
+/// stability (going down, a fold is where it turns back), looks for another stable period-1
+/// orbit just beyond (the asymmetric pair born at a pitchfork, or a family the motion jumps to)
+/// and follows that, until none is left. Returns the last loss: (kind, speed, precision).
+fn chase(
+    base: &Params,
+    start: &Start,
+    form: Formulation,
+    dir: f64,
+    s: &InstabilitySettings,
+    out: &mut Instability,
+) -> Result<Option<(Kind, f64, f64)>, String> {
+    let mut current = start.clone();
+    let mut form = form;
+    let way = if dir > 0.0 { "up" } else { "down" };
+    for jump in 0..8 {
+        let (br, sp, pair) = until_unstable(base, &current, form, dir, s)?;
+        let name = if form == Formulation::Symmetric {
+            "symmetric"
+        } else {
+            "asymmetric"
+        };
+        out.branches.push((format!("{way}-{jump}-{name}"), br));
+        let Some(pair) = pair else { return Ok(None) };
+        let (kind, v, prec) = explain(&sp, &pair, &mut out.notes);
+        if kind == Kind::Pitchfork && dir > 0.0 && out.v_symmetry_breaking.is_none() {
+            out.v_symmetry_breaking = Some(v);
+        }
+        match jump_beyond(base, &pair.1, v, prec, dir) {
+            Ok(next) => {
+                out.notes.push(format!("{} at {v:.6} m/s ({way}): the motion goes on to another stable period-1 orbit ({}), followed", kind.name(), if next.symmetric { "symmetric" } else { "asymmetric" }));
+                form = if next.symmetric {
+                    Formulation::Symmetric
+                } else {
+                    Formulation::Full
+                };
+                current = next;
+            }
+            Err(e) => {
+                if kind == Kind::Pitchfork {
+                    out.notes.push(format!(
+                        "no stable period-1 orbit beyond the pitchfork at {v:.6} m/s ({e})"
+                    ));
+                }
+                return Ok(Some((kind, v, prec)));
+            }
+        }
+    }
+    out.notes.push(format!(
+        "more than 8 period-1 families followed {way}; stopped"
+    ));
+    Ok(None)
+}
+
+/// Beyond a loss of stability at `v_loss`: simulate from the (now unstable) orbit, slightly
+/// perturbed, a little beyond `v_loss` (in direction `dir`), and shoot the orbit the motion settles on; it must be a
+/// stable period-1 orbit.
+fn jump_beyond(
+    base: &Params,
+    beyond: &OrbitPoint,
+    v_loss: f64,
+    precision: f64,
+    dir: f64,
+) -> Result<Start, String> {
+    let delta = (2.0 * precision).max(1e-4 * v_loss.abs().max(1.0));
+    let v = if dir > 0.0 {
+        beyond.p.max(v_loss) + delta
+    } else {
+        beyond.p.min(v_loss) - delta
+    };
     let b = bogie_at(base, v)?;
     let mut x = beyond.x.clone();
     x[y_w(0)] += 1e-5;
     let guess = section_point(&b, &x, 40.0)?;
     let st = start_orbit(&b, &guess, v)?;
-    if st.symmetric {
-        return Err(format!(
-            "the simulation at {v:.4} m/s went back to a symmetric orbit"
-        ));
-    }
     if st.orbit.multipliers.iter().any(|z| z.norm() > 1.0 + 1e-6) {
-        return Err(format!("the asymmetric orbit at {v:.4} m/s is unstable"));
+        return Err(format!(
+            "the orbit near the attractor at {v:.4} m/s is unstable (not period 1)"
+        ));
     }
     Ok(st)
 }
@@ -342,7 +375,7 @@ pub struct RampCheck {
     pub ramp_instability: Option<f64>,
     /// Last speed of the down ramp with period-1 hunting [m/s].
     pub ramp_nonlinear_critical: Option<f64>,
-    /// |continuation - ramp| within one ramp step for both speeds.
+    /// |continuation - ramp| <= one ramp step for both speeds.
     pub agree: bool,
 }
 
@@ -396,10 +429,14 @@ pub fn ramp_check(base: &Params, r: &Instability, step: f64) -> Result<RampCheck
             keep: 1,
         };
         let pts = ramp(base, &spec, &x0, &sim, &cls, &quiet).map_err(|e| e.to_string())?;
-        out.ramp_nonlinear_critical = pts
+        // The lowest speed of period-1 hunting: the last period-1 step before hunting stops.
+        let stop = pts
             .iter()
-            .take_while(|p| period1(p.attractor.kind, p.attractor.n))
+            .position(|p| p.attractor.kind == AKind::Stationary)
+            .unwrap_or(pts.len());
+        out.ramp_nonlinear_critical = pts[..stop]
             .last()
+            .filter(|p| period1(p.attractor.kind, p.attractor.n))
             .map(|p| p.value);
     }
     let close = |a: Option<f64>, b: Option<f64>| match (a, b) {
@@ -407,13 +444,9 @@ pub fn ramp_check(base: &Params, r: &Instability, step: f64) -> Result<RampCheck
         (None, None) => true,
         _ => false,
     };
-    // The ramp sees the change at the first step past the continuation's speed.
-    out.agree = close(
-        out.ramp_instability.map(|v| v - 0.5 * step),
-        r.v_instability.map(|v| v),
-    ) && close(
-        out.ramp_nonlinear_critical.map(|v| v - 0.5 * step),
-        r.v_nonlinear_critical,
-    );
+    // Agreement within the ramp's step (the ramp can only place a change between two steps,
+    // and near a bifurcation its transients are slow).
+    out.agree = close(out.ramp_instability, r.v_instability)
+        && close(out.ramp_nonlinear_critical, r.v_nonlinear_critical);
     Ok(out)
 }

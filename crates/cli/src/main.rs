@@ -2,10 +2,13 @@
 //!
 //! Subcommands: `critical` (linear critical speed), `simulate` (one attractor, n-p-q per
 //! wheelset), `diagram` (brute-force bifurcation diagram by ramping a parameter), `scan` (a
-//! parameter plane into region maps, from a scan file), `plot` (redraw a scan's maps).
+//! parameter plane into region maps, from a scan file), `plot` (redraw a scan's maps),
+//! `continue` (periodic-orbit continuation), `instability` (instability speed of period-1 hunting).
 
+mod continue_cmd;
 mod critical;
 mod diagram;
+mod instability;
 mod output;
 mod params;
 mod plot_cmd;
@@ -45,6 +48,10 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Brute-force bifurcation diagram: ramp a parameter, the attractor starting the next step.
     Diagram(diagram::DiagramArgs),
+    /// Continue the period-1 hunting orbit in a parameter: branch, special points, plot.
+    Continue(continue_cmd::ContinueArgs),
+    /// Instability speed of period-1 hunting, symmetry-breaking and nonlinear critical speeds.
+    Instability(instability::InstabilityArgs),
     /// Scan a parameter plane from a scan file into region maps (resumable).
     Scan(scan::ScanArgs),
     /// Redraw a scan's region maps from its stored map (results/<name>/map.bin).
@@ -71,6 +78,8 @@ fn main() {
         Command::Critical(a) => critical::run(&a),
         Command::Simulate(a) => simulate::run(&a),
         Command::Diagram(a) => diagram::run(&a),
+        Command::Continue(a) => continue_cmd::run(&a),
+        Command::Instability(a) => instability::run(&a),
         Command::Scan(a) => scan::run(&a),
         Command::Plot(a) => plot_cmd::run(&a),
     };

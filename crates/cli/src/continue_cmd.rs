@@ -1,0 +1,272 @@
+//! `huntmap continue`: pseudo-arclength continuation of the period-1 hunting orbit found by
+//! simulation, in any parameter, with its special points; writes the branch, a table of special
+//! points and a plot.
+
+use crate::output::{ensure_dir, f, write_atomic, Csv};
+use crate::params::ParamArgs;
+use clap::Args;
+use huntmap_analysis::branches::{section_point, Formulation};
+use huntmap_analysis::{bogie_surfaces, follow, start_orbit};
+use huntmap_detect::orbits::{OrbitBranch, OrbitPoint};
+use huntmap_model::state::{self, DIM};
+use huntmap_model::{Bogie, Param};
+use huntmap_plot::{save_figure, Annotation, Figure, Series, Style};
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
+pub struct ContinueArgs {
+    /// The continued parameter (v, K_py, K_px, mu, lambda, K_py2, ...).
+    #[arg(long, default_value = "v")]
+    pub axis: String,
+    /// Start value (the period-1 attractor is found by simulation there).
+    #[arg(long)]
+    pub from: f64,
+    /// The branch is followed towards this value (and stops there).
+    #[arg(long)]
+    pub to: f64,
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Continue symmetric orbits on the half-period map (through their pitchfork) or on the
+    /// full return map: auto (symmetric when the start orbit is), symmetric, full.
+    #[arg(long, default_value = "auto")]
+    pub formulation: String,
+    /// Print the special points as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Output directory.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+pub fn run(a: &ContinueArgs) -> Result<(), String> {
+    let base = a.params.resolve()?;
+    let axis = Param::from_name(&a.axis).map_err(|e| format!("--axis: {e}"))?;
+    axis.check(a.from).map_err(|e| format!("--from: {e}"))?;
+    axis.check(a.to).map_err(|e| format!("--to: {e}"))?;
+    if a.from == a.to {
+        return Err(format!(
+            "--to = {} equals --from: nothing to continue",
+            a.to
+        ));
+    }
+    ensure_dir(&a.out)?;
+    let mut p0 = base.clone();
+    p0.set(axis, a.from).map_err(|e| e.to_string())?;
+    let b = Bogie::new(p0.clone());
+    let mut x0 = [0.0; DIM];
+    x0[state::y_w(0)] = 0.005;
+    let guess = section_point(&b, &x0, 60.0)
+        .map_err(|e| format!("no hunting at {} = {}: {e}", axis.name(), a.from))?;
+    let start = start_orbit(&b, &guess, a.from)?;
+    let formulation = match a.formulation.as_str() {
+        "auto" if start.symmetric => Formulation::Symmetric,
+        "auto" | "full" => Formulation::Full,
+        "symmetric" if start.symmetric => Formulation::Symmetric,
+        "symmetric" => {
+            return Err("--formulation symmetric: the start orbit is not symmetric".into())
+        }
+        other => {
+            return Err(format!(
+                "--formulation {other:?}: expected auto, symmetric or full"
+            ))
+        }
+    };
+    let dir = if a.to > a.from { 1.0 } else { -1.0 };
+    let range = (a.from.min(a.to), a.from.max(a.to));
+    let started = std::time::Instant::now();
+    let mut count = 0usize;
+    let br = follow(
+        &base,
+        axis,
+        &start,
+        formulation,
+        dir,
+        range,
+        bogie_surfaces(base.eta),
+        &mut |o, _| {
+            count += 1;
+            eprint!("\r{} = {:.6}  ({count} points)   ", axis.name(), o.p);
+            true
+        },
+    )?;
+    eprintln!();
+    write_outputs(a, axis, &br)?;
+    let specials: Vec<serde_json::Value> = br
+        .special
+        .iter()
+        .map(|s| serde_json::json!({ "kind": s.kind.name(), "param": s.param, "precision": s.precision, "wheelset": s.wheelset.map(|w| w + 1), "multipliers": s.spectrum.iter().take(4).collect::<Vec<_>>() }))
+        .collect();
+    if a.json {
+        crate::say!("{}", serde_json::to_string_pretty(&serde_json::json!({ "axis": axis.name(), "points": br.points.len(), "end": br.end, "special": specials })).map_err(|e| e.to_string())?);
+    } else {
+        crate::say!(
+            "{} points from {} = {} in {:.1} s ({}), ended: {}",
+            br.points.len(),
+            axis.name(),
+            a.from,
+            started.elapsed().as_secs_f64(),
+            if formulation == Formulation::Symmetric {
+                "half-period map"
+            } else {
+                "full return map"
+            },
+            br.end
+        );
+        for s in &br.special {
+            crate::say!(
+                "  {:<15} {} = {:.6} (±{:.1e}){}",
+                s.kind.name(),
+                axis.name(),
+                s.param,
+                s.precision,
+                s.wheelset
+                    .map(|w| format!(", wheelset {}", w + 1))
+                    .unwrap_or_default()
+            );
+        }
+    }
+    Ok(())
+}
+
+fn max_mult(o: &OrbitPoint) -> f64 {
+    o.multipliers
+        .iter()
+        .map(|z| z.0.hypot(z.1))
+        .fold(0.0, f64::max)
+}
+
+fn write_outputs(a: &ContinueArgs, axis: Param, br: &OrbitBranch) -> Result<(), String> {
+    let name = axis.name();
+    let json = serde_json::to_string(br).map_err(|e| e.to_string())?;
+    write_atomic(&a.out.join("branch.json"), json.as_bytes())?;
+    let mut csv = Csv::new(&[
+        name,
+        "period",
+        "stable",
+        "symmetric",
+        "max_abs_y_w1",
+        "max_abs_y_w2",
+        "max_abs_y_w3",
+        "p_w1",
+        "q_w1",
+        "p_w2",
+        "q_w2",
+        "p_w3",
+        "q_w3",
+        "max_multiplier",
+    ]);
+    for o in &br.points {
+        let mut row = vec![
+            f(o.p),
+            f(o.period),
+            o.stable.to_string(),
+            o.symmetric.to_string(),
+        ];
+        // Surfaces come in pairs per wheelset: (+eta: right, q), (-eta: left, p).
+        row.extend((0..3).map(|i| f(o.max_abs[2 * i])));
+        for i in 0..3 {
+            row.push(o.contacts[2 * i + 1].to_string());
+            row.push(o.contacts[2 * i].to_string());
+        }
+        row.push(f(max_mult(o)));
+        csv.row(row);
+    }
+    csv.write(&a.out.join("branch.csv"))?;
+    let mut sp = Csv::new(&[
+        "kind",
+        name,
+        "precision",
+        "wheelset",
+        "multiplier_1",
+        "multiplier_2",
+    ]);
+    for s in &br.special {
+        let m = |k: usize| {
+            s.spectrum
+                .get(k)
+                .map(|z| format!("{:.6}{:+.6}i", z.0, z.1))
+                .unwrap_or_default()
+        };
+        sp.row([
+            s.kind.name().to_string(),
+            f(s.param),
+            f(s.precision),
+            s.wheelset.map(|w| (w + 1).to_string()).unwrap_or_default(),
+            m(0),
+            m(1),
+        ]);
+    }
+    sp.write(&a.out.join("special.csv"))?;
+    // Plot: max |y_w1| along the branch, stable solid, unstable dashed, special points marked.
+    let (scale, unit) = axis.display();
+    let mut fig = Figure::new(
+        &format!("Period-1 branch in {name}"),
+        &format!("{name} [{unit}]"),
+        "max |y_w1| [mm]",
+    );
+    let mut seg: Vec<(f64, f64)> = vec![];
+    let mut seg_stable = br.points.first().map(|o| o.stable).unwrap_or(true);
+    let flush = |fig: &mut Figure, seg: &mut Vec<(f64, f64)>, stable: bool| {
+        if seg.len() > 1 {
+            let s = if stable {
+                Series::line(seg.clone())
+            } else {
+                Series::dashed(seg.clone())
+            };
+            fig.series
+                .push(s.with_color(if stable { (20, 60, 200) } else { (200, 40, 40) }));
+        }
+    };
+    for o in &br.points {
+        let pt = (o.p * scale, o.max_abs[0] * 1e3);
+        if o.stable != seg_stable {
+            seg.push(pt);
+            flush(&mut fig, &mut seg, seg_stable);
+            seg = vec![pt];
+            seg_stable = o.stable;
+        } else {
+            seg.push(pt);
+        }
+    }
+    flush(&mut fig, &mut seg, seg_stable);
+    let at = |p: f64| -> f64 {
+        br.points
+            .iter()
+            .min_by(|x, y| (x.p - p).abs().total_cmp(&(y.p - p).abs()))
+            .map(|o| o.max_abs[0] * 1e3)
+            .unwrap_or(0.0)
+    };
+    let marks: Vec<(f64, f64)> = br
+        .special
+        .iter()
+        .map(|s| (s.param * scale, at(s.param)))
+        .collect();
+    if !marks.is_empty() {
+        fig.series.push(Series {
+            label: Some("special points".into()),
+            points: marks,
+            style: Style::Markers { size: 5 },
+            color: Some((0, 0, 0)),
+        });
+    }
+    for s in &br.special {
+        let label = match s.wheelset {
+            Some(w) => format!("G{}", w + 1),
+            None => match s.kind.name() {
+                "fold" => "SN".into(),
+                "period-doubling" => "PD".into(),
+                "pitchfork" => "PF".into(),
+                "neimark-sacker" => "NS".into(),
+                k => k.to_string(),
+            },
+        };
+        fig.annotations.push(Annotation {
+            x: s.param * scale,
+            y: at(s.param),
+            text: label,
+        });
+    }
+    save_figure(&fig, &a.out.join("branch")).map_err(|e| e.to_string())?;
+    Ok(())
+}
