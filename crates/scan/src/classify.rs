@@ -215,6 +215,11 @@ pub fn classify(outcome: &Outcome, c: &ClassifySettings) -> Attractor {
     match outcome {
         Outcome::Diverged {
             reason, partial, ..
+        } if reason.starts_with(crate::simulate::STEP_LIMIT) => {
+            uniform(Kind::Unresolved, "unresolved", partial)
+        }
+        Outcome::Diverged {
+            reason, partial, ..
         } => {
             let mut a = uniform(Kind::Diverged, "diverged", partial);
             a.diverged = Some(reason.clone());

@@ -131,7 +131,8 @@ impl SimSettings {
             rtol: self.rtol,
             atol: self.atol,
             blowup_dim: DIM,
-            max_steps: 50_000_000,
+            // A cell that chatters on a switching surface ends as `unresolved`, not forever.
+            max_steps: 2_000_000,
             ..Settings::default()
         }
     }
@@ -221,11 +222,15 @@ fn to_array(x: &[f64]) -> [f64; DIM] {
     a
 }
 
+/// The reason of an outcome stopped by the step limit (classified `unresolved`).
+pub const STEP_LIMIT: &str = "step limit";
+
 fn divergence(e: OdeError) -> Option<(f64, String)> {
     match e {
-        OdeError::BlowUp { t, .. }
-        | OdeError::StepSizeUnderflow { t, .. }
-        | OdeError::MaxSteps { t, .. } => Some((t, e.to_string())),
+        OdeError::BlowUp { t, .. } | OdeError::StepSizeUnderflow { t, .. } => {
+            Some((t, e.to_string()))
+        }
+        OdeError::MaxSteps { t, .. } => Some((t, format!("{STEP_LIMIT}: {e}"))),
         _ => None,
     }
 }
