@@ -89,7 +89,8 @@ pub enum Formulation {
     Full,
 }
 
-/// Follows the branch through `start` in `axis` within [p_min, p_max] in `direction` (+1/-1).
+/// Follows the branch through `start` in `axis` within [p_min, p_max] in `direction` (+1/-1),
+/// locating the special points of the kinds in `only` (None: all).
 #[allow(clippy::too_many_arguments)]
 pub fn follow(
     base: &Params,
@@ -99,6 +100,7 @@ pub fn follow(
     direction: f64,
     (p_min, p_max): (f64, f64),
     surfaces: Vec<GrazingSurface>,
+    only: Option<Vec<huntmap_detect::Kind>>,
     on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
 ) -> Result<OrbitBranch, String> {
     let mut params = base.clone();
@@ -123,6 +125,7 @@ pub fn follow(
             ..ContSettings::default()
         },
         surfaces,
+        only,
         ..OrbitSettings::default()
     };
     let set = move |b: &mut Bogie, v: f64| b.params.set(axis, v).map_err(|e| e.to_string());

@@ -151,6 +151,7 @@ fn until_unstable(
         dir,
         (s.v_min, s.v_max),
         vec![],
+        None,
         &mut |o, sp| {
             if o.stable {
                 last_stable = Some(o.clone());
@@ -174,21 +175,28 @@ fn explain(
     sp: &[SpecialPoint],
     pair: &(OrbitPoint, OrbitPoint),
     notes: &mut Vec<String>,
-) -> (Kind, f64, f64) {
-    let order = [
-        Kind::Pitchfork,
-        Kind::PeriodDoubling,
-        Kind::NeimarkSacker,
-        Kind::Fold,
-    ];
-    for k in order {
-        if let Some(p) = sp.iter().find(|p| p.kind == k) {
-            return (k, p.param, p.precision);
-        }
-    }
+) -> (Kind, f64, f64, Vec<f64>) {
     let (a, b) = pair;
+    // The bifurcation nearest the last stable point (a step may hold several special points).
+    let nearest = sp
+        .iter()
+        .filter(|p| p.kind != Kind::Grazing)
+        .min_by(|x, y| (x.param - a.p).abs().total_cmp(&(y.param - a.p).abs()));
+    if let Some(p) = nearest {
+        return (
+            p.kind,
+            p.param,
+            p.precision,
+            crate::branches::sigma_t().embed(&p.u),
+        );
+    }
     notes.push(format!("stability lost between {:.6} and {:.6} m/s without a located bifurcation (a grazing there makes the multipliers jump); kind read off the multipliers", a.p, b.p));
-    (loss_kind(b), 0.5 * (a.p + b.p), (b.p - a.p).abs())
+    (
+        loss_kind(b),
+        0.5 * (a.p + b.p),
+        (b.p - a.p).abs(),
+        a.x.clone(),
+    )
 }
 
 fn kind_name(k: Kind) -> String {
@@ -256,6 +264,7 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
         -1.0,
         (s.v_min, s.v_max),
         vec![],
+        Some(vec![Kind::Fold]),
         &mut |o, sp| {
             if let Some(f) = sp.iter().find(|p| p.kind == Kind::Fold) {
                 fold = Some((f.param, f.precision));
@@ -307,11 +316,11 @@ fn chase(
         };
         out.branches.push((format!("{way}-{jump}-{name}"), br));
         let Some(pair) = pair else { return Ok(None) };
-        let (kind, v, prec) = explain(&sp, &pair, &mut out.notes);
+        let (kind, v, prec, x_at) = explain(&sp, &pair, &mut out.notes);
         if kind == Kind::Pitchfork && dir > 0.0 && out.v_symmetry_breaking.is_none() {
             out.v_symmetry_breaking = Some(v);
         }
-        match jump_beyond(base, &pair.1, v, prec, dir) {
+        match jump_beyond(base, &x_at, v, prec, dir) {
             Ok(next) => {
                 out.notes.push(format!("{} at {v:.6} m/s ({way}): the motion goes on to another stable period-1 orbit ({}), followed", kind.name(), if next.symmetric { "symmetric" } else { "asymmetric" }));
                 form = if next.symmetric {
@@ -342,19 +351,15 @@ fn chase(
 /// stable period-1 orbit.
 fn jump_beyond(
     base: &Params,
-    beyond: &OrbitPoint,
+    x_at: &[f64],
     v_loss: f64,
     precision: f64,
     dir: f64,
 ) -> Result<Start, String> {
-    let delta = (2.0 * precision).max(1e-4 * v_loss.abs().max(1.0));
-    let v = if dir > 0.0 {
-        beyond.p.max(v_loss) + delta
-    } else {
-        beyond.p.min(v_loss) - delta
-    };
+    let delta = (2.0 * precision).max(5e-4 * v_loss.abs().max(1.0));
+    let v = v_loss + dir * delta;
     let b = bogie_at(base, v)?;
-    let mut x = beyond.x.clone();
+    let mut x = x_at.to_vec();
     x[y_w(0)] += 1e-5;
     let guess = section_point(&b, &x, 40.0)?;
     let st = start_orbit(&b, &guess, v)?;

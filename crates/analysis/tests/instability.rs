@@ -56,21 +56,17 @@ fn criterion_new_wheels_against_simulation() {
     let above = attractor(vi + 0.3, &x0, 80.0);
     assert_eq!(above.n, Some(2), "{above:?}");
     // Period-1 hunting just above the fold, none just below it (started on the orbit).
-    let start = {
-        let mut x = [0.0; DIM];
-        x.copy_from_slice(
-            &r.branches
-                .iter()
-                .find(|(n, _)| n == "down")
-                .unwrap()
-                .1
-                .points
-                .last()
-                .unwrap()
-                .x,
-        );
-        x
-    };
+    // Started on the fold orbit itself.
+    let down = &r.branches.iter().find(|(n, _)| n == "down").unwrap().1;
+    let fold = down
+        .special
+        .iter()
+        .find(|s| s.kind == huntmap_detect::Kind::Fold)
+        .expect("the fold");
+    let start: [f64; DIM] = huntmap_analysis::branches::sigma_t()
+        .embed(&fold.u)
+        .try_into()
+        .unwrap();
     let just_above = attractor(vnc + 0.1, &start, 40.0);
     assert_eq!(just_above.n, Some(1), "{just_above:?}");
     let just_below = attractor(vnc - 0.1, &start, 40.0);

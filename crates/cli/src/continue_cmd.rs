@@ -84,6 +84,7 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
         dir,
         range,
         bogie_surfaces(base.eta),
+        None,
         &mut |o, _| {
             count += 1;
             eprint!("\r{} = {:.6}  ({count} points)   ", axis.name(), o.p);

@@ -28,6 +28,10 @@ pub struct Point {
     /// (simplified) Newton from it; not stored with branches.
     #[serde(skip)]
     pub jac: Vec<f64>,
+    /// Whether the corrector that reached it was chord Newton (linear convergence: its
+    /// iteration count means less than a full Newton's).
+    #[serde(skip)]
+    pub chord: bool,
 }
 
 /// Why a branch ended.
@@ -101,6 +105,7 @@ impl<P: Problem> Palc<P> {
                 ds: 0.0,
                 iterations,
                 jac,
+                chord: false,
             },
             ds,
             steps: 0,
@@ -131,16 +136,36 @@ impl<P: Problem> Palc<P> {
                 Ok(pt) => {
                     self.steps += 1;
                     // Grow the step when Newton was quick, shrink when it was slow.
-                    let f = if pt.iterations <= 2 {
+                    let (quick, fair) = if pt.chord { (5, 9) } else { (2, 4) };
+                    let f = if pt.iterations <= quick {
                         1.5
-                    } else if pt.iterations <= 4 {
+                    } else if pt.iterations <= fair {
                         1.0
                     } else {
                         0.6
                     };
                     self.ds = (self.ds * f).clamp(self.settings.ds_min, self.settings.ds_max);
                     if pt.p < self.settings.p_min || pt.p > self.settings.p_max {
+                        // Past a bound: land on it instead (so that the last stretch is still
+                        // searched for special points), then end the branch.
                         self.done = Some(EndReason::ParameterBound);
+                        let bound = if pt.p > self.settings.p_max {
+                            self.settings.p_max
+                        } else {
+                            self.settings.p_min
+                        };
+                        let from = self.current.clone();
+                        let frac = (bound - from.p) / (pt.p - from.p);
+                        if frac > 1e-9 && frac < 1.0 {
+                            if let Ok(last) = self.correct_from(&from, pt.ds * frac) {
+                                if last.p >= self.settings.p_min - 1e-9 * bound.abs()
+                                    && last.p <= self.settings.p_max + 1e-9 * bound.abs()
+                                {
+                                    self.current = last.clone();
+                                    return Ok(Step::Point(last));
+                                }
+                            }
+                        }
                         return Ok(Step::Done(EndReason::ParameterBound));
                     }
                     self.current = pt.clone();
@@ -231,7 +256,13 @@ impl<P: Problem> Palc<P> {
         let mut w = w_pred.to_vec();
         let (mut f, mut ju, mut jp) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
         let mut a = vec![0.0; (n + 1) * (n + 1)];
-        for it in 1..=self.settings.max_newton + 1 {
+        // Chord iterations are cheap (no variational integration) but converge linearly.
+        let max_it = if chord.is_some() {
+            2 * self.settings.max_newton
+        } else {
+            self.settings.max_newton
+        };
+        for it in 1..=max_it + 1 {
             let (u, p) = self.unscale(&w);
             match chord {
                 Some(_) => self.problem.residual(&u, p, &mut f)?,
@@ -260,9 +291,10 @@ impl<P: Problem> Palc<P> {
                     ds,
                     iterations: it - 1,
                     jac,
+                    chord: chord.is_some(),
                 }));
             }
-            if it > self.settings.max_newton {
+            if it > max_it {
                 break;
             }
             let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();

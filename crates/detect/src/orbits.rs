@@ -41,6 +41,8 @@ pub struct OrbitSettings {
     pub rtol: f64,
     /// Locate special points (off: just follow the branch).
     pub locate: bool,
+    /// Locate only these kinds (None: all).
+    pub only: Option<Vec<Kind>>,
 }
 
 impl Default for OrbitSettings {
@@ -52,6 +54,7 @@ impl Default for OrbitSettings {
             surfaces: vec![],
             rtol: 1e-10,
             locate: true,
+            only: None,
         }
     }
 }
@@ -377,6 +380,7 @@ pub fn continue_orbit<P: OrbitProblem>(
                 s,
                 branch.points.len() - 1,
                 &mut branch.special,
+                0,
             )?;
         }
         let go_on = on_point(&o, &branch.special[before..]);
@@ -400,6 +404,7 @@ fn detect_between<P: OrbitProblem>(
     s: &OrbitSettings,
     index: usize,
     out: &mut Vec<SpecialPoint>,
+    depth: usize,
 ) -> Result<(), ContError> {
     let (ta, tb) = (tests(a), tests(b));
     let flipped =
@@ -429,6 +434,23 @@ fn detect_between<P: OrbitProblem>(
         if a.contacts[k] != b.contacts[k] {
             found.push((Kind::Grazing, 5 + k, Some(s.surfaces[k].label)));
         }
+    }
+    if let Some(only) = &s.only {
+        found.retain(|(k, _, _)| only.contains(k));
+    }
+    // Several events in one step, or a grazing whose extremum cannot be followed (the extrema
+    // lists differ in length): halve the step and look at each half, so that each event is
+    // located on its own.
+    let untracked = found
+        .iter()
+        .any(|(_, w, _)| *w >= 5 && a.extrema[w - 5].len() != b.extrema[w - 5].len());
+    if (found.len() > 1 || untracked) && depth < 6 && (to.p - from.p).abs() > 10.0 * s.tol {
+        let mid = palc.correct_from(from, 0.5 * to.ds)?;
+        let o_mid = orbit_point(&mut palc.problem, &mid, s)?;
+        let mut rest = to.clone();
+        rest.ds = 0.5 * to.ds;
+        detect_between(palc, from, &mid, a, &o_mid, s, index, out, depth + 1)?;
+        return detect_between(palc, &mid, &rest, &o_mid, b, s, index, out, depth + 1);
     }
     for (kind, which, label) in found {
         // Grazing: follow the extremum (by its place in time order) whose distance changes

@@ -105,7 +105,15 @@ fn first(br: &OrbitBranch, kind: Kind) -> f64 {
     br.special
         .iter()
         .find(|s| s.kind == kind)
-        .unwrap_or_else(|| panic!("no {kind:?} in {:?}", br.special))
+        .unwrap_or_else(|| {
+            panic!(
+                "no {kind:?} in {:?}; {} points to {:?}, end {}",
+                br.special,
+                br.points.len(),
+                br.points.last().map(|o| o.p),
+                br.end
+            )
+        })
         .param
 }
 
