@@ -266,7 +266,14 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
         vec![],
         Some(vec![Kind::Fold]),
         &mut |o, sp| {
-            if let Some(f) = sp.iter().find(|p| p.kind == Kind::Fold) {
+            if o.p > start.p + 1e-9 {
+                // The family turned back up right away: no fold below the start on it.
+                return false;
+            }
+            if let Some(f) = sp
+                .iter()
+                .find(|p| p.kind == Kind::Fold && p.param <= start.p)
+            {
                 fold = Some((f.param, f.precision));
                 return false;
             }

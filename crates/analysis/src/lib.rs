@@ -4,6 +4,7 @@
 
 pub mod branches;
 pub mod instability;
+pub mod sweep;
 
 pub use branches::{bogie_surfaces, follow, start_orbit, Formulation, Start};
 pub use instability::{instability, ramp_check, Instability, InstabilitySettings, RampCheck};

@@ -27,6 +27,21 @@ pub struct InstabilityArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
+    /// Trace the instability speed along this parameter instead (K_py, K_px, mu, lambda, ...).
+    #[arg(long)]
+    pub axis: Option<String>,
+    /// First value of --axis.
+    #[arg(long)]
+    pub from: Option<f64>,
+    /// Last value of --axis.
+    #[arg(long)]
+    pub to: Option<f64>,
+    /// Values of --axis, from --from to --to.
+    #[arg(long, default_value_t = 9)]
+    pub points: usize,
+    /// Output directory of the --axis curve (CSV and plot).
+    #[arg(long)]
+    pub out: Option<std::path::PathBuf>,
 }
 
 pub fn run(a: &InstabilityArgs) -> Result<(), String> {
@@ -56,6 +71,9 @@ pub fn run(a: &InstabilityArgs) -> Result<(), String> {
         v_max: a.v_max,
         v_start: a.v_start,
     };
+    if let Some(axis) = &a.axis {
+        return curve(a, &p, axis, &s);
+    }
     let r = instability(&p, &s)?;
     let check = if a.check {
         Some(ramp_check(&p, &r, a.check_step)?)
@@ -118,6 +136,122 @@ pub fn run(a: &InstabilityArgs) -> Result<(), String> {
             } else {
                 "DISAGREES"
             }
+        );
+    }
+    Ok(())
+}
+
+/// `--axis`: the instability speeds along a second parameter, as a CSV and a plot.
+fn curve(
+    a: &InstabilityArgs,
+    p: &huntmap_model::Params,
+    axis: &str,
+    s: &InstabilitySettings,
+) -> Result<(), String> {
+    use crate::output::{ensure_dir, f, opt, Csv};
+    use huntmap_plot::{save_figure, Figure, Series};
+    let axis = huntmap_model::Param::from_name(axis).map_err(|e| format!("--axis: {e}"))?;
+    if axis == huntmap_model::Param::v {
+        return Err(
+            "--axis v: the instability speed is a speed; trace it along another parameter".into(),
+        );
+    }
+    let (from, to) = match (a.from, a.to) {
+        (Some(x), Some(y)) => (x, y),
+        _ => return Err("--axis needs --from and --to".into()),
+    };
+    axis.check(from).map_err(|e| format!("--from: {e}"))?;
+    axis.check(to).map_err(|e| format!("--to: {e}"))?;
+    if a.points < 2 || a.points > 1000 {
+        return Err(format!("--points = {}: must lie in [2, 1000]", a.points));
+    }
+    let out = a.out.as_ref().ok_or("--axis needs --out DIR")?;
+    ensure_dir(out)?;
+    let values: Vec<f64> = (0..a.points)
+        .map(|i| from + (to - from) * i as f64 / (a.points - 1) as f64)
+        .collect();
+    let started = std::time::Instant::now();
+    let pts = huntmap_analysis::sweep::along(p, axis, &values, s);
+    let name = axis.name();
+    let mut csv = Csv::new(&[
+        name,
+        "v_instability",
+        "instability_kind",
+        "v_symmetry_breaking",
+        "v_nonlinear_critical",
+        "v_linear",
+        "error",
+    ]);
+    for c in &pts {
+        csv.row([
+            f(c.value),
+            opt(c.v_instability),
+            c.instability_kind.clone().unwrap_or_default(),
+            opt(c.v_symmetry_breaking),
+            opt(c.v_nonlinear_critical),
+            opt(c.v_linear),
+            c.error.clone().unwrap_or_default().replace(',', ";"),
+        ]);
+    }
+    csv.write(&out.join("curve.csv"))?;
+    let (scale, unit) = axis.display();
+    let mut fig = Figure::new(
+        &format!("Speeds of period-1 hunting along {name}"),
+        &format!("{name} [{unit}]"),
+        "v [m/s]",
+    );
+    let series =
+        |get: &dyn Fn(&huntmap_analysis::sweep::CurvePoint) -> Option<f64>| -> Vec<(f64, f64)> {
+            pts.iter()
+                .filter_map(|c| get(c).map(|v| (c.value * scale, v)))
+                .collect()
+        };
+    fig.series.push(
+        Series::line(series(&|c| c.v_instability))
+            .with_label("instability speed")
+            .with_color((200, 40, 40)),
+    );
+    fig.series.push(
+        Series::line(series(&|c| c.v_symmetry_breaking))
+            .with_label("symmetry breaking")
+            .with_color((120, 60, 160)),
+    );
+    fig.series.push(
+        Series::line(series(&|c| c.v_nonlinear_critical))
+            .with_label("nonlinear critical (fold)")
+            .with_color((20, 120, 40)),
+    );
+    fig.series.push(
+        Series::dashed(series(&|c| c.v_linear))
+            .with_label("linear critical v_L")
+            .with_color((20, 60, 200)),
+    );
+    save_figure(&fig, &out.join("curve")).map_err(|e| e.to_string())?;
+    if a.json {
+        crate::say!(
+            "{}",
+            serde_json::to_string_pretty(&pts).map_err(|e| e.to_string())?
+        );
+    } else {
+        for c in &pts {
+            crate::say!(
+                "{name} = {:.6e}: instability {} ({}), nonlinear critical {}, v_L {}{}",
+                c.value,
+                opt(c.v_instability.map(|v| format!("{v:.4}"))),
+                c.instability_kind.as_deref().unwrap_or("-"),
+                opt(c.v_nonlinear_critical.map(|v| format!("{v:.4}"))),
+                opt(c.v_linear.map(|v| format!("{v:.4}"))),
+                c.error
+                    .as_ref()
+                    .map(|e| format!("  [{e}]"))
+                    .unwrap_or_default()
+            );
+        }
+        crate::say!(
+            "{} points in {:.1} s, written to {}",
+            pts.len(),
+            started.elapsed().as_secs_f64(),
+            out.display()
         );
     }
     Ok(())
