@@ -19,15 +19,19 @@ pub struct DiagramArgs {
     /// The ramped parameter (a symbol of the paper: v, K_py, K_px, mu, lambda, K_py2, ...).
     #[arg(long, default_value = "v")]
     pub axis: String,
+    /// A diagram spec file (TOML; see `scans/diagrams/`): it sets the ramp, the parameters and
+    /// the output folder `results/<name>`; flags given on the command line are not allowed with it.
+    #[arg(long, conflicts_with_all = ["from", "to", "step", "out"])]
+    pub spec: Option<PathBuf>,
     /// First value.
-    #[arg(long)]
-    pub from: f64,
+    #[arg(long, required_unless_present = "spec")]
+    pub from: Option<f64>,
     /// Last value.
-    #[arg(long)]
-    pub to: f64,
+    #[arg(long, required_unless_present = "spec")]
+    pub to: Option<f64>,
     /// Step.
-    #[arg(long)]
-    pub step: f64,
+    #[arg(long, required_unless_present = "spec")]
+    pub step: Option<f64>,
     /// Ramp down, from --to to --from.
     #[arg(long)]
     pub down: bool,
@@ -56,14 +60,112 @@ pub struct DiagramArgs {
     #[arg(long, default_value_t = 10)]
     pub keep: usize,
     /// Output directory.
-    #[arg(long)]
-    pub out: PathBuf,
+    #[arg(long, required_unless_present = "spec")]
+    pub out: Option<PathBuf>,
 }
 
-pub fn run(a: &DiagramArgs) -> Result<(), String> {
-    let p = a.params.resolve()?;
+/// A diagram spec file: the ramp of one of the paper's bifurcation diagrams.
+#[derive(serde::Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct DiagramSpec {
+    name: String,
+    #[allow(dead_code)]
+    description: Option<String>,
+    preset: Option<String>,
+    params: Option<toml::Table>,
+    axis: String,
+    from: f64,
+    to: f64,
+    step: f64,
+    /// "up", "down" or "both".
+    directions: Option<String>,
+    first_transient: Option<f64>,
+    transient: Option<f64>,
+    record: Option<f64>,
+    rtol: Option<f64>,
+    keep: Option<usize>,
+}
+
+/// What one diagram run needs, from the flags or from a spec file.
+struct Job {
+    params: huntmap_model::Params,
+    axis: String,
+    from: f64,
+    to: f64,
+    step: f64,
+    down: bool,
+    both: bool,
+    first_transient: f64,
+    transient: f64,
+    record: f64,
+    rtol: f64,
+    keep: usize,
+    out: PathBuf,
+}
+
+fn job(a: &DiagramArgs) -> Result<Job, String> {
+    let Some(path) = &a.spec else {
+        return Ok(Job {
+            params: a.params.resolve()?,
+            axis: a.axis.clone(),
+            from: a.from.ok_or("--from is required")?,
+            to: a.to.ok_or("--to is required")?,
+            step: a.step.ok_or("--step is required")?,
+            down: a.down,
+            both: a.both,
+            first_transient: a.first_transient,
+            transient: a.transient,
+            record: a.record,
+            rtol: a.rtol,
+            keep: a.keep,
+            out: a.out.clone().ok_or("--out is required")?,
+        });
+    };
+    let where_ = path.display();
+    let text = std::fs::read_to_string(path).map_err(|e| format!("--spec {where_}: {e}"))?;
+    let spec: DiagramSpec = toml::from_str(&text).map_err(|e| format!("--spec {where_}: {}", e.message().lines().next().unwrap_or("invalid TOML")))?;
+    let mut args = a.params.clone();
+    if args.preset.is_none() {
+        args.preset = spec.preset.clone();
+    }
+    let mut params = args.resolve()?;
+    if let Some(t) = &spec.params {
+        params.apply_table(t).map_err(|e| format!("--spec {where_}: [params] {e}"))?;
+        for s in &a.params.set {
+            params.apply_assignment(s).map_err(|e| e.to_string())?;
+        }
+    }
+    if spec.name.is_empty() || !spec.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
+        return Err(format!("--spec {where_}: name = {:?}: letters, digits, - and _ only", spec.name));
+    }
+    let (down, both) = match spec.directions.as_deref().unwrap_or("both") {
+        "up" => (false, false),
+        "down" => (true, false),
+        "both" => (false, true),
+        d => return Err(format!("--spec {where_}: directions = {d:?}: expected up, down or both")),
+    };
+    Ok(Job {
+        params,
+        axis: spec.axis,
+        from: spec.from,
+        to: spec.to,
+        step: spec.step,
+        down,
+        both,
+        first_transient: spec.first_transient.unwrap_or(a.first_transient),
+        transient: spec.transient.unwrap_or(a.transient),
+        record: spec.record.unwrap_or(a.record),
+        rtol: spec.rtol.unwrap_or(a.rtol),
+        keep: spec.keep.unwrap_or(a.keep),
+        out: PathBuf::from("results").join(&spec.name),
+    })
+}
+
+pub fn run(args: &DiagramArgs) -> Result<(), String> {
+    let x0 = parse_init(args.init.as_deref())?;
+    let a = &job(args)?;
+    let p = a.params.clone();
     let axis = Param::from_name(&a.axis).map_err(|e| format!("--axis: {e}"))?;
-    let x0 = parse_init(a.init.as_deref())?;
     let sim = SimSettings {
         transient: a.transient,
         record: a.record,
