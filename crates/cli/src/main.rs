@@ -9,11 +9,13 @@ mod continue_cmd;
 mod critical;
 mod diagram;
 mod instability;
+mod match_cmd;
 mod output;
 mod params;
 mod plot_cmd;
 mod scan;
 mod simulate;
+mod slurm;
 
 use clap::{Parser, Subcommand};
 
@@ -52,10 +54,16 @@ enum Command {
     Continue(continue_cmd::ContinueArgs),
     /// Instability speed of period-1 hunting, symmetry-breaking and nonlinear critical speeds.
     Instability(instability::InstabilityArgs),
+    /// Suspension matching: the (K_px, K_py) that maximises the instability speed of period 1.
+    Match(match_cmd::MatchArgs),
     /// Scan a parameter plane from a scan file into region maps (resumable).
     Scan(scan::ScanArgs),
     /// Redraw a scan's region maps from its stored map (results/<name>/map.bin).
     Plot(plot_cmd::PlotArgs),
+    /// Combine the shards of a scan (scan --shard I/N) into its map and outputs.
+    Merge(scan::MergeArgs),
+    /// Write (and with --submit, submit) a Slurm job array running a scan as shards, and its merge.
+    Slurm(slurm::SlurmArgs),
 }
 
 fn main() {
@@ -80,8 +88,11 @@ fn main() {
         Command::Diagram(a) => diagram::run(&a),
         Command::Continue(a) => continue_cmd::run(&a),
         Command::Instability(a) => instability::run(&a),
+        Command::Match(a) => match_cmd::run(&a),
         Command::Scan(a) => scan::run(&a),
         Command::Plot(a) => plot_cmd::run(&a),
+        Command::Merge(a) => scan::merge(&a),
+        Command::Slurm(a) => slurm::run(&a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

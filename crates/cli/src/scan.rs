@@ -4,8 +4,9 @@
 
 use crate::output::{ensure_dir, f, f7, opt, write_atomic, Csv};
 use clap::Args;
-use huntmap_scan::grid::{evaluations, run_scan, Control};
+use huntmap_scan::grid::{evaluations, run_lines, Control};
 use huntmap_scan::scanfile::parse;
+use huntmap_scan::shard::{self, ShardFile, ShardId};
 use huntmap_scan::store::{self, StoreError, StoredMap};
 use huntmap_scan::{region_label, LineResult, ScanError, ScanSpec};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -29,6 +30,16 @@ pub struct ScanArgs {
     /// Compute at most N lines in this run, then stop (the next run resumes).
     #[arg(long, value_name = "N")]
     pub max_lines: Option<usize>,
+    /// Compute only shard I of N (the lines j with j % N == I) into shard-I-of-N.bin in the
+    /// output directory; `huntmap merge` combines the shards.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// The results directory holding shard-I-of-N.bin files (e.g. results/<name>).
+    pub dir: PathBuf,
 }
 
 pub fn run(a: &ScanArgs) -> Result<(), String> {
@@ -43,12 +54,34 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
         .clone()
         .unwrap_or_else(|| Path::new("results").join(&spec.name));
     ensure_dir(&out)?;
-    let map_path = out.join("map.bin");
+    let shard_id = a.shard.as_deref().map(ShardId::parse).transpose()?;
+    let map_path = match shard_id {
+        Some(id) => out.join(id.file_name()),
+        None => out.join("map.bin"),
+    };
     let n_lines = spec.axes().1.points;
     let fingerprint = spec.fingerprint();
     let mut lines: Vec<Option<LineResult>> = vec![None; n_lines];
     if !a.fresh {
-        match store::load(&map_path) {
+        let loaded = match shard_id {
+            None => store::load(&map_path),
+            Some(id) => shard::load(&map_path).map(|s| {
+                s.filter(|s| {
+                    let same = s.version == shard::VERSION && s.shard == id;
+                    if !same {
+                        eprintln!(
+                            "scan: {} was written by huntmap {} as shard {}; starting it afresh",
+                            map_path.display(),
+                            s.version,
+                            s.shard
+                        );
+                    }
+                    same
+                })
+                .map(|s| s.map)
+            }),
+        };
+        match loaded {
             Ok(Some(m)) if m.fingerprint == fingerprint && m.lines.len() == n_lines => {
                 let done = m.lines.iter().filter(|l| l.is_some()).count();
                 if done > 0 {
@@ -70,6 +103,16 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
             Err(e) => return Err(e.to_string()),
         }
     }
+    if let Some(id) = shard_id {
+        // Only the shard's own lines count (a shard file never holds others).
+        for (j, l) in lines.iter_mut().enumerate() {
+            if !id.owns(j) {
+                *l = None;
+            }
+        }
+    }
+    let owned = |j: usize| shard_id.map_or(true, |id| id.owns(j));
+    let n_owned = (0..n_lines).filter(|&j| owned(j)).count();
     let threads = a.threads.unwrap_or(0);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -77,7 +120,7 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
         .map_err(|e| format!("--threads: {e}"))?;
     let threads = pool.current_num_threads();
     let cells_per_line = spec.axes().0.points;
-    let total = (n_lines * cells_per_line) as u64;
+    let total = (n_owned * cells_per_line) as u64;
     let resumed = lines.iter().filter(|l| l.is_some()).count();
     let bar = ProgressBar::new(total);
     bar.set_style(
@@ -93,12 +136,27 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
         fingerprint,
         lines: lines.clone(),
     });
+    let scan_file = a.file.display().to_string();
+    let save = |m: &StoredMap| -> Result<(), StoreError> {
+        match shard_id {
+            None => store::save(&map_path, m),
+            Some(id) => shard::save(
+                &map_path,
+                &ShardFile {
+                    version: shard::VERSION.into(),
+                    shard: id,
+                    scan_file: scan_file.clone(),
+                    map: m.clone(),
+                },
+            ),
+        }
+    };
     let line_done = |l: &LineResult| -> Result<(), ScanError> {
         let mut m = state
             .lock()
             .map_err(|_| ScanError::Other("checkpoint lock poisoned".into()))?;
         m.lines[l.index] = Some(l.clone());
-        store::save(&map_path, &m).map_err(|e| ScanError::Other(e.to_string()))
+        save(&m).map_err(|e| ScanError::Other(e.to_string()))
     };
     let control = match a.max_lines {
         Some(n) => Control::with_budget(n),
@@ -106,7 +164,7 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
     };
     let started = Instant::now();
     let lines = pool
-        .install(|| run_scan(&spec, lines, &control, &|| bar.inc(1), &line_done))
+        .install(|| run_lines(&spec, lines, &owned, &control, &|| bar.inc(1), &line_done))
         .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
@@ -115,25 +173,67 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
         fingerprint,
         lines,
     };
-    store::save(&map_path, &map).map_err(|e| e.to_string())?;
-    let done = map.lines.iter().filter(|l| l.is_some()).count();
+    save(&map).map_err(|e| e.to_string())?;
+    let done = (0..n_lines)
+        .filter(|&j| owned(j) && map.lines[j].is_some())
+        .count();
     let computed = done - resumed;
-    if !map.complete() {
+    if done < n_owned {
         eprintln!(
-            "scan: stopped with {done} of {n_lines} lines done ({:.1} s); run the same command to resume",
+            "scan: stopped with {done} of {n_owned} lines done ({:.1} s); run the same command to resume",
             wall
         );
         return Ok(());
     }
-    let ev = evaluations(&spec, &map.lines);
-    write_cells(&out, &spec, &map.lines)?;
-    write_boundaries(&out, &spec, &map.lines)?;
-    crate::plot_cmd::draw(&out, &spec, &map.lines)?;
-    let cells_computed = computed * cells_per_line;
+    if let Some(id) = shard_id {
+        eprintln!(
+            "scan {}: shard {id} done ({done} lines, {computed} computed in {wall:.1} s), written to {}; combine the shards with huntmap merge {}",
+            spec.name,
+            map_path.display(),
+            out.display()
+        );
+        return Ok(());
+    }
+    let run = RunInfo {
+        scan_file: scan_file.clone(),
+        threads: Some(threads),
+        wall,
+        resumed,
+        computed,
+        shards: None,
+    };
+    write_results(&out, &spec, &map, &run)
+}
+
+/// How a finished map came about, for meta.json.
+struct RunInfo {
+    scan_file: String,
+    threads: Option<usize>,
+    wall: f64,
+    resumed: usize,
+    computed: usize,
+    shards: Option<usize>,
+}
+
+/// The outputs of a finished scan: cells.csv, boundaries.csv, the region maps and meta.json.
+fn write_results(
+    out: &Path,
+    spec: &ScanSpec,
+    map: &StoredMap,
+    run: &RunInfo,
+) -> Result<(), String> {
+    let fingerprint = map.fingerprint;
+    let cells_per_line = spec.axes().0.points;
+    let wall = run.wall;
+    let ev = evaluations(spec, &map.lines);
+    write_cells(out, spec, &map.lines)?;
+    write_boundaries(out, spec, &map.lines)?;
+    crate::plot_cmd::draw(out, spec, &map.lines)?;
+    let cells_computed = run.computed * cells_per_line;
     let meta = serde_json::json!({
         "name": spec.name,
         "description": spec.description,
-        "scan_file": a.file.display().to_string(),
+        "scan_file": run.scan_file,
         "preset": spec.preset,
         "params": spec.params,
         "x": spec.x, "y": spec.y,
@@ -145,11 +245,12 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
         "wheelsets": spec.wheelsets.iter().map(|w| w + 1).collect::<Vec<_>>(),
         "huntmap_version": env!("CARGO_PKG_VERSION"),
         "git_commit": git_commit(),
-        "threads": threads,
+        "threads": run.threads,
         "wall_time_s": wall,
-        "lines_resumed": resumed,
-        "lines_computed": computed,
-        "cells_per_s": if wall > 0.0 { (cells_computed as f64) / wall } else { 0.0 },
+        "lines_resumed": run.resumed,
+        "lines_computed": run.computed,
+        "merged_shards": run.shards,
+        "cells_per_s": if wall > 0.0 && run.shards.is_none() { (cells_computed as f64) / wall } else { 0.0 },
         "evaluations": ev,
         "fingerprint": format!("{fingerprint:016x}"),
     });
@@ -159,16 +260,51 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
             .map_err(|e| e.to_string())?
             .as_bytes(),
     )?;
-    eprintln!(
-        "scan {}: {} cells + {} refinement evaluations (uniform grid to the same tolerance: {}) in {:.1} s on {threads} threads, written to {}",
-        spec.name,
-        ev.grid_cells,
-        ev.refine_evals,
-        ev.uniform_equivalent,
-        wall,
-        out.display()
-    );
+    match run.shards {
+        None => eprintln!(
+            "scan {}: {} cells + {} refinement evaluations (uniform grid to the same tolerance: {}) in {:.1} s on {} threads, written to {}",
+            spec.name,
+            ev.grid_cells,
+            ev.refine_evals,
+            ev.uniform_equivalent,
+            wall,
+            run.threads.unwrap_or(1),
+            out.display()
+        ),
+        Some(n) => eprintln!(
+            "merge {}: {n} shards, {} cells + {} refinement evaluations, written to {}",
+            spec.name,
+            ev.grid_cells,
+            ev.refine_evals,
+            out.display()
+        ),
+    }
     Ok(())
+}
+
+/// `huntmap merge results/<name>`: checks the shards and writes map.bin and the usual outputs,
+/// the same bytes as an unsharded scan.
+pub fn merge(a: &MergeArgs) -> Result<(), String> {
+    let started = Instant::now();
+    let (map, scan_file) = shard::merge(&a.dir)?;
+    let spec = parse(&map.spec_text).map_err(|e| format!("scan file stored in the shards: {e}"))?;
+    if spec.fingerprint() != map.fingerprint {
+        return Err(format!(
+            "the shards in {} were made from a scan that this huntmap reads differently; rerun them",
+            a.dir.display()
+        ));
+    }
+    let n = shard::shard_paths(&a.dir)?.len();
+    store::save(&a.dir.join("map.bin"), &map).map_err(|e| e.to_string())?;
+    let run = RunInfo {
+        scan_file,
+        threads: None,
+        wall: started.elapsed().as_secs_f64(),
+        resumed: map.lines.len(),
+        computed: 0,
+        shards: Some(n),
+    };
+    write_results(&a.dir, &spec, &map, &run)
 }
 
 fn git_commit() -> String {

@@ -175,14 +175,29 @@ pub fn run_line(
 /// Returns all lines, `None` for those left out by `control`.
 pub fn run_scan(
     spec: &ScanSpec,
+    done: Vec<Option<LineResult>>,
+    control: &Control,
+    cell_done: &(dyn Fn() + Sync),
+    line_done: &(dyn Fn(&LineResult) -> Result<(), ScanError> + Sync),
+) -> Result<Vec<Option<LineResult>>, ScanError> {
+    run_lines(spec, done, &|_| true, control, cell_done, line_done)
+}
+
+/// [`run_scan`] restricted to the lines `j` with `wanted(j)` (a shard's lines); the others stay
+/// as they are in `done`.
+pub fn run_lines(
+    spec: &ScanSpec,
     mut done: Vec<Option<LineResult>>,
+    wanted: &(dyn Fn(usize) -> bool + Sync),
     control: &Control,
     cell_done: &(dyn Fn() + Sync),
     line_done: &(dyn Fn(&LineResult) -> Result<(), ScanError> + Sync),
 ) -> Result<Vec<Option<LineResult>>, ScanError> {
     let n_lines = spec.axes().1.points;
     done.resize(n_lines, None);
-    let pending: Vec<usize> = (0..n_lines).filter(|&j| done[j].is_none()).collect();
+    let pending: Vec<usize> = (0..n_lines)
+        .filter(|&j| wanted(j) && done[j].is_none())
+        .collect();
     let fresh: Vec<Option<LineResult>> = pending
         .par_iter()
         .with_max_len(1)

@@ -7,7 +7,8 @@
 //! - `scanfile`: scan files (TOML): two axes, the sweep, tolerances, the initial state;
 //! - `grid`: a plane as warm-started lines swept in parallel;
 //! - `refine`: bisection of class changes along the ramped axis;
-//! - `store`: the map and checkpoint file (bincode with a checksum).
+//! - `store`: the map and checkpoint file (bincode with a checksum);
+//! - `shard`: slices of a scan for clusters (`--shard I/N`) and their merge.
 
 pub mod classify;
 pub mod diagram;
@@ -15,6 +16,7 @@ pub mod error;
 pub mod grid;
 pub mod refine;
 pub mod scanfile;
+pub mod shard;
 pub mod simulate;
 pub mod store;
 

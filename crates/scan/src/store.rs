@@ -54,20 +54,33 @@ pub enum StoreError {
 
 /// Encodes a map into the file's bytes.
 pub fn encode(map: &StoredMap) -> Vec<u8> {
-    let payload = bincode::serde::encode_to_vec(map, bincode::config::standard())
-        .expect("a StoredMap always encodes");
+    encode_with(MAGIC, map)
+}
+
+/// Decodes the file's bytes; the error says what is wrong.
+pub fn decode(bytes: &[u8]) -> Result<StoredMap, String> {
+    decode_with(MAGIC, bytes)
+}
+
+/// The container of every huntmap binary file: `magic` | length | FNV-1a 64 | bincode payload.
+pub fn encode_with<T: Serialize>(magic: &[u8; 8], value: &T) -> Vec<u8> {
+    let payload = bincode::serde::encode_to_vec(value, bincode::config::standard())
+        .expect("a stored value always encodes");
     let mut out = Vec::with_capacity(payload.len() + 24);
-    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(magic);
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     out.extend_from_slice(&fnv1a64(&payload).to_le_bytes());
     out.extend_from_slice(&payload);
     out
 }
 
-/// Decodes the file's bytes; the error says what is wrong.
-pub fn decode(bytes: &[u8]) -> Result<StoredMap, String> {
-    if bytes.len() < 24 || &bytes[..8] != MAGIC {
-        return Err("not a huntmap map file".into());
+/// Decodes a container written by [`encode_with`] with the same `magic`.
+pub fn decode_with<T: serde::de::DeserializeOwned>(
+    magic: &[u8; 8],
+    bytes: &[u8],
+) -> Result<T, String> {
+    if bytes.len() < 24 || &bytes[..8] != magic {
+        return Err("not a huntmap file of this kind".into());
     }
     let len = u64::from_le_bytes(bytes[8..16].try_into().unwrap_or_default()) as usize;
     let sum = u64::from_le_bytes(bytes[16..24].try_into().unwrap_or_default());
@@ -81,13 +94,40 @@ pub fn decode(bytes: &[u8]) -> Result<StoredMap, String> {
     if fnv1a64(payload) != sum {
         return Err("checksum mismatch".into());
     }
-    let (map, used): (StoredMap, usize) =
+    let (value, used): (T, usize) =
         bincode::serde::decode_from_slice(payload, bincode::config::standard())
             .map_err(|e| format!("undecodable: {e}"))?;
     if used != len {
         return Err("trailing bytes".into());
     }
-    Ok(map)
+    Ok(value)
+}
+
+/// Reads a file of raw bytes; `Ok(None)` when there is none.
+pub fn read_bytes(path: &Path) -> Result<Option<Vec<u8>>, StoreError> {
+    match std::fs::read(path) {
+        Ok(b) => Ok(Some(b)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(StoreError::Read {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        }),
+    }
+}
+
+/// Writes bytes atomically (temporary file next to `path`, sync, rename).
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), StoreError> {
+    let werr = |p: &Path, e: std::io::Error| StoreError::Write {
+        path: p.to_path_buf(),
+        reason: e.to_string(),
+    };
+    let tmp = path.with_extension("bin.tmp");
+    let mut f = std::fs::File::create(&tmp).map_err(|e| werr(&tmp, e))?;
+    f.write_all(bytes).and_then(|_| f.sync_all()).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        werr(&tmp, e)
+    })?;
+    std::fs::rename(&tmp, path).map_err(|e| werr(path, e))
 }
 
 /// Reads a map file; `Ok(None)` when there is none.
@@ -112,16 +152,7 @@ pub fn load(path: &Path) -> Result<Option<StoredMap>, StoreError> {
 
 /// Writes a map file atomically (temporary file, sync, rename).
 pub fn save(path: &Path, map: &StoredMap) -> Result<(), StoreError> {
-    let werr = |p: &Path, e: std::io::Error| StoreError::Write {
-        path: p.to_path_buf(),
-        reason: e.to_string(),
-    };
-    let tmp = path.with_extension("bin.tmp");
-    let mut f = std::fs::File::create(&tmp).map_err(|e| werr(&tmp, e))?;
-    f.write_all(&encode(map))
-        .and_then(|_| f.sync_all())
-        .map_err(|e| werr(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| werr(path, e))
+    write_bytes(path, &encode(map))
 }
 
 #[cfg(test)]
