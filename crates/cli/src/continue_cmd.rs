@@ -27,6 +27,11 @@ pub struct ContinueArgs {
     pub to: f64,
     #[command(flatten)]
     pub params: ParamArgs,
+    /// Where the start orbit comes from: `simulate` (the attractor at --from, from y_w1 = 5 mm)
+    /// or a branch file of an earlier run (`DIR/branch.json`): its point nearest --from is shot
+    /// again at that parameter.
+    #[arg(long, default_value = "simulate")]
+    pub start: String,
     /// Continue symmetric orbits on the half-period map (through their pitchfork) or on the
     /// full return map: auto (symmetric when the start orbit is), symmetric, full.
     #[arg(long, default_value = "auto")]
@@ -51,14 +56,30 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
         ));
     }
     ensure_dir(&a.out)?;
+    let (from, guess) = if a.start == "simulate" {
+        let mut p0 = base.clone();
+        p0.set(axis, a.from).map_err(|e| e.to_string())?;
+        let mut x0 = [0.0; DIM];
+        x0[state::y_w(0)] = 0.005;
+        let g = section_point(&Bogie::new(p0), &x0, 60.0)
+            .map_err(|e| format!("no hunting at {} = {}: {e}", axis.name(), a.from))?;
+        (a.from, g)
+    } else {
+        let text =
+            std::fs::read_to_string(&a.start).map_err(|e| format!("--start {}: {e}", a.start))?;
+        let old: OrbitBranch = serde_json::from_str(&text)
+            .map_err(|e| format!("--start {}: not a branch file ({e})", a.start))?;
+        let pt = old
+            .points
+            .iter()
+            .min_by(|x, y| (x.p - a.from).abs().total_cmp(&(y.p - a.from).abs()))
+            .ok_or_else(|| format!("--start {}: the branch has no points", a.start))?;
+        (pt.p, pt.x.clone())
+    };
     let mut p0 = base.clone();
-    p0.set(axis, a.from).map_err(|e| e.to_string())?;
+    p0.set(axis, from).map_err(|e| e.to_string())?;
     let b = Bogie::new(p0.clone());
-    let mut x0 = [0.0; DIM];
-    x0[state::y_w(0)] = 0.005;
-    let guess = section_point(&b, &x0, 60.0)
-        .map_err(|e| format!("no hunting at {} = {}: {e}", axis.name(), a.from))?;
-    let start = start_orbit(&b, &guess, a.from)?;
+    let start = start_orbit(&b, &guess, from)?;
     let formulation = match a.formulation.as_str() {
         "auto" if start.symmetric => Formulation::Symmetric,
         "auto" | "full" => Formulation::Full,
@@ -72,8 +93,8 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
             ))
         }
     };
-    let dir = if a.to > a.from { 1.0 } else { -1.0 };
-    let range = (a.from.min(a.to), a.from.max(a.to));
+    let dir = if a.to > from { 1.0 } else { -1.0 };
+    let range = (from.min(a.to), from.max(a.to));
     let started = std::time::Instant::now();
     let mut count = 0usize;
     let br = follow(
@@ -141,6 +162,11 @@ fn write_outputs(a: &ContinueArgs, axis: Param, br: &OrbitBranch) -> Result<(), 
     let name = axis.name();
     let json = serde_json::to_string(br).map_err(|e| e.to_string())?;
     write_atomic(&a.out.join("branch.json"), json.as_bytes())?;
+    // The same branch in bincode, with a length and checksum (huntmap_scan::store).
+    write_atomic(
+        &a.out.join("branch.bin"),
+        &huntmap_scan::store::encode_with(b"HMBRANCH", br),
+    )?;
     let mut csv = Csv::new(&[
         name,
         "period",
