@@ -3,7 +3,7 @@
 CARGO ?= cargo
 BIN := target/release/huntmap
 
-.PHONY: build run scans test test-long bench fmt clippy clean-results
+.PHONY: build run scans test test-long bench bench-peer fmt clippy clean-results
 
 build:
 	$(CARGO) build --release --bin huntmap
@@ -30,8 +30,14 @@ test:
 test-long:
 	$(CARGO) test --workspace --release -- --ignored
 
-bench:
+# criterion benchmarks, then the peer comparison (bench/run.py: huntmap against the same model
+# in Python with scipy/numba; creates bench/.venv from PyPI on first use).
+bench: build
 	$(CARGO) bench --workspace
+	$(MAKE) bench-peer
+
+bench-peer: build
+	python3 bench/run.py
 
 fmt:
 	$(CARGO) fmt --all
