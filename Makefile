@@ -3,7 +3,7 @@
 CARGO ?= cargo
 BIN := target/release/huntmap
 
-.PHONY: build run scans test test-long bench bench-peer fmt clippy clean-results
+.PHONY: build run scans test test-long test-slurm bench bench-peer fmt clippy clean-results
 
 build:
 	$(CARGO) build --release --bin huntmap
@@ -29,6 +29,11 @@ test:
 # Long checks (minutes): the #[ignore]d tests.
 test-long:
 	$(CARGO) test --workspace --release -- --ignored
+
+# A real one-node Slurm cluster on localhost (root; installs Debian's slurm and munge packages):
+# a quick scan as a 4-task array plus its merge job, identical to the scan run locally.
+test-slurm: build
+	bash tests/slurm.sh
 
 # criterion benchmarks, then the peer comparison (bench/run.py: huntmap against the same model
 # in Python with scipy/numba; creates bench/.venv from PyPI on first use).

@@ -27,6 +27,10 @@ pub struct ScanArgs {
     /// Ignore a checkpoint in the output directory and start afresh.
     #[arg(long)]
     pub fresh: bool,
+    /// Replace the results of another scan (a map.bin made from a different scan file) in the
+    /// output directory.
+    #[arg(long)]
+    pub force: bool,
     /// Compute at most N lines in this run, then stop (the next run resumes).
     #[arg(long, value_name = "N")]
     pub max_lines: Option<usize>,
@@ -62,6 +66,17 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
     let n_lines = spec.axes().1.points;
     let fingerprint = spec.fingerprint();
     let mut lines: Vec<Option<LineResult>> = vec![None; n_lines];
+    // Never overwrite another scan's results unasked (a damaged map.bin is recomputed below).
+    if !a.force {
+        if let Ok(Some(m)) = store::load(&out.join("map.bin")) {
+            if m.fingerprint != fingerprint {
+                return Err(format!(
+                    "{} holds the results of another scan (its map.bin was made from a different scan file); use --force to replace them, or another --out",
+                    out.display()
+                ));
+            }
+        }
+    }
     if !a.fresh {
         let loaded = match shard_id {
             None => store::load(&map_path),
