@@ -5,7 +5,6 @@ Eq.(13): 9 velocities then 9 displacements. The flange piece of wheelset i is pi
 -1 left (y < -eta), 0 dead band, +1 right (y > eta), each piece extended past its boundary."""
 
 import math
-import tomllib
 
 import numba
 import numpy as np
@@ -29,6 +28,8 @@ def params(preset="new", file=None, sets=()):
     p = dict(DEFAULTS)
     table = {}
     if file:
+        import tomllib  # Python >= 3.11
+
         with open(file, "rb") as f:
             table = tomllib.load(f)
         preset = table.pop("preset", preset)
