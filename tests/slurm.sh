@@ -115,6 +115,9 @@ for i in $(seq 60); do
 done
 say "one-node cluster up (port $PORT), node $(sinfo -h -o '%n %t %c')"
 
+# A task rerun by Slurm (failed, pre-empted) resumes from its checkpoint: shard 0/4 is left
+# half done, as a killed task leaves it, and its array task must resume from it.
+"$BIN" scan "$SCAN" --out "$T/results" --shard 0/4 --max-lines 1 --threads 1 2>/dev/null
 # The scan as a 4-task array plus the merge, and the same scan locally.
 ids=$("$BIN" slurm "$SCAN" --tasks 4 --partition debug --time 0:10:00 --out "$T/results" --submit)
 say "$ids"
@@ -137,7 +140,9 @@ mstate=$(scontrol show job "$merge" 2>/dev/null | sed -n 's/.*JobState=\([A-Z_]*
 for i in 0 1 2 3; do
     [ -s "$T/results/shard-$i-of-4.bin" ] || { say "shard $i/4 missing"; exit 1; }
 done
+grep -q "resuming from" "$T/results/slurm/scan-${array}_0.out" ||
+    { say "task 0 did not resume from its checkpoint"; exit 1; }
 for f in map.bin cells.csv boundaries.csv regions_w1.svg; do
     cmp "$T/local/$f" "$T/results/$f" || { say "$f differs from the local scan"; exit 1; }
 done
-say "ok: 4 array tasks + merge job; map.bin, cells.csv, boundaries.csv identical to the local scan"
+say "ok: 4 array tasks (task 0 resumed from its checkpoint) + merge job; map.bin, cells.csv, boundaries.csv identical to the local scan"
