@@ -480,10 +480,9 @@ fn detect_between<P: OrbitProblem>(
         let test: &mut TestFn<'_, P> = &mut test;
         let (at, precision) = match locate(palc, from, to.ds, t_a, t_b, test, s.tol) {
             Ok(r) => r,
-            Err(e) => {
-                eprintln!("location of {kind:?} failed: {e}");
-                (to.clone(), (to.p - from.p).abs())
-            }
+            // The location failed (Newton near a barely smooth map): the special point is
+            // reported at the step's end with the whole step as its precision.
+            Err(_) => (to.clone(), (to.p - from.p).abs()),
         };
         let o = orbit_point(&mut palc.problem, &at, s)?;
         let spectrum = if kind == Kind::Pitchfork {
