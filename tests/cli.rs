@@ -285,17 +285,41 @@ fn continue_writes_branch_special_points_and_plot() {
 fn diagram_spec_files_are_checked() {
     let d = tmpdir("spec");
     let bad = d.join("bad.toml");
-    std::fs::write(&bad, "name = \"x\"\naxis = \"v\"\nfrom = 30.0\nto = 40.0\nstep = 1.0\nstpe = 2\n").unwrap();
+    std::fs::write(
+        &bad,
+        "name = \"x\"\naxis = \"v\"\nfrom = 30.0\nto = 40.0\nstep = 1.0\nstpe = 2\n",
+    )
+    .unwrap();
     let o = huntmap(&["diagram", "--spec", bad.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("stpe") && err.trim_end().lines().count() == 1, "{err}");
+    assert!(
+        err.contains("stpe") && err.trim_end().lines().count() == 1,
+        "{err}"
+    );
     // Every shipped spec parses (a dry check: an unknown axis or key would fail at once).
-    for e in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scans/diagrams")).unwrap() {
+    for e in
+        std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scans/diagrams")).unwrap()
+    {
         let text = std::fs::read_to_string(e.unwrap().path()).unwrap();
         let t: toml::Table = text.parse().unwrap();
         for k in t.keys() {
-            assert!(["name", "description", "preset", "params", "axis", "from", "to", "step", "directions", "keep"].contains(&k.as_str()), "{k}");
+            assert!(
+                [
+                    "name",
+                    "description",
+                    "preset",
+                    "params",
+                    "axis",
+                    "from",
+                    "to",
+                    "step",
+                    "directions",
+                    "keep"
+                ]
+                .contains(&k.as_str()),
+                "{k}"
+            );
         }
     }
 }

@@ -123,26 +123,45 @@ fn job(a: &DiagramArgs) -> Result<Job, String> {
     };
     let where_ = path.display();
     let text = std::fs::read_to_string(path).map_err(|e| format!("--spec {where_}: {e}"))?;
-    let spec: DiagramSpec = toml::from_str(&text).map_err(|e| format!("--spec {where_}: {}", e.message().lines().next().unwrap_or("invalid TOML")))?;
+    let spec: DiagramSpec = toml::from_str(&text).map_err(|e| {
+        format!(
+            "--spec {where_}: {}",
+            e.message().lines().next().unwrap_or("invalid TOML")
+        )
+    })?;
     let mut args = a.params.clone();
     if args.preset.is_none() {
         args.preset = spec.preset.clone();
     }
     let mut params = args.resolve()?;
     if let Some(t) = &spec.params {
-        params.apply_table(t).map_err(|e| format!("--spec {where_}: [params] {e}"))?;
+        params
+            .apply_table(t)
+            .map_err(|e| format!("--spec {where_}: [params] {e}"))?;
         for s in &a.params.set {
             params.apply_assignment(s).map_err(|e| e.to_string())?;
         }
     }
-    if spec.name.is_empty() || !spec.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
-        return Err(format!("--spec {where_}: name = {:?}: letters, digits, - and _ only", spec.name));
+    if spec.name.is_empty()
+        || !spec
+            .name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
+        return Err(format!(
+            "--spec {where_}: name = {:?}: letters, digits, - and _ only",
+            spec.name
+        ));
     }
     let (down, both) = match spec.directions.as_deref().unwrap_or("both") {
         "up" => (false, false),
         "down" => (true, false),
         "both" => (false, true),
-        d => return Err(format!("--spec {where_}: directions = {d:?}: expected up, down or both")),
+        d => {
+            return Err(format!(
+                "--spec {where_}: directions = {d:?}: expected up, down or both"
+            ))
+        }
     };
     Ok(Job {
         params,
