@@ -3,7 +3,7 @@
 CARGO ?= cargo
 BIN := target/release/huntmap
 
-.PHONY: build run scans test test-long test-slurm bench bench-peer fmt clippy clean-results
+.PHONY: build run scans diagrams test test-long test-slurm bench bench-peer fmt clippy clean-results
 
 build:
 	$(CARGO) build --release --bin huntmap
@@ -22,6 +22,12 @@ run: build
 FIGURE_SCANS := $(filter-out %-full.toml scans/quick-%,$(wildcard scans/*.toml))
 scans: build
 	for f in $(FIGURE_SCANS); do $(BIN) scan $$f || exit 1; done
+
+# The paper's bifurcation diagrams (Figs. 3, 8, 10, 11, 13, 14, 16, 18, 20, 22), one spec per panel,
+# each into results/<name>/.
+DIAGRAM_SPECS := $(wildcard scans/diagrams/*.toml)
+diagrams: build
+	for f in $(DIAGRAM_SPECS); do $(BIN) diagram --spec $$f || exit 1; done
 
 test:
 	$(CARGO) test --workspace
