@@ -5,7 +5,7 @@
 use huntmap_scan::{shard, store};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 fn tmpdir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("huntmap-kill-{}-{name}", std::process::id()));
