@@ -183,17 +183,43 @@ impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Periodic
     }
 }
 
-fn fill_jacobian(
+/// What both section problems provide: the image of u on the section (plain flow) and the
+/// derivative of that map on the section (variational flow). The zero problem
+/// F(u, p) = image(u, p) - u and its Jacobians are built from them once, in `fixed_point_*`.
+trait SectionMap {
+    fn image(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError>;
+    /// D(image)/du on the section, (n-1)×(n-1) row-major.
+    fn reduced_derivative(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError>;
+    fn dp_rel(&self) -> f64;
+}
+
+fn fixed_point_residual<T: SectionMap>(
+    t: &mut T,
     u: &[f64],
-    img: &[f64],
-    plus: &[f64],
-    minus: &[f64],
-    h: f64,
-    dmap: &[f64],
+    p: f64,
+    f: &mut [f64],
+) -> Result<(), ContError> {
+    let img = t.image(u, p)?;
+    for i in 0..u.len() {
+        f[i] = img[i] - u[i];
+    }
+    Ok(())
+}
+
+/// F, F_u = D(image) - I and F_p by a central difference of plain flows.
+fn fixed_point_jacobian<T: SectionMap>(
+    t: &mut T,
+    u: &[f64],
+    p: f64,
     f: &mut [f64],
     ju: &mut [f64],
     jp: &mut [f64],
-) {
+) -> Result<(), ContError> {
+    let h = t.dp_rel() * (1.0 + p.abs());
+    let plus = t.image(u, p + h)?;
+    let minus = t.image(u, p - h)?;
+    let dmap = t.reduced_derivative(u, p)?;
+    let img = t.image(u, p)?;
     let m = u.len();
     for i in 0..m {
         jp[i] = (plus[i] - minus[i]) / (2.0 * h);
@@ -201,6 +227,23 @@ fn fill_jacobian(
         for j in 0..m {
             ju[i * m + j] = dmap[i * m + j] - if i == j { 1.0 } else { 0.0 };
         }
+    }
+    Ok(())
+}
+
+impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> SectionMap
+    for PeriodicProblem<F, S>
+{
+    fn image(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError> {
+        PeriodicProblem::image(self, u, p)
+    }
+    fn reduced_derivative(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError> {
+        let n = self.core.map.dim();
+        let jac = self.orbit(u, p)?.jacobian.clone();
+        Ok(self.core.map.section().reduce_matrix(&jac, n))
+    }
+    fn dp_rel(&self) -> f64 {
+        self.core.dp_rel
     }
 }
 
@@ -212,11 +255,7 @@ impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Problem
     }
 
     fn residual(&mut self, u: &[f64], p: f64, f: &mut [f64]) -> Result<(), ContError> {
-        let img = self.image(u, p)?;
-        for i in 0..u.len() {
-            f[i] = img[i] - u[i];
-        }
-        Ok(())
+        fixed_point_residual(self, u, p, f)
     }
 
     fn jacobian(
@@ -227,15 +266,7 @@ impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Problem
         ju: &mut [f64],
         jp: &mut [f64],
     ) -> Result<(), ContError> {
-        let h = self.core.dp_rel * (1.0 + p.abs());
-        let plus = self.image(u, p + h)?;
-        let minus = self.image(u, p - h)?;
-        let n = self.core.map.dim();
-        let jac = self.orbit(u, p)?.jacobian.clone();
-        let dp = self.core.map.section().reduce_matrix(&jac, n);
-        let img = self.image(u, p)?;
-        fill_jacobian(u, &img, &plus, &minus, h, &dp, f, ju, jp);
-        Ok(())
+        fixed_point_jacobian(self, u, p, f, ju, jp)
     }
 }
 
@@ -313,6 +344,22 @@ impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), Strin
     }
 }
 
+impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> SectionMap
+    for HalfPeriodProblem<F, S>
+{
+    fn image(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError> {
+        HalfPeriodProblem::image(self, u, p)
+    }
+    fn reduced_derivative(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError> {
+        let (_, dh, _, _) = self.half_map(u, p)?;
+        let n = self.core.map.dim();
+        Ok(self.section.reduce_matrix(&dh, n))
+    }
+    fn dp_rel(&self) -> f64 {
+        self.core.dp_rel
+    }
+}
+
 impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Problem
     for HalfPeriodProblem<F, S>
 {
@@ -321,11 +368,7 @@ impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), Strin
     }
 
     fn residual(&mut self, u: &[f64], p: f64, f: &mut [f64]) -> Result<(), ContError> {
-        let img = self.image(u, p)?;
-        for i in 0..u.len() {
-            f[i] = img[i] - u[i];
-        }
-        Ok(())
+        fixed_point_residual(self, u, p, f)
     }
 
     fn jacobian(
@@ -336,14 +379,6 @@ impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), Strin
         ju: &mut [f64],
         jp: &mut [f64],
     ) -> Result<(), ContError> {
-        let h = self.core.dp_rel * (1.0 + p.abs());
-        let plus = self.image(u, p + h)?;
-        let minus = self.image(u, p - h)?;
-        let (_, dh, _, _) = self.half_map(u, p)?;
-        let n = self.core.map.dim();
-        let dh = self.section.reduce_matrix(&dh, n);
-        let img = self.image(u, p)?;
-        fill_jacobian(u, &img, &plus, &minus, h, &dh, f, ju, jp);
-        Ok(())
+        fixed_point_jacobian(self, u, p, f, ju, jp)
     }
 }
