@@ -117,7 +117,7 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
     let specials: Vec<serde_json::Value> = br
         .special
         .iter()
-        .map(|s| serde_json::json!({ "kind": s.kind.name(), "param": s.param, "precision": s.precision, "wheelset": s.wheelset.map(|w| w + 1), "multipliers": s.spectrum.iter().take(4).collect::<Vec<_>>() }))
+        .map(|s| serde_json::json!({ "kind": s.kind.name(), "param": s.param, "precision": s.precision, "wheelset": s.wheelset.map(|w| w + 1), "jump": s.jump, "multipliers": s.spectrum.iter().take(4).collect::<Vec<_>>() }))
         .collect();
     if a.json {
         crate::say!("{}", serde_json::to_string_pretty(&serde_json::json!({ "axis": axis.name(), "points": br.points.len(), "end": br.end, "special": specials })).map_err(|e| e.to_string())?);
@@ -137,14 +137,19 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
         );
         for s in &br.special {
             crate::say!(
-                "  {:<15} {} = {:.6} (±{:.1e}){}",
+                "  {:<15} {} = {:.6} (±{:.1e}){}{}",
                 s.kind.name(),
                 axis.name(),
                 s.param,
                 s.precision,
                 s.wheelset
                     .map(|w| format!(", wheelset {}", w + 1))
-                    .unwrap_or_default()
+                    .unwrap_or_default(),
+                if s.jump {
+                    ", a jump of the multipliers (grazing), not a smooth crossing"
+                } else {
+                    ""
+                }
             );
         }
     }
@@ -205,6 +210,7 @@ fn write_outputs(a: &ContinueArgs, axis: Param, br: &OrbitBranch) -> Result<(), 
         name,
         "precision",
         "wheelset",
+        "jump",
         "multiplier_1",
         "multiplier_2",
     ]);
@@ -220,6 +226,7 @@ fn write_outputs(a: &ContinueArgs, axis: Param, br: &OrbitBranch) -> Result<(), 
             f(s.param),
             f(s.precision),
             s.wheelset.map(|w| (w + 1).to_string()).unwrap_or_default(),
+            s.jump.to_string(),
             m(0),
             m(1),
         ]);

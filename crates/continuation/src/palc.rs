@@ -133,6 +133,17 @@ impl<P: Problem> Palc<P> {
         }
         loop {
             match self.correct_from(&self.current.clone(), self.ds) {
+                // A corrector that went farther from the prediction than the step is long
+                // has left the branch (jumped to another solution): a shorter step instead.
+                Ok(pt) if self.correction(&pt) > self.ds.abs().max(1e-12) => {
+                    self.ds *= 0.5;
+                    if self.ds < self.settings.ds_min {
+                        return Err(ContError::StepTooSmall {
+                            p: self.current.p,
+                            ds_min: self.settings.ds_min,
+                        });
+                    }
+                }
                 Ok(pt) => {
                     self.steps += 1;
                     // Grow the step when Newton was quick, shrink when it was slow.
@@ -230,6 +241,25 @@ impl<P: Problem> Palc<P> {
                 })
             }
         }
+    }
+
+    /// Scaled distance of a point reached from `current` by its step from the prediction.
+    fn correction(&self, pt: &Point) -> f64 {
+        let n = self.problem.dim();
+        let sp = self.settings.p_scale;
+        let c = &self.current;
+        let d2: f64 = (0..=n)
+            .map(|i| {
+                let (w, w0) = if i < n {
+                    (pt.u[i] / self.u_scale[i], c.u[i] / self.u_scale[i])
+                } else {
+                    (pt.p / sp, c.p / sp)
+                };
+                let d = w - (w0 + pt.ds * c.tangent[i]);
+                d * d
+            })
+            .sum();
+        d2.sqrt()
     }
 
     fn unscale(&self, w: &[f64]) -> (Vec<f64>, f64) {

@@ -64,6 +64,7 @@ pub fn continue_equilibrium<F: Linearize, S: FnMut(&mut F, f64) -> Result<(), St
                 index: branch.points.len() - 1,
                 wheelset: None,
                 spectrum,
+                jump: false,
             });
         }
         t_prev = t;

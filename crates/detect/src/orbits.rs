@@ -368,6 +368,17 @@ pub fn continue_orbit<P: OrbitProblem>(
                 break;
             }
         };
+        // Near a Hopf point the orbit shrinks onto the equilibrium; below this fraction of the
+        // largest amplitude met the section point is noise: the branch ends there.
+        let amplitude = |o: &OrbitPoint| o.x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let largest = branch.points.iter().map(amplitude).fold(0.0, f64::max);
+        if amplitude(&o) < SHRUNK * largest {
+            branch.end = format!(
+                "the orbit shrank onto the equilibrium near p = {:.6} (a Hopf point)",
+                branch.points.last().map_or(o.p, |q| q.p)
+            );
+            break;
+        }
         let a = branch.points.last().expect("a point").clone();
         let before = branch.special.len();
         if s.locate {
@@ -381,6 +392,7 @@ pub fn continue_orbit<P: OrbitProblem>(
                 branch.points.len() - 1,
                 &mut branch.special,
                 0,
+                false,
             )?;
         }
         let go_on = on_point(&o, &branch.special[before..]);
@@ -394,6 +406,23 @@ pub fn continue_orbit<P: OrbitProblem>(
     Ok(branch)
 }
 
+/// Amplitude (max |x| on the section), relative to the largest on the branch, below which
+/// the orbit has shrunk onto the equilibrium.
+const SHRUNK: f64 = 1e-3;
+
+/// The test index of a fold: the tangent's parameter component (not a multiplier test).
+const TURN: usize = usize::MAX;
+
+/// The grazing surface of a test index (5 + surface), if it is one.
+fn grazing_of(which: usize) -> Option<usize> {
+    (5..TURN).contains(&which).then(|| which - 5)
+}
+
+/// The parameter component of a point's unit tangent.
+fn tangent_p(pt: &Point) -> f64 {
+    pt.tangent.last().copied().unwrap_or(f64::NAN)
+}
+
 #[allow(clippy::too_many_arguments)]
 fn detect_between<P: OrbitProblem>(
     palc: &mut Palc<P>,
@@ -405,18 +434,30 @@ fn detect_between<P: OrbitProblem>(
     index: usize,
     out: &mut Vec<SpecialPoint>,
     depth: usize,
+    turned_outer: bool,
 ) -> Result<(), ContError> {
     let (ta, tb) = (tests(a), tests(b));
     let flipped =
         |k: usize| ta[k].is_finite() && tb[k].is_finite() && ta[k].signum() != tb[k].signum();
     let both_symmetric = a.symmetric && b.symmetric;
     let mut found: Vec<(Kind, usize, Option<usize>)> = vec![];
+    // A fold is where the branch turns back in the parameter: the tangent's parameter component
+    // changes sign (located on it; it is continuous through the turn even where a grazing makes
+    // the multipliers jump). A multiplier through +1 without a turn is a branch point, unless
+    // the enclosing step turned (then it is the fold's own multiplier, split off from it).
+    let turned = tangent_p(from) * tangent_p(to) < 0.0;
+    if turned {
+        found.push((Kind::Fold, TURN, None));
+    }
+    let plus_one = if both_symmetric {
+        flipped(3)
+    } else {
+        flipped(0)
+    };
     if both_symmetric && flipped(4) {
         found.push((Kind::Pitchfork, 4, None));
-    } else if both_symmetric && flipped(3) {
-        found.push((Kind::Fold, 3, None));
-    } else if flipped(0) && !both_symmetric {
-        found.push((Kind::Fold, 0, None));
+    } else if plus_one && !turned && !turned_outer {
+        found.push((Kind::BranchPoint, if both_symmetric { 3 } else { 0 }, None));
     }
     if flipped(1) {
         found.push((Kind::PeriodDoubling, 1, None));
@@ -443,28 +484,31 @@ fn detect_between<P: OrbitProblem>(
     // located on its own.
     let untracked = found
         .iter()
-        .any(|(_, w, _)| *w >= 5 && a.extrema[w - 5].len() != b.extrema[w - 5].len());
+        .any(|(_, w, _)| grazing_of(*w).is_some_and(|g| a.extrema[g].len() != b.extrema[g].len()));
     if (found.len() > 1 || untracked) && depth < 6 && (to.p - from.p).abs() > 10.0 * s.tol {
         let mid = palc.correct_from(from, 0.5 * to.ds)?;
         let o_mid = orbit_point(&mut palc.problem, &mid, s)?;
         let mut rest = to.clone();
         rest.ds = 0.5 * to.ds;
-        detect_between(palc, from, &mid, a, &o_mid, s, index, out, depth + 1)?;
-        return detect_between(palc, &mid, &rest, &o_mid, b, s, index, out, depth + 1);
+        let t = turned || turned_outer;
+        detect_between(palc, from, &mid, a, &o_mid, s, index, out, depth + 1, t)?;
+        return detect_between(palc, &mid, &rest, &o_mid, b, s, index, out, depth + 1, t);
     }
     for (kind, which, label) in found {
         // Grazing: follow the extremum (by its place in time order) whose distance changes
         // sign, so that the test function stays continuous.
-        let track = (which >= 5)
-            .then(|| {
-                let (ea, eb) = (&a.extrema[which - 5], &b.extrema[which - 5]);
+        let track = grazing_of(which)
+            .map(|g| {
+                let (ea, eb) = (&a.extrema[g], &b.extrema[g]);
                 (ea.len() == eb.len())
                     .then(|| (0..ea.len()).find(|&j| ea[j].signum() != eb[j].signum()))
                     .flatten()
             })
             .flatten();
         let value = |o: &OrbitPoint| -> f64 {
-            if which < 5 {
+            if which == TURN {
+                f64::NAN
+            } else if which < 5 {
                 tests(o)[which]
             } else {
                 match track {
@@ -474,9 +518,16 @@ fn detect_between<P: OrbitProblem>(
             }
         };
         let mut test = |pr: &mut P, pt: &Point| -> Result<f64, ContError> {
+            if which == TURN {
+                return Ok(tangent_p(pt));
+            }
             Ok(value(&orbit_point(pr, pt, s)?))
         };
-        let (t_a, t_b) = (value(a), value(b));
+        let (t_a, t_b) = if which == TURN {
+            (tangent_p(from), tangent_p(to))
+        } else {
+            (value(a), value(b))
+        };
         let test: &mut TestFn<'_, P> = &mut test;
         let (at, precision) = match locate(palc, from, to.ds, t_a, t_b, test, s.tol) {
             Ok(r) => r,
@@ -498,7 +549,31 @@ fn detect_between<P: OrbitProblem>(
             index,
             wheelset: label,
             spectrum,
+            jump: crossing_gap(which, &o).is_some_and(|g| g > JUMP_GAP),
         });
     }
     Ok(())
+}
+
+/// A located multiplier crossing whose nearest multiplier is farther than this from the
+/// critical value was a jump of the test function (see [`SpecialPoint::jump`]).
+const JUMP_GAP: f64 = 0.05;
+
+/// Distance of the multiplier nearest the critical value of test `which` at `o`
+/// (None for tests that are not multiplier crossings).
+fn crossing_gap(which: usize, o: &OrbitPoint) -> Option<f64> {
+    let h = o.h_multipliers.as_ref().map(|h| h_nontrivial(h));
+    let real = |m: &[(f64, f64)], c: f64| {
+        m.iter()
+            .map(|z| (z.0 - c).hypot(z.1))
+            .fold(f64::INFINITY, f64::min)
+    };
+    match which {
+        0 => Some(real(&o.multipliers, 1.0)),
+        1 => Some(real(&o.multipliers, -1.0)),
+        2 => crate::spectrum::nearest_complex_to_circle(&o.multipliers).map(|(d, _)| d.abs()),
+        3 => h.map(|h| real(&h, 1.0)),
+        4 => h.map(|h| real(&h, -1.0)),
+        _ => None,
+    }
 }

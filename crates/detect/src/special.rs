@@ -19,6 +19,10 @@ pub enum Kind {
     Grazing,
     /// A complex pair of eigenvalues of an equilibrium through the imaginary axis.
     Hopf,
+    /// A real multiplier through +1 where the branch does not turn back: a branch point (on the
+    /// full map, a symmetric orbit's pitchfork), or, at a grazing, the multipliers jumping
+    /// across +1 (the map is only C^1 there).
+    BranchPoint,
 }
 
 impl Kind {
@@ -30,6 +34,7 @@ impl Kind {
             Kind::NeimarkSacker => "neimark-sacker",
             Kind::Grazing => "grazing",
             Kind::Hopf => "hopf",
+            Kind::BranchPoint => "branch-point",
         }
     }
 }
@@ -50,4 +55,10 @@ pub struct SpecialPoint {
     pub wheelset: Option<usize>,
     /// Eigenvalues or multipliers at the point, (re, im), largest modulus / real part first.
     pub spectrum: Vec<(f64, f64)>,
+    /// The test function jumped across zero instead of passing through it: no multiplier is
+    /// near the critical value at the located point (the multipliers leapt across it at a
+    /// grazing, where the return map is only C^1). The point marks a discontinuous change of
+    /// the spectrum, not a smooth bifurcation.
+    #[serde(default)]
+    pub jump: bool,
 }

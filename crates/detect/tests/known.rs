@@ -277,3 +277,121 @@ fn rossler_first_period_doubling() {
     );
     eprintln!("Rössler period doubling at c = {:.6}", pd[0]);
 }
+
+/// The Bautin normal form in Cartesian coordinates: with r^2 = x^2 + y^2 and
+/// g = mu + r^2 - r^4, x' = g x - y, y' = g y + x. Its cycles are the circles g = 0 (period
+/// 2 pi): r^2 = (1 ± sqrt(1 + 4 mu)) / 2, meeting in a fold at mu = -1/4 (r^2 = 1/2); the
+/// small one shrinks onto the origin at the subcritical Hopf point mu = 0. The multiplier of the
+/// cycle r is exp(2 pi · 2 r^2 (1 - 2 r^2)).
+#[derive(Clone)]
+struct Bautin {
+    mu: f64,
+}
+
+impl VectorField for Bautin {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, _t: f64, x: &[f64], _m: Mode, out: &mut [f64]) {
+        let r2 = x[0] * x[0] + x[1] * x[1];
+        let g = self.mu + r2 - r2 * r2;
+        out[0] = g * x[0] - x[1];
+        out[1] = g * x[1] + x[0];
+    }
+}
+
+impl Linearize for Bautin {
+    fn rhs_and_jv(
+        &self,
+        t: f64,
+        x: &[f64],
+        mode: Mode,
+        v: &[f64],
+        m: usize,
+        f: &mut [f64],
+        jv: &mut [f64],
+    ) {
+        self.rhs(t, x, mode, f);
+        let r2 = x[0] * x[0] + x[1] * x[1];
+        let g = self.mu + r2 - r2 * r2;
+        let dg = 1.0 - 2.0 * r2; // dg/d(r^2)
+        for col in 0..m {
+            let (v0, v1) = (v[col], v[m + col]);
+            let dr2 = 2.0 * (x[0] * v0 + x[1] * v1);
+            jv[col] = g * v0 + dg * dr2 * x[0] - v1;
+            jv[m + col] = g * v1 + dg * dr2 * x[1] + v0;
+        }
+    }
+}
+
+impl Symmetric for Bautin {
+    fn apply_symmetry(&self, x: &[f64], out: &mut [f64]) {
+        out[0] = -x[0];
+        out[1] = -x[1];
+    }
+}
+
+#[test]
+fn bautin_fold_of_cycles_is_where_the_branch_turns_and_the_branch_ends_at_the_hopf_point() {
+    let sys = Bautin { mu: 0.0 };
+    let sec = PoincareSection::rising(1, 0.0);
+    let ss = ShootingSettings::default();
+    let map = ReturnMap::new(sys, sec, &ss).unwrap();
+    let set = |f: &mut Bautin, mu: f64| {
+        f.mu = mu;
+        Ok(())
+    };
+    let s = OrbitSettings {
+        cont: ContSettings {
+            ds0: 0.01,
+            ds_max: 0.05,
+            p_min: -0.5,
+            p_max: 0.5,
+            p_scale: 1.0,
+            direction: -1.0,
+            ..ContSettings::default()
+        },
+        ..OrbitSettings::default()
+    };
+    let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
+    // Start on the big cycle r = 1 at mu = 0 and go down in mu.
+    let br = continue_orbit(
+        PeriodicProblem::new(map, set, 1),
+        &[1.0],
+        0.0,
+        &[],
+        &s,
+        &mut all,
+    )
+    .unwrap();
+    // Every point is a circle g = 0 with the closed-form multiplier (the return map's residual
+    // is about 2 pi g r, converged to 1e-10).
+    for o in &br.points {
+        let r2 = o.x[0] * o.x[0] + o.x[1] * o.x[1];
+        let g = o.p + r2 - r2 * r2;
+        assert!((g * r2.sqrt()).abs() < 1e-10, "not a cycle: {o:?}");
+        let m = (2.0 * std::f64::consts::PI * 2.0 * r2 * (1.0 - 2.0 * r2)).exp();
+        assert!(
+            (o.multipliers[0].0 - m).abs() < 1e-6 * m.max(1.0),
+            "multiplier {:?} vs {m} at r^2 = {r2}",
+            o.multipliers[0]
+        );
+    }
+    let kinds: Vec<Kind> = br.special.iter().map(|s| s.kind).collect();
+    assert_eq!(kinds, vec![Kind::Fold], "{:?}", br.special);
+    let fold = &br.special[0];
+    assert!(
+        (fold.param + 0.25).abs() < 1e-6,
+        "fold at mu = {}",
+        fold.param
+    );
+    assert!((fold.spectrum[0].0 - 1.0).abs() < 1e-3 && !fold.jump);
+    // Past the fold the small cycle shrinks onto the origin at mu = 0 and the branch ends there.
+    assert!(br.end.contains("shrank onto the equilibrium"), "{}", br.end);
+    let last = br.points.last().unwrap();
+    assert!(
+        last.p < 0.0 && last.p > -2e-3,
+        "last point at mu = {}",
+        last.p
+    );
+}
