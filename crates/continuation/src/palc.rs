@@ -113,6 +113,70 @@ impl<P: Problem> Palc<P> {
         })
     }
 
+    /// Branch switching: starts the branch that leaves the point (u_b, p_b) of another branch
+    /// (a Hopf point, a period doubling, a pitchfork) in the unscaled direction `dir` of the
+    /// unknowns. The first point is predicted at u_b + eps·dir (eps is a scaled arclength) and
+    /// corrected on the hyperplane through the prediction normal to dir, with p free; the
+    /// branch then goes on away from (u_b, p_b). Newton never evaluates the problem at u_b
+    /// itself (where the new branch's problem may be singular, e.g. an orbit of zero amplitude).
+    pub fn switch(
+        problem: P,
+        u_b: &[f64],
+        p_b: f64,
+        dir: &[f64],
+        eps: f64,
+        u_scale: &[f64],
+        settings: ContSettings,
+    ) -> Result<Self, ContError> {
+        settings.validate()?;
+        let n = problem.dim();
+        let u_scale = if u_scale.is_empty() {
+            vec![1.0; n]
+        } else {
+            u_scale.to_vec()
+        };
+        if u_b.len() != n || dir.len() != n || u_scale.len() != n {
+            return Err(ContError::InvalidSetting {
+                field: "u_b/dir/u_scale",
+                value: dir.len() as f64,
+                reason: "must have the problem's dimension",
+            });
+        }
+        let mut tau: Vec<f64> = (0..n).map(|i| dir[i] / u_scale[i]).collect();
+        tau.push(0.0);
+        let len = norm(&tau);
+        if !(len.is_finite() && len > 0.0) || !(eps.is_finite() && eps > 0.0) {
+            return Err(ContError::InvalidSetting {
+                field: "dir/eps",
+                value: eps,
+                reason: "the switching direction must be finite and non-zero, eps > 0",
+            });
+        }
+        tau.iter_mut().for_each(|v| *v /= len);
+        let from = Point {
+            p: p_b,
+            u: u_b.to_vec(),
+            tangent: tau,
+            ds: 0.0,
+            iterations: 0,
+            jac: vec![],
+            chord: false,
+        };
+        let ds = settings.ds0;
+        let mut palc = Palc {
+            problem,
+            settings,
+            u_scale,
+            current: from.clone(),
+            ds,
+            steps: 0,
+            done: None,
+        };
+        let first = palc.correct_from(&from, eps)?;
+        palc.current = first;
+        Ok(palc)
+    }
+
     /// The last converged point.
     pub fn current(&self) -> &Point {
         &self.current
@@ -168,13 +232,9 @@ impl<P: Problem> Palc<P> {
                         let from = self.current.clone();
                         let frac = (bound - from.p) / (pt.p - from.p);
                         if frac > 1e-9 && frac < 1.0 {
-                            if let Ok(last) = self.correct_from(&from, pt.ds * frac) {
-                                if last.p >= self.settings.p_min - 1e-9 * bound.abs()
-                                    && last.p <= self.settings.p_max + 1e-9 * bound.abs()
-                                {
-                                    self.current = last.clone();
-                                    return Ok(Step::Point(last));
-                                }
+                            if let Ok(last) = self.land(&from, &pt, frac, bound) {
+                                self.current = last.clone();
+                                return Ok(Step::Point(last));
                             }
                         }
                         return Ok(Step::Done(EndReason::ParameterBound));
@@ -241,6 +301,41 @@ impl<P: Problem> Palc<P> {
                 })
             }
         }
+    }
+
+    /// The point of the branch at p = bound, between `from` and `past` (beyond the bound):
+    /// Newton at fixed p from the interpolation at `frac` of the way.
+    fn land(
+        &mut self,
+        from: &Point,
+        past: &Point,
+        frac: f64,
+        bound: f64,
+    ) -> Result<Point, ContError> {
+        let guess: Vec<f64> = from
+            .u
+            .iter()
+            .zip(&past.u)
+            .map(|(a, b)| a + frac * (b - a))
+            .collect();
+        let (u, iterations) = newton_fixed_p(&mut self.problem, &guess, bound, &self.settings)?;
+        let (tangent, jac) = tangent(
+            &mut self.problem,
+            &u,
+            bound,
+            &self.u_scale,
+            self.settings.p_scale,
+            &from.tangent,
+        )?;
+        Ok(Point {
+            p: bound,
+            u,
+            tangent,
+            ds: past.ds * frac,
+            iterations,
+            jac,
+            chord: false,
+        })
     }
 
     /// Scaled distance of a point reached from `current` by its step from the prediction.

@@ -335,7 +335,37 @@ pub fn continue_orbit<P: OrbitProblem>(
     s: &OrbitSettings,
     on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
 ) -> Result<OrbitBranch, ContError> {
-    let mut palc = Palc::new(problem, u0, p0, u_scale, s.cont.clone())?;
+    let palc = Palc::new(problem, u0, p0, u_scale, s.cont.clone())?;
+    walk(palc, s, on_point)
+}
+
+/// Branch switching: continues the branch that leaves the point (u_b, p_b) of another branch
+/// in direction `dir` of the unknowns (see [`Palc::switch`]; `eps` is the first step, in scaled
+/// arclength): the periodic orbit born at a Hopf point (u_b the equilibrium, dir from
+/// [`crate::switching::hopf_direction`]), the doubled orbit at a period doubling (the problem
+/// with two returns, dir the eigenvector of DP for -1), the asymmetric pair at a pitchfork
+/// (the full map, dir the eigenvector of DH for -1).
+#[allow(clippy::too_many_arguments)]
+pub fn continue_switched<P: OrbitProblem>(
+    problem: P,
+    u_b: &[f64],
+    p_b: f64,
+    dir: &[f64],
+    eps: f64,
+    u_scale: &[f64],
+    s: &OrbitSettings,
+    on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
+) -> Result<OrbitBranch, ContError> {
+    let palc = Palc::switch(problem, u_b, p_b, dir, eps, u_scale, s.cont.clone())?;
+    walk(palc, s, on_point)
+}
+
+/// Walks a branch from the stepper's current point (see [`continue_orbit`]).
+fn walk<P: OrbitProblem>(
+    mut palc: Palc<P>,
+    s: &OrbitSettings,
+    on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
+) -> Result<OrbitBranch, ContError> {
     let first = palc.current().clone();
     let o = orbit_point(&mut palc.problem, &first, s)?;
     let go_on = on_point(&o, &[]);

@@ -16,6 +16,46 @@ pub fn eigenvalues(a: &[f64], n: usize) -> Option<Vec<(f64, f64)>> {
     Some(v)
 }
 
+/// The eigenpair of a real n×n row-major matrix whose eigenvalue is nearest `target`:
+/// (eigenvalue, eigenvector as (re, im) components, scaled to unit length).
+pub fn eigenpair_near(
+    a: &[f64],
+    n: usize,
+    target: (f64, f64),
+) -> Option<((f64, f64), Vec<(f64, f64)>)> {
+    let m = Mat::<f64>::from_fn(n, n, |r, c| a[r * n + c]);
+    let e = m.eigen().ok()?;
+    let (u, s) = (e.U(), e.S().column_vector());
+    let k = (0..n).min_by(|&i, &j| {
+        let d = |k: usize| (s[k].re - target.0).hypot(s[k].im - target.1);
+        d(i).total_cmp(&d(j))
+    })?;
+    let v: Vec<(f64, f64)> = (0..n).map(|r| (u[(r, k)].re, u[(r, k)].im)).collect();
+    let len = v.iter().map(|z| z.0 * z.0 + z.1 * z.1).sum::<f64>().sqrt();
+    (len > 0.0).then(|| {
+        (
+            (s[k].re, s[k].im),
+            v.iter().map(|z| (z.0 / len, z.1 / len)).collect(),
+        )
+    })
+}
+
+/// A real eigenvector for the real eigenvalue nearest `target` (the eigenvector's phase
+/// removed: rotated so that its largest component is real), unit length.
+pub fn real_eigenvector_near(a: &[f64], n: usize, target: f64) -> Option<(f64, Vec<f64>)> {
+    let (lambda, v) = eigenpair_near(a, n, (target, 0.0))?;
+    let big = v
+        .iter()
+        .copied()
+        .max_by(|x, y| x.0.hypot(x.1).total_cmp(&y.0.hypot(y.1)))?;
+    let r = big.0.hypot(big.1);
+    // Multiply by conj(big)/|big|: the largest component becomes real and positive.
+    let (c, s) = (big.0 / r, -big.1 / r);
+    let w: Vec<f64> = v.iter().map(|z| z.0 * c - z.1 * s).collect();
+    let len = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+    Some((lambda.0, w.iter().map(|x| x / len).collect()))
+}
+
 /// Imaginary parts below this (relative to the modulus) count as real.
 const REAL_TOL: f64 = 1e-7;
 
@@ -84,6 +124,27 @@ mod tests {
         let t_ns = through([(0.5, 0.0), (0.8, 0.9), (0.8, -0.9)]);
         assert!(t_ns[2].signum() != t0[2].signum());
         assert_eq!(unstable_count(&[(0.8, 0.9), (0.8, -0.9), (0.1, 0.0)]), 2);
+    }
+
+    #[test]
+    fn eigenvectors_satisfy_their_equation() {
+        // A rotation-scaling block (eigenvalues 0.3 ± 2i) and a real eigenvalue -1.
+        let a = [0.3, -2.0, 0.0, 2.0, 0.3, 1.0, 0.0, 0.0, -1.0];
+        let ((re, im), v) = eigenpair_near(&a, 3, (0.0, 2.0)).unwrap();
+        assert!((re - 0.3).abs() < 1e-12 && (im - 2.0).abs() < 1e-12);
+        for r in 0..3 {
+            let av = (0..3).fold((0.0, 0.0), |s, c| {
+                (s.0 + a[r * 3 + c] * v[c].0, s.1 + a[r * 3 + c] * v[c].1)
+            });
+            let lv = (re * v[r].0 - im * v[r].1, re * v[r].1 + im * v[r].0);
+            assert!((av.0 - lv.0).abs() < 1e-12 && (av.1 - lv.1).abs() < 1e-12);
+        }
+        let (l, w) = real_eigenvector_near(&a, 3, -0.9).unwrap();
+        assert!((l + 1.0).abs() < 1e-12);
+        for r in 0..3 {
+            let aw: f64 = (0..3).map(|c| a[r * 3 + c] * w[c]).sum();
+            assert!((aw + w[r]).abs() < 1e-12, "row {r}");
+        }
     }
 
     #[test]

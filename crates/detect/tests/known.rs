@@ -2,10 +2,15 @@
 //! - a self-excited oscillator whose limit cycle is exactly the circle x^2 + x'^2 = a^2, with a
 //!   dead-band spring beyond |x| = e: it grazes the dead band at a = e exactly, whatever the
 //!   continuation step;
-//! - the Rössler system (a = b = 0.2): its period-1 cycle period-doubles near c = 2.83.
+//! - the Rössler system (a = b = 0.2): its period-1 cycle period-doubles near c = 2.83; the
+//!   doubled branch switched there is the simulated period-2 attractor at c = 3.5;
+//! - the Bautin normal form: a fold of cycles at mu = -1/4, a subcritical Hopf point at 0.
 
 use huntmap_continuation::{ContSettings, PeriodicProblem};
-use huntmap_detect::orbits::{continue_orbit, GrazingSurface, OrbitPoint, OrbitSettings};
+use huntmap_detect::orbits::{
+    continue_orbit, continue_switched, GrazingSurface, OrbitPoint, OrbitSettings,
+};
+use huntmap_detect::switching::{branch_direction, hopf_direction};
 use huntmap_detect::{Kind, SpecialPoint};
 use huntmap_ode::{Direction, Dop853, Section, Settings};
 use huntmap_shooting::{shoot, PoincareSection, ReturnMap, ShootingSettings};
@@ -215,34 +220,36 @@ impl Symmetric for Rossler {
     }
 }
 
-#[test]
-fn rossler_first_period_doubling() {
+/// The Rössler attractor's point on y = 0 (falling) after 300 s from (1, 1, 0).
+fn rossler_attractor(c: f64) -> Vec<f64> {
+    let sys = Rossler { a: 0.2, b: 0.2, c };
+    let mut st = Dop853::new(sys, 0.0, &[1.0, 1.0, 0.0], 300.0, Settings::default())
+        .unwrap()
+        .with_sections(vec![Section::terminal(1, 0.0, Direction::Falling)])
+        .unwrap();
+    st.run_to_end().unwrap();
+    st.set_t_end(1e3).unwrap();
+    st.step_to_event(0).unwrap();
+    st.state().to_vec()
+}
+
+fn rossler_c(f: &mut Rossler, c: f64) -> Result<(), String> {
+    f.c = c;
+    Ok(())
+}
+
+/// The period-1 branch of Rössler from c = 2.5 up to 3.2.
+fn rossler_period_1() -> huntmap_detect::orbits::OrbitBranch {
     let sys = Rossler {
         a: 0.2,
         b: 0.2,
         c: 2.5,
     };
-    let mut st = Dop853::new(
-        sys.clone(),
-        0.0,
-        &[1.0, 1.0, 0.0],
-        300.0,
-        Settings::default(),
-    )
-    .unwrap()
-    .with_sections(vec![Section::terminal(1, 0.0, Direction::Falling)])
-    .unwrap();
-    st.run_to_end().unwrap();
-    st.set_t_end(1e3).unwrap();
-    st.step_to_event(0).unwrap();
     let sec = PoincareSection::falling(1, 0.0);
     let ss = ShootingSettings::default();
-    let orbit = shoot(sys.clone(), sec, st.state(), 1, &ss).unwrap();
+    let orbit = shoot(sys.clone(), sec, &rossler_attractor(2.5), 1, &ss).unwrap();
     let map = ReturnMap::new(sys, sec, &ss).unwrap();
-    let set = |f: &mut Rossler, c: f64| {
-        f.c = c;
-        Ok(())
-    };
+    let set = rossler_c;
     let s = OrbitSettings {
         cont: ContSettings {
             ds0: 0.01,
@@ -254,7 +261,7 @@ fn rossler_first_period_doubling() {
         ..OrbitSettings::default()
     };
     let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
-    let br = continue_orbit(
+    continue_orbit(
         PeriodicProblem::new(map, set, 1),
         &sec.reduce(&orbit.x0),
         2.5,
@@ -262,7 +269,12 @@ fn rossler_first_period_doubling() {
         &s,
         &mut all,
     )
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn rossler_first_period_doubling() {
+    let br = rossler_period_1();
     let pd: Vec<f64> = br
         .special
         .iter()
@@ -394,4 +406,148 @@ fn bautin_fold_of_cycles_is_where_the_branch_turns_and_the_branch_ends_at_the_ho
         "last point at mu = {}",
         last.p
     );
+}
+
+#[test]
+fn rossler_doubled_branch_switched_at_the_period_doubling_is_the_simulated_period_2_attractor() {
+    let br = rossler_period_1();
+    let pd = br
+        .special
+        .iter()
+        .find(|s| s.kind == Kind::PeriodDoubling)
+        .expect("a period doubling");
+    let sec = PoincareSection::falling(1, 0.0);
+    let ss = ShootingSettings::default();
+    let sys = Rossler {
+        a: 0.2,
+        b: 0.2,
+        c: pd.param,
+    };
+    // The eigenvector of DP for -1 at the period doubling.
+    let mut single =
+        PeriodicProblem::new(ReturnMap::new(sys.clone(), sec, &ss).unwrap(), rossler_c, 1);
+    let (mu, w) = branch_direction(&mut single, &pd.u, pd.param, -1.0).unwrap();
+    assert!(
+        (mu + 1.0).abs() < 1e-4,
+        "multiplier {mu} at the period doubling"
+    );
+    let s = OrbitSettings {
+        cont: ContSettings {
+            ds0: 0.01,
+            ds_max: 0.05,
+            p_min: 2.4,
+            p_max: 3.5,
+            ..ContSettings::default()
+        },
+        ..OrbitSettings::default()
+    };
+    let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
+    let doubled = continue_switched(
+        PeriodicProblem::new(ReturnMap::new(sys, sec, &ss).unwrap(), rossler_c, 2),
+        &pd.u,
+        pd.param,
+        &w,
+        0.01,
+        &[],
+        &s,
+        &mut all,
+    )
+    .unwrap();
+    // It leaves the period doubling towards larger c (the cascade's side), with twice the
+    // period of the period-1 orbit there, and lands on c = 3.5.
+    let first = &doubled.points[0];
+    let t1 = br.points[pd.index].period;
+    assert!(first.p > pd.param - 1e-9, "starts at c = {}", first.p);
+    assert!(
+        (first.period - 2.0 * t1).abs() < 0.05 * t1,
+        "period {} vs 2 x {t1}",
+        first.period
+    );
+    let last = doubled.points.last().unwrap();
+    assert!((last.p - 3.5).abs() < 1e-9, "{} at {}", doubled.end, last.p);
+    // The orbit there is the simulated period-2 attractor: the attractor's section point is one
+    // of the orbit's two points (the branch point or its image).
+    let x_sim = rossler_attractor(3.5);
+    let mut map = ReturnMap::new(
+        Rossler {
+            a: 0.2,
+            b: 0.2,
+            c: 3.5,
+        },
+        sec,
+        &ss,
+    )
+    .unwrap();
+    let image = map.eval(&last.x, 1).unwrap().x;
+    let dist = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max)
+    };
+    let d = dist(&x_sim, &last.x).min(dist(&x_sim, &image));
+    assert!(
+        d < 1e-6,
+        "the branch's orbit is {d} from the simulated attractor"
+    );
+    // And it is not a period-1 orbit: its two points differ.
+    assert!(dist(&last.x, &image) > 0.1);
+    eprintln!(
+        "Rössler doubled branch: c = {:.6} to 3.5, {} points, |x_sim - x| = {d:.1e}",
+        first.p,
+        doubled.points.len()
+    );
+}
+
+#[test]
+fn bautin_branch_switched_at_the_hopf_point_turns_at_the_fold_onto_the_big_cycle() {
+    let sys = Bautin { mu: 0.0 };
+    let sec = PoincareSection::rising(1, 0.0);
+    let seed = hopf_direction(&sys, &[0.0, 0.0], &sec).unwrap();
+    // The linear orbit of x' = -y, y' = x crosses y = 0 rising at x > 0.
+    assert!((seed.omega - 1.0).abs() < 1e-12 && seed.real_part.abs() < 1e-12);
+    assert!((seed.direction[0] - 1.0).abs() < 1e-12 && seed.direction[1] == 0.0);
+    let ss = ShootingSettings::default();
+    let map = ReturnMap::new(sys, sec, &ss).unwrap();
+    let set = |f: &mut Bautin, mu: f64| {
+        f.mu = mu;
+        Ok(())
+    };
+    let s = OrbitSettings {
+        cont: ContSettings {
+            ds0: 0.01,
+            ds_max: 0.05,
+            p_min: -0.5,
+            p_max: 0.5,
+            p_scale: 1.0,
+            ..ContSettings::default()
+        },
+        ..OrbitSettings::default()
+    };
+    let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
+    let br = continue_switched(
+        PeriodicProblem::new(map, set, 1),
+        &sec.reduce(&[0.0, 0.0]),
+        0.0,
+        &sec.reduce(&seed.direction),
+        0.05,
+        &[],
+        &s,
+        &mut all,
+    )
+    .unwrap();
+    // The first orbit is the small cycle r = 0.05 (subcritical: at mu = -r^2 + r^4 < 0).
+    let first = &br.points[0];
+    let r2 = first.x[0] * first.x[0];
+    assert!((first.x[0] - 0.05).abs() < 1e-9, "{first:?}");
+    assert!((first.p + r2 - r2 * r2).abs() < 1e-9);
+    let kinds: Vec<Kind> = br.special.iter().map(|s| s.kind).collect();
+    assert_eq!(kinds, vec![Kind::Fold], "{:?}", br.special);
+    assert!((br.special[0].param + 0.25).abs() < 1e-6);
+    // Then up the big cycle to mu = 0.5: r^2 = (1 + sqrt 3) / 2.
+    let last = br.points.last().unwrap();
+    assert!((last.p - 0.5).abs() < 1e-9, "{} at {}", br.end, last.p);
+    let r2 = last.x[0] * last.x[0];
+    assert!((r2 - (1.0 + 3f64.sqrt()) / 2.0).abs() < 1e-9, "r^2 = {r2}");
+    assert!(last.stable);
 }
