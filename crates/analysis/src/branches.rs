@@ -3,7 +3,7 @@
 
 use huntmap_continuation::{ContSettings, HalfPeriodProblem, PeriodicProblem};
 use huntmap_detect::orbits::{
-    continue_orbit, GrazingSurface, OrbitBranch, OrbitPoint, OrbitSettings,
+    continue_orbit, continue_switched, GrazingSurface, OrbitBranch, OrbitPoint, OrbitSettings,
 };
 use huntmap_detect::SpecialPoint;
 use huntmap_model::state::*;
@@ -89,6 +89,23 @@ pub enum Formulation {
     Full,
 }
 
+/// Where a branch begins.
+#[derive(Clone, Debug)]
+pub enum Begin {
+    /// At a shot orbit.
+    At(Start),
+    /// Branch switching at the point x_b (on sigma_t; the equilibrium at a Hopf point) of
+    /// another branch at parameter p: the first point is predicted at x_b + eps·dir (dir in
+    /// sigma_t's free coordinates, eps a scaled arclength; scale = the unknowns' scales).
+    Switch {
+        p: f64,
+        x_b: Vec<f64>,
+        dir: Vec<f64>,
+        eps: f64,
+        scale: Vec<f64>,
+    },
+}
+
 /// Follows the branch through `start` in `axis` within [p_min, p_max] in `direction` (+1/-1),
 /// locating the special points of the kinds in `only` (None: all).
 #[allow(clippy::too_many_arguments)]
@@ -98,19 +115,59 @@ pub fn follow(
     start: &Start,
     formulation: Formulation,
     direction: f64,
+    range: (f64, f64),
+    surfaces: Vec<GrazingSurface>,
+    only: Option<Vec<huntmap_detect::Kind>>,
+    on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
+) -> Result<OrbitBranch, String> {
+    follow_from(
+        base,
+        axis,
+        &Begin::At(start.clone()),
+        formulation,
+        1,
+        direction,
+        range,
+        surfaces,
+        only,
+        on_point,
+    )
+}
+
+/// [`follow`] from a [`Begin`], for orbits of `n_returns` returns to sigma_t (the full map;
+/// the symmetric formulation is for period 1). A switched branch leaves the switching point
+/// along dir (`direction` is then ignored).
+#[allow(clippy::too_many_arguments)]
+pub fn follow_from(
+    base: &Params,
+    axis: Param,
+    begin: &Begin,
+    formulation: Formulation,
+    n_returns: usize,
+    direction: f64,
     (p_min, p_max): (f64, f64),
     surfaces: Vec<GrazingSurface>,
     only: Option<Vec<huntmap_detect::Kind>>,
     on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
 ) -> Result<OrbitBranch, String> {
+    let p0 = match begin {
+        Begin::At(st) => st.p,
+        Begin::Switch { p, .. } => *p,
+    };
     let mut params = base.clone();
-    params.set(axis, start.p).map_err(|e| e.to_string())?;
+    params.set(axis, p0).map_err(|e| e.to_string())?;
     let b = Bogie::new(params);
     let sec = sigma_t();
     let ss = ShootingSettings::default();
-    let u0 = sec.reduce(&start.orbit.x0);
-    let scale: Vec<f64> = u0.iter().map(|v| v.abs().max(1e-3)).collect();
-    let p_scale = start.p.abs().max(1e-6);
+    let (u0, scale) = match begin {
+        Begin::At(st) => {
+            let u0 = sec.reduce(&st.orbit.x0);
+            let scale: Vec<f64> = u0.iter().map(|v| v.abs().max(1e-3)).collect();
+            (u0, scale)
+        }
+        Begin::Switch { x_b, scale, .. } => (sec.reduce(x_b), scale.clone()),
+    };
+    let p_scale = p0.abs().max(1e-6);
     let s = OrbitSettings {
         cont: ContSettings {
             ds0: 0.005,
@@ -129,14 +186,34 @@ pub fn follow(
         ..OrbitSettings::default()
     };
     let set = move |b: &mut Bogie, v: f64| b.params.set(axis, v).map_err(|e| e.to_string());
+    fn go<P: huntmap_detect::orbits::OrbitProblem>(
+        problem: P,
+        begin: &Begin,
+        u0: &[f64],
+        scale: &[f64],
+        s: &OrbitSettings,
+        on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
+    ) -> Result<OrbitBranch, huntmap_continuation::ContError> {
+        match begin {
+            Begin::At(st) => continue_orbit(problem, u0, st.p, scale, s, on_point),
+            Begin::Switch { p, dir, eps, .. } => {
+                continue_switched(problem, u0, *p, dir, *eps, scale, s, on_point)
+            }
+        }
+    }
     let r = match formulation {
         Formulation::Symmetric => {
+            if n_returns != 1 {
+                return Err(format!(
+                    "the symmetric formulation is for period-1 orbits, not {n_returns} returns"
+                ));
+            }
             let map = ReturnMap::new(b, PoincareSection::falling(Y_T, 0.0), &ss)
                 .map_err(|e| e.to_string())?;
-            continue_orbit(
+            go(
                 HalfPeriodProblem::new(map, set, sec),
+                begin,
                 &u0,
-                start.p,
                 &scale,
                 &s,
                 on_point,
@@ -144,10 +221,10 @@ pub fn follow(
         }
         Formulation::Full => {
             let map = ReturnMap::new(b, sec, &ss).map_err(|e| e.to_string())?;
-            continue_orbit(
-                PeriodicProblem::new(map, set, 1),
+            go(
+                PeriodicProblem::new(map, set, n_returns),
+                begin,
                 &u0,
-                start.p,
                 &scale,
                 &s,
                 on_point,

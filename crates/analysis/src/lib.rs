@@ -1,10 +1,12 @@
 //! Bogie-level analyses built on shooting, continuation and detection: following the period-1
 //! hunting family of the bogie in any parameter (`branches`), and the paper's instability speed
-//! of period-1 hunting with the symmetry-breaking and nonlinear critical speeds (`instability`).
+//! of period-1 hunting with the symmetry-breaking and nonlinear critical speeds (`instability`),
+//! and branch switching at Hopf points, period doublings and pitchforks (`switching`).
 
 pub mod branches;
 pub mod instability;
 pub mod sweep;
+pub mod switching;
 
-pub use branches::{bogie_surfaces, follow, start_orbit, Formulation, Start};
+pub use branches::{bogie_surfaces, follow, follow_from, start_orbit, Begin, Formulation, Start};
 pub use instability::{instability, ramp_check, Instability, InstabilitySettings, RampCheck};

@@ -6,8 +6,10 @@ use crate::output::{ensure_dir, f, write_atomic, Csv};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::branches::{section_point, Formulation};
-use huntmap_analysis::{bogie_surfaces, follow, start_orbit};
+use huntmap_analysis::switching::{doubling_begin, hopf_begin, hopf_point, pitchfork_begin};
+use huntmap_analysis::{bogie_surfaces, follow_from, start_orbit, Begin};
 use huntmap_detect::orbits::{OrbitBranch, OrbitPoint};
+use huntmap_detect::Kind;
 use huntmap_model::state::{self, DIM};
 use huntmap_model::{Bogie, Param};
 use huntmap_plot::{save_figure, Annotation, Figure, Series, Style};
@@ -27,11 +29,22 @@ pub struct ContinueArgs {
     pub to: f64,
     #[command(flatten)]
     pub params: ParamArgs,
-    /// Where the start orbit comes from: `simulate` (the attractor at --from, from y_w1 = 5 mm)
-    /// or a branch file of an earlier run (`DIR/branch.json`): its point nearest --from is shot
-    /// again at that parameter.
+    /// Where the start orbit comes from: `simulate` (the attractor at --from, from y_w1 = 5 mm),
+    /// `hopf` (branch switching at the Hopf point of the centred equilibrium between --from and
+    /// --to: the orbit born there, followed within [--from, --to]) or a branch file of an
+    /// earlier run (`DIR/branch.json`): its point nearest --from is shot again at that
+    /// parameter, or, with --switch, the branch born at its special point nearest --from.
     #[arg(long, default_value = "simulate")]
     pub start: String,
+    /// With --start FILE: switch at the file's special point of this kind nearest --from onto
+    /// the branch born there: `period-doubling` (the doubled orbit, two returns to sigma_t) or
+    /// `pitchfork` (the asymmetric orbit); followed within [--from, --to].
+    #[arg(long)]
+    pub switch: Option<String>,
+    /// Size of the first orbit of a switched branch: max |x| on sigma_t at a Hopf point [m, rad,
+    /// m/s]; the step relative to the orbit at a period doubling or pitchfork.
+    #[arg(long, default_value_t = 2e-4)]
+    pub switch_size: f64,
     /// Continue symmetric orbits on the half-period map (through their pitchfork) or on the
     /// full return map: auto (symmetric when the start orbit is), symmetric, full.
     #[arg(long, default_value = "auto")]
@@ -55,20 +68,167 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
             a.to
         ));
     }
+    if !(a.switch_size.is_finite() && a.switch_size > 0.0) {
+        return Err(format!(
+            "--switch-size = {}: must be positive",
+            a.switch_size
+        ));
+    }
+    if a.switch.is_some() && (a.start == "simulate" || a.start == "hopf") {
+        return Err(format!(
+            "--switch needs --start FILE (a branch with the special point), not --start {}",
+            a.start
+        ));
+    }
     ensure_dir(&a.out)?;
+    let range = (a.from.min(a.to), a.from.max(a.to));
+    let dir = if a.to > a.from { 1.0 } else { -1.0 };
+    let (begin, formulation, n_returns, origin) = start(a, &base, axis)?;
+    let started = std::time::Instant::now();
+    let mut count = 0usize;
+    let br = follow_from(
+        &base,
+        axis,
+        &begin,
+        formulation,
+        n_returns,
+        dir,
+        range,
+        bogie_surfaces(base.eta),
+        None,
+        &mut |o, _| {
+            count += 1;
+            eprint!("\r{} = {:.6}  ({count} points)   ", axis.name(), o.p);
+            true
+        },
+    )?;
+    eprintln!();
+    write_outputs(a, axis, &br)?;
+    let specials: Vec<serde_json::Value> = br
+        .special
+        .iter()
+        .map(|s| serde_json::json!({ "kind": s.kind.name(), "param": s.param, "precision": s.precision, "wheelset": s.wheelset.map(|w| w + 1), "jump": s.jump, "multipliers": s.spectrum.iter().take(4).collect::<Vec<_>>() }))
+        .collect();
+    if a.json {
+        crate::say!("{}", serde_json::to_string_pretty(&serde_json::json!({ "axis": axis.name(), "start": origin, "returns": n_returns, "points": br.points.len(), "end": br.end, "special": specials })).map_err(|e| e.to_string())?);
+    } else {
+        crate::say!(
+            "{} points from {origin} in {:.1} s ({}{}), ended: {}",
+            br.points.len(),
+            started.elapsed().as_secs_f64(),
+            if formulation == Formulation::Symmetric {
+                "half-period map"
+            } else {
+                "full return map"
+            },
+            if n_returns > 1 {
+                format!(", {n_returns} returns")
+            } else {
+                String::new()
+            },
+            br.end
+        );
+        for s in &br.special {
+            crate::say!(
+                "  {:<15} {} = {:.6} (±{:.1e}){}{}",
+                s.kind.name(),
+                axis.name(),
+                s.param,
+                s.precision,
+                s.wheelset
+                    .map(|w| format!(", wheelset {}", w + 1))
+                    .unwrap_or_default(),
+                if s.jump {
+                    ", a jump of the multipliers (grazing), not a smooth crossing"
+                } else {
+                    ""
+                }
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The branch's beginning, its formulation, the number of returns, and a line saying where it
+/// starts.
+fn start(
+    a: &ContinueArgs,
+    base: &huntmap_model::Params,
+    axis: Param,
+) -> Result<(Begin, Formulation, usize, String), String> {
+    let name = axis.name();
+    if a.start == "hopf" {
+        let p_h = hopf_point(base, axis, a.from, a.to, 1e-9 * a.from.abs().max(1.0))?;
+        let begin = hopf_begin(base, axis, p_h, a.switch_size)?;
+        // The orbit born at the Hopf point of the centred (symmetric) equilibrium is symmetric.
+        let f = match a.formulation.as_str() {
+            "auto" | "symmetric" => Formulation::Symmetric,
+            "full" => Formulation::Full,
+            other => {
+                return Err(format!(
+                    "--formulation {other:?}: expected auto, symmetric or full"
+                ))
+            }
+        };
+        return Ok((begin, f, 1, format!("the Hopf point {name} = {p_h:.6}")));
+    }
     let (from, guess) = if a.start == "simulate" {
         let mut p0 = base.clone();
         p0.set(axis, a.from).map_err(|e| e.to_string())?;
         let mut x0 = [0.0; DIM];
         x0[state::y_w(0)] = 0.005;
         let g = section_point(&Bogie::new(p0), &x0, 60.0)
-            .map_err(|e| format!("no hunting at {} = {}: {e}", axis.name(), a.from))?;
+            .map_err(|e| format!("no hunting at {name} = {}: {e}", a.from))?;
         (a.from, g)
     } else {
         let text =
             std::fs::read_to_string(&a.start).map_err(|e| format!("--start {}: {e}", a.start))?;
         let old: OrbitBranch = serde_json::from_str(&text)
             .map_err(|e| format!("--start {}: not a branch file ({e})", a.start))?;
+        if let Some(kind) = &a.switch {
+            let wanted = match kind.as_str() {
+                "period-doubling" | "pd" => Kind::PeriodDoubling,
+                "pitchfork" | "pf" => Kind::Pitchfork,
+                other => {
+                    return Err(format!(
+                        "--switch {other:?}: expected period-doubling or pitchfork"
+                    ))
+                }
+            };
+            let sp = old
+                .special
+                .iter()
+                .filter(|s| s.kind == wanted)
+                .min_by(|x, y| {
+                    (x.param - a.from)
+                        .abs()
+                        .total_cmp(&(y.param - a.from).abs())
+                })
+                .ok_or_else(|| {
+                    format!(
+                        "--start {}: the branch has no {} point",
+                        a.start,
+                        wanted.name()
+                    )
+                })?;
+            let (begin, mu, n) = if wanted == Kind::PeriodDoubling {
+                let (b, mu) = doubling_begin(base, axis, sp, a.switch_size)?;
+                (b, mu, 2)
+            } else {
+                let (b, mu) = pitchfork_begin(base, axis, sp, a.switch_size)?;
+                (b, mu, 1)
+            };
+            return Ok((
+                begin,
+                Formulation::Full,
+                n,
+                format!(
+                    "the {} at {name} = {:.6} (multiplier {mu:.6})",
+                    wanted.name(),
+                    sp.param
+                ),
+            ));
+        }
         let pt = old
             .points
             .iter()
@@ -93,67 +253,7 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
             ))
         }
     };
-    let dir = if a.to > from { 1.0 } else { -1.0 };
-    let range = (from.min(a.to), from.max(a.to));
-    let started = std::time::Instant::now();
-    let mut count = 0usize;
-    let br = follow(
-        &base,
-        axis,
-        &start,
-        formulation,
-        dir,
-        range,
-        bogie_surfaces(base.eta),
-        None,
-        &mut |o, _| {
-            count += 1;
-            eprint!("\r{} = {:.6}  ({count} points)   ", axis.name(), o.p);
-            true
-        },
-    )?;
-    eprintln!();
-    write_outputs(a, axis, &br)?;
-    let specials: Vec<serde_json::Value> = br
-        .special
-        .iter()
-        .map(|s| serde_json::json!({ "kind": s.kind.name(), "param": s.param, "precision": s.precision, "wheelset": s.wheelset.map(|w| w + 1), "jump": s.jump, "multipliers": s.spectrum.iter().take(4).collect::<Vec<_>>() }))
-        .collect();
-    if a.json {
-        crate::say!("{}", serde_json::to_string_pretty(&serde_json::json!({ "axis": axis.name(), "points": br.points.len(), "end": br.end, "special": specials })).map_err(|e| e.to_string())?);
-    } else {
-        crate::say!(
-            "{} points from {} = {} in {:.1} s ({}), ended: {}",
-            br.points.len(),
-            axis.name(),
-            a.from,
-            started.elapsed().as_secs_f64(),
-            if formulation == Formulation::Symmetric {
-                "half-period map"
-            } else {
-                "full return map"
-            },
-            br.end
-        );
-        for s in &br.special {
-            crate::say!(
-                "  {:<15} {} = {:.6} (±{:.1e}){}{}",
-                s.kind.name(),
-                axis.name(),
-                s.param,
-                s.precision,
-                s.wheelset
-                    .map(|w| format!(", wheelset {}", w + 1))
-                    .unwrap_or_default(),
-                if s.jump {
-                    ", a jump of the multipliers (grazing), not a smooth crossing"
-                } else {
-                    ""
-                }
-            );
-        }
-    }
-    Ok(())
+    Ok((Begin::At(start), formulation, 1, format!("{name} = {from}")))
 }
 
 fn max_mult(o: &OrbitPoint) -> f64 {

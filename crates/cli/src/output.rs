@@ -17,13 +17,25 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
         "{}.tmp",
         path.extension().and_then(|e| e.to_str()).unwrap_or("")
     ));
+    // On any failure (a full disk, typically) the temporary file goes too: neither half a file
+    // nor the space it holds is left behind, and `path` keeps its previous contents.
+    let fail = |what: String| {
+        let _ = fs::remove_file(&tmp);
+        what
+    };
     let mut f =
-        fs::File::create(&tmp).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+        fs::File::create(&tmp).map_err(|e| fail(format!("cannot write {}: {e}", tmp.display())))?;
     f.write_all(bytes)
         .and_then(|_| f.sync_all())
-        .map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
-    fs::rename(&tmp, path)
-        .map_err(|e| format!("cannot rename {} to {}: {e}", tmp.display(), path.display()))
+        .map_err(|e| fail(format!("cannot write {}: {e}", tmp.display())))?;
+    drop(f);
+    fs::rename(&tmp, path).map_err(|e| {
+        fail(format!(
+            "cannot rename {} to {}: {e}",
+            tmp.display(),
+            path.display()
+        ))
+    })
 }
 
 /// A small CSV builder.

@@ -171,7 +171,7 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
             .lock()
             .map_err(|_| ScanError::Other("checkpoint lock poisoned".into()))?;
         m.lines[l.index] = Some(l.clone());
-        save(&m).map_err(|e| ScanError::Other(e.to_string()))
+        save(&m).map_err(|e| ScanError::Other(kept(&e, &map_path)))
     };
     let control = match a.max_lines {
         Some(n) => Control::with_budget(n),
@@ -188,7 +188,7 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
         fingerprint,
         lines,
     };
-    save(&map).map_err(|e| e.to_string())?;
+    save(&map).map_err(|e| kept(&e, &map_path))?;
     let done = (0..n_lines)
         .filter(|&j| owned(j) && map.lines[j].is_some())
         .count();
@@ -217,7 +217,40 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
         computed,
         shards: None,
     };
-    write_results(&out, &spec, &map, &run)
+    write_results(&out, &spec, &map, &run).map_err(|e| {
+        format!(
+            "{e}; the finished map is saved in {}: run the same command again to write the outputs",
+            map_path.display()
+        )
+    })
+}
+
+/// A failed checkpoint write, in one line: what failed, and that the previous checkpoint (if
+/// any) is untouched, so the same command resumes from it.
+fn kept(e: &StoreError, map_path: &Path) -> String {
+    format!(
+        "{e}; {} keeps the lines saved before: run the same command again to resume",
+        map_path.display()
+    )
+}
+
+/// The region maps, drawn into a staging folder inside `out` and renamed into place one by
+/// one: a failed drawing (a full disk) leaves no half-written picture, and never one in place
+/// of a good one.
+fn draw_staged(out: &Path, spec: &ScanSpec, lines: &[Option<LineResult>]) -> Result<(), String> {
+    let staging = out.join(".pictures.tmp");
+    let _ = std::fs::remove_dir_all(&staging);
+    ensure_dir(&staging)?;
+    let result = crate::plot_cmd::draw(&staging, spec, lines).and_then(|files| {
+        for f in files {
+            let to = out.join(f.file_name().unwrap_or_default());
+            std::fs::rename(&f, &to)
+                .map_err(|e| format!("cannot rename {} to {}: {e}", f.display(), to.display()))?;
+        }
+        Ok(())
+    });
+    let _ = std::fs::remove_dir_all(&staging);
+    result
 }
 
 /// How a finished map came about, for meta.json.
@@ -243,7 +276,7 @@ fn write_results(
     let ev = evaluations(spec, &map.lines);
     write_cells(out, spec, &map.lines)?;
     write_boundaries(out, spec, &map.lines)?;
-    crate::plot_cmd::draw(out, spec, &map.lines)?;
+    draw_staged(out, spec, &map.lines)?;
     let cells_computed = run.computed * cells_per_line;
     let meta = serde_json::json!({
         "name": spec.name,

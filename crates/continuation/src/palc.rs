@@ -177,6 +177,17 @@ impl<P: Problem> Palc<P> {
         Ok(palc)
     }
 
+    /// The scaled arclength from `from` to `to` measured along `from`'s tangent: the step
+    /// with which `correct_from(from, ·)` reaches `to` again.
+    pub fn arclength_along(&self, from: &Point, to: &Point) -> f64 {
+        let n = self.problem.dim();
+        let sp = self.settings.p_scale;
+        (0..n)
+            .map(|i| from.tangent[i] * (to.u[i] - from.u[i]) / self.u_scale[i])
+            .sum::<f64>()
+            + from.tangent[n] * (to.p - from.p) / sp
+    }
+
     /// The last converged point.
     pub fn current(&self) -> &Point {
         &self.current

@@ -1,7 +1,7 @@
 //! Location of a special point between two consecutive branch points: the test function
 //! changes sign between them; the arclength step from the first point is bisected (Illinois
 //! regula falsi on the test value), each trial point corrected onto the branch, until the
-//! bracket is narrower than `tol` in the parameter.
+//! bracket is narrower than `tol` in the parameter (and in the arclength, scaled like p).
 
 use huntmap_continuation::{ContError, Palc, Point, Problem};
 
@@ -25,8 +25,11 @@ pub fn locate<P: Problem>(
     let mut best = palc.correct_from(from, ds)?;
     let mut pb = best.p;
     let mut side = 0i8;
+    // The bracket must be narrow in the arclength too, not only in p: near a fold p hardly
+    // changes along the branch while the orbit (and a grazing distance) still does.
+    let s_tol = tol / palc.settings().p_scale;
     for _ in 0..60 {
-        if (pb - pa).abs() <= tol {
+        if (pb - pa).abs() <= tol && (b - a).abs() <= s_tol {
             break;
         }
         // Illinois: a secant step on the test value, halving a stale end's weight.

@@ -518,8 +518,10 @@ fn detect_between<P: OrbitProblem>(
     if (found.len() > 1 || untracked) && depth < 6 && (to.p - from.p).abs() > 10.0 * s.tol {
         let mid = palc.correct_from(from, 0.5 * to.ds)?;
         let o_mid = orbit_point(&mut palc.problem, &mid, s)?;
+        // The second half is stepped from mid: the step that reaches `to` from mid along mid's
+        // tangent (near a fold the tangents turn, and half of the whole step would not).
         let mut rest = to.clone();
-        rest.ds = 0.5 * to.ds;
+        rest.ds = palc.arclength_along(&mid, to);
         let t = turned || turned_outer;
         detect_between(palc, from, &mid, a, &o_mid, s, index, out, depth + 1, t)?;
         return detect_between(palc, &mid, &rest, &o_mid, b, s, index, out, depth + 1, t);
@@ -566,6 +568,18 @@ fn detect_between<P: OrbitProblem>(
             Err(_) => (to.clone(), (to.p - from.p).abs()),
         };
         let o = orbit_point(&mut palc.problem, &at, s)?;
+        // A location that did not bring the test value near zero (a jump inside the bracket,
+        // or a corrector that left the branch) gets the whole step as its precision.
+        let t_at = if which == TURN {
+            tangent_p(&at)
+        } else {
+            value(&o)
+        };
+        let precision = if t_at.abs() > 1e-2 * t_a.abs().max(t_b.abs()) {
+            precision.max((to.p - from.p).abs())
+        } else {
+            precision
+        };
         let spectrum = if kind == Kind::Pitchfork {
             o.h_multipliers.clone().unwrap_or_default()
         } else {

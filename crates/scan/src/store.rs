@@ -115,19 +115,23 @@ pub fn read_bytes(path: &Path) -> Result<Option<Vec<u8>>, StoreError> {
     }
 }
 
-/// Writes bytes atomically (temporary file next to `path`, sync, rename).
+/// Writes bytes atomically (temporary file next to `path`, sync, rename). On any failure (a
+/// full disk, typically) the temporary file is removed and `path` keeps its previous contents.
 pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), StoreError> {
-    let werr = |p: &Path, e: std::io::Error| StoreError::Write {
-        path: p.to_path_buf(),
-        reason: e.to_string(),
-    };
     let tmp = path.with_extension("bin.tmp");
-    let mut f = std::fs::File::create(&tmp).map_err(|e| werr(&tmp, e))?;
-    f.write_all(bytes).and_then(|_| f.sync_all()).map_err(|e| {
+    let fail = |p: &Path, e: std::io::Error| {
         let _ = std::fs::remove_file(&tmp);
-        werr(&tmp, e)
-    })?;
-    std::fs::rename(&tmp, path).map_err(|e| werr(path, e))
+        StoreError::Write {
+            path: p.to_path_buf(),
+            reason: e.to_string(),
+        }
+    };
+    let mut f = std::fs::File::create(&tmp).map_err(|e| fail(&tmp, e))?;
+    f.write_all(bytes)
+        .and_then(|_| f.sync_all())
+        .map_err(|e| fail(&tmp, e))?;
+    drop(f);
+    std::fs::rename(&tmp, path).map_err(|e| fail(path, e))
 }
 
 /// Reads a map file; `Ok(None)` when there is none.

@@ -46,6 +46,22 @@ pub enum ShootingError {
         /// The return time found.
         period: f64,
     },
+    /// Multiple shooting converged to a solution over whose period the state moves by less
+    /// than Newton resolves: the trivial solution T → 0 of its equations (φ_0 is the
+    /// identity), which Newton can slide onto from a guess near an equilibrium or on a slow
+    /// drift, or an equilibrium. Its monodromy is ≈ I, so the trivial-multiplier test does
+    /// not catch it; there is no periodic orbit near the guess.
+    #[error(
+        "multiple shooting converged to a point that does not move: period {period:e}, \
+         motion {motion:e} (scaled; a collapsed period or an equilibrium), no periodic orbit \
+         near the guess"
+    )]
+    Collapsed {
+        /// The period Newton converged to.
+        period: f64,
+        /// T · max |f_i| / (1 + |x_i|) over the segment ends: how far the state moves.
+        motion: f64,
+    },
     /// A setting (or an argument such as a section index or a time) is out of range.
     #[error("invalid setting {field} = {value}: {reason}")]
     InvalidSetting {

@@ -195,7 +195,7 @@ impl<F: Linearize> MultipleShooting<F> {
         }
         let mut x0 = u[..n].to_vec();
         x0[section.index] = section.value;
-        PeriodicOrbit::from_monodromy(
+        let orbit = PeriodicOrbit::from_monodromy(
             x0,
             u[n * m],
             n_returns,
@@ -203,7 +203,21 @@ impl<F: Linearize> MultipleShooting<F> {
             sol.iterations,
             sol.residual,
         )?
-        .check_trivial(self.settings.trivial_tol)
+        .check_trivial(self.settings.trivial_tol)?;
+        // φ_0 is the identity, so T → 0 solves the segment equations for any x: a period
+        // over which the state moves by less than Newton resolves is that trivial solution,
+        // not an orbit (its monodromy ≈ I passes the trivial-multiplier test).
+        let period = orbit.period;
+        let speed = segs
+            .iter()
+            .flat_map(|s| s.x.iter().zip(&s.field))
+            .map(|(x, f)| f.abs() / (1.0 + x.abs()))
+            .fold(0.0, f64::max);
+        let motion = period * speed;
+        if !(motion > 10.0 * self.settings.newton_tol) {
+            return Err(ShootingError::Collapsed { period, motion });
+        }
+        Ok(orbit)
     }
 }
 
@@ -225,6 +239,63 @@ impl<F: Linearize + Symmetric> MultipleShooting<F> {
 #[cfg(test)]
 mod tests {
     use super::matmul;
+    use crate::{MultipleShooting, PoincareSection, ShootingError, ShootingSettings};
+    use huntmap_system::{Linearize, Mode, VectorField};
+
+    /// x' = y, y' = -x.
+    struct Rotation;
+    impl VectorField for Rotation {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&self, _t: f64, x: &[f64], _m: Mode, f: &mut [f64]) {
+            f[0] = x[1];
+            f[1] = -x[0];
+        }
+    }
+    impl Linearize for Rotation {
+        fn rhs_and_jv(
+            &self,
+            t: f64,
+            x: &[f64],
+            m: Mode,
+            v: &[f64],
+            k: usize,
+            f: &mut [f64],
+            jv: &mut [f64],
+        ) {
+            self.rhs(t, x, m, f);
+            for c in 0..k {
+                jv[c] = v[k + c];
+                jv[k + c] = -v[c];
+            }
+        }
+    }
+
+    #[test]
+    fn a_collapsed_period_is_no_orbit() {
+        let s = ShootingSettings {
+            segments: 2,
+            ..ShootingSettings::default()
+        };
+        let mut ms = MultipleShooting::new(Rotation, PoincareSection::rising(1, 0.0), s).unwrap();
+        // Two equal segment starts and a period of 1e-13: every residual is already below
+        // newton_tol, and the monodromy is I to rounding.
+        let p = vec![-1.0, 0.0];
+        match ms.solve_segments(&[p.clone(), p.clone()], 1e-13, 1) {
+            Err(ShootingError::Collapsed { period, motion }) => {
+                assert!(period < 1e-12 && motion < 1e-12, "{period} {motion}")
+            }
+            other => panic!("{other:?}"),
+        }
+        // The real orbit through the same point is found from a fair guess.
+        let o = ms.solve(&p, 1).unwrap();
+        assert!(
+            (o.period - std::f64::consts::TAU).abs() < 1e-8,
+            "{}",
+            o.period
+        );
+    }
 
     #[test]
     fn matmul_order() {
