@@ -282,6 +282,101 @@ fn continue_writes_branch_special_points_and_plot() {
 }
 
 #[test]
+fn continue_from_the_hopf_point_and_switch_at_a_pitchfork() {
+    let d = tmpdir("cont-hopf");
+    let j = json(&huntmap(&[
+        "continue",
+        "--start",
+        "hopf",
+        "--from",
+        "100",
+        "--to",
+        "110",
+        "--json",
+        "--out",
+        d.to_str().unwrap(),
+    ]));
+    assert!(
+        j["start"]
+            .as_str()
+            .unwrap()
+            .contains("Hopf point v = 107.377"),
+        "{j}"
+    );
+    // Born at v_L, the small orbit turns back at a fold near 107.80 m/s and the branch runs
+    // down to the range's end.
+    let folds: Vec<f64> = j["special"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["kind"] == "fold")
+        .map(|s| s["param"].as_f64().unwrap())
+        .collect();
+    assert!(
+        folds.len() == 1 && folds[0] > 107.7 && folds[0] < 107.9,
+        "{j}"
+    );
+    // Switch onto the asymmetric orbit at the pitchfork of a symmetric branch.
+    let sym = tmpdir("cont-sym");
+    huntmap(&[
+        "continue",
+        "--from",
+        "115",
+        "--to",
+        "115.6",
+        "--out",
+        sym.to_str().unwrap(),
+    ]);
+    let asym = tmpdir("cont-asym");
+    let j = json(&huntmap(&[
+        "continue",
+        "--start",
+        sym.join("branch.json").to_str().unwrap(),
+        "--switch",
+        "pitchfork",
+        "--from",
+        "115.3",
+        "--to",
+        "116",
+        "--json",
+        "--out",
+        asym.to_str().unwrap(),
+    ]));
+    assert!(j["start"].as_str().unwrap().contains("pitchfork"), "{j}");
+    let b: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(asym.join("branch.json")).unwrap()).unwrap();
+    let pts = b["points"].as_array().unwrap();
+    assert!(pts.len() > 3, "{b}");
+    // Every point of the switched branch is asymmetric.
+    assert!(pts.iter().all(|o| o["symmetric"] == false), "{b}");
+    // Bad switches are one-line errors.
+    for (args, needle) in [
+        (vec!["--start", "hopf", "--switch", "pitchfork"], "--switch"),
+        (
+            vec![
+                "--start",
+                sym.join("branch.json").to_str().unwrap(),
+                "--switch",
+                "period-doubling",
+            ],
+            "no period-doubling",
+        ),
+    ] {
+        let mut a = vec!["continue", "--from", "115.3", "--to", "116", "--out"];
+        a.push(asym.to_str().unwrap());
+        a.extend(args);
+        let o = huntmap(&a);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            o.status.code() != Some(0)
+                && err.contains(needle)
+                && err.trim_end().lines().count() == 1,
+            "{err}"
+        );
+    }
+}
+
+#[test]
 fn diagram_spec_files_are_checked() {
     let d = tmpdir("spec");
     let bad = d.join("bad.toml");
