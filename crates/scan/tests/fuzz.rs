@@ -24,6 +24,9 @@
 //! `fuzz_simulate_and_shoot_long` (400 cases, longer times, wider perturbations) is ignored
 //! and runs with `make test-long`.
 
+// The checks are written so that NaN fails them (`!(x <= limit)`, `ensure!(a < b)`).
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use huntmap_model::state::{self, DIM, Y_T};
 use huntmap_model::{Bogie, ModelError, Param, Params};
 use huntmap_ode::{Direction, Dop853, Section, Settings};

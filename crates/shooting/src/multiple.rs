@@ -214,7 +214,7 @@ impl<F: Linearize> MultipleShooting<F> {
             .map(|(x, f)| f.abs() / (1.0 + x.abs()))
             .fold(0.0, f64::max);
         let motion = period * speed;
-        if !(motion > 10.0 * self.settings.newton_tol) {
+        if motion.is_nan() || motion <= 10.0 * self.settings.newton_tol {
             return Err(ShootingError::Collapsed { period, motion });
         }
         Ok(orbit)
