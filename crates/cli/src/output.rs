@@ -38,6 +38,31 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
     })
 }
 
+/// Runs `draw`, which writes pictures into the folder it is given and returns their paths,
+/// in a staging folder inside `dir`, then renames each picture into `dir`: a drawing that fails
+/// (a full disk) leaves no half-written picture, and never one in place of a good one.
+pub fn staged(
+    dir: &Path,
+    draw: impl FnOnce(&Path) -> Result<Vec<PathBuf>, String>,
+) -> Result<Vec<PathBuf>, String> {
+    let staging = dir.join(".pictures.tmp");
+    let _ = fs::remove_dir_all(&staging);
+    ensure_dir(&staging)?;
+    let result = draw(&staging).and_then(|files| {
+        files
+            .iter()
+            .map(|f| {
+                let to = dir.join(f.file_name().unwrap_or_default());
+                fs::rename(f, &to)
+                    .map(|_| to.clone())
+                    .map_err(|e| format!("cannot rename {} to {}: {e}", f.display(), to.display()))
+            })
+            .collect()
+    });
+    let _ = fs::remove_dir_all(&staging);
+    result
+}
+
 /// A small CSV builder.
 #[derive(Default)]
 pub struct Csv(String);

@@ -2,7 +2,7 @@
 //! in parallel, each finished line is checkpointed in `map.bin`; a stopped scan rerun with the
 //! same command resumes and ends with the same bytes as an uninterrupted one.
 
-use crate::output::{ensure_dir, f, f7, opt, write_atomic, Csv};
+use crate::output::{ensure_dir, f, f7, opt, staged, write_atomic, Csv};
 use clap::Args;
 use huntmap_scan::grid::{evaluations, run_lines, Control};
 use huntmap_scan::scanfile::parse;
@@ -234,25 +234,6 @@ fn kept(e: &StoreError, map_path: &Path) -> String {
     )
 }
 
-/// The region maps, drawn into a staging folder inside `out` and renamed into place one by
-/// one: a failed drawing (a full disk) leaves no half-written picture, and never one in place
-/// of a good one.
-fn draw_staged(out: &Path, spec: &ScanSpec, lines: &[Option<LineResult>]) -> Result<(), String> {
-    let staging = out.join(".pictures.tmp");
-    let _ = std::fs::remove_dir_all(&staging);
-    ensure_dir(&staging)?;
-    let result = crate::plot_cmd::draw(&staging, spec, lines).and_then(|files| {
-        for f in files {
-            let to = out.join(f.file_name().unwrap_or_default());
-            std::fs::rename(&f, &to)
-                .map_err(|e| format!("cannot rename {} to {}: {e}", f.display(), to.display()))?;
-        }
-        Ok(())
-    });
-    let _ = std::fs::remove_dir_all(&staging);
-    result
-}
-
 /// How a finished map came about, for meta.json.
 struct RunInfo {
     scan_file: String,
@@ -276,7 +257,7 @@ fn write_results(
     let ev = evaluations(spec, &map.lines);
     write_cells(out, spec, &map.lines)?;
     write_boundaries(out, spec, &map.lines)?;
-    draw_staged(out, spec, &map.lines)?;
+    staged(out, |dir| crate::plot_cmd::draw(dir, spec, &map.lines))?;
     let cells_computed = run.computed * cells_per_line;
     let meta = serde_json::json!({
         "name": spec.name,

@@ -1,6 +1,6 @@
 //! `huntmap simulate`: one attractor at one speed, classified per wheelset.
 
-use crate::output::{ensure_dir, f, write_atomic, Csv};
+use crate::output::{ensure_dir, f, staged, write_atomic, Csv};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_model::state::{self, DIM};
@@ -224,12 +224,14 @@ fn write_outputs(
             fig
         })
         .collect();
-    save_panels(
-        &figs,
-        3,
-        &format!("Phase portraits at v = {v} m/s"),
-        &dir.join("phase"),
-    )
-    .map_err(|e| e.to_string())?;
+    staged(dir, |d| {
+        save_panels(
+            &figs,
+            3,
+            &format!("Phase portraits at v = {v} m/s"),
+            &d.join("phase"),
+        )
+        .map_err(|e| e.to_string())
+    })?;
     Ok(())
 }
