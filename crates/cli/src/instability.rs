@@ -74,7 +74,9 @@ pub fn run(a: &InstabilityArgs) -> Result<(), String> {
     if let Some(axis) = &a.axis {
         return curve(a, &p, axis, &s);
     }
+    let w0 = huntmap_ode::work();
     let r = instability(&p, &s)?;
+    let w = huntmap_ode::work().since(w0);
     let check = if a.check {
         Some(ramp_check(&p, &r, a.check_step)?)
     } else {
@@ -82,6 +84,8 @@ pub fn run(a: &InstabilityArgs) -> Result<(), String> {
     };
     if a.json {
         let mut j = serde_json::to_value(&r).map_err(|e| e.to_string())?;
+        // The work of the continuation (without the check): right-hand-side evaluations.
+        j["rhs_evaluations"] = serde_json::to_value(w).map_err(|e| e.to_string())?;
         if let Some(c) = &check {
             j["check"] = serde_json::to_value(c).map_err(|e| e.to_string())?;
         }

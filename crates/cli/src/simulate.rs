@@ -104,15 +104,20 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         ..SimSettings::default()
     };
     let bogie = Bogie::new(p);
+    let w0 = huntmap_ode::work();
     let (att, outcome) =
         attractor_at(&bogie, &x0, &sim, &ClassifySettings::default()).map_err(|e| e.to_string())?;
     if let Some(dir) = &a.out {
         write_outputs(dir, a.v, bogie.params.eta, &att, &outcome)?;
     }
     if a.json {
+        let mut j = attractor_json(a.v, &att);
+        // The work of the simulation and classification: right-hand-side evaluations.
+        j["rhs_evaluations"] =
+            serde_json::to_value(huntmap_ode::work().since(w0)).map_err(|e| e.to_string())?;
         crate::say!(
             "{}",
-            serde_json::to_string_pretty(&attractor_json(a.v, &att)).map_err(|e| e.to_string())?
+            serde_json::to_string_pretty(&j).map_err(|e| e.to_string())?
         );
     } else {
         print_human(a.v, &att);

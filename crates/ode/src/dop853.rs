@@ -166,11 +166,25 @@ fn rk_step<F: VectorField>(
 
 /// Hairer's scaled error of a step: |h| · err5² / sqrt(n · (err5² + 0.01 err3²)) with the
 /// component scale atol + rtol · max(|x0_i|, |x1_i|).
-fn error_norm(k: &[f64], h: f64, x0: &[f64], x1: &[f64], rtol: f64, atol: f64) -> f64 {
-    let n = x0.len();
+/// Components from `m` on (of `n`) have their tolerances multiplied by `tail` (infinite: they
+/// do not count).
+#[allow(clippy::too_many_arguments)]
+fn error_norm(
+    k: &[f64],
+    n: usize,
+    m: usize,
+    tail: f64,
+    h: f64,
+    x0: &[f64],
+    x1: &[f64],
+    rtol: f64,
+    atol: f64,
+) -> f64 {
     let (mut e5, mut e3) = (0.0, 0.0);
-    for (i, (&a, &b)) in x0.iter().zip(x1).enumerate() {
-        let sk = atol + rtol * a.abs().max(b.abs());
+    let counted = if tail.is_finite() { n } else { m };
+    for (i, (&a, &b)) in x0[..counted].iter().zip(&x1[..counted]).enumerate() {
+        let f = if i < m { 1.0 } else { tail };
+        let sk = f * (atol + rtol * a.abs().max(b.abs()));
         let (mut s5, mut s3) = (0.0, 0.0);
         for (&(j, c5), &(_, c3)) in tb::E5.iter().zip(tb::E3.iter()) {
             let kj = k[j * n + i];
@@ -184,7 +198,7 @@ fn error_norm(k: &[f64], h: f64, x0: &[f64], x1: &[f64], rtol: f64, atol: f64) -
     if deno <= 0.0 {
         deno = 1.0;
     }
-    h.abs() * e5 * (1.0 / (n as f64 * deno)).sqrt()
+    h.abs() * e5 * (1.0 / (counted as f64 * deno)).sqrt()
 }
 
 /// The dense-output coefficients of the step (t, x0) → (t + h, x1), stored 8 per component.
@@ -333,6 +347,8 @@ pub struct Dop853<F: VectorField> {
     field: F,
     settings: Settings,
     n: usize,
+    /// The field's tangent columns (for the work counters).
+    columns: usize,
     n_switch: usize,
     t: f64,
     t_old: f64,
@@ -405,10 +421,12 @@ impl<F: VectorField> Dop853<F> {
                 reason: "must not be NaN",
             });
         }
+        let columns = field.tangent_columns();
         let mut s = Dop853 {
             field,
             settings,
             n,
+            columns,
             n_switch,
             t: t0,
             t_old: t0,
@@ -527,6 +545,7 @@ impl<F: VectorField> Dop853<F> {
         (self.mode, self.on_surface) = self.initial_mode();
         self.field.rhs(t, &self.x, self.mode, &mut self.f);
         self.stats.rhs_evals += 1;
+        crate::work::add(1, self.columns);
         for (i, c) in self.cont.chunks_exact_mut(tb::N_CONT).enumerate() {
             c.fill(0.0);
             c[0] = self.x[i];
@@ -550,6 +569,7 @@ impl<F: VectorField> Dop853<F> {
         if zero != 0 {
             self.field.rhs(self.t, &self.x, mode, &mut self.f);
             self.stats.rhs_evals += 1;
+            crate::work::add(1, self.columns);
             for k in (0..self.n_switch).filter(|k| zero & (1 << k) != 0) {
                 let dg = directional_derivative(
                     &self.field,
@@ -603,6 +623,7 @@ impl<F: VectorField> Dop853<F> {
         let f1 = &mut self.k[n..2 * n];
         self.field.rhs(self.t + hs, &self.y, self.mode, f1);
         self.stats.rhs_evals += 1;
+        crate::work::add(1, self.columns);
         let mut der2 = 0.0;
         for ((&f1, &f0), &x) in f1.iter().zip(&self.f).zip(&self.x) {
             let sk = s.atol + s.rtol * x.abs();
@@ -802,6 +823,7 @@ impl<F: VectorField> Dop853<F> {
         if self.fsal_stale {
             self.field.rhs(self.t, &self.x, self.mode, &mut self.f);
             self.stats.rhs_evals += 1;
+            crate::work::add(1, self.columns);
             self.fsal_stale = false;
         }
         self.x_old.copy_from_slice(&self.x);
@@ -898,6 +920,14 @@ impl<F: VectorField> Dop853<F> {
         (self.settings.event_tol / h.abs()).max(4.0 * f64::EPSILON)
     }
 
+    fn error_dim(&self) -> usize {
+        if self.settings.error_dim == 0 {
+            self.n
+        } else {
+            self.settings.error_dim.min(self.n)
+        }
+    }
+
     fn blowup_dim(&self) -> usize {
         if self.settings.blowup_dim == 0 {
             self.n
@@ -943,10 +973,21 @@ impl<F: VectorField> Dop853<F> {
                 &mut self.x_new,
             );
             self.stats.rhs_evals += 12;
+            crate::work::add(12, self.columns);
             if s.fixed_step {
                 return Ok((h, last));
             }
-            let err = error_norm(&self.k, h, &self.x_old, &self.x_new, s.rtol, s.atol);
+            let err = error_norm(
+                &self.k,
+                self.n,
+                self.error_dim(),
+                s.tail_tol_factor,
+                h,
+                &self.x_old,
+                &self.x_new,
+                s.rtol,
+                s.atol,
+            );
             let fac11 = err.powf(EXPO);
             if err <= 1.0 {
                 let fac = (fac11 / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
@@ -979,6 +1020,7 @@ impl<F: VectorField> Dop853<F> {
         );
         if full {
             self.stats.rhs_evals += 3;
+            crate::work::add(3, self.columns);
         }
     }
 
@@ -1281,6 +1323,7 @@ impl<F: VectorField> Dop853<F> {
                 &mut self.x_new,
             );
             self.stats.rhs_evals += 12;
+            crate::work::add(12, self.columns);
             self.stats.redos += 1;
             theta_state = theta;
             let p = self.cut_fn(c, &self.x_new);
@@ -1351,6 +1394,7 @@ impl<F: VectorField> Dop853<F> {
                 self.on_surface |= 1 << k;
                 self.field.rhs(self.t, &self.x, self.mode, &mut self.f);
                 self.stats.rhs_evals += 1;
+                crate::work::add(1, self.columns);
                 if !self.settings.fixed_step {
                     // The controller knows only the old piece: cap its proposal by the
                     // initial-step estimate on the new one (1 evaluation, saves rejections).

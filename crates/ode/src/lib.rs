@@ -86,9 +86,11 @@ pub mod events;
 pub mod settings;
 pub mod tableau;
 pub mod variational;
+pub mod work;
 
 pub use dop853::{Dop853, Stats, StopReason};
 pub use error::OdeError;
 pub use events::{Direction, Section};
 pub use settings::Settings;
 pub use variational::Tangent;
+pub use work::{work, Work};

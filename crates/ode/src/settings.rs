@@ -34,6 +34,15 @@ pub struct Settings {
     /// panics. For [`crate::Tangent`] states set it to the base dimension n (the tangent block
     /// is never read by the switching functions, and is most of the state).
     pub switch_dim: usize,
+    /// Components from `error_dim` on (0 = none) have their local error controlled with the
+    /// tolerances multiplied by `tail_tol_factor`. For [`crate::Tangent`] states set it to the
+    /// base dimension n: the tangent block (n² of the n + n² components, integrated by the same
+    /// method on the same steps) then gets a looser tolerance and shrinks the steps less,
+    /// while it is still controlled where the state alone says nothing (a state at the noise
+    /// level, e.g. an orbit shrinking onto an equilibrium).
+    pub error_dim: usize,
+    /// See `error_dim` (>= 1; infinite: the tail is not controlled at all).
+    pub tail_tol_factor: f64,
     /// Take steps of exactly `h_init` without error control (convergence studies).
     pub fixed_step: bool,
     /// Compute the 7th-order dense output on every step (3 extra evaluations per step). When
@@ -55,6 +64,8 @@ impl Default for Settings {
             blowup: 1e6,
             blowup_dim: 0,
             switch_dim: 0,
+            error_dim: 0,
+            tail_tol_factor: 1.0,
             fixed_step: false,
             dense_output: true,
         }
@@ -150,6 +161,13 @@ impl Settings {
                 "blowup",
                 self.blowup,
                 "must be positive (may be infinite)",
+            ));
+        }
+        if self.tail_tol_factor.is_nan() || self.tail_tol_factor < 1.0 {
+            return Err(invalid(
+                "tail_tol_factor",
+                self.tail_tol_factor,
+                "must be at least 1 (may be infinite)",
             ));
         }
         Ok(())

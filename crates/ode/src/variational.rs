@@ -134,4 +134,8 @@ impl<F: Linearize> VectorField for Tangent<F> {
     fn switch_fn(&self, k: usize, x: &[f64]) -> f64 {
         self.field.switch_fn(k, &x[..self.n])
     }
+
+    fn tangent_columns(&self) -> usize {
+        self.m
+    }
 }

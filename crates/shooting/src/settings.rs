@@ -139,6 +139,11 @@ impl ShootingSettings {
             max_steps: self.max_steps,
             blowup: self.blowup,
             blowup_dim: n,
+            // The monodromy block is controlled like the state (a looser tail_tol_factor makes
+            // the orbits born at a Hopf point, where the Jacobian must be accurate at tiny
+            // amplitude, fail to converge).
+            error_dim: n,
+            tail_tol_factor: 1.0,
             ..Settings::default()
         }
     }

@@ -367,10 +367,15 @@ fn errors_are_values() {
             trivial_multiplier_error,
             period,
         }) => {
-            // Multipliers exp(mu T) (double), T = π.
-            let expected = 1.0 - (-0.3 * PI).exp();
-            assert!((trivial_multiplier_error - expected).abs() < 1e-6);
-            assert!((period - PI).abs() < 1e-6);
+            // Multipliers exp(mu T) (double), T = π; at the equilibrium the direction of a
+            // crossing is undefined, and the half-turn crossing (multiplier -exp(mu π/2)) may
+            // count as the return instead. Either way no multiplier is near 1.
+            let full = 1.0 - (-0.3 * PI).exp();
+            let half = 1.0 + (-0.3 * PI / 2.0).exp();
+            let ok = ((trivial_multiplier_error - full).abs() < 1e-6 && (period - PI).abs() < 1e-6)
+                || ((trivial_multiplier_error - half).abs() < 1e-6
+                    && (period - PI / 2.0).abs() < 1e-6);
+            assert!(ok, "{trivial_multiplier_error} after {period}");
         }
         other => panic!("{other:?}"),
     }

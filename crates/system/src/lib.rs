@@ -34,6 +34,12 @@ pub trait VectorField {
     fn switch_fn(&self, _k: usize, _x: &[f64]) -> f64 {
         0.0
     }
+
+    /// For a field that carries tangent (variational) columns along with the state: how many
+    /// (0 for a plain field). Integrators count the work of the two kinds apart.
+    fn tangent_columns(&self) -> usize {
+        0
+    }
 }
 
 /// The mode in which `x` lies: bit k set iff g_k(x) > 0.
