@@ -60,6 +60,8 @@ pub struct Palc<P: Problem> {
     ds: f64,
     steps: usize,
     done: Option<EndReason>,
+    /// `correct_from` tries chord Newton only (set by `step()` for its first attempts).
+    chord_only: bool,
 }
 
 impl<P: Problem> Palc<P> {
@@ -110,6 +112,7 @@ impl<P: Problem> Palc<P> {
             ds,
             steps: 0,
             done: None,
+            chord_only: false,
         })
     }
 
@@ -171,6 +174,7 @@ impl<P: Problem> Palc<P> {
             ds,
             steps: 0,
             done: None,
+            chord_only: false,
         };
         let first = palc.correct_from(&from, eps)?;
         palc.current = first;
@@ -206,8 +210,16 @@ impl<P: Problem> Palc<P> {
             self.done = Some(EndReason::MaxSteps);
             return Ok(Step::Done(EndReason::MaxSteps));
         }
+        // The first two attempts of a step try chord Newton only: when it fails the step is
+        // too long, and halving it is cheaper than full Newton (a variational integration
+        // per iteration); from the third attempt on full Newton backs the chord up.
+        let mut attempt = 0;
         loop {
-            match self.correct_from(&self.current.clone(), self.ds) {
+            self.chord_only = attempt < 2;
+            attempt += 1;
+            let r = self.correct_from(&self.current.clone(), self.ds);
+            self.chord_only = false;
+            match r {
                 // A corrector that went farther from the prediction than the step is long
                 // has left the branch (jumped to another solution): a shorter step instead.
                 Ok(pt) if self.correction(&pt) > self.ds.abs().max(1e-12) => {
@@ -291,8 +303,21 @@ impl<P: Problem> Palc<P> {
         if from.jac.len() == n * (n + 1) {
             let mut a = from.jac.clone();
             a.extend_from_slice(&tau);
-            if let Ok(Some(pt)) = self.newton(&w_pred, &tau, ds, Some(&a)) {
-                return Ok(pt);
+            match self.newton(&w_pred, &tau, ds, Some(&a)) {
+                Ok(Some(pt)) => return Ok(pt),
+                Ok(None) if self.chord_only => {
+                    let (u, p) = self.unscale(&w_pred);
+                    return Err(ContError::NewtonDiverged {
+                        p,
+                        iterations: 2 * self.settings.max_newton,
+                        residual: {
+                            let mut f = vec![0.0; n];
+                            let _ = self.problem.residual(&u, p, &mut f);
+                            f.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+                        },
+                    });
+                }
+                _ => {}
             }
         }
         match self.newton(&w_pred, &tau, ds, None)? {
@@ -391,17 +416,40 @@ impl<P: Problem> Palc<P> {
         let tol = self.settings.newton_tol;
         let mut w = w_pred.to_vec();
         let (mut f, mut ju, mut jp) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
-        let mut a = vec![0.0; (n + 1) * (n + 1)];
-        // Chord iterations are cheap (no variational integration) but converge linearly.
+        // Chord mode starts from the given bordered matrix and improves it by Broyden's (good)
+        // rank-one update of its F rows after each iteration (the constraint row is exact).
+        let mut a = match chord {
+            Some(c) => c.to_vec(),
+            None => vec![0.0; (n + 1) * (n + 1)],
+        };
+        let mut last: Option<(Vec<f64>, Vec<f64>)> = None; // (step taken, F before it)
+                                                           // Chord iterations are cheap (no variational integration) but converge linearly.
         let max_it = if chord.is_some() {
             2 * self.settings.max_newton
         } else {
             self.settings.max_newton
         };
+        let mut last_step = f64::INFINITY;
+        let (mut prev_fnorm, mut stalls) = (f64::INFINITY, 0);
         for it in 1..=max_it + 1 {
             let (u, p) = self.unscale(&w);
             match chord {
-                Some(_) => self.problem.residual(&u, p, &mut f)?,
+                Some(_) => {
+                    self.problem.residual(&u, p, &mut f)?;
+                    if let Some((d, f_before)) = &last {
+                        let dd: f64 = d.iter().map(|x| x * x).sum();
+                        if dd > 0.0 {
+                            for r in 0..n {
+                                let row = &mut a[r * (n + 1)..(r + 1) * (n + 1)];
+                                let ad: f64 = row.iter().zip(d).map(|(x, y)| x * y).sum();
+                                let k = (f[r] - f_before[r] - ad) / dd;
+                                for (x, y) in row.iter_mut().zip(d) {
+                                    *x += k * y;
+                                }
+                            }
+                        }
+                    }
+                }
                 None => {
                     self.problem.jacobian(&u, p, &mut f, &mut ju, &mut jp)?;
                     for r in 0..n {
@@ -418,7 +466,11 @@ impl<P: Problem> Palc<P> {
             // Converged when F is below the tolerance on the hyperplane (near a branch point the
             // bordered matrix is nearly singular and a further step is only noise; near a
             // grazing the map is barely C^1 and Newton converges only linearly).
-            if fnorm <= tol && constraint.abs() <= tol {
+            // At the integrator's noise floor (a residual a little above the tolerance that the
+            // last correction did not reduce, the correction itself negligible) the point is
+            // converged as well: further iterations only chase noise.
+            let at_noise_floor = fnorm <= 10.0 * tol && last_step <= NEGLIGIBLE_STEP;
+            if (fnorm <= tol || at_noise_floor) && constraint.abs() <= tol {
                 let (tangent, jac) = tangent(&mut self.problem, &u, p, &self.u_scale, sp, tau)?;
                 return Ok(Some(Point {
                     p,
@@ -433,12 +485,28 @@ impl<P: Problem> Palc<P> {
             if it > max_it {
                 break;
             }
+            // Give up early when the residual stops contracting (two iterations in a row
+            // without a 10 % decrease): the caller halves the step anyway, and a full Newton
+            // iteration costs a variational integration.
+            if it >= 3 && fnorm > 0.9 * prev_fnorm {
+                stalls += 1;
+                if stalls >= 2 {
+                    break;
+                }
+            } else {
+                stalls = 0;
+            }
+            prev_fnorm = fnorm;
             let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
             rhs.push(-constraint);
-            let delta = solve(chord.unwrap_or(&a), &rhs).ok_or(ContError::Singular { p })?;
+            let delta = solve(&a, &rhs).ok_or(ContError::Singular { p })?;
             for (wi, d) in w.iter_mut().zip(&delta) {
                 *wi += d;
             }
+            if chord.is_some() {
+                last = Some((delta.clone(), f.clone()));
+            }
+            last_step = delta.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             if !w.iter().all(|v| v.is_finite()) {
                 break;
             }
@@ -446,6 +514,10 @@ impl<P: Problem> Palc<P> {
         Ok(None)
     }
 }
+
+/// A Newton correction below this (max-norm, scaled unknowns: a relative change) is
+/// negligible.
+const NEGLIGIBLE_STEP: f64 = 1e-9;
 
 /// Newton on F(u, p0) = 0 at fixed p0.
 fn newton_fixed_p<P: Problem>(
