@@ -49,7 +49,17 @@ pub struct Start {
 
 /// Integrates `t` seconds from x0 and returns the state at the next sigma_t crossing.
 pub fn section_point(b: &Bogie, x0: &[f64], t: f64) -> Result<Vec<f64>, String> {
-    let mut st = Dop853::new(b.clone(), 0.0, x0, t, Settings::default())
+    section_point_with(b, x0, t, Settings::default())
+}
+
+/// [`section_point`] with the integrator's settings (e.g. a lower step limit).
+pub fn section_point_with(
+    b: &Bogie,
+    x0: &[f64],
+    t: f64,
+    settings: Settings,
+) -> Result<Vec<f64>, String> {
+    let mut st = Dop853::new(b.clone(), 0.0, x0, t, settings)
         .map_err(|e| e.to_string())?
         .with_sections(vec![Section::terminal(Y_T, 0.0, Direction::Rising)])
         .map_err(|e| e.to_string())?;

@@ -5,7 +5,8 @@
 //! On the way: the symmetry-breaking speed; down from the start: the fold where the family
 //! turns back, the lowest speed of period-1 hunting (the nonlinear critical speed).
 
-use crate::branches::{follow, section_point, start_orbit, Formulation, Start};
+use crate::branches::{follow_from, section_point, start_orbit, Begin, Formulation, Start};
+use crate::switching::pitchfork_begin;
 use huntmap_detect::orbits::{OrbitBranch, OrbitPoint};
 use huntmap_detect::{Kind, SpecialPoint};
 use huntmap_model::linear::critical_speed;
@@ -124,59 +125,87 @@ fn loss_kind(o: &OrbitPoint) -> Kind {
     }
 }
 
-/// Follows a branch in direction `dir` until its first unstable point; returns (branch, the
-/// special points found in the step that lost stability, the last stable and the first
-/// unstable point).
+/// How a followed branch ended.
+enum Followed {
+    /// It lost stability: the special points found in that step, the last stable and the
+    /// first unstable point.
+    Lost(Vec<SpecialPoint>, OrbitPoint, OrbitPoint),
+    /// Its first point was already unstable.
+    NeverStable,
+    /// It stayed stable to the end of the range.
+    Stable,
+    /// An asymmetric branch (on the full map) met the symmetric family again and goes on
+    /// along it: this point, symmetric, to go on from on the half-period map.
+    Rejoined(OrbitPoint),
+}
+
+/// First step of a branch switched at a pitchfork (scaled arclength: relative to the orbit).
+const SWITCH_STEP: f64 = 2e-4;
+
+/// Unstable points a switched branch may start with before it counts as born unstable (at
+/// the bogie's pitchforks the asymmetric branch can first turn at a small fold, with a
+/// grazing, before it becomes stable).
+const UNSTABLE_START: usize = 40;
+
+/// Follows a branch from `begin` (in direction `dir`; a switched branch goes its own way,
+/// through an unstable start if need be) until its first unstable point after a stable one.
 fn until_unstable(
     base: &Params,
-    start: &Start,
+    begin: &Begin,
     f: Formulation,
     dir: f64,
     s: &InstabilitySettings,
-) -> Result<
-    (
-        OrbitBranch,
-        Vec<SpecialPoint>,
-        Option<(OrbitPoint, OrbitPoint)>,
-    ),
-    String,
-> {
+) -> Result<(OrbitBranch, Followed), String> {
     let mut last_stable: Option<OrbitPoint> = None;
-    let mut lost: Option<(Vec<SpecialPoint>, OrbitPoint, OrbitPoint)> = None;
-    let br = follow(
+    let mut end = Followed::Stable;
+    let switched = matches!(begin, Begin::Switch { .. });
+    let mut unstable_start = 0;
+    let mut was_asymmetric = false;
+    let br = follow_from(
         base,
         Param::v,
-        start,
+        begin,
         f,
+        1,
         dir,
         (s.v_min, s.v_max),
         vec![],
         None,
         &mut |o, sp| {
+            if f == Formulation::Full {
+                if !o.symmetric {
+                    was_asymmetric = true;
+                } else if was_asymmetric && o.stable {
+                    end = Followed::Rejoined(o.clone());
+                    return false;
+                }
+            }
             if o.stable {
                 last_stable = Some(o.clone());
                 true
+            } else if switched && last_stable.is_none() && unstable_start < UNSTABLE_START {
+                unstable_start += 1;
+                true
             } else {
-                if let Some(prev) = &last_stable {
-                    lost = Some((sp.to_vec(), prev.clone(), o.clone()));
-                }
+                end = match &last_stable {
+                    Some(prev) => Followed::Lost(sp.to_vec(), prev.clone(), o.clone()),
+                    None => Followed::NeverStable,
+                };
                 false
             }
         },
     )?;
-    Ok(match lost {
-        Some((sp, a, b)) => (br, sp, Some((a, b))),
-        None => (br, vec![], None),
-    })
+    Ok((br, end))
 }
 
-/// The special point that explains a loss of stability, or one read off the multipliers.
+/// The special point that explains a loss of stability (kind, speed, precision, state on
+/// sigma_t, the point itself), or one read off the multipliers.
 fn explain(
     sp: &[SpecialPoint],
-    pair: &(OrbitPoint, OrbitPoint),
+    a: &OrbitPoint,
+    b: &OrbitPoint,
     notes: &mut Vec<String>,
-) -> (Kind, f64, f64, Vec<f64>) {
-    let (a, b) = pair;
+) -> (Kind, f64, f64, Vec<f64>, Option<SpecialPoint>) {
     // The bifurcation nearest the last stable point (a step may hold several special points).
     let nearest = sp
         .iter()
@@ -188,6 +217,7 @@ fn explain(
             p.param,
             p.precision,
             crate::branches::sigma_t().embed(&p.u),
+            Some(p.clone()),
         );
     }
     notes.push(format!("stability lost between {:.6} and {:.6} m/s without a located bifurcation (a grazing there makes the multipliers jump); kind read off the multipliers", a.p, b.p));
@@ -196,6 +226,7 @@ fn explain(
         0.5 * (a.p + b.p),
         (b.p - a.p).abs(),
         a.x.clone(),
+        None,
     )
 }
 
@@ -237,9 +268,19 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
         Formulation::Full
     };
     // Up to the instability speed, down to the nonlinear critical speed.
+    // Up to the instability speed and down to the nonlinear critical speed, at the same time
+    // (rayon; on one thread one after the other). Down, the stable period-1 motion is chased
+    // as on the way up: the family to its fold (where it turns back), through pitchforks onto
+    // the asymmetric branch, through other losses onto the family a simulation just beyond
+    // settles on, until no stable period-1 orbit is left: the lowest speed of period-1 hunting,
+    // as a ramp down sees it.
     let mut precision: f64 = 0.0;
-    let up = chase(base, &start, form, 1.0, s, &mut out)?;
-    match up {
+    let mut out_down = out.clone();
+    let (up, down) = rayon::join(
+        || chase(base, &start, form, 1.0, s, &mut out),
+        || chase(base, &start, form, -1.0, s, &mut out_down),
+    );
+    match up? {
         Some((kind, v, prec)) => {
             out.v_instability = Some(v);
             out.instability_kind = Some(kind_name(kind));
@@ -250,59 +291,34 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
             s.v_max
         )),
     }
-    // Down: to the fold where the family turns back (the nonlinear critical speed); where there
-    // is none (the family goes on, unstable), the lowest speed of the stable part reached from
-    // the start.
-    let mut fold: Option<(f64, f64)> = None;
-    let mut lowest_stable = start.p;
-    let mut stable_so_far = true;
-    let br = follow(
-        base,
-        Param::v,
-        &start,
-        form,
-        -1.0,
-        (s.v_min, s.v_max),
-        vec![],
-        Some(vec![Kind::Fold]),
-        &mut |o, sp| {
-            if o.p > start.p + 1e-9 {
-                // The family turned back up right away: no fold below the start on it.
-                return false;
+    match down? {
+        Some((kind, v, prec)) => {
+            if kind != Kind::Fold {
+                out_down.notes.push(format!(
+                    "going down, period-1 hunting ends at a {} ({v:.6} m/s), not at a fold",
+                    kind.name()
+                ));
             }
-            if let Some(f) = sp
-                .iter()
-                .find(|p| p.kind == Kind::Fold && p.param <= start.p)
-            {
-                fold = Some((f.param, f.precision));
-                return false;
-            }
-            stable_so_far &= o.stable;
-            if stable_so_far {
-                lowest_stable = lowest_stable.min(o.p);
-            }
-            true
-        },
-    )?;
-    match fold {
-        Some((v, prec)) => {
             out.v_nonlinear_critical = Some(v);
             precision = precision.max(prec);
         }
-        None => {
-            out.notes.push(format!("the period-1 family going down has no fold down to {:.4} m/s ({}); the lowest speed of its stable part is given", br.points.iter().map(|o| o.p).fold(f64::INFINITY, f64::min), br.end));
-            out.v_nonlinear_critical = Some(lowest_stable);
-        }
+        None => out_down.notes.push(format!(
+            "period-1 hunting stays stable down to {} m/s",
+            s.v_min
+        )),
     }
-    out.branches.push(("down".into(), br));
+    out.notes.extend(out_down.notes);
+    out.branches.extend(out_down.branches);
     out.precision = precision;
     Ok(out)
 }
 
 /// Follows the stable period-1 family from `start` in direction `dir`; where it loses
-/// stability (going down, a fold is where it turns back), looks for another stable period-1
-/// orbit just beyond (the asymmetric pair born at a pitchfork, or a family the motion jumps to)
-/// and follows that, until none is left. Returns the last loss: (kind, speed, precision).
+/// stability (going down, a fold is where it turns back), goes on along another stable
+/// period-1 orbit just beyond: at a pitchfork of a symmetric orbit the asymmetric branch born
+/// there (branch switching), elsewhere the orbit a simulation just beyond settles on (a family
+/// the motion jumps to); follows that, until none is left. Returns the last loss: (kind, speed,
+/// precision).
 fn chase(
     base: &Params,
     start: &Start,
@@ -311,46 +327,100 @@ fn chase(
     s: &InstabilitySettings,
     out: &mut Instability,
 ) -> Result<Option<(Kind, f64, f64)>, String> {
-    let mut current = start.clone();
+    let mut current = Begin::At(start.clone());
     let mut form = form;
     let way = if dir > 0.0 { "up" } else { "down" };
+    let mut last_loss: Option<(Kind, f64, f64)> = None;
     for jump in 0..8 {
-        let (br, sp, pair) = until_unstable(base, &current, form, dir, s)?;
+        let (br, end) = until_unstable(base, &current, form, dir, s)?;
         let name = if form == Formulation::Symmetric {
             "symmetric"
         } else {
             "asymmetric"
         };
         out.branches.push((format!("{way}-{jump}-{name}"), br));
-        let Some(pair) = pair else { return Ok(None) };
-        let (kind, v, prec, x_at) = explain(&sp, &pair, &mut out.notes);
-        if kind == Kind::Pitchfork && dir > 0.0 && out.v_symmetry_breaking.is_none() {
-            out.v_symmetry_breaking = Some(v);
-        }
-        match jump_beyond(base, &x_at, v, prec, dir) {
-            Ok(next) => {
-                out.notes.push(format!("{} at {v:.6} m/s ({way}): the motion goes on to another stable period-1 orbit ({}), followed", kind.name(), if next.symmetric { "symmetric" } else { "asymmetric" }));
-                form = if next.symmetric {
+        let (sp, a, b) = match end {
+            Followed::Stable => return Ok(None),
+            Followed::Rejoined(o) => {
+                // Back on the symmetric family: on the half-period map from here (cheaper,
+                // and regular at its pitchforks).
+                let b = bogie_at(base, o.p)?;
+                let st = start_orbit(&b, &o.x, o.p)?;
+                out.notes.push(format!(
+                    "at {:.6} m/s ({way}) the asymmetric orbit rejoins the symmetric family, followed on",
+                    o.p
+                ));
+                form = if st.symmetric {
                     Formulation::Symmetric
                 } else {
                     Formulation::Full
                 };
-                current = next;
+                current = Begin::At(st);
+                continue;
+            }
+            Followed::NeverStable => {
+                // A switched branch born unstable (a subcritical pitchfork): the loss stands.
+                out.notes.push(
+                    "the branch followed from there is unstable from its start (subcritical): no stable period-1 orbit beyond".into(),
+                );
+                return Ok(last_loss);
+            }
+            Followed::Lost(sp, a, b) => (sp, a, b),
+        };
+        let (kind, v, prec, x_at, point) = explain(&sp, &a, &b, &mut out.notes);
+        // A family that ends no farther than the one before it (the motion found just beyond
+        // a loss leads back to it): no progress, the earlier loss stands.
+        if let Some((_, v_prev, _)) = last_loss {
+            if (v - v_prev) * dir <= 1e-6 * v.abs().max(1.0) {
+                out.notes.push(format!(
+                    "the family followed from {v_prev:.6} m/s ends at {v:.6} m/s, no farther {way}: stopped"
+                ));
+                return Ok(last_loss);
+            }
+        }
+        if kind == Kind::Pitchfork && dir > 0.0 && out.v_symmetry_breaking.is_none() {
+            out.v_symmetry_breaking = Some(v);
+        }
+        last_loss = Some((kind, v, prec));
+        let next = match (&point, kind) {
+            (Some(pf), Kind::Pitchfork) => pitchfork_begin(base, Param::v, pf, SWITCH_STEP)
+                .map(|(b, _)| (b, Formulation::Full, "asymmetric, by branch switching")),
+            _ => jump_beyond(base, &x_at, v, prec, dir).map(|st| {
+                let f = if st.symmetric {
+                    Formulation::Symmetric
+                } else {
+                    Formulation::Full
+                };
+                let what = if st.symmetric {
+                    "symmetric"
+                } else {
+                    "asymmetric"
+                };
+                (Begin::At(st), f, what)
+            }),
+        };
+        match next {
+            Ok((begin, f, what)) => {
+                out.notes.push(format!(
+                    "{} at {v:.6} m/s ({way}): followed on to another period-1 orbit ({what})",
+                    kind.name()
+                ));
+                form = f;
+                current = begin;
             }
             Err(e) => {
-                if kind == Kind::Pitchfork {
-                    out.notes.push(format!(
-                        "no stable period-1 orbit beyond the pitchfork at {v:.6} m/s ({e})"
-                    ));
-                }
-                return Ok(Some((kind, v, prec)));
+                out.notes.push(format!(
+                    "no stable period-1 orbit beyond the {} at {v:.6} m/s ({e})",
+                    kind.name()
+                ));
+                return Ok(last_loss);
             }
         }
     }
     out.notes.push(format!(
         "more than 8 period-1 families followed {way}; stopped"
     ));
-    Ok(None)
+    Ok(last_loss)
 }
 
 /// Beyond a loss of stability at `v_loss`: simulate from the (now unstable) orbit, slightly
@@ -368,7 +438,14 @@ fn jump_beyond(
     let b = bogie_at(base, v)?;
     let mut x = x_at.to_vec();
     x[y_w(0)] += 1e-5;
-    let guess = section_point(&b, &x, 40.0)?;
+    // 40 s of hunting take some 25 000 steps; a motion decaying onto the centred equilibrium
+    // can take far more (the creep forces are not smooth at zero creepage): it has no hunting
+    // to find, and the step limit says so early.
+    let settings = huntmap_ode::Settings {
+        max_steps: 150_000,
+        ..huntmap_ode::Settings::default()
+    };
+    let guess = crate::branches::section_point_with(&b, &x, 40.0, settings)?;
     let st = start_orbit(&b, &guess, v)?;
     if st.orbit.multipliers.iter().any(|z| z.norm() > 1.0 + 1e-6) {
         return Err(format!(

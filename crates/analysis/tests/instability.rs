@@ -57,11 +57,12 @@ fn criterion_new_wheels_against_simulation() {
     assert_eq!(above.n, Some(2), "{above:?}");
     // Period-1 hunting just above the fold, none just below it (started on the orbit).
     // Started on the fold orbit itself.
-    let down = &r.branches.iter().find(|(n, _)| n == "down").unwrap().1;
-    let fold = down
-        .special
+    let fold = r
+        .branches
         .iter()
-        .find(|s| s.kind == huntmap_detect::Kind::Fold)
+        .filter(|(n, _)| n.starts_with("down"))
+        .flat_map(|(_, b)| b.special.iter())
+        .find(|s| s.kind == huntmap_detect::Kind::Fold && (s.param - vnc).abs() < 1e-6)
         .expect("the fold");
     let start: [f64; DIM] = huntmap_analysis::branches::sigma_t()
         .embed(&fold.u)

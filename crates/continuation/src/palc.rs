@@ -177,6 +177,16 @@ impl<P: Problem> Palc<P> {
             chord_only: false,
         };
         let first = palc.correct_from(&from, eps)?;
+        // The first point must lie near the prediction (not on some other branch far away).
+        let moved = palc.correction(&first);
+        if moved > eps {
+            return Err(ContError::Evaluation {
+                p: first.p,
+                reason: format!(
+                    "the switched branch's first point landed {moved:.3e} (scaled) from its prediction, farther than the step {eps:.3e}: another branch"
+                ),
+            });
+        }
         palc.current = first;
         Ok(palc)
     }

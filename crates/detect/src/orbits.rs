@@ -175,6 +175,29 @@ pub trait OrbitProblem: huntmap_continuation::Problem {
     fn field(&self) -> &Self::Field;
 }
 
+/// max_i |x(t) - S x0|_i / (1 + |x0_i|) with the plain flow (the measure of
+/// `huntmap_shooting::floquet::symmetry_error`).
+fn plain_symmetry_defect<F: Linearize + Symmetric + Clone>(
+    field: &F,
+    x0: &[f64],
+    t: f64,
+    p: f64,
+) -> Result<f64, ContError> {
+    let err = |reason: String| ContError::Evaluation { p, reason };
+    let mut st = Dop853::new(field.clone(), 0.0, x0, t, Settings::with_tol(1e-10, 1e-12))
+        .map_err(|e| err(e.to_string()))?;
+    st.run_to_end().map_err(|e| err(e.to_string()))?;
+    let mut sx0 = vec![0.0; x0.len()];
+    field.apply_symmetry(x0, &mut sx0);
+    Ok(st
+        .state()
+        .iter()
+        .zip(&sx0)
+        .zip(x0)
+        .map(|((a, b), c)| (a - b).abs() / (1.0 + c.abs()))
+        .fold(0.0, f64::max))
+}
+
 fn eval_err(p: f64) -> impl Fn(huntmap_shooting::ShootingError) -> ContError {
     move |e| ContError::Evaluation {
         p,
@@ -205,14 +228,23 @@ impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), Strin
             0.0,
         )
         .map_err(eval_err(p))?;
-        let h = half_period(self.flow_mut(), &orbit).map_err(eval_err(p))?;
-        let symmetric = h.symmetry_error < symmetry_tol;
-        let hm: Vec<(f64, f64)> = h.multipliers.iter().map(|z| (z.re, z.im)).collect();
+        // Symmetric? A plain integration over T/2 tells; only a symmetric orbit needs the
+        // half-period map's multipliers (a variational integration).
+        let clearly_asymmetric =
+            plain_symmetry_defect(self.field(), &x0, 0.5 * r.time, p)? > 100.0 * symmetry_tol;
+        let (symmetric, h_multipliers) = if clearly_asymmetric {
+            (false, None)
+        } else {
+            let h = half_period(self.flow_mut(), &orbit).map_err(eval_err(p))?;
+            let symmetric = h.symmetry_error < symmetry_tol;
+            let hm: Vec<(f64, f64)> = h.multipliers.iter().map(|z| (z.re, z.im)).collect();
+            (symmetric, symmetric.then(|| h_nontrivial(&hm)))
+        };
         Ok(OrbitInfo {
             x0,
             period: r.time,
             multipliers,
-            h_multipliers: symmetric.then(|| h_nontrivial(&hm)),
+            h_multipliers,
             symmetric,
             trivial_multiplier_error: orbit.trivial_multiplier_error,
         })
