@@ -268,17 +268,16 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
         Formulation::Full
     };
     // Up to the instability speed, down to the nonlinear critical speed.
-    // Up to the instability speed and down to the nonlinear critical speed, at the same time
-    // (rayon; on one thread one after the other). Down, the stable period-1 motion is chased
-    // as on the way up: the family to its fold (where it turns back), through pitchforks onto
-    // the asymmetric branch, through other losses onto the family a simulation just beyond
-    // settles on, until no stable period-1 orbit is left: the lowest speed of period-1 hunting,
-    // as a ramp down sees it.
+    // Up to the instability speed (chase). Down to the nonlinear critical speed: the lowest
+    // speed at which period-1 hunting exists, the fold where the family turns back, if the
+    // orbit is stable just above it (the family may be unstable on stretches above: a ramp
+    // then shows other hunting there, and period 1 again below). Where it is not (or the
+    // family has no fold), the stable period-1 motion is chased down as on the way up.
     let mut precision: f64 = 0.0;
     let mut out_down = out.clone();
     let (up, down) = rayon::join(
         || chase(base, &start, form, 1.0, s, &mut out),
-        || chase(base, &start, form, -1.0, s, &mut out_down),
+        || down_to_fold(base, &start, form, s, &mut out_down),
     );
     match up? {
         Some((kind, v, prec)) => {
@@ -311,6 +310,54 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
     out.branches.extend(out_down.branches);
     out.precision = precision;
     Ok(out)
+}
+
+/// The family from `start` down to its fold, locating folds only: (fold, speed, precision)
+/// when the orbit is stable just above the fold; else the chase down.
+fn down_to_fold(
+    base: &Params,
+    start: &Start,
+    form: Formulation,
+    s: &InstabilitySettings,
+    out: &mut Instability,
+) -> Result<Option<(Kind, f64, f64)>, String> {
+    let mut fold: Option<(f64, f64, bool)> = None;
+    let mut prev_stable = true;
+    let br = follow_from(
+        base,
+        Param::v,
+        &Begin::At(start.clone()),
+        form,
+        1,
+        -1.0,
+        (s.v_min, s.v_max),
+        vec![],
+        Some(vec![Kind::Fold]),
+        &mut |o, sp| {
+            if let Some(f) = sp
+                .iter()
+                .find(|p| p.kind == Kind::Fold && p.param <= start.p)
+            {
+                fold = Some((f.param, f.precision, prev_stable));
+                return false;
+            }
+            if o.p > start.p + 1e-9 {
+                // The family turned back up right away: no fold below the start on it.
+                return false;
+            }
+            prev_stable = o.stable;
+            true
+        },
+    )?;
+    out.branches.push(("down".into(), br));
+    match fold {
+        Some((v, prec, true)) => Ok(Some((Kind::Fold, v, prec))),
+        Some((v, _, false)) => {
+            out.notes.push(format!("the period-1 family is unstable just above its fold at {v:.6} m/s: the stable period-1 motion is chased down instead"));
+            chase(base, start, form, -1.0, s, out)
+        }
+        None => chase(base, start, form, -1.0, s, out),
+    }
 }
 
 /// Follows the stable period-1 family from `start` in direction `dir`; where it loses
@@ -468,25 +515,100 @@ pub struct RampCheck {
     pub agree: bool,
 }
 
+/// The paper's ramp in v from `from` by `step` towards `to`, each value started from the end
+/// of the one before and classified after `sim.transient` s, until the first value whose
+/// attractor is `lost`: returns that value and whether the value before it was period 1
+/// (n = 1), with that value. A value that looks lost is first given `settle` s more from where
+/// it stands (near a fold or a bifurcation transients are slow, and the ramp would otherwise
+/// place the change a step early); then the last step is bisected (each trial from the state
+/// at the last value not lost), so the returned pair brackets the change to step / 64.
+fn ramp_to_loss(
+    base: &Params,
+    x0: &[f64; DIM],
+    (from, to, step): (f64, f64, f64),
+    sim: &huntmap_scan::SimSettings,
+    settle: f64,
+    lost: &dyn Fn(&huntmap_scan::Attractor) -> bool,
+) -> Result<(Option<f64>, Option<f64>), String> {
+    use huntmap_scan::diagram::attractor_at;
+    use huntmap_scan::{ClassifySettings, Kind as AKind, Outcome};
+    let cls = ClassifySettings::default();
+    let period1 = |a: &huntmap_scan::Attractor| a.kind == AKind::Periodic && a.n == Some(1);
+    let n = ((to - from).abs() / step).floor() as usize;
+    let dir = (to - from).signum();
+    let mut x = *x0;
+    let mut x_before = *x0;
+    let mut last_period1: Option<f64> = None;
+    for k in 0..=n {
+        let v = from + dir * step * k as f64;
+        let b = bogie_at(base, v)?;
+        let (mut a, out) = attractor_at(&b, &x, sim, &cls).map_err(|e| e.to_string())?;
+        if let Outcome::Finished(rec) = &out {
+            x = rec.final_state;
+        }
+        if lost(&a) {
+            let longer = huntmap_scan::SimSettings {
+                transient: settle,
+                ..sim.clone()
+            };
+            let (a2, out2) = attractor_at(&b, &x, &longer, &cls).map_err(|e| e.to_string())?;
+            if let Outcome::Finished(rec) = &out2 {
+                x = rec.final_state;
+            }
+            a = a2;
+        }
+        if lost(&a) {
+            // Bisect the last step, each trial started from the state at the value before.
+            let (mut lo, mut hi) = (v - dir * step, v);
+            let mut lo_period1 = last_period1.is_some();
+            if k > 0 {
+                for _ in 0..BISECTIONS {
+                    let mid = 0.5 * (lo + hi);
+                    let b = bogie_at(base, mid)?;
+                    let longer = huntmap_scan::SimSettings {
+                        transient: sim.transient + settle,
+                        ..sim.clone()
+                    };
+                    let (am, om) =
+                        attractor_at(&b, &x_before, &longer, &cls).map_err(|e| e.to_string())?;
+                    if lost(&am) {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                        lo_period1 = period1(&am);
+                        if let Outcome::Finished(rec) = &om {
+                            x_before = rec.final_state;
+                        }
+                    }
+                }
+            }
+            return Ok((Some(hi), (k > 0 && lo_period1).then_some(lo)));
+        }
+        x_before = x;
+        last_period1 = period1(&a).then_some(v);
+    }
+    Ok((None, last_period1))
+}
+
+/// Bisections of the ramp's last step in the check (the bracket shrinks to step / 2^6).
+const BISECTIONS: usize = 6;
+
 /// Ramps the simulation in v and compares with `r` (see [`RampCheck`]).
 pub fn ramp_check(base: &Params, r: &Instability, step: f64) -> Result<RampCheck, String> {
-    use huntmap_scan::diagram::{ramp, RampSpec};
-    use huntmap_scan::{ClassifySettings, Kind as AKind, SimSettings};
-    let sim = SimSettings {
+    use huntmap_scan::Kind as AKind;
+    let sim = huntmap_scan::SimSettings {
         transient: 10.0,
         record: 10.0,
         lyapunov: false,
-        ..SimSettings::default()
+        ..huntmap_scan::SimSettings::default()
     };
-    let cls = ClassifySettings::default();
+    let settle = 120.0;
     let mut x0 = initial_state();
     // Start on the period-1 attractor at v_start.
     let b = bogie_at(base, r.v_start)?;
     if let Ok(x) = section_point(&b, &x0, 60.0) {
         x0.copy_from_slice(&x);
     }
-    let period1 = |k: AKind, n: Option<usize>| k == AKind::Periodic && n == Some(1);
-    let quiet = |_: usize, _: usize| {};
     let mut out = RampCheck {
         step,
         ramp_instability: None,
@@ -494,47 +616,38 @@ pub fn ramp_check(base: &Params, r: &Instability, step: f64) -> Result<RampCheck
         agree: false,
     };
     if let Some(vi) = r.v_instability {
-        let spec = RampSpec {
-            axis: Param::v,
-            from: r.v_start,
-            to: vi + 2.0,
-            step,
-            first_transient: 20.0,
-            keep: 1,
-        };
-        let pts = ramp(base, &spec, &x0, &sim, &cls, &quiet).map_err(|e| e.to_string())?;
-        out.ramp_instability = pts
-            .iter()
-            .find(|p| !period1(p.attractor.kind, p.attractor.n))
-            .map(|p| p.value);
+        let not_period1 =
+            |a: &huntmap_scan::Attractor| !(a.kind == AKind::Periodic && a.n == Some(1));
+        out.ramp_instability = ramp_to_loss(
+            base,
+            &x0,
+            (r.v_start, vi + 2.0, step),
+            &sim,
+            settle,
+            &not_period1,
+        )?
+        .0;
     }
     if let Some(vn) = r.v_nonlinear_critical {
-        let spec = RampSpec {
-            axis: Param::v,
-            from: r.v_start,
-            to: (vn - 2.0).max(1.0),
-            step,
-            first_transient: 20.0,
-            keep: 1,
-        };
-        let pts = ramp(base, &spec, &x0, &sim, &cls, &quiet).map_err(|e| e.to_string())?;
-        // The lowest speed of period-1 hunting: the last period-1 step before hunting stops.
-        let stop = pts
-            .iter()
-            .position(|p| p.attractor.kind == AKind::Stationary)
-            .unwrap_or(pts.len());
-        out.ramp_nonlinear_critical = pts[..stop]
-            .last()
-            .filter(|p| period1(p.attractor.kind, p.attractor.n))
-            .map(|p| p.value);
+        // The lowest speed of period-1 hunting: the last step before hunting stops, if it is
+        // period 1 (other hunting on the way does not end the ramp).
+        let stationary = |a: &huntmap_scan::Attractor| a.kind == AKind::Stationary;
+        out.ramp_nonlinear_critical = ramp_to_loss(
+            base,
+            &x0,
+            (r.v_start, (vn - 2.0).max(1.0), step),
+            &sim,
+            settle,
+            &stationary,
+        )?
+        .1;
     }
     let close = |a: Option<f64>, b: Option<f64>| match (a, b) {
         (Some(a), Some(b)) => (a - b).abs() <= step * 1.0001,
         (None, None) => true,
         _ => false,
     };
-    // Agreement within the ramp's step (the ramp can only place a change between two steps,
-    // and near a bifurcation its transients are slow).
+    // Agreement within the ramp's step (the ramp can only place a change between two steps).
     out.agree = close(out.ramp_instability, r.v_instability)
         && close(out.ramp_nonlinear_critical, r.v_nonlinear_critical);
     Ok(out)
