@@ -429,10 +429,14 @@ fn chase(
             out.v_symmetry_breaking = Some(v);
         }
         last_loss = Some((kind, v, prec));
-        let next = match (&point, kind) {
-            (Some(pf), Kind::Pitchfork) => pitchfork_begin(base, Param::v, pf, SWITCH_STEP)
+        // A simulation just beyond first (cheap); at a pitchfork where it finds nothing (a
+        // weakly unstable symmetric orbit holds the motion for long), branch switching onto
+        // the asymmetric branch.
+        let jumped = jump_beyond(base, &x_at, v, prec, dir);
+        let next = match (&point, kind, &jumped) {
+            (Some(pf), Kind::Pitchfork, Err(_)) => pitchfork_begin(base, Param::v, pf, SWITCH_STEP)
                 .map(|(b, _)| (b, Formulation::Full, "asymmetric, by branch switching")),
-            _ => jump_beyond(base, &x_at, v, prec, dir).map(|st| {
+            _ => jumped.map(|st| {
                 let f = if st.symmetric {
                     Formulation::Symmetric
                 } else {
