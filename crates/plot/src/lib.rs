@@ -21,6 +21,10 @@
 //!   [`PlotError::Empty`].
 //! * Nothing here panics on user data; failures are reported as
 //!   [`PlotError`].
+//! * Every picture is written to a temporary file in its target directory,
+//!   flushed and renamed into place, so a failure (a full disk, a kill, a
+//!   drawing error) never leaves a half-written picture in place of a good
+//!   one; the temporaries are removed on failure.
 //!
 //! # Large point clouds
 //!
@@ -129,6 +133,14 @@ pub(crate) trait Painter {
 
 /// Paints `p` into `base.png` and `base.svg` (creating parent directories)
 /// and returns both paths.
+///
+/// Both pictures are written to temporary files in the target directory
+/// first (`.NAME.PID-N.tmp.png` / `.svg`), flushed to disk, and only then
+/// renamed into place: a failed drawing, a full disk or a kill leaves any
+/// existing `base.png` / `base.svg` untouched (never a half-written picture in
+/// their place), and on failure the temporaries are removed. The two renames
+/// happen after both pictures have been written, so a failure writing either
+/// one replaces neither.
 pub(crate) fn save_both<P: Painter>(
     p: &P,
     size: (u32, u32),
@@ -146,28 +158,30 @@ pub(crate) fn save_both<P: Painter>(
         })?;
     }
 
-    // PNG: rendered into memory by plotters, encoded and written on present().
+    // PNG: rendered into memory by plotters, encoded and written to the
+    // temporary file on present() (the temporary keeps the `.png` extension,
+    // from which the encoder picks the format).
+    let png_tmp = TempFile::new(&png, "png");
     {
-        let painted = {
-            let root = BitMapBackend::new(&png, size).into_drawing_area();
-            match p.paint(&root, Target::Png) {
-                Ok(()) => Some(root.present().map_err(|e| PlotError::Write {
+        let root = BitMapBackend::new(png_tmp.path(), size).into_drawing_area();
+        let painted = p
+            .paint(&root, Target::Png)
+            .map_err(|reason| PlotError::Draw {
+                path: png.clone(),
+                reason,
+            })
+            .and_then(|()| {
+                root.present().map_err(|e| PlotError::Write {
                     path: png.clone(),
                     reason: e.to_string(),
-                })),
-                Err(reason) => {
-                    // Dropping the backend writes the partial image; it is
-                    // removed below.
-                    drop(root);
-                    let _ = std::fs::remove_file(&png);
-                    return Err(PlotError::Draw { path: png, reason });
-                }
-            }
-        };
-        if let Some(Err(e)) = painted {
-            return Err(e);
-        }
+                })
+            });
+        // Dropping the backend after a failed paint writes a partial image
+        // into the temporary file, which `png_tmp` removes when it drops.
+        drop(root);
+        painted?;
     }
+    png_tmp.sync(&png)?;
 
     // SVG: rendered into a string and written here, for a clean error path.
     let mut doc = String::new();
@@ -183,14 +197,261 @@ pub(crate) fn save_both<P: Painter>(
             reason: e.to_string(),
         })?;
     }
-    std::fs::write(&svg, doc.as_bytes()).map_err(|e| PlotError::Write {
-        path: svg.clone(),
-        reason: e.to_string(),
-    })?;
+    let svg_tmp = TempFile::new(&svg, "svg");
+    svg_tmp.write(doc.as_bytes(), &svg)?;
+
+    png_tmp.commit(&png)?;
+    svg_tmp.commit(&svg)?;
     Ok(vec![png, svg])
+}
+
+/// A temporary file next to a picture's final path, removed on drop unless it
+/// has been renamed into place by [`TempFile::commit`].
+struct TempFile {
+    path: PathBuf,
+    committed: bool,
+}
+
+impl TempFile {
+    /// `.NAME.PID-N.tmp.EXT` in the directory of `target` (unique within the
+    /// process, so concurrent saves of the same picture do not collide).
+    fn new(target: &Path, ext: &str) -> Self {
+        use std::sync::atomic::{AtomicU64, Ordering};
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let name = target
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let file = format!(".{name}.{}-{n}.tmp.{ext}", std::process::id());
+        let path = match target.parent().filter(|p| !p.as_os_str().is_empty()) {
+            Some(dir) => dir.join(file),
+            None => PathBuf::from(file),
+        };
+        TempFile {
+            path,
+            committed: false,
+        }
+    }
+
+    fn path(&self) -> &Path {
+        &self.path
+    }
+
+    fn error(&self, target: &Path, e: std::io::Error) -> PlotError {
+        PlotError::Write {
+            path: target.to_path_buf(),
+            reason: format!("{e} (temporary {})", self.path.display()),
+        }
+    }
+
+    /// Writes `bytes` into the temporary file and flushes it to disk.
+    fn write(&self, bytes: &[u8], target: &Path) -> Result<(), PlotError> {
+        use std::io::Write;
+        let mut f = std::fs::File::create(&self.path).map_err(|e| self.error(target, e))?;
+        f.write_all(bytes)
+            .and_then(|_| f.sync_all())
+            .map_err(|e| self.error(target, e))
+    }
+
+    /// Flushes a temporary file written by someone else to disk.
+    fn sync(&self, target: &Path) -> Result<(), PlotError> {
+        std::fs::File::open(&self.path)
+            .and_then(|f| f.sync_all())
+            .map_err(|e| self.error(target, e))
+    }
+
+    /// Renames the temporary file onto `target`.
+    fn commit(mut self, target: &Path) -> Result<(), PlotError> {
+        std::fs::rename(&self.path, target).map_err(|e| self.error(target, e))?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_file(&self.path);
+        }
+    }
 }
 
 /// Turns any displayable error into the `String` reason used by [`Painter`].
 pub(crate) fn de<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::{Path, PathBuf};
+
+    /// A fresh directory under the system temp dir, removed on drop.
+    struct Dir(PathBuf);
+    impl Dir {
+        fn new(name: &str) -> Dir {
+            let d = std::env::temp_dir()
+                .join(format!("huntmap-plot-unit-{}-{name}", std::process::id()));
+            let _ = std::fs::remove_dir_all(&d);
+            std::fs::create_dir_all(&d).unwrap();
+            Dir(d)
+        }
+    }
+    impl Drop for Dir {
+        fn drop(&mut self) {
+            let _ = set_mode(&self.0, 0o755);
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
+    fn set_mode(p: &Path, mode: u32) -> std::io::Result<()> {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(p, std::fs::Permissions::from_mode(mode))
+    }
+
+    /// A figure whose PNG and SVG are each far bigger than a few KiB.
+    fn big_figure() -> Figure {
+        let pts: Vec<(f64, f64)> = (0..4000)
+            .map(|i| {
+                let x = i as f64 * 0.01;
+                (x, (x * 7.3).sin() * x.cos())
+            })
+            .collect();
+        Figure::new("big", "x", "y")
+            .with_series(Series::points(pts.clone(), 2).with_label("cloud"))
+            .with_series(Series::line(pts).with_label("line"))
+    }
+
+    fn small_figure() -> Figure {
+        Figure::new("good", "x", "y").with_series(Series::line(vec![(0.0, 0.0), (1.0, 1.0)]))
+    }
+
+    /// Writes the good pictures at `dir/pic` and returns their contents.
+    fn good_pictures(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+        let files = save_figure(&small_figure(), &dir.join("pic")).unwrap();
+        files
+            .into_iter()
+            .map(|f| {
+                let bytes = std::fs::read(&f).unwrap();
+                (f, bytes)
+            })
+            .collect()
+    }
+
+    fn assert_untouched(dir: &Path, good: &[(PathBuf, Vec<u8>)]) {
+        for (f, bytes) in good {
+            let now = std::fs::read(f).unwrap();
+            assert!(
+                now == *bytes,
+                "{} was changed by a failed save",
+                f.display()
+            );
+        }
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert_eq!(names, ["pic.png", "pic.svg"], "temporary files left behind");
+    }
+
+    struct Failing;
+    impl Painter for Failing {
+        fn paint<DB: plotters::prelude::DrawingBackend>(
+            &self,
+            area: &plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
+            _target: Target,
+        ) -> Result<(), String> {
+            area.fill(&plotters::style::RED).map_err(de)?;
+            Err("deliberate failure".into())
+        }
+    }
+
+    #[test]
+    fn failed_drawing_keeps_existing_pictures() {
+        let dir = Dir::new("draw");
+        let good = good_pictures(&dir.0);
+        let err = save_both(&Failing, (200, 100), &dir.0.join("pic")).unwrap_err();
+        assert!(matches!(err, PlotError::Draw { .. }), "{err}");
+        assert_untouched(&dir.0, &good);
+    }
+
+    const CHILD_ENV: &str = "HUNTMAP_PLOT_FAIL_DIR";
+
+    /// The child side of [`failed_write_keeps_existing_pictures`]: run in a
+    /// process whose file size limit is a few KiB, it tries to overwrite the
+    /// good pictures with big ones and must get an error. Without the
+    /// environment variable it does nothing.
+    #[test]
+    fn failed_write_child() {
+        let Some(dir) = std::env::var_os(CHILD_ENV) else {
+            return;
+        };
+        let r = save_figure(&big_figure(), &Path::new(&dir).join("pic"));
+        match r {
+            Err(e) => println!("CHILD-GOT-ERROR: {e}"),
+            Ok(_) => panic!("the save succeeded despite the file size limit"),
+        }
+    }
+
+    /// A write that fails on the file system (a read-only directory, or, where
+    /// we are privileged and permissions do not stop us, a file size limit
+    /// that makes writes fail with EFBIG like a full disk) leaves the existing
+    /// good pictures byte for byte as they were, and no temporary file.
+    #[test]
+    fn failed_write_keeps_existing_pictures() {
+        if std::env::var_os(CHILD_ENV).is_some() {
+            return;
+        }
+        let dir = Dir::new("write");
+        let good = good_pictures(&dir.0);
+
+        // 1. A read-only directory (only stops an unprivileged user).
+        set_mode(&dir.0, 0o555).unwrap();
+        let probe = dir.0.join(".probe");
+        let privileged = std::fs::write(&probe, b"x").is_ok();
+        let _ = std::fs::remove_file(&probe);
+        if !privileged {
+            let r = save_figure(&big_figure(), &dir.0.join("pic"));
+            set_mode(&dir.0, 0o755).unwrap();
+            assert!(
+                matches!(r, Err(PlotError::Write { .. })),
+                "save into a read-only directory: {r:?}"
+            );
+            assert_untouched(&dir.0, &good);
+        }
+        set_mode(&dir.0, 0o755).unwrap();
+
+        // 2. A file size limit (ulimit -f) in a child process, with SIGXFSZ
+        //    ignored so that the write fails with EFBIG instead of killing it.
+        let exe = std::env::current_exe().unwrap();
+        let out = std::process::Command::new("sh")
+            .arg("-c")
+            .arg(r#"trap '' XFSZ && ulimit -f 4 || exit 99; exec "$@""#)
+            .arg("sh")
+            .arg(&exe)
+            .args(["tests::failed_write_child", "--exact", "--nocapture"])
+            .env(CHILD_ENV, &dir.0)
+            .output();
+        let out = match out {
+            Ok(o) => o,
+            Err(e) => {
+                println!("SKIPPED the file-size-limit case: cannot run sh: {e}");
+                return;
+            }
+        };
+        if out.status.code() == Some(99) {
+            println!("SKIPPED the file-size-limit case: ulimit -f is not available");
+            return;
+        }
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success() && stdout.contains("CHILD-GOT-ERROR"),
+            "child: {:?}\n{stdout}\n{}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert_untouched(&dir.0, &good);
+    }
 }
