@@ -8,7 +8,6 @@ use huntmap_analysis::switching::{doubling_begin, hopf_begin, hopf_point};
 use huntmap_analysis::{follow_from, instability, Formulation, InstabilitySettings};
 use huntmap_detect::{Kind, SpecialPoint};
 use huntmap_model::linear::critical_speed;
-use huntmap_model::state::*;
 use huntmap_model::{Bogie, Param, Params};
 use huntmap_shooting::{ReturnMap, ShootingSettings};
 
