@@ -377,6 +377,55 @@ fn continue_from_the_hopf_point_and_switch_at_a_pitchfork() {
 }
 
 #[test]
+fn trace_hopf_curve_matches_critical() {
+    let d = tmpdir("trace");
+    let j = json(&huntmap(&[
+        "trace",
+        "--kind",
+        "hopf",
+        "--axis",
+        "K_py",
+        "--from",
+        "6e6",
+        "--to",
+        "7e6",
+        "--json",
+        "--out",
+        d.to_str().unwrap(),
+    ]));
+    let pts = j["points"].as_array().unwrap();
+    assert!(pts.len() >= 3, "{j}");
+    // The curve's value at K_py = 7e6 is `critical` at K_py = 7e6.
+    let last = pts.last().unwrap();
+    assert!((last["p1"].as_f64().unwrap() - 7e6).abs() < 1.0, "{j}");
+    let c = json(&huntmap(&["critical", "--set", "K_py=7e6", "--json"]));
+    let (a, b) = (
+        last["p2"].as_f64().unwrap(),
+        c["v_linear"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() < 1e-3, "trace {a} vs critical {b}");
+    assert!(d.join("curves.csv").metadata().unwrap().len() > 30);
+    let o = huntmap(&[
+        "trace",
+        "--kind",
+        "fold",
+        "--axis",
+        "K_py",
+        "--from",
+        "6e6",
+        "--to",
+        "7e6",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.code() == Some(2) && err.contains("--kind") && err.trim_end().lines().count() == 1,
+        "{err}"
+    );
+}
+
+#[test]
 fn diagram_spec_files_are_checked() {
     let d = tmpdir("spec");
     let bad = d.join("bad.toml");

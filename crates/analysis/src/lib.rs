@@ -4,6 +4,7 @@
 //! and branch switching at Hopf points, period doublings and pitchforks (`switching`).
 
 pub mod branches;
+pub mod curves;
 pub mod instability;
 pub mod sweep;
 pub mod switching;

@@ -3,7 +3,8 @@
 //! Subcommands: `critical` (linear critical speed), `simulate` (one attractor, n-p-q per
 //! wheelset), `diagram` (brute-force bifurcation diagram by ramping a parameter), `scan` (a
 //! parameter plane into region maps, from a scan file), `plot` (redraw a scan's maps),
-//! `continue` (periodic-orbit continuation), `instability` (instability speed of period-1 hunting).
+//! `continue` (periodic-orbit continuation), `instability` (instability speed of period-1 hunting),
+//! `match` (suspension matching), `trace` (two-parameter curves).
 
 mod continue_cmd;
 mod critical;
@@ -16,6 +17,7 @@ mod plot_cmd;
 mod scan;
 mod simulate;
 mod slurm;
+mod trace;
 
 use clap::{Parser, Subcommand};
 
@@ -56,6 +58,8 @@ enum Command {
     Instability(instability::InstabilityArgs),
     /// Suspension matching: the (K_px, K_py) that maximises the instability speed of period 1.
     Match(match_cmd::MatchArgs),
+    /// Trace a two-parameter curve of special points (the Hopf curve of the centred equilibrium).
+    Trace(trace::TraceArgs),
     /// Scan a parameter plane from a scan file into region maps (resumable).
     Scan(scan::ScanArgs),
     /// Redraw a scan's region maps from its stored map (results/<name>/map.bin).
@@ -89,6 +93,7 @@ fn main() {
         Command::Continue(a) => continue_cmd::run(&a),
         Command::Instability(a) => instability::run(&a),
         Command::Match(a) => match_cmd::run(&a),
+        Command::Trace(a) => trace::run(&a),
         Command::Scan(a) => scan::run(&a),
         Command::Plot(a) => plot_cmd::run(&a),
         Command::Merge(a) => scan::merge(&a),

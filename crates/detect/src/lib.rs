@@ -2,6 +2,7 @@
 //! the branch (`locate`), and the detectors that walk a branch (`equilibria`, `orbits`), and the directions of
 //! the branches born at a bifurcation (`switching`).
 
+pub mod codim2;
 pub mod equilibria;
 pub mod locate;
 pub mod orbits;
