@@ -2,13 +2,16 @@
 # make test-slurm: a real one-node Slurm cluster on localhost (Debian's slurmctld, slurmd,
 # slurm-client and munge; no systemd needed). Submits scans/quick-shard.toml as a 4-task array
 # with its dependent merge job (huntmap slurm --submit), waits, and checks that the merged map is
-# byte-identical to the same scan run locally. Stops the daemons it started, by their PIDs.
+# byte-identical to the same scan run locally. Task 0 (the one shard with two of the scan's five
+# lines) is requeued by Slurm while it runs (scontrol requeue, as a pre-emption does) after its
+# first attempt has written one line into its checkpoint; the rerun must resume from it.
+# Stops the daemons it started, by their PIDs.
 # Needs root (to install the packages, and because the daemons run as root and munge).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-target/release/huntmap}
 SCAN=scans/quick-shard.toml
-TIMEOUT=${SLURM_TEST_TIMEOUT:-300}
+TIMEOUT=${SLURM_TEST_TIMEOUT:-600}
 
 say() { echo "test-slurm: $*" >&2; }
 
@@ -115,11 +118,29 @@ for i in $(seq 60); do
 done
 say "one-node cluster up (port $PORT), node $(sinfo -h -o '%n %t %c')"
 
-# A task rerun by Slurm (failed, pre-empted) resumes from its checkpoint: shard 0/4 is left
-# half done, as a killed task leaves it, and its array task must resume from it.
-"$BIN" scan "$SCAN" --out "$T/results" --shard 0/4 --max-lines 1 --threads 1 2>/dev/null
+# A task rerun by Slurm (failed, pre-empted) resumes from its checkpoint: task 0 is requeued
+# while it runs. The jobs run huntmap through a wrapper (--huntmap) that, in the first attempt of
+# task 0 only (a marker directory tells), computes one of the shard's two lines (a half-done
+# checkpoint, as a killed task leaves it), asks Slurm to requeue the running task and waits to be
+# killed by the requeue. The rerun (Slurm restarts the same batch script) goes straight to
+# huntmap and must resume from the checkpoint.
+REAL_BIN=$(readlink -f "$BIN")
+cat >"$T/huntmap-wrapper" <<WRAP
+#!/bin/bash
+if [ "\${1:-}" = scan ] && [ "\${SLURM_ARRAY_TASK_ID:-}" = 0 ] && mkdir "$T/task0-attempt1" 2>/dev/null; then
+    echo "wrapper: first attempt of task 0 (job \$SLURM_JOB_ID): one line, then scontrol requeue"
+    "$REAL_BIN" "\$@" --max-lines 1 || exit 1
+    scontrol requeue "\$SLURM_JOB_ID" || { echo "wrapper: scontrol requeue failed"; exit 1; }
+    sleep 300
+    echo "wrapper: not killed by the requeue"
+    exit 1
+fi
+exec "$REAL_BIN" "\$@"
+WRAP
+chmod 755 "$T/huntmap-wrapper"
 # The scan as a 4-task array plus the merge, and the same scan locally.
-ids=$("$BIN" slurm "$SCAN" --tasks 4 --partition debug --time 0:10:00 --out "$T/results" --submit)
+ids=$("$BIN" slurm "$SCAN" --tasks 4 --partition debug --time 0:10:00 --out "$T/results" \
+    --huntmap "$T/huntmap-wrapper" --submit)
 say "$ids"
 array=$(echo "$ids" | sed -n 's/^array job \([0-9]*\), merge job \([0-9]*\)$/\1/p')
 merge=$(echo "$ids" | sed -n 's/^array job \([0-9]*\), merge job \([0-9]*\)$/\2/p')
@@ -140,9 +161,26 @@ mstate=$(scontrol show job "$merge" 2>/dev/null | sed -n 's/.*JobState=\([A-Z_]*
 for i in 0 1 2 3; do
     [ -s "$T/results/shard-$i-of-4.bin" ] || { say "shard $i/4 missing"; exit 1; }
 done
-grep -q "resuming from" "$T/results/slurm/scan-${array}_0.out" ||
-    { say "task 0 did not resume from its checkpoint"; exit 1; }
+# Task 0: the first attempt ran (the marker), Slurm restarted it (Restarts=1), and the rerun
+# resumed from the line the first attempt left ("1 of 5 lines done") and completed.
+log0="$T/results/slurm/scan-${array}_0.out"
+[ -d "$T/task0-attempt1" ] && grep -q "wrapper: first attempt of task 0" "$log0" ||
+    { say "task 0's first attempt did not run through the wrapper"; exit 1; }
+grep -q "stopped with 1 of 2 lines done" "$log0" ||
+    { say "task 0's first attempt did not leave a half-done checkpoint"; exit 1; }
+restarts=$(scontrol show job "${array}_0" 2>/dev/null | sed -n 's/.*Restarts=\([0-9]*\).*/\1/p' | head -n 1)
+[ "${restarts:-0}" -ge 1 ] || { say "task 0 was not requeued (Restarts=${restarts:-unknown})"; exit 1; }
+if grep -q "not killed by the requeue" "$log0"; then
+    say "task 0's first attempt outlived its requeue"
+    exit 1
+fi
+grep -Eq "resuming from .*: 1 of [0-9]+ lines done" "$log0" ||
+    { say "task 0 did not resume from its first attempt's checkpoint"; exit 1; }
+grep -q "shard 0/4 done (2 lines, 1 computed" "$log0" ||
+    { say "task 0's rerun did not complete the shard from the checkpoint"; exit 1; }
+tstate=$(scontrol show job "${array}_0" 2>/dev/null | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' | head -n 1)
+[ "$tstate" = COMPLETED ] || { say "task 0 ended ${tstate:-unknown}"; exit 1; }
 for f in map.bin cells.csv boundaries.csv regions_w1.svg; do
     cmp "$T/local/$f" "$T/results/$f" || { say "$f differs from the local scan"; exit 1; }
 done
-say "ok: 4 array tasks (task 0 resumed from its checkpoint) + merge job; map.bin, cells.csv, boundaries.csv identical to the local scan"
+say "ok: 4 array tasks (task 0 requeued while running, Restarts=$restarts, and resumed from its checkpoint) + merge job; map.bin, cells.csv, boundaries.csv identical to the local scan"
