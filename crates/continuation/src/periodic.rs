@@ -176,6 +176,12 @@ impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Periodic
         self.core.field()
     }
 
+    /// Forgets the cached variational return: to be called when something the setter reads
+    /// besides p has changed (a second parameter of a two-parameter problem).
+    pub fn forget(&mut self) {
+        self.core.cache = None;
+    }
+
     fn image(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError> {
         let x0 = self.embed(u);
         let (x, _) = self.core.plain(&x0, p)?;

@@ -551,3 +551,68 @@ fn bautin_branch_switched_at_the_hopf_point_turns_at_the_fold_onto_the_big_cycle
     assert!((r2 - (1.0 + 3f64.sqrt()) / 2.0).abs() < 1e-9, "r^2 = {r2}");
     assert!(last.stable);
 }
+
+#[test]
+fn dead_band_grazing_curve_is_the_closed_form_line() {
+    // Seed: the located grazing a = e = 0.6 at k = 50; trace it in (a, k) down to k = 10, and
+    // in (a, eps). The cycle is the circle of radius a whatever k and eps: it grazes at a = e.
+    let g = grazing_of_circle(0.05);
+    let sp = &g[0];
+    let sec = PoincareSection::rising(0, 0.0);
+    let ss = ShootingSettings::default();
+    let sys = Circle {
+        a: sp.param,
+        eps: 0.5,
+        k: 50.0,
+        e: 0.6,
+    };
+    let surface = GrazingSurface {
+        coord: 0,
+        rate: 1,
+        level: 0.6,
+        label: 0,
+    };
+    let set_a = |f: &mut Circle, a: f64| {
+        f.a = a;
+        Ok(())
+    };
+    let set_k = |f: &mut Circle, k: f64| {
+        f.k = k;
+        Ok(())
+    };
+    let s = ContSettings {
+        ds0: 0.02,
+        ds_max: 0.1,
+        p_min: 10.0,
+        p_max: 50.0,
+        p_scale: 50.0,
+        direction: -1.0,
+        newton_tol: 1e-11,
+        ..ContSettings::default()
+    };
+    let c = huntmap_detect::codim2::grazing_curve(
+        ReturnMap::new(sys.clone(), sec, &ss).unwrap(),
+        1,
+        set_a,
+        set_k,
+        surface,
+        (&sp.u, sp.param, 50.0),
+        (0.3, 1.0),
+        (&[], 1.0),
+        s,
+    )
+    .unwrap();
+    assert!(c.points.len() > 5, "{c:?}");
+    for q in &c.points {
+        assert!((q.p1 - 0.6).abs() < 1e-7, "a = {} at k = {}", q.p1, q.p2);
+        // The section point of the circle of radius a: x' = a at x = 0.
+        assert!((q.x[1] - 0.6).abs() < 1e-7);
+    }
+    let last = c.points.last().unwrap();
+    assert!(
+        (last.p2 - 10.0).abs() < 1e-9,
+        "{} at k = {}",
+        c.end,
+        last.p2
+    );
+}
