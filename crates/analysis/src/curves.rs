@@ -1,12 +1,17 @@
-//! Two-parameter curves on the bogie: the Hopf curve of the centred equilibrium, v_L as a
-//! function of a second parameter, traced by pseudo-arclength continuation in the plane
-//! (`huntmap trace --kind hopf`).
+//! Two-parameter curves on the bogie, traced by pseudo-arclength continuation in the plane
+//! (`huntmap trace`): the Hopf curve of the centred equilibrium (v_L against a second
+//! parameter) and the grazing curves of the period-1 family (where a wheelset's flange
+//! contact count changes).
 
+use crate::branches::{bogie_surfaces, follow, section_point, sigma_t, start_orbit, Formulation};
 use crate::switching::hopf_point;
 use huntmap_continuation::ContSettings;
-use huntmap_detect::codim2::{hopf_curve, HopfCurve};
-use huntmap_model::state::DIM;
+use huntmap_detect::codim2::{grazing_curve, hopf_curve, GrazingCurve, HopfCurve};
+use huntmap_detect::orbits::GrazingSurface;
+use huntmap_detect::{Kind, SpecialPoint};
+use huntmap_model::state::{vy_w, y_w, DIM};
 use huntmap_model::{Bogie, Param, Params};
+use huntmap_shooting::{ReturnMap, ShootingSettings};
 
 /// The Hopf curve (axis, v) of the centred equilibrium for `axis` in [from, to], seeded at
 /// `from` by the Hopf point in v within `v_range`.
@@ -50,4 +55,145 @@ pub fn bogie_hopf_curve(
         s,
     )
     .map_err(|e| e.to_string())
+}
+
+/// The grazing curve (v, axis) of wheelset `wheelset` (0-based) on the period-1 family: the
+/// family is followed in v from the attractor at `v_start` in `v_dir` (+1/-1) to the first
+/// grazing of that wheelset (a local extremum of y_wi reaching ±eta), which seeds the curve;
+/// the curve is traced in `axis` from its base value towards `to` on the full return map, v
+/// kept in `v_range`. Returns the seed's grazing speed and the curve (p1 = v, p2 = axis).
+pub fn bogie_grazing_curve(
+    base: &Params,
+    axis: Param,
+    to: f64,
+    wheelset: usize,
+    (v_start, v_dir): (f64, f64),
+    v_range: (f64, f64),
+) -> Result<(f64, GrazingCurve), String> {
+    if axis == Param::v {
+        return Err(
+            "--axis: the grazing curve is traced in (v, axis); choose an axis other than v".into(),
+        );
+    }
+    if wheelset > 2 {
+        return Err(format!("--wheelset {}: expected 1, 2 or 3", wheelset + 1));
+    }
+    let mut p0 = base.clone();
+    p0.set(Param::v, v_start).map_err(|e| e.to_string())?;
+    let b = Bogie::new(p0);
+    let mut x0 = [0.0; DIM];
+    x0[y_w(0)] = 0.005;
+    let guess =
+        section_point(&b, &x0, 60.0).map_err(|e| format!("no hunting at v = {v_start}: {e}"))?;
+    let start = start_orbit(&b, &guess, v_start)?;
+    let form = if start.symmetric {
+        Formulation::Symmetric
+    } else {
+        Formulation::Full
+    };
+    let mut seed: Option<SpecialPoint> = None;
+    let br = follow(
+        base,
+        Param::v,
+        &start,
+        form,
+        v_dir,
+        v_range,
+        bogie_surfaces(base.eta),
+        Some(vec![Kind::Grazing]),
+        &mut |_, sp| {
+            if let Some(g) = sp.iter().find(|s| s.wheelset == Some(wheelset)) {
+                seed = Some(g.clone());
+                return false;
+            }
+            true
+        },
+    )?;
+    let seed = seed.ok_or_else(|| {
+        format!(
+            "wheelset {} does not graze on the period-1 family from v = {v_start} ({} points, {})",
+            wheelset + 1,
+            br.points.len(),
+            br.end
+        )
+    })?;
+    // Which side grazes: the surface of the wheelset whose extremum on the orbit comes nearest
+    // its level.
+    let sec = sigma_t();
+    let x_seed = sec.embed(&seed.u);
+    let mut at_seed = base.clone();
+    at_seed
+        .set(Param::v, seed.param)
+        .map_err(|e| e.to_string())?;
+    let surface = side_of_seed(&at_seed, &x_seed, wheelset)
+        .ok_or("no extremum of the wheelset near its flange at the seed")?;
+    let ss = ShootingSettings::default();
+    let map = ReturnMap::new(Bogie::new(at_seed), sec, &ss).map_err(|e| e.to_string())?;
+    let set_v = |b: &mut Bogie, v: f64| b.params.set(Param::v, v).map_err(|e| e.to_string());
+    let set_a = move |b: &mut Bogie, a: f64| b.params.set(axis, a).map_err(|e| e.to_string());
+    let a0 = base.get(axis);
+    let u_scale: Vec<f64> = seed.u.iter().map(|v| v.abs().max(1e-3)).collect();
+    let s = ContSettings {
+        ds0: 0.005,
+        ds_min: 1e-9,
+        ds_max: 0.03,
+        p_min: a0.min(to),
+        p_max: a0.max(to),
+        p_scale: a0.abs().max(to.abs()).max(1e-12),
+        newton_tol: 1e-10,
+        direction: if to >= a0 { 1.0 } else { -1.0 },
+        max_steps: 2000,
+        ..ContSettings::default()
+    };
+    let c = grazing_curve(
+        map,
+        1,
+        set_v,
+        set_a,
+        surface,
+        (&seed.u, seed.param, a0),
+        v_range,
+        (&u_scale, seed.param.abs().max(1.0)),
+        s,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok((seed.param, c))
+}
+
+/// The surface (side) of wheelset `w` whose extremum on the orbit from x comes nearest its
+/// level (the side that grazes).
+fn side_of_seed(p: &Params, x: &[f64], w: usize) -> Option<GrazingSurface> {
+    let b = Bogie::new(p.clone());
+    let mut st = huntmap_ode::Dop853::new(
+        b,
+        0.0,
+        x,
+        2.0,
+        huntmap_ode::Settings::with_tol(1e-10, 1e-12),
+    )
+    .ok()?
+    .with_sections(vec![huntmap_ode::Section::new(
+        vy_w(w),
+        0.0,
+        huntmap_ode::Direction::Both,
+    )])
+    .ok()?;
+    let (mut best, mut dist) = (None, f64::INFINITY);
+    loop {
+        match st.step().ok()? {
+            huntmap_ode::StopReason::Done => break,
+            huntmap_ode::StopReason::Event { .. } => {
+                let y = st.event_state()[y_w(w)];
+                for s in bogie_surfaces(p.eta).into_iter().filter(|s| s.label == w) {
+                    let d = (s.level.signum() * y - s.level.abs()).abs();
+                    if (y > 0.0) == (s.level > 0.0) && d < dist {
+                        dist = d;
+                        best = Some(s);
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    best
 }

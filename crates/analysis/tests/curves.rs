@@ -31,3 +31,69 @@ fn hopf_curve_equals_bisected_critical_speeds() {
         assert!((q.omega / (2.0 * std::f64::consts::PI) - v.frequency_hz).abs() < 1e-3);
     }
 }
+
+/// The grazing curve of wheelset 2 in (v, K_py) traced in the plane, against a grazing
+/// located by one-parameter continuation in v at the curve's last K_py.
+#[test]
+fn grazing_curve_equals_one_parameter_location() {
+    use huntmap_analysis::branches::{bogie_surfaces, follow, sigma_t, start_orbit, Formulation};
+    use huntmap_analysis::curves::bogie_grazing_curve;
+    use huntmap_detect::Kind;
+    use huntmap_model::Bogie;
+    let base = Params::criterion();
+    let k0 = base.get(Param::K_py);
+    let (v_seed, c) = bogie_grazing_curve(
+        &base,
+        Param::K_py,
+        k0 + 0.3e6,
+        1,
+        (111.67, -1.0),
+        (80.0, 130.0),
+    )
+    .unwrap();
+    assert!((v_seed - 91.6987).abs() < 1e-3, "seed {v_seed}");
+    assert!(c.points.len() >= 3, "{c:?}");
+    let last = c.points.last().unwrap();
+    assert!(
+        (last.p2 - (k0 + 0.3e6)).abs() < 1.0,
+        "ends at {} ({})",
+        last.p2,
+        c.end
+    );
+    // One-parameter location at the last K_py, from the curve's orbit 0.3 m/s away.
+    let mut p = base.clone();
+    p.set(Param::K_py, last.p2).unwrap();
+    p.set(Param::v, last.p1 + 0.3).unwrap();
+    let st = start_orbit(&Bogie::new(p.clone()), &last.x, last.p1 + 0.3).unwrap();
+    let form = if st.symmetric {
+        Formulation::Symmetric
+    } else {
+        Formulation::Full
+    };
+    let mut g = None;
+    follow(
+        &p,
+        Param::v,
+        &st,
+        form,
+        -1.0,
+        (last.p1 - 0.5, last.p1 + 1.0),
+        bogie_surfaces(p.eta),
+        Some(vec![Kind::Grazing]),
+        &mut |_, sp| {
+            if let Some(s) = sp.iter().find(|s| s.wheelset == Some(1)) {
+                g = Some(s.param);
+                return false;
+            }
+            true
+        },
+    )
+    .unwrap();
+    let g = g.expect("a grazing of wheelset 2");
+    assert!(
+        (g - last.p1).abs() < 1e-5,
+        "curve {} vs one-parameter {g}",
+        last.p1
+    );
+    let _ = sigma_t();
+}

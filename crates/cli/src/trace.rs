@@ -1,11 +1,12 @@
 //! `huntmap trace`: a two-parameter curve of special points traced by pseudo-arclength
 //! continuation in the plane. Kinds: `hopf` (the centred equilibrium's Hopf curve, v_L
-//! against a second parameter).
+//! against a second parameter) and `grazing` (a wheelset's grazing on the period-1 family, in
+//! (v, second parameter)).
 
 use crate::output::{ensure_dir, f, Csv};
 use crate::params::ParamArgs;
 use clap::Args;
-use huntmap_analysis::curves::bogie_hopf_curve;
+use huntmap_analysis::curves::{bogie_grazing_curve, bogie_hopf_curve};
 use huntmap_model::Param;
 use huntmap_plot::{save_figure, Figure, Series};
 use std::path::PathBuf;
@@ -13,15 +14,27 @@ use std::path::PathBuf;
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
 pub struct TraceArgs {
-    /// The curve's kind: hopf (the Hopf curve of the centred equilibrium in (axis, v)).
+    /// The curve's kind: hopf (the Hopf curve of the centred equilibrium in (axis, v)) or
+    /// grazing (where a wheelset's flange contacts change on the period-1 family, in (v, axis)).
     #[arg(long, default_value = "hopf")]
     pub kind: String,
+    /// Grazing: the wheelset (1, 2, 3).
+    #[arg(long, default_value_t = 1)]
+    pub wheelset: usize,
+    /// Grazing: the period-1 attractor is found by simulation at this speed [m/s] and followed
+    /// in v (towards --v-dir) to the wheelset's first grazing, which seeds the curve.
+    #[arg(long, default_value_t = 111.67)]
+    pub v_start: f64,
+    /// Grazing: up or down from --v-start.
+    #[arg(long, default_value = "down")]
+    pub v_dir: String,
     /// The second parameter (K_py, K_px, mu, lambda, ...); the first is v.
     #[arg(long)]
     pub axis: String,
     /// The curve is seeded at this value of --axis and traced towards --to.
     #[arg(long)]
     pub from: f64,
+    /// The end of the traced range of --axis.
     #[arg(long)]
     pub to: f64,
     /// Speeds searched for the seed and kept in the plane [m/s], e.g. 20,400.
@@ -39,8 +52,8 @@ pub struct TraceArgs {
 
 pub fn run(a: &TraceArgs) -> Result<(), String> {
     let base = a.params.resolve()?;
-    if a.kind != "hopf" {
-        return Err(format!("--kind {:?}: expected hopf", a.kind));
+    if a.kind != "hopf" && a.kind != "grazing" {
+        return Err(format!("--kind {:?}: expected hopf or grazing", a.kind));
     }
     let axis = Param::from_name(&a.axis).map_err(|e| format!("--axis: {e}"))?;
     axis.check(a.from).map_err(|e| format!("--from: {e}"))?;
@@ -66,6 +79,9 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
         ));
     }
     ensure_dir(&a.out)?;
+    if a.kind == "grazing" {
+        return grazing(a, base, axis, (vr[0], vr[1]));
+    }
     let started = std::time::Instant::now();
     let c = bogie_hopf_curve(&base, axis, (a.from, a.to), (vr[0], vr[1]))?;
     let name = axis.name();
@@ -97,6 +113,62 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
             c.points.len(),
             c.points.first().map_or(f64::NAN, |q| q.p1),
             c.points.last().map_or(f64::NAN, |q| q.p1),
+            started.elapsed().as_secs_f64(),
+            c.end
+        );
+    }
+    Ok(())
+}
+
+fn grazing(
+    a: &TraceArgs,
+    mut base: huntmap_model::Params,
+    axis: Param,
+    v_range: (f64, f64),
+) -> Result<(), String> {
+    if !(1..=3).contains(&a.wheelset) {
+        return Err(format!("--wheelset {}: expected 1, 2 or 3", a.wheelset));
+    }
+    let dir = match a.v_dir.as_str() {
+        "up" => 1.0,
+        "down" => -1.0,
+        other => return Err(format!("--v-dir {other:?}: expected up or down")),
+    };
+    base.set(axis, a.from).map_err(|e| format!("--from: {e}"))?;
+    let started = std::time::Instant::now();
+    let (v_seed, c) =
+        bogie_grazing_curve(&base, axis, a.to, a.wheelset - 1, (a.v_start, dir), v_range)?;
+    let name = axis.name();
+    let mut csv = Csv::new(&["v", name]);
+    for q in &c.points {
+        csv.row([f(q.p1), f(q.p2)]);
+    }
+    csv.write(&a.out.join("curves.csv"))?;
+    let (scale, unit) = axis.display();
+    let mut fig = Figure::new(
+        &format!("Grazing of wheelset {} on the period-1 family", a.wheelset),
+        "v [m/s]",
+        &format!("{name} [{unit}]"),
+    );
+    fig.series.push(
+        Series::line(c.points.iter().map(|q| (q.p1, q.p2 * scale)).collect())
+            .with_label(&format!("grazing, wheelset {}", a.wheelset))
+            .with_color((200, 40, 40)),
+    );
+    save_figure(&fig, &a.out.join("curve")).map_err(|e| e.to_string())?;
+    if a.json {
+        crate::say!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({ "seed_v": v_seed, "points": c.points.iter().map(|q| serde_json::json!({"v": q.p1, name: q.p2})).collect::<Vec<_>>(), "end": c.end }))
+                .map_err(|e| e.to_string())?
+        );
+    } else {
+        crate::say!(
+            "grazing curve of wheelset {} (seed v = {v_seed:.6} at {name} = {}): {} points to {name} = {} in {:.1} s, ended: {}",
+            a.wheelset,
+            a.from,
+            c.points.len(),
+            c.points.last().map_or(f64::NAN, |q| q.p2),
             started.elapsed().as_secs_f64(),
             c.end
         );
