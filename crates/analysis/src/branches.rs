@@ -8,7 +8,7 @@ use huntmap_detect::orbits::{
 use huntmap_detect::SpecialPoint;
 use huntmap_model::state::*;
 use huntmap_model::{Bogie, Param, Params};
-use huntmap_ode::{Direction, Dop853, Section, Settings, StopReason};
+use huntmap_ode::{Direction, Dop853, Section, Settings};
 use huntmap_shooting::floquet::symmetry_error;
 use huntmap_shooting::{shoot, Flow, PeriodicOrbit, PoincareSection, ReturnMap, ShootingSettings};
 
@@ -59,23 +59,31 @@ pub fn section_point_with(
     t: f64,
     settings: Settings,
 ) -> Result<Vec<f64>, String> {
-    let mut st = Dop853::new(b.clone(), 0.0, x0, t, settings)
+    // The transient without the section: at a motion decaying onto the centred equilibrium
+    // the state ends at the noise level, where y_t changes sign on almost every step, and a
+    // section would cut every step into pieces (a million steps in 30 s).
+    let mut st = Dop853::new(b.clone(), 0.0, x0, t, settings).map_err(|e| e.to_string())?;
+    st.run_to_end().map_err(|e| e.to_string())?;
+    let x_end = st.state().to_vec();
+    let amplitude = x_end.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    if amplitude < DECAYED {
+        return Err(format!(
+            "the motion decays onto the centred equilibrium (max |x| = {amplitude:.1e} after {t} s): stationary"
+        ));
+    }
+    let mut st = Dop853::new(b.clone(), 0.0, &x_end, 100.0, settings)
         .map_err(|e| e.to_string())?
         .with_sections(vec![Section::terminal(Y_T, 0.0, Direction::Rising)])
         .map_err(|e| e.to_string())?;
-    // Pass the transient (terminal crossings on the way just cut steps).
-    loop {
-        match st.step().map_err(|e| e.to_string())? {
-            StopReason::Done => break,
-            _ => {}
-        }
-    }
-    st.set_t_end(st.t() + 100.0).map_err(|e| e.to_string())?;
     match st.step_to_event(0).map_err(|e| e.to_string())? {
         Some(_) => Ok(st.state().to_vec()),
         None => Err("no sigma_t crossing: the motion is stationary".into()),
     }
 }
+
+/// A state with every component below this (m, rad, m/s, rad/s) has decayed onto the centred
+/// equilibrium: hunting is millimetres.
+const DECAYED: f64 = 1e-8;
 
 /// Shoots the period-1 orbit through sigma_t near `guess` and tells whether it is symmetric.
 pub fn start_orbit(b: &Bogie, guess: &[f64], p: f64) -> Result<Start, String> {

@@ -127,3 +127,15 @@ fn hopf_branch_meets_the_simulated_family_and_the_doubled_branch_is_the_period_2
     let t1 = asym.points[pd.index].period;
     assert!((doubled.points[0].period - 2.0 * t1).abs() < 0.01 * t1);
 }
+
+/// A motion decaying onto the centred equilibrium (v = 90 m/s from y_w1 = 5 mm, below v_L) is
+/// reported as stationary, not after a million steps cut by noise-level section crossings.
+#[test]
+fn decaying_motion_is_stationary_at_once() {
+    let mut p = Params::criterion();
+    p.v = 90.0;
+    let mut x0 = [0.0; huntmap_model::state::DIM];
+    x0[huntmap_model::state::y_w(0)] = 0.005;
+    let e = section_point(&Bogie::new(p), &x0, 60.0).unwrap_err();
+    assert!(e.contains("decays onto the centred equilibrium"), "{e}");
+}
