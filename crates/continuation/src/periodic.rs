@@ -343,6 +343,11 @@ impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), Strin
         self.core.field()
     }
 
+    /// Forgets the cached variational return (see [`PeriodicProblem::forget`]).
+    pub fn forget(&mut self) {
+        self.core.cache = None;
+    }
+
     fn image(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError> {
         let x0 = self.section.embed(u);
         let (x, _) = self.core.plain(&x0, p)?;

@@ -436,6 +436,206 @@ where
     Ok(curve)
 }
 
+/// A point of a curve of singular points (fold, period doubling, pitchfork).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SingularCurvePoint {
+    pub p1: f64,
+    pub p2: f64,
+    /// The fixed point's unknowns (section coordinates).
+    pub u: Vec<f64>,
+}
+
+/// A traced curve of singular points and why it ended.
+#[derive(Clone, Debug, Serialize)]
+pub struct SingularCurve {
+    pub points: Vec<SingularCurvePoint>,
+    pub end: String,
+}
+
+/// Minimally augmented system of a singular fixed point of a map M: F(u, p1) = M(u) - u = 0
+/// and g = 0, where g is the last component of the solution of the bordered system
+/// [F_u + sigma I, b; c^T, 0] (v, g) = (0, 1): g vanishes where F_u + sigma I is singular, i.e.
+/// DM has the multiplier 1 - sigma (sigma = 0: fold, a multiplier +1 of P or of H; sigma = 2:
+/// period doubling of P, pitchfork of H, a multiplier -1). Unknowns (u, p1), parameter p2.
+struct SingularProblem<P, S2> {
+    inner: P,
+    set2: S2,
+    sigma: f64,
+    b: Vec<f64>,
+    c: Vec<f64>,
+    h: f64,
+}
+
+impl<P: Problem, S2: FnMut(&mut P, f64)> SingularProblem<P, S2> {
+    /// g at (u, p1) (p2 already set), with F.
+    fn test(&mut self, u: &[f64], p1: f64, f: &mut [f64]) -> Result<f64, ContError> {
+        let m = u.len();
+        let (mut ju, mut jp) = (vec![0.0; m * m], vec![0.0; m]);
+        self.inner.jacobian(u, p1, f, &mut ju, &mut jp)?;
+        let k = m + 1;
+        let mut a = vec![0.0; k * k];
+        for r in 0..m {
+            for c in 0..m {
+                a[r * k + c] = ju[r * m + c] + if r == c { self.sigma } else { 0.0 };
+            }
+            a[r * k + m] = self.b[r];
+            a[m * k + r] = self.c[r];
+        }
+        let mut rhs = vec![0.0; k];
+        rhs[m] = 1.0;
+        let sol =
+            huntmap_continuation::linalg::solve(&a, &rhs).ok_or(ContError::Singular { p: p1 })?;
+        Ok(sol[m])
+    }
+}
+
+impl<P: Problem, S2: FnMut(&mut P, f64)> Problem for SingularProblem<P, S2> {
+    fn dim(&self) -> usize {
+        self.inner.dim() + 1
+    }
+    fn residual(&mut self, w: &[f64], p2: f64, f: &mut [f64]) -> Result<(), ContError> {
+        let m = w.len() - 1;
+        (self.set2)(&mut self.inner, p2);
+        f[m] = self.test(&w[..m], w[m], &mut f[..m])?;
+        Ok(())
+    }
+    fn jacobian(
+        &mut self,
+        w: &[f64],
+        p2: f64,
+        f: &mut [f64],
+        ju: &mut [f64],
+        jp: &mut [f64],
+    ) -> Result<(), ContError> {
+        let m = w.len() - 1;
+        let k = m + 1;
+        let (u, p1) = (&w[..m], w[m]);
+        (self.set2)(&mut self.inner, p2);
+        let (mut fj, mut fp, mut fu) = (vec![0.0; m * m], vec![0.0; m], vec![0.0; m]);
+        self.inner.jacobian(u, p1, &mut fu, &mut fj, &mut fp)?;
+        for r in 0..m {
+            f[r] = fu[r];
+            for c in 0..m {
+                ju[r * k + c] = fj[r * m + c];
+            }
+            ju[r * k + m] = fp[r];
+        }
+        let mut scratch = vec![0.0; m];
+        f[m] = self.test(u, p1, &mut scratch)?;
+        // g's derivatives in (u, p1) by central differences.
+        let mut v = w.to_vec();
+        for c in 0..=m {
+            let h = self.h * (1.0 + w[c].abs());
+            v[c] = w[c] + h;
+            let up = self.test(&v[..m], v[m], &mut scratch)?;
+            v[c] = w[c] - h;
+            let down = self.test(&v[..m], v[m], &mut scratch)?;
+            v[c] = w[c];
+            ju[m * k + c] = (up - down) / (2.0 * h);
+        }
+        // d/dp2 of F and g.
+        let h2 = self.h * (1.0 + p2.abs());
+        let (mut fa, mut fb) = (vec![0.0; m], vec![0.0; m]);
+        (self.set2)(&mut self.inner, p2 + h2);
+        let ga = self.test(u, p1, &mut fa)?;
+        (self.set2)(&mut self.inner, p2 - h2);
+        let gb = self.test(u, p1, &mut fb)?;
+        (self.set2)(&mut self.inner, p2);
+        for r in 0..m {
+            jp[r] = (fa[r] - fb[r]) / (2.0 * h2);
+        }
+        jp[m] = (ga - gb) / (2.0 * h2);
+        Ok(())
+    }
+}
+
+/// Traces a curve of singular fixed points of `inner` (F(u, p1) = M(u) - u, continued in p1)
+/// in (p1, p2): `sigma` = 0 for folds (DM has +1), 2 for period doublings / pitchforks (DM has
+/// -1). `set2(inner, p2)` sets the second parameter (and must make `inner` forget what it
+/// cached). Seed: a located singular point (u0, p1) at p2; p2 runs in `settings`' range and
+/// direction, p1 must stay in `p1_range`. u and p1 are scaled by `u_scale` and `p1_scale`.
+#[allow(clippy::too_many_arguments)]
+pub fn singular_curve<P: Problem, S2: FnMut(&mut P, f64)>(
+    mut inner: P,
+    mut set2: S2,
+    sigma: f64,
+    (u0, p1, p2): (&[f64], f64, f64),
+    p1_range: (f64, f64),
+    (u_scale, p1_scale): (&[f64], f64),
+    settings: ContSettings,
+) -> Result<SingularCurve, ContError> {
+    let m = u0.len();
+    set2(&mut inner, p2);
+    let (mut f, mut ju, mut jp) = (vec![0.0; m], vec![0.0; m * m], vec![0.0; m]);
+    inner.jacobian(u0, p1, &mut f, &mut ju, &mut jp)?;
+    // Bordering vectors: the right and left eigenvectors of F_u + sigma I for the eigenvalue
+    // nearest 0 at the seed.
+    let mut a = ju.clone();
+    for i in 0..m {
+        a[i * m + i] += sigma;
+    }
+    let at: Vec<f64> = (0..m * m).map(|k| a[(k % m) * m + k / m]).collect();
+    let fail = |what: &str| ContError::Evaluation {
+        p: p1,
+        reason: format!("{what} of the seed's Jacobian failed"),
+    };
+    let (_, b) =
+        crate::spectrum::real_eigenvector_near(&a, m, 0.0).ok_or(fail("right null vector"))?;
+    let (_, c) =
+        crate::spectrum::real_eigenvector_near(&at, m, 0.0).ok_or(fail("left null vector"))?;
+    let pr = SingularProblem {
+        inner,
+        set2,
+        sigma,
+        b,
+        c,
+        h: 1e-6,
+    };
+    let mut w0 = u0.to_vec();
+    w0.push(p1);
+    let mut scale = if u_scale.is_empty() {
+        vec![1.0; m]
+    } else {
+        u_scale.to_vec()
+    };
+    scale.push(p1_scale);
+    let mut palc = Palc::new(pr, &w0, p2, &scale, settings)?;
+    let pt0 = palc.current().clone();
+    let mut curve = SingularCurve {
+        points: vec![SingularCurvePoint {
+            p1: pt0.u[m],
+            p2: pt0.p,
+            u: pt0.u[..m].to_vec(),
+        }],
+        end: String::new(),
+    };
+    loop {
+        match palc.step() {
+            Ok(Step::Point(pt)) => {
+                let q1 = pt.u[m];
+                if q1 < p1_range.0 || q1 > p1_range.1 {
+                    curve.end = format!("the curve leaves the box: p1 = {q1}");
+                    break;
+                }
+                curve.points.push(SingularCurvePoint {
+                    p1: q1,
+                    p2: pt.p,
+                    u: pt.u[..m].to_vec(),
+                });
+            }
+            Ok(Step::Done(r)) => {
+                curve.end = format!("{r:?}");
+                break;
+            }
+            Err(e) => {
+                curve.end = e.to_string();
+                break;
+            }
+        }
+    }
+    Ok(curve)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

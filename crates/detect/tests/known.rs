@@ -298,6 +298,8 @@ fn rossler_first_period_doubling() {
 #[derive(Clone)]
 struct Bautin {
     mu: f64,
+    /// The r^2 coefficient (1 in the tests above; its fold curve is mu = -beta^2 / 4).
+    beta: f64,
 }
 
 impl VectorField for Bautin {
@@ -306,7 +308,7 @@ impl VectorField for Bautin {
     }
     fn rhs(&self, _t: f64, x: &[f64], _m: Mode, out: &mut [f64]) {
         let r2 = x[0] * x[0] + x[1] * x[1];
-        let g = self.mu + r2 - r2 * r2;
+        let g = self.mu + self.beta * r2 - r2 * r2;
         out[0] = g * x[0] - x[1];
         out[1] = g * x[1] + x[0];
     }
@@ -325,8 +327,8 @@ impl Linearize for Bautin {
     ) {
         self.rhs(t, x, mode, f);
         let r2 = x[0] * x[0] + x[1] * x[1];
-        let g = self.mu + r2 - r2 * r2;
-        let dg = 1.0 - 2.0 * r2; // dg/d(r^2)
+        let g = self.mu + self.beta * r2 - r2 * r2;
+        let dg = self.beta - 2.0 * r2; // dg/d(r^2)
         for col in 0..m {
             let (v0, v1) = (v[col], v[m + col]);
             let dr2 = 2.0 * (x[0] * v0 + x[1] * v1);
@@ -345,7 +347,7 @@ impl Symmetric for Bautin {
 
 #[test]
 fn bautin_fold_of_cycles_is_where_the_branch_turns_and_the_branch_ends_at_the_hopf_point() {
-    let sys = Bautin { mu: 0.0 };
+    let sys = Bautin { mu: 0.0, beta: 1.0 };
     let sec = PoincareSection::rising(1, 0.0);
     let ss = ShootingSettings::default();
     let map = ReturnMap::new(sys, sec, &ss).unwrap();
@@ -501,7 +503,7 @@ fn rossler_doubled_branch_switched_at_the_period_doubling_is_the_simulated_perio
 
 #[test]
 fn bautin_branch_switched_at_the_hopf_point_turns_at_the_fold_onto_the_big_cycle() {
-    let sys = Bautin { mu: 0.0 };
+    let sys = Bautin { mu: 0.0, beta: 1.0 };
     let sec = PoincareSection::rising(1, 0.0);
     let seed = hopf_direction(&sys, &[0.0, 0.0], &sec).unwrap();
     // The linear orbit of x' = -y, y' = x crosses y = 0 rising at x > 0.
@@ -615,4 +617,69 @@ fn dead_band_grazing_curve_is_the_closed_form_line() {
         c.end,
         last.p2
     );
+}
+
+#[test]
+fn bautin_fold_curve_is_mu_equals_minus_beta_squared_over_four() {
+    use std::cell::Cell;
+    use std::rc::Rc;
+    let beta = Rc::new(Cell::new(1.0));
+    let b2 = beta.clone();
+    let sec = PoincareSection::rising(1, 0.0);
+    let ss = ShootingSettings::default();
+    let map = ReturnMap::new(
+        Bautin {
+            mu: -0.25,
+            beta: 1.0,
+        },
+        sec,
+        &ss,
+    )
+    .unwrap();
+    let set = move |f: &mut Bautin, mu: f64| {
+        f.mu = mu;
+        f.beta = b2.get();
+        Ok(())
+    };
+    let set2 = move |pr: &mut PeriodicProblem<Bautin, _>, b: f64| {
+        beta.set(b);
+        pr.forget();
+    };
+    let s = ContSettings {
+        ds0: 0.01,
+        ds_max: 0.05,
+        p_min: 0.5,
+        p_max: 1.5,
+        p_scale: 1.0,
+        direction: 1.0,
+        ..ContSettings::default()
+    };
+    // Seed slightly off the fold: Palc corrects it at fixed beta = 1.
+    let c = huntmap_detect::codim2::singular_curve(
+        PeriodicProblem::new(map, set, 1),
+        set2,
+        0.0,
+        (&[0.5_f64.sqrt() + 0.01], -0.249, 1.0),
+        (-1.0, 0.0),
+        (&[], 1.0),
+        s,
+    )
+    .unwrap();
+    assert!(c.points.len() > 5, "{c:?}");
+    for q in &c.points {
+        let b = q.p2;
+        assert!(
+            (q.p1 + b * b / 4.0).abs() < 1e-6,
+            "mu {} vs {} at beta {b}",
+            q.p1,
+            -b * b / 4.0
+        );
+        assert!(
+            (q.u[0] * q.u[0] - b / 2.0).abs() < 1e-5,
+            "r^2 {} at beta {b}",
+            q.u[0] * q.u[0]
+        );
+    }
+    let last = c.points.last().unwrap();
+    assert!((last.p2 - 1.5).abs() < 1e-9, "{} at {}", c.end, last.p2);
 }
