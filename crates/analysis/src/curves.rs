@@ -6,7 +6,7 @@
 use crate::branches::{bogie_surfaces, follow, section_point, sigma_t, start_orbit, Formulation};
 use crate::switching::hopf_point;
 use huntmap_continuation::ContSettings;
-use huntmap_detect::codim2::{grazing_curve, hopf_curve, GrazingCurve, HopfCurve};
+use huntmap_detect::codim2::{grazing_curve, hopf_curve, GrazingCurve, HopfCurve, SingularCurve};
 use huntmap_detect::orbits::GrazingSurface;
 use huntmap_detect::{Kind, SpecialPoint};
 use huntmap_model::state::{vy_w, y_w, DIM};
@@ -196,4 +196,121 @@ fn side_of_seed(p: &Params, x: &[f64], w: usize) -> Option<GrazingSurface> {
         }
     }
     best
+}
+
+/// Which singular curve: the nonlinear critical speed (fold of the period-1 family), the
+/// symmetry-breaking speed (pitchfork) or the instability speed when it is a period doubling.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Singular {
+    Fold,
+    Pitchfork,
+    PeriodDoubling,
+}
+
+/// The curve (v, axis) of the instability search's fold (nonlinear critical speed), pitchfork
+/// (symmetry breaking) or period doubling (instability speed), seeded by `instability` at the
+/// base parameters and traced in `axis` towards `to` by the minimally augmented system on the
+/// map the point was found on (the half-period map for symmetric orbits). Returns the seed's
+/// speed and the curve (p1 = v, p2 = axis).
+pub fn bogie_singular_curve(
+    base: &Params,
+    axis: Param,
+    to: f64,
+    kind: Singular,
+    v_range: (f64, f64),
+) -> Result<(f64, SingularCurve), String> {
+    use huntmap_continuation::{HalfPeriodProblem, PeriodicProblem};
+    use huntmap_detect::codim2::singular_curve;
+    use huntmap_model::state::Y_T;
+    use huntmap_shooting::PoincareSection;
+    use std::cell::Cell;
+    use std::rc::Rc;
+    if axis == Param::v {
+        return Err("--axis: the curve is traced in (v, axis); choose an axis other than v".into());
+    }
+    let r = crate::instability(base, &crate::InstabilitySettings::default())?;
+    let (want, v) = match kind {
+        Singular::Fold => (Kind::Fold, r.v_nonlinear_critical),
+        Singular::Pitchfork => (Kind::Pitchfork, r.v_symmetry_breaking),
+        Singular::PeriodDoubling => (Kind::PeriodDoubling, r.v_instability),
+    };
+    let v = v.ok_or_else(|| format!("the instability search found no {} speed", want.name()))?;
+    let (sp, symmetric) = r
+        .branches
+        .iter()
+        .flat_map(|(_, b)| {
+            let sym = b
+                .points
+                .first()
+                .is_some_and(|o| o.symmetric && o.h_multipliers.is_some());
+            b.special.iter().map(move |s| (s, sym))
+        })
+        .find(|(s, _)| s.kind == want && (s.param - v).abs() < 1e-6)
+        .map(|(s, sym)| (s.clone(), sym))
+        .ok_or_else(|| {
+            format!(
+                "the {} at {v:.6} m/s is not on a followed branch",
+                want.name()
+            )
+        })?;
+    let sigma = if want == Kind::Fold { 0.0 } else { 2.0 };
+    let mut at = base.clone();
+    at.set(Param::v, sp.param).map_err(|e| e.to_string())?;
+    let a0 = base.get(axis);
+    let cell = Rc::new(Cell::new(a0));
+    let c2 = cell.clone();
+    let set = move |b: &mut Bogie, v: f64| -> Result<(), String> {
+        b.params.set(Param::v, v).map_err(|e| e.to_string())?;
+        b.params.set(axis, c2.get()).map_err(|e| e.to_string())
+    };
+    let u_scale: Vec<f64> = sp.u.iter().map(|x| x.abs().max(1e-3)).collect();
+    let s = ContSettings {
+        ds0: 0.005,
+        ds_min: 1e-9,
+        ds_max: 0.03,
+        p_min: a0.min(to),
+        p_max: a0.max(to),
+        p_scale: a0.abs().max(to.abs()).max(1e-12),
+        newton_tol: 1e-10,
+        direction: if to >= a0 { 1.0 } else { -1.0 },
+        max_steps: 500,
+        ..ContSettings::default()
+    };
+    let ss = ShootingSettings::default();
+    let seed = (sp.u.as_slice(), sp.param, a0);
+    let scales = (u_scale.as_slice(), sp.param.abs().max(1.0));
+    let c = if symmetric {
+        let map = ReturnMap::new(Bogie::new(at), PoincareSection::falling(Y_T, 0.0), &ss)
+            .map_err(|e| e.to_string())?;
+        let set2 = move |pr: &mut HalfPeriodProblem<Bogie, _>, a: f64| {
+            cell.set(a);
+            pr.forget();
+        };
+        singular_curve(
+            HalfPeriodProblem::new(map, set, sigma_t()),
+            set2,
+            sigma,
+            seed,
+            v_range,
+            scales,
+            s,
+        )
+    } else {
+        let map = ReturnMap::new(Bogie::new(at), sigma_t(), &ss).map_err(|e| e.to_string())?;
+        let set2 = move |pr: &mut PeriodicProblem<Bogie, _>, a: f64| {
+            cell.set(a);
+            pr.forget();
+        };
+        singular_curve(
+            PeriodicProblem::new(map, set, 1),
+            set2,
+            sigma,
+            seed,
+            v_range,
+            scales,
+            s,
+        )
+    }
+    .map_err(|e| e.to_string())?;
+    Ok((sp.param, c))
 }

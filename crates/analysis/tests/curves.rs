@@ -97,3 +97,46 @@ fn grazing_curve_equals_one_parameter_location() {
     );
     let _ = sigma_t();
 }
+
+/// The fold curve (nonlinear critical speed against K_py) and the period-doubling curve
+/// (instability speed) traced in the plane, against the instability search (one-parameter
+/// location) at the curves' ends.
+#[test]
+fn fold_and_period_doubling_curves_equal_one_parameter_location() {
+    use huntmap_analysis::curves::{bogie_singular_curve, Singular};
+    use huntmap_analysis::{instability, InstabilitySettings};
+    let base = Params::criterion();
+    let k0 = base.get(Param::K_py);
+    for (kind, k1) in [
+        (Singular::Fold, k0 + 0.3e6),
+        (Singular::PeriodDoubling, k0 - 0.2e6),
+    ] {
+        let (v_seed, c) =
+            bogie_singular_curve(&base, Param::K_py, k1, kind, (60.0, 160.0)).unwrap();
+        assert!(c.points.len() >= 3, "{kind:?}: {c:?}");
+        let last = c.points.last().unwrap();
+        assert!(
+            (last.p2 - k1).abs() < 1.0,
+            "{kind:?} ends at {} ({})",
+            last.p2,
+            c.end
+        );
+        let mut p = base.clone();
+        p.set(Param::K_py, k1).unwrap();
+        let r = instability(&p, &InstabilitySettings::default()).unwrap();
+        let v = match kind {
+            Singular::Fold => r.v_nonlinear_critical,
+            _ => r.v_instability,
+        }
+        .unwrap();
+        eprintln!(
+            "{kind:?}: seed {v_seed:.6}, curve end {:.6} at K_py {k1}, one-parameter {v:.6}",
+            last.p1
+        );
+        assert!(
+            (last.p1 - v).abs() < 1e-4,
+            "{kind:?}: curve {} vs one-parameter {v}",
+            last.p1
+        );
+    }
+}

@@ -6,7 +6,9 @@
 use crate::output::{ensure_dir, f, Csv};
 use crate::params::ParamArgs;
 use clap::Args;
-use huntmap_analysis::curves::{bogie_grazing_curve, bogie_hopf_curve};
+use huntmap_analysis::curves::{
+    bogie_grazing_curve, bogie_hopf_curve, bogie_singular_curve, Singular,
+};
 use huntmap_model::Param;
 use huntmap_plot::{save_figure, Figure, Series};
 use std::path::PathBuf;
@@ -14,8 +16,10 @@ use std::path::PathBuf;
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
 pub struct TraceArgs {
-    /// The curve's kind: hopf (the Hopf curve of the centred equilibrium in (axis, v)) or
-    /// grazing (where a wheelset's flange contacts change on the period-1 family, in (v, axis)).
+    /// The curve's kind: hopf (the Hopf curve of the centred equilibrium in (axis, v)),
+    /// grazing (where a wheelset's flange contacts change on the period-1 family, in (v, axis)),
+    /// or the instability search's fold (nonlinear critical speed), pitchfork (symmetry
+    /// breaking) or period-doubling (instability speed), each in (v, axis).
     #[arg(long, default_value = "hopf")]
     pub kind: String,
     /// Grazing: the wheelset (1, 2, 3).
@@ -52,9 +56,17 @@ pub struct TraceArgs {
 
 pub fn run(a: &TraceArgs) -> Result<(), String> {
     let base = a.params.resolve()?;
-    if a.kind != "hopf" && a.kind != "grazing" {
-        return Err(format!("--kind {:?}: expected hopf or grazing", a.kind));
-    }
+    let singular = match a.kind.as_str() {
+        "fold" => Some(Singular::Fold),
+        "pitchfork" => Some(Singular::Pitchfork),
+        "period-doubling" => Some(Singular::PeriodDoubling),
+        "hopf" | "grazing" => None,
+        other => {
+            return Err(format!(
+                "--kind {other:?}: expected hopf, grazing, fold, pitchfork or period-doubling"
+            ))
+        }
+    };
     let axis = Param::from_name(&a.axis).map_err(|e| format!("--axis: {e}"))?;
     axis.check(a.from).map_err(|e| format!("--from: {e}"))?;
     axis.check(a.to).map_err(|e| format!("--to: {e}"))?;
@@ -81,6 +93,9 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
     ensure_dir(&a.out)?;
     if a.kind == "grazing" {
         return grazing(a, base, axis, (vr[0], vr[1]));
+    }
+    if let Some(kind) = singular {
+        return singular_curve(a, base, axis, kind, (vr[0], vr[1]));
     }
     let started = std::time::Instant::now();
     let c = bogie_hopf_curve(&base, axis, (a.from, a.to), (vr[0], vr[1]))?;
@@ -166,6 +181,54 @@ fn grazing(
         crate::say!(
             "grazing curve of wheelset {} (seed v = {v_seed:.6} at {name} = {}): {} points to {name} = {} in {:.1} s, ended: {}",
             a.wheelset,
+            a.from,
+            c.points.len(),
+            c.points.last().map_or(f64::NAN, |q| q.p2),
+            started.elapsed().as_secs_f64(),
+            c.end
+        );
+    }
+    Ok(())
+}
+
+fn singular_curve(
+    a: &TraceArgs,
+    mut base: huntmap_model::Params,
+    axis: Param,
+    kind: Singular,
+    v_range: (f64, f64),
+) -> Result<(), String> {
+    base.set(axis, a.from).map_err(|e| format!("--from: {e}"))?;
+    let started = std::time::Instant::now();
+    let (v_seed, c) = bogie_singular_curve(&base, axis, a.to, kind, v_range)?;
+    let name = axis.name();
+    let mut csv = Csv::new(&["v", name]);
+    for q in &c.points {
+        csv.row([f(q.p1), f(q.p2)]);
+    }
+    csv.write(&a.out.join("curves.csv"))?;
+    let (scale, unit) = axis.display();
+    let mut fig = Figure::new(
+        &format!("{} curve of the period-1 family", a.kind),
+        "v [m/s]",
+        &format!("{name} [{unit}]"),
+    );
+    fig.series.push(
+        Series::line(c.points.iter().map(|q| (q.p1, q.p2 * scale)).collect())
+            .with_label(a.kind.as_str())
+            .with_color((200, 40, 40)),
+    );
+    save_figure(&fig, &a.out.join("curve")).map_err(|e| e.to_string())?;
+    if a.json {
+        crate::say!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({ "kind": a.kind, "seed_v": v_seed, "points": c.points.iter().map(|q| serde_json::json!({"v": q.p1, name: q.p2})).collect::<Vec<_>>(), "end": c.end }))
+                .map_err(|e| e.to_string())?
+        );
+    } else {
+        crate::say!(
+            "{} curve (seed v = {v_seed:.6} at {name} = {}): {} points to {name} = {} in {:.1} s, ended: {}",
+            a.kind,
             a.from,
             c.points.len(),
             c.points.last().map_or(f64::NAN, |q| q.p2),
