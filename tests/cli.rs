@@ -408,7 +408,7 @@ fn trace_hopf_curve_matches_critical() {
     let o = huntmap(&[
         "trace",
         "--kind",
-        "fold",
+        "torus",
         "--axis",
         "K_py",
         "--from",
