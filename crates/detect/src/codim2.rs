@@ -127,33 +127,42 @@ pub fn hopf_curve<F: Linearize, S: FnMut(&mut F, f64, f64) -> Result<(), String>
         points: vec![point(&mut palc, first.p, first.u[0])?],
         end: String::new(),
     };
+    curve.end = walk_curve(&mut palc, &mut curve.points, |palc, pt| {
+        let q2 = pt.u[0];
+        if q2 < p2_range.0 || q2 > p2_range.1 {
+            return Err(format!("the curve leaves the box: p2 = {q2}"));
+        }
+        point(palc, pt.p, q2).map_err(|e| e.to_string())
+    });
+    Ok(curve)
+}
+
+/// Steps `palc` until its branch ends, appending `make(palc, point)` for each point; returns
+/// why it ended (the step's end, a failure, or `make`'s refusal, e.g. leaving the box).
+fn walk_curve<P: Problem, T>(
+    palc: &mut Palc<P>,
+    points: &mut Vec<T>,
+    mut make: impl FnMut(&mut Palc<P>, &huntmap_continuation::Point) -> Result<T, String>,
+) -> String {
     loop {
         match palc.step() {
-            Ok(Step::Point(pt)) => {
-                let q2 = pt.u[0];
-                if q2 < p2_range.0 || q2 > p2_range.1 {
-                    curve.end = format!("the curve leaves the box: p2 = {q2}");
-                    break;
-                }
-                match point(&mut palc, pt.p, q2) {
-                    Ok(q) => curve.points.push(q),
-                    Err(e) => {
-                        curve.end = e.to_string();
-                        break;
-                    }
-                }
-            }
-            Ok(Step::Done(r)) => {
-                curve.end = format!("{r:?}");
-                break;
-            }
-            Err(e) => {
-                curve.end = e.to_string();
-                break;
-            }
+            Ok(Step::Point(pt)) => match make(palc, &pt) {
+                Ok(q) => points.push(q),
+                Err(why) => return why,
+            },
+            Ok(Step::Done(r)) => return format!("{r:?}"),
+            Err(e) => return e.to_string(),
         }
     }
-    Ok(curve)
+}
+
+/// p1 if it lies in the box, else why the curve ends.
+fn in_box(p1: f64, (lo, hi): (f64, f64)) -> Result<f64, String> {
+    if p1 < lo || p1 > hi {
+        Err(format!("the curve leaves the box: p1 = {p1}"))
+    } else {
+        Ok(p1)
+    }
 }
 
 /// A point of a grazing curve: the parameters and the orbit's section point there.
@@ -408,31 +417,14 @@ where
         }],
         end: String::new(),
     };
-    loop {
-        match palc.step() {
-            Ok(Step::Point(pt)) => {
-                let q1 = pt.u[m];
-                if q1 < p1_range.0 || q1 > p1_range.1 {
-                    curve.end = format!("the curve leaves the box: p1 = {q1}");
-                    break;
-                }
-                let x = embed(&palc, &pt.u);
-                curve.points.push(GrazingCurvePoint {
-                    p1: q1,
-                    p2: pt.p,
-                    x,
-                });
-            }
-            Ok(Step::Done(r)) => {
-                curve.end = format!("{r:?}");
-                break;
-            }
-            Err(e) => {
-                curve.end = e.to_string();
-                break;
-            }
-        }
-    }
+    curve.end = walk_curve(&mut palc, &mut curve.points, |palc, pt| {
+        let q1 = in_box(pt.u[m], p1_range)?;
+        Ok(GrazingCurvePoint {
+            p1: q1,
+            p2: pt.p,
+            x: embed(palc, &pt.u),
+        })
+    });
     Ok(curve)
 }
 
@@ -609,30 +601,13 @@ pub fn singular_curve<P: Problem, S2: FnMut(&mut P, f64)>(
         }],
         end: String::new(),
     };
-    loop {
-        match palc.step() {
-            Ok(Step::Point(pt)) => {
-                let q1 = pt.u[m];
-                if q1 < p1_range.0 || q1 > p1_range.1 {
-                    curve.end = format!("the curve leaves the box: p1 = {q1}");
-                    break;
-                }
-                curve.points.push(SingularCurvePoint {
-                    p1: q1,
-                    p2: pt.p,
-                    u: pt.u[..m].to_vec(),
-                });
-            }
-            Ok(Step::Done(r)) => {
-                curve.end = format!("{r:?}");
-                break;
-            }
-            Err(e) => {
-                curve.end = e.to_string();
-                break;
-            }
-        }
-    }
+    curve.end = walk_curve(&mut palc, &mut curve.points, |_, pt| {
+        Ok(SingularCurvePoint {
+            p1: in_box(pt.u[m], p1_range)?,
+            p2: pt.p,
+            u: pt.u[..m].to_vec(),
+        })
+    });
     Ok(curve)
 }
 
