@@ -153,42 +153,9 @@ fn grazing(
     let started = std::time::Instant::now();
     let (v_seed, c) =
         bogie_grazing_curve(&base, axis, a.to, a.wheelset - 1, (a.v_start, dir), v_range)?;
-    let name = axis.name();
-    let mut csv = Csv::new(&["v", name]);
-    for q in &c.points {
-        csv.row([f(q.p1), f(q.p2)]);
-    }
-    csv.write(&a.out.join("curves.csv"))?;
-    let (scale, unit) = axis.display();
-    let mut fig = Figure::new(
-        &format!("Grazing of wheelset {} on the period-1 family", a.wheelset),
-        "v [m/s]",
-        &format!("{name} [{unit}]"),
-    );
-    fig.series.push(
-        Series::line(c.points.iter().map(|q| (q.p1, q.p2 * scale)).collect())
-            .with_label(&format!("grazing, wheelset {}", a.wheelset))
-            .with_color((200, 40, 40)),
-    );
-    save_figure(&fig, &a.out.join("curve")).map_err(|e| e.to_string())?;
-    if a.json {
-        crate::say!(
-            "{}",
-            serde_json::to_string_pretty(&serde_json::json!({ "seed_v": v_seed, "points": c.points.iter().map(|q| serde_json::json!({"v": q.p1, name: q.p2})).collect::<Vec<_>>(), "end": c.end }))
-                .map_err(|e| e.to_string())?
-        );
-    } else {
-        crate::say!(
-            "grazing curve of wheelset {} (seed v = {v_seed:.6} at {name} = {}): {} points to {name} = {} in {:.1} s, ended: {}",
-            a.wheelset,
-            a.from,
-            c.points.len(),
-            c.points.last().map_or(f64::NAN, |q| q.p2),
-            started.elapsed().as_secs_f64(),
-            c.end
-        );
-    }
-    Ok(())
+    let pts: Vec<(f64, f64)> = c.points.iter().map(|q| (q.p1, q.p2)).collect();
+    let what = format!("grazing of wheelset {}", a.wheelset);
+    write_v_curve(a, axis, &what, v_seed, &pts, &c.end, started)
 }
 
 fn singular_curve(
@@ -201,39 +168,52 @@ fn singular_curve(
     base.set(axis, a.from).map_err(|e| format!("--from: {e}"))?;
     let started = std::time::Instant::now();
     let (v_seed, c) = bogie_singular_curve(&base, axis, a.to, kind, v_range)?;
+    let pts: Vec<(f64, f64)> = c.points.iter().map(|q| (q.p1, q.p2)).collect();
+    write_v_curve(a, axis, &a.kind, v_seed, &pts, &c.end, started)
+}
+
+/// Writes a curve (v, axis) seeded at v_seed: curves.csv, curve.png/svg, and the JSON or the
+/// one-line summary.
+fn write_v_curve(
+    a: &TraceArgs,
+    axis: Param,
+    what: &str,
+    v_seed: f64,
+    pts: &[(f64, f64)],
+    end: &str,
+    started: std::time::Instant,
+) -> Result<(), String> {
     let name = axis.name();
     let mut csv = Csv::new(&["v", name]);
-    for q in &c.points {
-        csv.row([f(q.p1), f(q.p2)]);
+    for &(v, p) in pts {
+        csv.row([f(v), f(p)]);
     }
     csv.write(&a.out.join("curves.csv"))?;
     let (scale, unit) = axis.display();
     let mut fig = Figure::new(
-        &format!("{} curve of the period-1 family", a.kind),
+        &format!("{what} on the period-1 family"),
         "v [m/s]",
         &format!("{name} [{unit}]"),
     );
     fig.series.push(
-        Series::line(c.points.iter().map(|q| (q.p1, q.p2 * scale)).collect())
-            .with_label(a.kind.as_str())
+        Series::line(pts.iter().map(|&(v, p)| (v, p * scale)).collect())
+            .with_label(what)
             .with_color((200, 40, 40)),
     );
     save_figure(&fig, &a.out.join("curve")).map_err(|e| e.to_string())?;
     if a.json {
         crate::say!(
             "{}",
-            serde_json::to_string_pretty(&serde_json::json!({ "kind": a.kind, "seed_v": v_seed, "points": c.points.iter().map(|q| serde_json::json!({"v": q.p1, name: q.p2})).collect::<Vec<_>>(), "end": c.end }))
+            serde_json::to_string_pretty(&serde_json::json!({ "kind": a.kind, "seed_v": v_seed, "points": pts.iter().map(|&(v, p)| serde_json::json!({"v": v, name: p})).collect::<Vec<_>>(), "end": end }))
                 .map_err(|e| e.to_string())?
         );
     } else {
         crate::say!(
-            "{} curve (seed v = {v_seed:.6} at {name} = {}): {} points to {name} = {} in {:.1} s, ended: {}",
-            a.kind,
+            "{what} (seed v = {v_seed:.6} at {name} = {}): {} points to {name} = {} in {:.1} s, ended: {end}",
             a.from,
-            c.points.len(),
-            c.points.last().map_or(f64::NAN, |q| q.p2),
+            pts.len(),
+            pts.last().map_or(f64::NAN, |q| q.1),
             started.elapsed().as_secs_f64(),
-            c.end
         );
     }
     Ok(())
