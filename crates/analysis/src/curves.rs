@@ -57,6 +57,22 @@ pub fn bogie_hopf_curve(
     .map_err(|e| e.to_string())
 }
 
+/// Continuation settings of an orbit curve traced in the second parameter from `a0` to `to`.
+fn orbit_curve_settings(a0: f64, to: f64, max_steps: usize) -> ContSettings {
+    ContSettings {
+        ds0: 0.005,
+        ds_min: 1e-9,
+        ds_max: 0.03,
+        p_min: a0.min(to),
+        p_max: a0.max(to),
+        p_scale: a0.abs().max(to.abs()).max(1e-12),
+        newton_tol: 1e-10,
+        direction: if to >= a0 { 1.0 } else { -1.0 },
+        max_steps,
+        ..ContSettings::default()
+    }
+}
+
 /// The grazing curve (v, axis) of wheelset `wheelset` (0-based) on the period-1 family: the
 /// family is followed in v from the attractor at `v_start` in `v_dir` (+1/-1) to the first
 /// grazing of that wheelset (a local extremum of y_wi reaching ±eta), which seeds the curve;
@@ -133,18 +149,7 @@ pub fn bogie_grazing_curve(
     let set_a = move |b: &mut Bogie, a: f64| b.params.set(axis, a).map_err(|e| e.to_string());
     let a0 = base.get(axis);
     let u_scale: Vec<f64> = seed.u.iter().map(|v| v.abs().max(1e-3)).collect();
-    let s = ContSettings {
-        ds0: 0.005,
-        ds_min: 1e-9,
-        ds_max: 0.03,
-        p_min: a0.min(to),
-        p_max: a0.max(to),
-        p_scale: a0.abs().max(to.abs()).max(1e-12),
-        newton_tol: 1e-10,
-        direction: if to >= a0 { 1.0 } else { -1.0 },
-        max_steps: 2000,
-        ..ContSettings::default()
-    };
+    let s = orbit_curve_settings(a0, to, 2000);
     let c = grazing_curve(
         map,
         1,
@@ -264,18 +269,7 @@ pub fn bogie_singular_curve(
         b.params.set(axis, c2.get()).map_err(|e| e.to_string())
     };
     let u_scale: Vec<f64> = sp.u.iter().map(|x| x.abs().max(1e-3)).collect();
-    let s = ContSettings {
-        ds0: 0.005,
-        ds_min: 1e-9,
-        ds_max: 0.03,
-        p_min: a0.min(to),
-        p_max: a0.max(to),
-        p_scale: a0.abs().max(to.abs()).max(1e-12),
-        newton_tol: 1e-10,
-        direction: if to >= a0 { 1.0 } else { -1.0 },
-        max_steps: 500,
-        ..ContSettings::default()
-    };
+    let s = orbit_curve_settings(a0, to, 500);
     let ss = ShootingSettings::default();
     let seed = (sp.u.as_slice(), sp.param, a0);
     let scales = (u_scale.as_slice(), sp.param.abs().max(1.0));
