@@ -16,14 +16,21 @@ pub struct Geometry<T> {
     pub r: T,
     /// Contact angle delta_(l,r) [rad].
     pub delta: T,
+    /// sin and cos of delta.
+    pub sin_delta: T,
+    pub cos_delta: T,
 }
 
 /// Eq.(1): r_(l,r) = r0 ± lambda y_w, delta_(l,r) = delta0 ± eps0 y_w / b.
 #[inline(always)]
 pub fn contact_geometry<T: Scalar>(p: &Params, s: f64, y: T) -> Geometry<T> {
+    let delta = y * (s * p.eps0 / p.b) + p.delta0;
+    let (sin_delta, cos_delta) = delta.sin_cos();
     Geometry {
         r: y * (s * p.lambda) + p.r0,
-        delta: y * (s * p.eps0 / p.b) + p.delta0,
+        delta,
+        sin_delta,
+        cos_delta,
     }
 }
 
@@ -66,8 +73,8 @@ pub fn creepages<T: Scalar>(
     let omega = p.omega();
     let xi_x = m.y * (-s * p.lambda / p.r0)
         + (m.psi * m.ydot + g.r * m.psi * m.phidot - m.psidot * (s * p.b)) / v;
-    let xi_y = (m.psi * (-v) + m.ydot + g.r * m.phidot) / (g.delta.cos() * v);
-    let xi_sp = ((m.psi * m.phidot - omega) * (s) * g.delta.sin() + m.psidot * g.delta.cos()) / v;
+    let xi_y = (m.psi * (-v) + m.ydot + g.r * m.phidot) / (g.cos_delta * v);
+    let xi_sp = ((m.psi * m.phidot - omega) * (s) * g.sin_delta + m.psidot * g.cos_delta) / v;
     Creepages { xi_x, xi_y, xi_sp }
 }
 
@@ -120,10 +127,9 @@ pub fn saturate<T: Scalar>(f: &CreepForces<T>, eps: T) -> CreepForces<T> {
 
 /// Eq.(7): from contact axes to track axes, with gamma = delta ± phi_w the tilt of the contact
 /// plane: F_x = cos(psi) F'_x - cos(gamma) sin(psi) F'_y, F_y = sin(psi) F'_x +
-/// cos(gamma) cos(psi) F'_y, M_z = cos(gamma) M'_z.
+/// cos(gamma) cos(psi) F'_y, M_z = cos(gamma) M'_z. Takes (sin psi, cos psi) and cos gamma.
 #[inline(always)]
-pub fn to_track_axes<T: Scalar>(f: &CreepForces<T>, psi: T, gamma: T) -> CreepForces<T> {
-    let (cp, sp, cg) = (psi.cos(), psi.sin(), gamma.cos());
+pub fn to_track_axes<T: Scalar>(f: &CreepForces<T>, (sp, cp): (T, T), cg: T) -> CreepForces<T> {
     CreepForces {
         fx: cp * f.fx - cg * sp * f.fy,
         fy: sp * f.fx + cg * cp * f.fy,
@@ -132,12 +138,13 @@ pub fn to_track_axes<T: Scalar>(f: &CreepForces<T>, psi: T, gamma: T) -> CreepFo
 }
 
 /// Eq.(8): normal force of wheel `s` with N_z = W/2 on a straight track:
-/// returns (N, N_y) with N = N_z / cos(gamma) and N_y = ∓ N sin(gamma).
+/// returns (N, N_y) with N = N_z / cos(gamma) and N_y = ∓ N sin(gamma). Takes (sin gamma,
+/// cos gamma).
 #[inline(always)]
-pub fn normal_force<T: Scalar>(p: &Params, s: f64, gamma: T) -> (T, T) {
+pub fn normal_force<T: Scalar>(p: &Params, s: f64, (sg, cg): (T, T)) -> (T, T) {
     let nz = 0.5 * p.W;
-    let n = gamma.cos().recip() * nz;
-    (n, gamma.tan() * (-s * nz))
+    let n = cg.recip() * nz;
+    (n, n * sg * (-s))
 }
 
 /// Which piece of the flange law Eq.(9) is active.
@@ -198,10 +205,11 @@ pub fn wheel_forces<T: Scalar>(
     let c = creepages(p, s, m, &g);
     let lin = kalker_linear(p, &c);
     let gamma = g.delta + phi * s;
-    let (n, ny) = normal_force(p, s, gamma);
+    let (sg, cg) = gamma.sin_cos();
+    let (n, ny) = normal_force(p, s, (sg, cg));
     let beta = normalized_creep(p, &lin, n);
     let rev = saturate(&lin, she_coefficient(beta));
-    let tr = to_track_axes(&rev, m.psi, gamma);
+    let tr = to_track_axes(&rev, m.psi.sin_cos(), cg);
     WheelForces {
         fx: tr.fx,
         fy: tr.fy,

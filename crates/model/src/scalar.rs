@@ -26,6 +26,10 @@ pub trait Scalar:
     fn sin(self) -> Self;
     fn cos(self) -> Self;
     fn tan(self) -> Self;
+    /// (sin, cos) together.
+    fn sin_cos(self) -> (Self, Self) {
+        (self.sin(), self.cos())
+    }
     /// Square root; at exactly zero the derivative is taken as zero (a subgradient), which is
     /// exact wherever the root is multiplied by a quantity that vanishes there.
     fn sqrt(self) -> Self;
@@ -56,9 +60,52 @@ impl Scalar for f64 {
         f64::tan(self)
     }
     #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        sin_cos_f64(self)
+    }
+    #[inline(always)]
     fn sqrt(self) -> Self {
         f64::sqrt(self)
     }
+}
+
+/// Largest |x| for which [`sin_cos_f64`] uses its Taylor polynomials.
+pub const SMALL_ANGLE: f64 = 0.5;
+
+/// sin and cos of x: inline Taylor polynomials to x^13 / x^14 for |x| <= [`SMALL_ANGLE`]
+/// (truncation below 1e-16 relative there, so within an ulp or two of libm; the contact and yaw
+/// angles of the model are a few hundredths of a radian), libm's `sin_cos` beyond.
+#[inline(always)]
+pub fn sin_cos_f64(x: f64) -> (f64, f64) {
+    if x.abs() > SMALL_ANGLE {
+        return x.sin_cos();
+    }
+    let z = x * x;
+    // sin x = x (1 - z/3! (1 - z/(4*5) (1 - z/(6*7) (...)))), likewise cos; the reciprocals
+    // are constants folded at compile time.
+    let s = 1.0
+        - z * (1.0 / 6.0)
+            * (1.0
+                - z * (1.0 / 20.0)
+                    * (1.0
+                        - z * (1.0 / 42.0)
+                            * (1.0
+                                - z * (1.0 / 72.0)
+                                    * (1.0 - z * (1.0 / 110.0) * (1.0 - z * (1.0 / 156.0))))));
+    let c = 1.0
+        - z * 0.5
+            * (1.0
+                - z * (1.0 / 12.0)
+                    * (1.0
+                        - z * (1.0 / 30.0)
+                            * (1.0
+                                - z * (1.0 / 56.0)
+                                    * (1.0
+                                        - z * (1.0 / 90.0)
+                                            * (1.0
+                                                - z * (1.0 / 132.0)
+                                                    * (1.0 - z * (1.0 / 182.0)))))));
+    (x * s, c)
 }
 
 /// A forward-mode dual number a + Σ b_k ε_k with N independent infinitesimals.
@@ -217,6 +264,11 @@ impl<const N: usize> Scalar for Dual<N> {
         self.chain(t, 1.0 + t * t)
     }
     #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        let (s, c) = sin_cos_f64(self.re);
+        (self.chain(s, c), self.chain(c, -s))
+    }
+    #[inline(always)]
     fn sqrt(self) -> Self {
         let s = self.re.sqrt();
         if s == 0.0 {
@@ -230,6 +282,23 @@ impl<const N: usize> Scalar for Dual<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn small_angle_sin_cos_is_libm_to_two_ulps() {
+        let mut worst: f64 = 0.0;
+        for i in -3000..=3000 {
+            let x = i as f64 * (0.6 / 3000.0) + 1e-7;
+            let (s, c) = sin_cos_f64(x);
+            worst = worst
+                .max((s - x.sin()).abs() / x.sin().abs())
+                .max((c - x.cos()).abs() / x.cos());
+        }
+        assert!(worst < 2.5 * f64::EPSILON, "relative error {worst:e}");
+        // The dual version carries the derivatives (cos, -sin).
+        let (s, c) = Dual::<1>::new(0.3, [2.0]).sin_cos();
+        assert!((s.du[0] - 2.0 * 0.3f64.cos()).abs() < 1e-15);
+        assert!((c.du[0] + 2.0 * 0.3f64.sin()).abs() < 1e-15);
+    }
 
     #[test]
     fn dual_derivatives_match_closed_form() {
