@@ -66,7 +66,9 @@ use std::path::{Path, PathBuf};
 
 pub use figure::{save_figure, Annotation, Figure, Series, Style, DEFAULT_HEIGHT, DEFAULT_WIDTH};
 pub use panels::save_panels;
-pub use regions::{class_color, save_region_map, save_region_map_sized, ClassStyle, RegionMap};
+pub use regions::{
+    class_color, save_region_map, save_region_map_sized, ClassStyle, MapCurve, RegionMap,
+};
 
 /// Upper bound on the number of SVG elements used to draw the
 /// [`Style::Points`] series of one figure (or panel). Beyond it the SVG is

@@ -52,6 +52,17 @@ pub struct RegionMap {
     /// Polylines drawn on top of the cells (black); non-finite points break
     /// a line, parts outside the grid are clipped.
     pub boundaries: Vec<Vec<(f64, f64)>>,
+    /// Labelled, coloured curves drawn over the cells and boundaries (e.g. traced
+    /// bifurcation curves), each with a legend entry below the classes.
+    pub curves: Vec<MapCurve>,
+}
+
+/// A labelled polyline of a [`RegionMap`] (clipped like the boundaries).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapCurve {
+    pub label: String,
+    pub color: (u8, u8, u8),
+    pub points: Vec<(f64, f64)>,
 }
 
 impl RegionMap {
@@ -73,7 +84,22 @@ impl RegionMap {
             cells,
             classes,
             boundaries: Vec::new(),
+            curves: Vec::new(),
         }
+    }
+    /// Adds a labelled curve.
+    pub fn with_curve(
+        mut self,
+        label: impl Into<String>,
+        color: (u8, u8, u8),
+        points: Vec<(f64, f64)>,
+    ) -> Self {
+        self.curves.push(MapCurve {
+            label: label.into(),
+            color,
+            points,
+        });
+        self
     }
     /// Adds a boundary polyline.
     pub fn with_boundary(mut self, line: Vec<(f64, f64)>) -> Self {
@@ -208,15 +234,18 @@ impl Painter for Prepared<'_> {
         let legend_font: TextStyle = (FONT_FAMILY, 16.0 * s).into();
         let swatch = (18.0 * s).max(8.0) as i32;
         let mut text_w = 0i32;
-        for (k, cls) in map.classes.iter().enumerate() {
-            if present[k] {
-                let (tw, _) = area
-                    .estimate_text_size(&cls.label, &legend_font)
-                    .map_err(de)?;
-                text_w = text_w.max(tw as i32);
-            }
+        let shown = map
+            .classes
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| present[*k])
+            .map(|(_, c)| &c.label)
+            .chain(map.curves.iter().map(|c| &c.label));
+        for label in shown {
+            let (tw, _) = area.estimate_text_size(label, &legend_font).map_err(de)?;
+            text_w = text_w.max(tw as i32);
         }
-        let legend_w = if present.iter().any(|&p| p) {
+        let legend_w = if present.iter().any(|&p| p) || !map.curves.is_empty() {
             (swatch + text_w + (40.0 * s) as i32).min(w as i32 / 3)
         } else {
             0
@@ -266,7 +295,13 @@ impl Painter for Prepared<'_> {
         }
 
         let line_w = ((2.0 * s).round() as u32).max(1);
-        for line in &map.boundaries {
+        let curve_w = ((4.0 * s).round() as u32).max(2);
+        let lines = map.boundaries.iter().map(|l| (l, BLACK, line_w));
+        let curves = map
+            .curves
+            .iter()
+            .map(|c| (&c.points, rgb(c.color), curve_w));
+        for (line, color, width) in lines.chain(curves) {
             for piece in clip_polyline(line, xr, yr) {
                 let mut px: Vec<(i32, i32)> = Vec::with_capacity(piece.len());
                 for p in &piece {
@@ -277,7 +312,7 @@ impl Painter for Prepared<'_> {
                 }
                 if px.len() >= 2 {
                     screen
-                        .draw(&PathElement::new(px, BLACK.stroke_width(line_w)))
+                        .draw(&PathElement::new(px, color.stroke_width(width)))
                         .map_err(de)?;
                 }
             }
@@ -336,6 +371,27 @@ impl Painter for Prepared<'_> {
                     .draw(&Text::new(
                         cls.label.as_str(),
                         (x0 + swatch + (8.0 * s) as i32, y + swatch / 2),
+                        style,
+                    ))
+                    .map_err(de)?;
+                y += step;
+            }
+            // Curves: a short line in the curve's colour, then its label.
+            for c in &map.curves {
+                let mid = y + swatch / 2;
+                legend
+                    .draw(&PathElement::new(
+                        vec![(x0, mid), (x0 + swatch, mid)],
+                        rgb(c.color).stroke_width(curve_w),
+                    ))
+                    .map_err(de)?;
+                let style = legend_font
+                    .color(&BLACK)
+                    .pos(Pos::new(HPos::Left, VPos::Center));
+                legend
+                    .draw(&Text::new(
+                        c.label.as_str(),
+                        (x0 + swatch + (8.0 * s) as i32, mid),
                         style,
                     ))
                     .map_err(de)?;

@@ -399,6 +399,36 @@ fn region_map_renders_class_colors() {
 }
 
 #[test]
+fn region_map_draws_labelled_curves_with_legend() {
+    let dir = TempDir::new("regions-curves");
+    let base = dir.path("curves");
+    let red = (220, 20, 60);
+    let plain = save_region_map(&three_class_map(), &dir.path("plain")).unwrap();
+    let map = three_class_map().with_curve(
+        "grazing w2",
+        red,
+        vec![
+            (45.0, 0.2),
+            (80.0, 0.9),
+            (f64::NAN, 0.0),
+            (90.0, 0.3),
+            (200.0, 0.3),
+        ],
+    );
+    let paths = save_region_map(&map, &base).unwrap();
+    let svg = check_outputs(&paths, &base, (1000, 700), &["grazing w2", "1-1-1"]);
+    assert!(svg.contains("grazing w2"));
+    let (with, without) = (
+        count_color(&decode_png(&paths[0]), red, 2),
+        count_color(&decode_png(&plain[0]), red, 2),
+    );
+    // The curve (two pieces, one clipped at the grid's edge) and its legend swatch: a few
+    // hundred pixels of its colour, none without it.
+    assert_eq!(without, 0);
+    assert!(with > 300, "{with} curve pixels");
+}
+
+#[test]
 fn region_map_unsorted_axes_blank_cells_and_errors() {
     let dir = TempDir::new("regions2");
     let base = dir.path("unsorted");
