@@ -1,10 +1,12 @@
 //! Bogie-level analyses built on shooting, continuation and detection: following the period-1
 //! hunting family of the bogie in any parameter (`branches`), and the paper's instability speed
 //! of period-1 hunting with the symmetry-breaking and nonlinear critical speeds (`instability`),
-//! and branch switching at Hopf points, period doublings and pitchforks (`switching`).
+//! and branch switching at Hopf points, period doublings and pitchforks (`switching`); seeds
+//! for two-parameter curves from a scan's boundaries (`from_scan`).
 
 pub mod branches;
 pub mod curves;
+pub mod from_scan;
 pub mod instability;
 pub mod sweep;
 pub mod switching;

@@ -129,7 +129,7 @@ pub(crate) fn warm_start(c: &Cell) -> Option<&[f64; DIM]> {
 }
 
 /// The parameters of line `j` with the ramped parameter at `value`.
-pub(crate) fn params_at(spec: &ScanSpec, line_value: f64, value: f64) -> Result<Params, ScanError> {
+pub fn params_at(spec: &ScanSpec, line_value: f64, value: f64) -> Result<Params, ScanError> {
     let (ramp, line) = spec.axes();
     let mut p = spec.params.clone();
     p.set(line.param, line_value)?;
