@@ -1,12 +1,16 @@
 //! Two-parameter curves on the bogie, traced by pseudo-arclength continuation in the plane
 //! (`huntmap trace`): the Hopf curve of the centred equilibrium (v_L against a second
-//! parameter) and the grazing curves of the period-1 family (where a wheelset's flange
-//! contact count changes).
+//! parameter), the grazing curves of the period-1 family (where a wheelset's flange
+//! contact count changes), and its curves of folds, pitchforks, period doublings and
+//! Neimark-Sacker points (minimally augmented systems on the map the point was found on).
 
 use crate::branches::{bogie_surfaces, follow, section_point, sigma_t, start_orbit, Formulation};
 use crate::switching::hopf_point;
 use huntmap_continuation::ContSettings;
-use huntmap_detect::codim2::{grazing_curve, hopf_curve, GrazingCurve, HopfCurve, SingularCurve};
+use huntmap_detect::codim2::{
+    grazing_curve, hopf_curve, singular_curve_of, GrazingCurve, HopfCurve, SingularCurve,
+    Singularity,
+};
 use huntmap_detect::orbits::GrazingSurface;
 use huntmap_detect::{Kind, SpecialPoint};
 use huntmap_model::state::{vy_w, y_w, DIM};
@@ -94,45 +98,14 @@ pub fn bogie_grazing_curve(
     if wheelset > 2 {
         return Err(format!("--wheelset {}: expected 1, 2 or 3", wheelset + 1));
     }
-    let mut p0 = base.clone();
-    p0.set(Param::v, v_start).map_err(|e| e.to_string())?;
-    let b = Bogie::new(p0);
-    let mut x0 = [0.0; DIM];
-    x0[y_w(0)] = 0.005;
-    let guess =
-        section_point(&b, &x0, 60.0).map_err(|e| format!("no hunting at v = {v_start}: {e}"))?;
-    let start = start_orbit(&b, &guess, v_start)?;
-    let form = if start.symmetric {
-        Formulation::Symmetric
-    } else {
-        Formulation::Full
-    };
-    let mut seed: Option<SpecialPoint> = None;
-    let br = follow(
-        base,
-        Param::v,
-        &start,
-        form,
-        v_dir,
+    let (seed, _) = locate_on_family(
+        &at_speed(base, v_start)?,
+        &hunting_start(),
+        (Kind::Grazing, v_dir),
         v_range,
-        bogie_surfaces(base.eta),
-        Some(vec![Kind::Grazing]),
-        &mut |_, sp| {
-            if let Some(g) = sp.iter().find(|s| s.wheelset == Some(wheelset)) {
-                seed = Some(g.clone());
-                return false;
-            }
-            true
-        },
+        &|s: &SpecialPoint| s.wheelset == Some(wheelset),
+        &format!("wheelset {} does not graze", wheelset + 1),
     )?;
-    let seed = seed.ok_or_else(|| {
-        format!(
-            "wheelset {} does not graze on the period-1 family from v = {v_start} ({} points, {})",
-            wheelset + 1,
-            br.points.len(),
-            br.end
-        )
-    })?;
     // Which side grazes: the surface of the wheelset whose extremum on the orbit comes nearest
     // its level.
     let sec = sigma_t();
@@ -163,6 +136,57 @@ pub fn bogie_grazing_curve(
     )
     .map_err(|e| e.to_string())?;
     Ok((seed.param, c))
+}
+
+/// The first special point of `kind` that `pick` accepts on the period-1 family through the
+/// attractor reached from `x0` by a 60 s transient at `base` (its speed v), followed in v in
+/// `dir` (+1/-1) within `v_range`; with whether the family was followed on the half-period map
+/// (a symmetric start orbit) rather than the full return map. `none` says what is missing
+/// when no point is found.
+pub fn locate_on_family(
+    base: &Params,
+    x0: &[f64],
+    (kind, dir): (Kind, f64),
+    v_range: (f64, f64),
+    pick: &dyn Fn(&SpecialPoint) -> bool,
+    none: &str,
+) -> Result<(SpecialPoint, bool), String> {
+    let v_start = base.v;
+    let b = Bogie::new(base.clone());
+    let guess =
+        section_point(&b, x0, 60.0).map_err(|e| format!("no hunting at v = {v_start}: {e}"))?;
+    let start = start_orbit(&b, &guess, v_start)?;
+    let form = if start.symmetric {
+        Formulation::Symmetric
+    } else {
+        Formulation::Full
+    };
+    let mut seed: Option<SpecialPoint> = None;
+    let br = follow(
+        base,
+        Param::v,
+        &start,
+        form,
+        dir,
+        v_range,
+        bogie_surfaces(base.eta),
+        Some(vec![kind]),
+        &mut |_, sp| {
+            if let Some(g) = sp.iter().find(|s| pick(s)) {
+                seed = Some(g.clone());
+                return false;
+            }
+            true
+        },
+    )?;
+    let seed = seed.ok_or_else(|| {
+        format!(
+            "{none} on the period-1 family from v = {v_start} ({} points, {})",
+            br.points.len(),
+            br.end
+        )
+    })?;
+    Ok((seed, start.symmetric))
 }
 
 /// The surface (side) of wheelset `w` whose extremum on the orbit from x comes nearest its
@@ -224,15 +248,7 @@ pub fn bogie_singular_curve(
     kind: Singular,
     v_range: (f64, f64),
 ) -> Result<(f64, SingularCurve), String> {
-    use huntmap_continuation::{HalfPeriodProblem, PeriodicProblem};
-    use huntmap_detect::codim2::singular_curve;
-    use huntmap_model::state::Y_T;
-    use huntmap_shooting::PoincareSection;
-    use std::cell::Cell;
-    use std::rc::Rc;
-    if axis == Param::v {
-        return Err("--axis: the curve is traced in (v, axis); choose an axis other than v".into());
-    }
+    orbit_axis(axis)?;
     let r = crate::instability(base, &crate::InstabilitySettings::default())?;
     let (want, v) = match kind {
         Singular::Fold => (Kind::Fold, r.v_nonlinear_critical),
@@ -259,6 +275,105 @@ pub fn bogie_singular_curve(
             )
         })?;
     let sigma = if want == Kind::Fold { 0.0 } else { 2.0 };
+    let c = curve_through(
+        base,
+        axis,
+        to,
+        (&sp, symmetric),
+        Singularity::Multiplier(sigma),
+        v_range,
+    )?;
+    Ok((sp.param, c))
+}
+
+/// The Neimark-Sacker curve (v, axis) through `seed` (a Neimark-Sacker point of a period-1
+/// branch in v at the base parameters, e.g. from [`bogie_ns_seed`], found on the half-period
+/// map when `symmetric`, else on the full return map), traced in `axis` from its base value
+/// towards `to` by the minimally augmented system of the bialternate product, v kept in
+/// `v_range`. Each point has the critical pair's kappa = cos theta and theta (of H's pair for
+/// a symmetric orbit: the full orbit's is 2 theta); the curve ends where the pair turns real
+/// (`end` says "neutral saddle").
+pub fn bogie_ns_curve(
+    base: &Params,
+    axis: Param,
+    to: f64,
+    seed: &SpecialPoint,
+    symmetric: bool,
+    v_range: (f64, f64),
+) -> Result<SingularCurve, String> {
+    if seed.kind != Kind::NeimarkSacker {
+        return Err(format!(
+            "the seed is a {} point, not a Neimark-Sacker point",
+            seed.kind.name()
+        ));
+    }
+    curve_through(
+        base,
+        axis,
+        to,
+        (seed, symmetric),
+        Singularity::NeimarkSacker,
+        v_range,
+    )
+}
+
+/// The first Neimark-Sacker point on the period-1 family followed in v from the attractor at
+/// `v_start` in `v_dir` (+1/-1) within `v_range`, with whether it was found on the
+/// half-period map (a symmetric orbit): the seed of [`bogie_ns_curve`].
+pub fn bogie_ns_seed(
+    base: &Params,
+    (v_start, v_dir): (f64, f64),
+    v_range: (f64, f64),
+) -> Result<(SpecialPoint, bool), String> {
+    locate_on_family(
+        &at_speed(base, v_start)?,
+        &hunting_start(),
+        (Kind::NeimarkSacker, v_dir),
+        v_range,
+        &|s: &SpecialPoint| !s.jump,
+        "no Neimark-Sacker point",
+    )
+}
+
+/// `base` at speed v.
+fn at_speed(base: &Params, v: f64) -> Result<Params, String> {
+    let mut p = base.clone();
+    p.set(Param::v, v).map_err(|e| e.to_string())?;
+    Ok(p)
+}
+
+/// The state the hunting attractors are simulated from: y_w1 = 5 mm.
+fn hunting_start() -> [f64; DIM] {
+    let mut x0 = [0.0; DIM];
+    x0[y_w(0)] = 0.005;
+    x0
+}
+
+/// An orbit curve is traced in (v, axis): the axis must not be v.
+fn orbit_axis(axis: Param) -> Result<(), String> {
+    if axis == Param::v {
+        return Err("--axis: the curve is traced in (v, axis); choose an axis other than v".into());
+    }
+    Ok(())
+}
+
+/// The curve (v, axis) of fixed points with `singularity` through the special point `sp` of a
+/// period-1 branch in v at the base parameters (`symmetric`: on the half-period map, else on
+/// the full return map), traced in `axis` from its base value towards `to`, v in `v_range`.
+fn curve_through(
+    base: &Params,
+    axis: Param,
+    to: f64,
+    (sp, symmetric): (&SpecialPoint, bool),
+    singularity: Singularity,
+    v_range: (f64, f64),
+) -> Result<SingularCurve, String> {
+    use huntmap_continuation::{HalfPeriodProblem, PeriodicProblem};
+    use huntmap_model::state::Y_T;
+    use huntmap_shooting::PoincareSection;
+    use std::cell::Cell;
+    use std::rc::Rc;
+    orbit_axis(axis)?;
     let mut at = base.clone();
     at.set(Param::v, sp.param).map_err(|e| e.to_string())?;
     let a0 = base.get(axis);
@@ -273,17 +388,17 @@ pub fn bogie_singular_curve(
     let ss = ShootingSettings::default();
     let seed = (sp.u.as_slice(), sp.param, a0);
     let scales = (u_scale.as_slice(), sp.param.abs().max(1.0));
-    let c = if symmetric {
+    if symmetric {
         let map = ReturnMap::new(Bogie::new(at), PoincareSection::falling(Y_T, 0.0), &ss)
             .map_err(|e| e.to_string())?;
         let set2 = move |pr: &mut HalfPeriodProblem<Bogie, _>, a: f64| {
             cell.set(a);
             pr.forget();
         };
-        singular_curve(
+        singular_curve_of(
             HalfPeriodProblem::new(map, set, sigma_t()),
             set2,
-            sigma,
+            singularity,
             seed,
             v_range,
             scales,
@@ -295,16 +410,15 @@ pub fn bogie_singular_curve(
             cell.set(a);
             pr.forget();
         };
-        singular_curve(
+        singular_curve_of(
             PeriodicProblem::new(map, set, 1),
             set2,
-            sigma,
+            singularity,
             seed,
             v_range,
             scales,
             s,
         )
     }
-    .map_err(|e| e.to_string())?;
-    Ok((sp.param, c))
+    .map_err(|e| e.to_string())
 }

@@ -523,12 +523,18 @@ fn critical_pair(mults: &[(f64, f64)]) -> Option<(f64, f64)> {
 /// and g = 0, where g is the last component of the solution of the bordered system
 /// [T, b; c^T, 0] (v, g) = (0, 1) with T the [`Singularity`]'s test matrix: g vanishes where T
 /// is singular. Unknowns (u, p1), parameter p2.
+///
+/// g's scale is arbitrary (it depends on the bordering vectors and the test matrix's size: the
+/// bialternate product's entries are products of DM's); it is divided by the largest
+/// component of its gradient in (u, p1) at the seed, so that g measures a distance from the
+/// singular set in the unknowns' units and Newton's tolerance means on it what it means on F.
 struct SingularProblem<P, S2> {
     inner: P,
     set2: S2,
     singularity: Singularity,
     b: Vec<f64>,
     c: Vec<f64>,
+    g_scale: f64,
     h: f64,
 }
 
@@ -550,7 +556,7 @@ impl<P: Problem, S2: FnMut(&mut P, f64)> SingularProblem<P, S2> {
         rhs[k] = 1.0;
         let sol =
             huntmap_continuation::linalg::solve(&a, &rhs).ok_or(ContError::Singular { p: p1 })?;
-        Ok(sol[k])
+        Ok(sol[k] * self.g_scale)
     }
 
     /// The critical pair (kappa, theta) of DM at w = (u, p1), p2.
@@ -702,10 +708,18 @@ pub fn singular_curve_of<P: Problem, S2: FnMut(&mut P, f64)>(
         singularity,
         b,
         c,
+        g_scale: 1.0,
         h: 1e-6,
     };
     let mut w0 = u0.to_vec();
     w0.push(p1);
+    let n = m + 1;
+    let (mut f, mut jw, mut jp) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
+    pr.jacobian(&w0, p2, &mut f, &mut jw, &mut jp)?;
+    let grad = jw[m * n..].iter().fold(0.0_f64, |a, b| a.max(b.abs()));
+    if grad.is_finite() && grad > 0.0 {
+        pr.g_scale = 1.0 / grad;
+    }
     let ns = singularity == Singularity::NeimarkSacker;
     if ns {
         let (kappa, _) = pr.critical_pair(&w0, p2)?;

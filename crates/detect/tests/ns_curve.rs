@@ -279,8 +279,8 @@ fn torus_neimark_sacker_curve_is_the_parabola_with_the_rotation_angle() {
     );
     assert!(c.points.len() > 10, "{c:?}");
     // DM is exact to the integration's ~1e-11 and the multipliers' product has the derivative
-    // 4 pi in p1: the curve stands ~1e-12 from the parabola (measured 6e-12), asserted with a
-    // hundredfold margin; theta likewise.
+    // 4 pi in p1: the curve stands within Newton's tolerance (1e-10, on g scaled to a distance)
+    // of the parabola (measured 1e-10), asserted to 1e-9; theta to the integration's 1e-11.
     assert!(e_curve < 1e-9 && e_theta < 1e-9 && e_u < 1e-9);
     let last = c.points.last().unwrap();
     assert!((last.p2 - 0.8).abs() < 1e-9, "{} at {last:?}", c.end);
@@ -318,7 +318,7 @@ fn torus_neimark_sacker_curve_ends_where_its_pair_turns_real() {
     assert!(c.points.len() >= 5, "{c:?}");
     // Near the double multiplier its two halves are only ~sqrt(1e-11) accurate (theta to
     // 2 pi sqrt(1e-11) ~ 2e-5, asserted to 1e-4; measured 3e-11 at the points taken), their sum
-    // (kappa) stays ~1e-11 accurate: the curve and the resonance to 1e-9 (measured ~4e-12).
+    // (kappa) stays ~1e-11 accurate: the curve and the resonance to 1e-9 (measured 3e-11).
     assert!(e_curve < 1e-9 && e_theta < 1e-4);
     // The last point is the located resonance: kappa = 1 there.
     assert!((last.p2 - q0).abs() < 1e-9, "{last:?}");
