@@ -4,7 +4,8 @@
 //! contact count changes), and its curves of folds, pitchforks, period doublings and
 //! Neimark-Sacker points (minimally augmented systems on the map the point was found on).
 
-use crate::branches::{bogie_surfaces, follow, section_point, sigma_t, start_orbit, Formulation};
+use crate::branches::{bogie_surfaces, sigma_t};
+use crate::from_scan::locate_on_family;
 use crate::switching::hopf_point;
 use huntmap_continuation::ContSettings;
 use huntmap_detect::codim2::{
@@ -136,57 +137,6 @@ pub fn bogie_grazing_curve(
     )
     .map_err(|e| e.to_string())?;
     Ok((seed.param, c))
-}
-
-/// The first special point of `kind` that `pick` accepts on the period-1 family through the
-/// attractor reached from `x0` by a 60 s transient at `base` (its speed v), followed in v in
-/// `dir` (+1/-1) within `v_range`; with whether the family was followed on the half-period map
-/// (a symmetric start orbit) rather than the full return map. `none` says what is missing
-/// when no point is found.
-pub fn locate_on_family(
-    base: &Params,
-    x0: &[f64],
-    (kind, dir): (Kind, f64),
-    v_range: (f64, f64),
-    pick: &dyn Fn(&SpecialPoint) -> bool,
-    none: &str,
-) -> Result<(SpecialPoint, bool), String> {
-    let v_start = base.v;
-    let b = Bogie::new(base.clone());
-    let guess =
-        section_point(&b, x0, 60.0).map_err(|e| format!("no hunting at v = {v_start}: {e}"))?;
-    let start = start_orbit(&b, &guess, v_start)?;
-    let form = if start.symmetric {
-        Formulation::Symmetric
-    } else {
-        Formulation::Full
-    };
-    let mut seed: Option<SpecialPoint> = None;
-    let br = follow(
-        base,
-        Param::v,
-        &start,
-        form,
-        dir,
-        v_range,
-        bogie_surfaces(base.eta),
-        Some(vec![kind]),
-        &mut |_, sp| {
-            if let Some(g) = sp.iter().find(|s| pick(s)) {
-                seed = Some(g.clone());
-                return false;
-            }
-            true
-        },
-    )?;
-    let seed = seed.ok_or_else(|| {
-        format!(
-            "{none} on the period-1 family from v = {v_start} ({} points, {})",
-            br.points.len(),
-            br.end
-        )
-    })?;
-    Ok((seed, start.symmetric))
 }
 
 /// The surface (side) of wheelset `w` whose extremum on the orbit from x comes nearest its

@@ -6,7 +6,8 @@
 //! y_w1 = 5 mm decays: the orbit coexists with the stable centred equilibrium.)
 
 use huntmap_analysis::branches::sigma_t;
-use huntmap_analysis::curves::{bogie_ns_curve, bogie_ns_seed, locate_on_family};
+use huntmap_analysis::curves::{bogie_ns_curve, bogie_ns_seed};
+use huntmap_analysis::from_scan::locate_on_family;
 use huntmap_detect::{Kind, SpecialPoint};
 use huntmap_model::{Param, Params};
 
