@@ -113,6 +113,135 @@ def _root(F, y_old, j, off, lo, hi):
     return hi
 
 
+NG = 8  # dense-output samples per step for the switching surfaces
+GRAZE_REL = 0.1  # a sampled minimum this small (of the samples' range) is checked for grazing
+
+
+@numba.njit(cache=True)
+def _hermite(g0, g1, d0, d1, x):
+    x2 = x * x
+    x3 = x2 * x
+    return (2 * x3 - 3 * x2 + 1) * g0 + (x3 - 2 * x2 + x) * d0 + (3 * x2 - 2 * x3) * g1 + (x3 - x2) * d1
+
+
+@numba.njit(cache=True)
+def _suspect(g0, g1, d0, d1, atol):
+    """Whether the step may cross or graze the surface: the cubic Hermite interpolant of g
+    (values and exact slopes d = h dg/dt at both ends, dy_w/dt = ydot_w) comes near zero."""
+    if g1 <= 0.0:
+        return True
+    lo = min(g0, g1)
+    hi = max(g0, g1)
+    for k in range(1, 16):
+        v = _hermite(g0, g1, d0, d1, k / 16.0)
+        lo = min(lo, v)
+        hi = max(hi, v)
+    return lo <= 0.25 * (hi - lo) or lo <= 10.0 * atol
+
+
+@numba.njit(cache=True)
+def _gval(F, y_old, j, c, level, x):
+    return c * (_interp(F, y_old, x, j) - level)
+
+
+@numba.njit(cache=True)
+def _golden(F, y_old, j, c, level, a, b, sign):
+    """Minimum of sign * g on [a, b] by golden section: (x, g(x))."""
+    r = 0.6180339887498949
+    x1 = b - r * (b - a)
+    x2 = a + r * (b - a)
+    f1 = sign * _gval(F, y_old, j, c, level, x1)
+    f2 = sign * _gval(F, y_old, j, c, level, x2)
+    for _ in range(80):
+        if b - a < 1e-14:
+            break
+        if f1 < f2:
+            b, x2, f2 = x2, x1, f1
+            x1 = b - r * (b - a)
+            f1 = sign * _gval(F, y_old, j, c, level, x1)
+        else:
+            a, x1, f1 = x1, x2, f2
+            x2 = a + r * (b - a)
+            f2 = sign * _gval(F, y_old, j, c, level, x2)
+    if f1 < f2:
+        return x1, sign * f1
+    return x2, sign * f2
+
+
+@numba.njit(cache=True)
+def _bisect(F, y_old, j, c, level, lo, hi):
+    """g(lo) > 0 (or lo = 0 on the surface), g(hi) <= 0: the crossing, on its far side."""
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        if _gval(F, y_old, j, c, level, mid) > 0.0:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-15:
+            break
+    return hi
+
+
+@numba.njit(cache=True)
+def _crossing(F, y_old, j, c, level, g0, g1, d0, d1, atol, gs):
+    """The earliest fraction of the step at which g = c (y_j - level), positive on the current
+    side, becomes <= 0, on the dense output (2.0: none). Sampled at NG + 1 points; a sign change
+    is bisected; a small local minimum of the samples (grazing: an excursion across and back
+    between two samples) is minimised by golden section and, if below zero, bisected from the
+    sample before it. A step that starts on the surface (landed there by the last step) and is
+    back across it at the first sample is bisected from the maximum in between."""
+    gs[0] = g0
+    gs[NG] = g1
+    for k in range(1, NG):
+        gs[k] = _gval(F, y_old, j, c, level, k / NG)
+    landed = g0 == 0.0
+    first = -1
+    for k in range(1, NG + 1):
+        if gs[k] < 0.0 or (k == NG and gs[k] <= 0.0):
+            first = k
+            break
+    best = 2.0
+    if first > 0:
+        lo = (first - 1) / NG
+        if gs[first - 1] > 0.0:
+            best = _bisect(F, y_old, j, c, level, lo, first / NG)
+        else:
+            xm, gm = _golden(F, y_old, j, c, level, lo, first / NG, -1.0)
+            best = _bisect(F, y_old, j, c, level, xm if gm > 0.0 else lo, first / NG)
+    last = first if first > 0 else NG
+    vmin = gs[0]
+    vmax = gs[0]
+    for k in range(1, last + 1):
+        vmin = min(vmin, gs[k])
+        vmax = max(vmax, gs[k])
+    thr = max(GRAZE_REL * (vmax - vmin), atol)
+    for k in range(0, last + 1):
+        if best <= max(k - 1, 0) / NG:
+            break
+        if gs[k] > thr or gs[k] < 0.0:
+            continue
+        if k == 0:
+            if landed or not (gs[0] > 0.0 and gs[1] >= gs[0] and d0 < 0.0):
+                continue
+            a, b = 0.0, 1.0 / NG
+        elif k == NG:
+            if not (gs[NG - 1] > 0.0 and gs[NG] <= gs[NG - 1] and d1 > 0.0):
+                continue
+            a, b = (NG - 1.0) / NG, 1.0
+        else:
+            if not (gs[k - 1] > 0.0 and gs[k] <= gs[k - 1] and k + 1 <= last
+                    and gs[k + 1] >= 0.0 and gs[k] <= gs[k + 1]):
+                continue
+            a, b = (k - 1.0) / NG, (k + 1.0) / NG
+        xm, gm = _golden(F, y_old, j, c, level, a, b, 1.0)
+        if gm < 0.0:
+            r = _bisect(F, y_old, j, c, level, a, xm)
+            if r < best:
+                best = r
+            break
+    return best
+
+
 @numba.njit(cache=True)
 def integrate(P, x0, t0, t1, rtol, atol, rec, derail, h0,
               sig, nsig, imp, nimp, ext, next_, maxy):
@@ -130,6 +259,7 @@ def integrate(P, x0, t0, t1, rtol, atol, rec, derail, h0,
     tmp = np.empty(18)
     f = np.empty(18)
     fnew = np.empty(18)
+    gs = np.empty(NG + 1)
     rhs(y, pieces, P, f)
     nfev = 1
     t = t0
@@ -185,31 +315,30 @@ def integrate(P, x0, t0, t1, rtol, atol, rec, derail, h0,
                 break
             h_abs = h * max(0.2, 0.9 * en ** (-1 / 8))
             rejected = True
-        # switching surfaces of the current pieces
+        # switching surfaces of the current pieces (sign changes and grazing excursions)
         xs = 2.0
         wi = -1
         wside = 0
         dense = False
         for i in range(3):
-            a = y[9 + i]
-            b = ynew[9 + i]
+            pc = pieces[i]
             for side in (1, -1):
-                g0 = a - side * eta
-                g1 = b - side * eta
-                pc = pieces[i]
-                hit = False
-                if pc == 0:
-                    hit = (side == 1 and g0 < 0 and g1 >= 0) or (side == -1 and g0 > 0 and g1 <= 0)
-                elif pc == side:
-                    hit = (side == 1 and g0 > 0 and g1 <= 0) or (side == -1 and g0 < 0 and g1 >= 0)
-                if hit:
-                    if not dense:
-                        _dense(P, pieces, t, h, y, ynew, K, F, tmp)
-                        nfev += 3
-                        dense = True
-                    xr = _root(F, y, 9 + i, -side * eta, 0.0, 1.0)
-                    if xr < xs:
-                        xs, wi, wside = xr, i, side
+                if pc != 0 and pc != side:
+                    continue
+                c = float(-side if pc == 0 else side)
+                level = side * eta
+                g0 = c * (y[9 + i] - level)
+                g1 = c * (ynew[9 + i] - level)
+                if not _suspect(g0, g1, c * h * y[i], c * h * ynew[i], atol):
+                    continue
+                if not dense:
+                    _dense(P, pieces, t, h, y, ynew, K, F, tmp)
+                    nfev += 3
+                    dense = True
+                xr = _crossing(F, y, 9 + i, c, level, g0, g1, c * h * y[i], c * h * ynew[i],
+                               atol, gs)
+                if xr < xs:
+                    xs, wi, wside = xr, i, side
         xend = 1.0 if wi < 0 else xs
         if rec:
             # sections on [0, xend]

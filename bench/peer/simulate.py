@@ -1,44 +1,26 @@
-"""Peer (a): scipy solve_ivp(method="DOP853") with the numba right-hand side, the flange
-switching handled like huntmap (a terminal event on each switching surface |y_wi| = eta that
-bounds the current piece; the integration stops there, flips the piece and restarts, so the
-integrator never steps across the kink), Poincaré sections by non-terminal events:
-y_t = 0 (rising = sigma_t, falling kept for the symmetry test) and ydot_wi = 0 (extrema of
-y_wi, for max |y_wi|). Impacts: y_wi = +eta rising (right, q), y_wi = -eta falling (left, p).
+"""Peer (a): scipy's DOP853 (scipy.integrate.DOP853, the stepper that
+solve_ivp(method="DOP853") drives) with the numba right-hand side, the event loop written out
+as solve_ivp's is (after each step, look for crossings on the step's dense output), with the
+flange switching handled like huntmap: each switching surface |y_wi| = eta bounds the current
+flange piece; a step that crosses it, or grazes it (across and back within the step, which
+solve_ivp's sign test at the step's ends would miss), is cut at the crossing (located on the
+dense output), the state there is put on the surface, the piece flips and a new stepper starts
+from that point with the step size proposed before (so no step integrates across the kink).
+The crossing search is the compiled code of peer (b) (nbdop._suspect / nbdop._crossing), so
+both peers handle events identically; only the integrator differs (scipy's Python stepper
+against the numba port). Poincaré sections: y_t = 0 (rising = sigma_t, falling kept for the
+symmetry test) and ydot_wi = 0 (extrema of y_wi, for max |y_wi|), sign changes at the step's
+ends located on the dense output. Impacts: y_wi = +eta rising (right, q), y_wi = -eta falling
+(left, p).
 Classification: a port of crates/scan/src/classify.rs (without the Lyapunov exponent: a
 non-periodic, non-stationary record is `unresolved`)."""
 
 import numpy as np
-from scipy.integrate import solve_ivp
+from scipy.integrate import DOP853
 
 import model
 
 DIM, DOF = 18, 9
-
-
-class Counter:
-    def __init__(self):
-        self.nfev = 0
-
-
-def _make_events(eta):
-    """events[(i, side, direction)] for the switching surfaces; section events."""
-    ev = {}
-    for i in range(3):
-        for side, off in ((+1, -eta), (-1, +eta)):
-            for d in (+1, -1):
-                def g(t, x, i=i, off=off):
-                    return x[9 + i] + off
-                g.terminal = True
-                g.direction = d
-                ev[(i, side, d)] = g
-    def yt(t, x):
-        return x[15]
-    sec = [yt]
-    for i in range(3):
-        def e(t, x, i=i):
-            return x[i]
-        sec.append(e)
-    return ev, sec
 
 
 def piece_of(y, eta):
@@ -57,82 +39,105 @@ class Recording:
         self.diverged = None
 
 
-def integrate(P, x0, t0, t1, rtol, atol, rec=None, derail=0.1):
+def integrate(P, x0, t0, t1, rtol, atol, rec=None, derail=0.1, h0=None):
     """Integrates from t0 to t1 across the flange switches; records into `rec` if given.
-    Returns (x_end, nfev, diverged_reason)."""
+    Returns (x_end, nfev, diverged_reason, h_next)."""
+    import nbdop
+
     eta = P[model.eta]
-    sw, sec = _make_events(eta)
     pieces = np.array([piece_of(x0[9 + i], eta) for i in range(3)], dtype=np.int64)
-    out = np.empty(DIM)
     rhs = model.rhs
+    suspect, crossing, root = nbdop._suspect, nbdop._crossing, nbdop._root
+    gs = np.empty(nbdop.NG + 1)
 
     def f(t, x):
         return rhs(x, pieces, P, np.empty(DIM))
 
     x = np.array(x0, dtype=float)
-    t = t0
     nfev = 0
     if rec is not None:
         for i in range(3):
             rec.max_abs_y[i] = max(rec.max_abs_y[i], abs(x[9 + i]))
-    while t < t1:
-        events = []
+    solver = DOP853(f, t0, x, t1, rtol=rtol, atol=atol, first_step=h0)
+    while True:
+        y_old = solver.y.copy()
+        t_old = solver.t
+        msg = solver.step()
+        if solver.status == "failed":
+            nfev += solver.nfev
+            return solver.y, nfev, "integration failed: " + str(msg), None
+        y_new = solver.y
+        h = solver.t - t_old
+        sol = None
+        # the earliest switching-surface crossing in the step
+        xs, wi, wside = 2.0, -1, 0
         for i in range(3):
             pc = pieces[i]
-            if pc == 0:
-                events.append(sw[(i, +1, +1)])   # y = +eta rising -> right
-                events.append(sw[(i, -1, -1)])   # y = -eta falling -> left
-            elif pc > 0:
-                events.append(sw[(i, +1, -1)])   # back into the dead band
-            else:
-                events.append(sw[(i, -1, +1)])
-        nsw = len(events)
+            for side in (1, -1):
+                if pc != 0 and pc != side:
+                    continue
+                c = float(-side if pc == 0 else side)
+                level = side * eta
+                g0 = c * (y_old[9 + i] - level)
+                g1 = c * (y_new[9 + i] - level)
+                d0 = c * h * y_old[i]
+                d1 = c * h * y_new[i]
+                if not suspect(g0, g1, d0, d1, atol):
+                    continue
+                if sol is None:
+                    sol = solver.dense_output()
+                xr = crossing(sol.F, y_old, 9 + i, c, level, g0, g1, d0, d1, atol, gs)
+                if xr < xs:
+                    xs, wi, wside = xr, i, side
+        xend = 1.0 if wi < 0 else xs
+        x_end = y_new if wi < 0 else None
+        if wi >= 0:
+            x_end = sol(t_old + xs * h)
         if rec is not None:
-            events = events + sec
-        sol = solve_ivp(f, (t, t1), x, method="DOP853", rtol=rtol, atol=atol,
-                        events=events, dense_output=False)
-        nfev += sol.nfev
-        if sol.status == -1:
-            return sol.y[:, -1], nfev, "integration failed: " + sol.message
-        if np.any(np.abs(sol.y[9:12, :]) > derail) or not np.all(np.isfinite(sol.y)):
-            return sol.y[:, -1], nfev, "derailed"
-        if rec is not None:
-            for k, s in enumerate(sec):
-                for te, xe in zip(sol.t_events[nsw + k], sol.y_events[nsw + k]):
+            for k, j in enumerate((15, 0, 1, 2)):
+                a, b = y_old[j], x_end[j]
+                if (a < 0 and b >= 0) or (a > 0 and b <= 0):
+                    if sol is None:
+                        sol = solver.dense_output()
+                    xr = root(sol.F, y_old, j, 0.0, 0.0, xend)
+                    te = t_old + xr * h
+                    xe = sol(te)
                     if k == 0:
-                        (rec.sigma_t if xe[6] > 0 else rec.sigma_t_falling).append((te, xe.copy()))
+                        (rec.sigma_t if b > a else rec.sigma_t_falling).append((te, xe))
                     else:
-                        i = k - 1
-                        rec.extrema.append((te, i, xe[9 + i]))
-                        rec.max_abs_y[i] = max(rec.max_abs_y[i], abs(xe[9 + i]))
-        if sol.status == 1:
-            # Terminal: a switching surface. Which one fired first (the last stop).
-            te = sol.t[-1]
-            x = sol.y[:, -1].copy()
-            k = next(k for k in range(nsw) if len(sol.t_events[k]) and sol.t_events[k][0] == te)
-            g = events[k]
-            i = next(i for i in range(3) for key, fn in sw.items() if fn is g and key[0] == i)
-            side, d = next(key[1:] for key, fn in sw.items() if fn is g)
-            if pieces[i] == 0:
-                pieces[i] = side
+                        rec.extrema.append((te, j, xe[9 + j]))
+                        rec.max_abs_y[j] = max(rec.max_abs_y[j], abs(xe[9 + j]))
+        if np.any(np.abs(x_end[9:12]) > derail) or not np.all(np.isfinite(x_end)):
+            nfev += solver.nfev
+            return x_end, nfev, "derailed", None
+        if wi >= 0:
+            te = t_old + xs * h
+            x = x_end.copy()
+            x[9 + wi] = wside * eta  # on the surface
+            if pieces[wi] == 0:
+                pieces[wi] = wside
                 if rec is not None:
-                    rec.impacts.append((te, i, "R" if side > 0 else "L", x[i]))
+                    rec.impacts.append((te, wi, "R" if wside > 0 else "L", x[wi]))
             else:
-                pieces[i] = 0
-            x[9 + i] = side * eta  # on the surface
-            t = te
-        else:
-            x = sol.y[:, -1].copy()
-            t = t1
-    return x, nfev, None
+                pieces[wi] = 0
+            h_next = max(solver.h_abs, 1e-10)
+            nfev += solver.nfev
+            if te >= t1:
+                return x, nfev, None, h_next
+            solver = DOP853(f, te, x, t1, rtol=rtol, atol=atol, first_step=min(h_next, t1 - te))
+            continue
+        if solver.status == "finished":
+            nfev += solver.nfev
+            return y_new.copy(), nfev, None, solver.h_abs
 
 
 def simulate(P, x0, transient=40.0, record=20.0, rtol=1e-8, atol=1e-10):
     rec = Recording()
     x = np.array(x0, dtype=float)
     nfev = 0
+    h = None
     if transient > 0:
-        x, n, div = integrate(P, x, 0.0, transient, rtol, atol)
+        x, n, div, h = integrate(P, x, 0.0, transient, rtol, atol)
         nfev += n
         if div:
             rec.diverged = div
@@ -140,7 +145,7 @@ def simulate(P, x0, transient=40.0, record=20.0, rtol=1e-8, atol=1e-10):
             rec.nfev = nfev
             return rec
     rec.t0, rec.t1 = transient, transient + record
-    x, n, div = integrate(P, x, transient, transient + record, rtol, atol, rec)
+    x, n, div, h = integrate(P, x, transient, transient + record, rtol, atol, rec, h0=h)
     nfev += n
     rec.diverged = div
     rec.final_state = x
