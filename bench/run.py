@@ -55,6 +55,7 @@ import simulate as peer  # noqa: E402
 import nbdop  # noqa: E402
 import scan as peer_scan  # noqa: E402
 import solveivp  # noqa: E402
+import accuracy  # noqa: E402
 
 BIN = os.environ.get("HUNTMAP") or os.path.join(ROOT, "target", "release", "huntmap")
 REPS = int(os.environ.get("BENCH_REPS", "3"))
@@ -339,6 +340,15 @@ def main():
           f"{THREADS} threads / {THREADS} worker processes. huntmap's RHS count: "
           "`simulate --json` rhs_evaluations.plain / 60 s; `diagram` and `scan` do not print "
           "it (n/a).")
+    print("\naccuracy at v = 114 m/s (new wheels, 40 s + 20 s; one run each): errors against "
+          "huntmap at rtol 1e-12 / atol 1e-14")
+    print("| side | rtol | atol | period [s] | period error [s] | wheelset 1 impact velocity "
+          "[m/s] | its largest error [m/s] | wall time [s] |")
+    print("|---|---|---|---|---|---|---|---|")
+    _, acc = accuracy.table(BIN, {"a": peer.simulate, "b": nbdop.simulate})
+    for name, rtol, atol, r, dp, dv, dt in acc:
+        print(f"| {name} | {rtol:g} | {atol:g} | {float(r['period']):.13f} | {dp:.1e} | "
+              f"{float(r['right'][0]):.12f} | {dv:.1e} | {dt:.3f} |")
     print(f"load average at end {os.getloadavg()}")
     print("commands:")
     for label, cmd, *_ in rows:

@@ -31,6 +31,10 @@ pub struct SimulateArgs {
     /// Relative tolerance of the integrator.
     #[arg(long, default_value_t = 1e-8)]
     pub rtol: f64,
+    /// Absolute tolerance of the integrator (with rtol 1e-8 and displacements of a few mm it
+    /// is the larger part of the error weight; lower both for a reference solution).
+    #[arg(long, default_value_t = 1e-10)]
+    pub atol: f64,
     /// Skip the Lyapunov exponent.
     #[arg(long)]
     pub no_lyapunov: bool,
@@ -99,6 +103,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         transient: a.transient,
         record: a.record,
         rtol: a.rtol,
+        atol: a.atol,
         lyapunov: !a.no_lyapunov,
         sample_dt: if a.out.is_some() { 0.002 } else { 0.0 },
         ..SimSettings::default()
