@@ -96,9 +96,7 @@ pub fn bogie_grazing_curve(
             "--axis: the grazing curve is traced in (v, axis); choose an axis other than v".into(),
         );
     }
-    if wheelset > 2 {
-        return Err(format!("--wheelset {}: expected 1, 2 or 3", wheelset + 1));
-    }
+    check_wheelset(wheelset)?;
     let (seed, _) = locate_on_family(
         &at_speed(base, v_start)?,
         &hunting_start(),
@@ -107,36 +105,50 @@ pub fn bogie_grazing_curve(
         &|s: &SpecialPoint| s.wheelset == Some(wheelset),
         &format!("wheelset {} does not graze", wheelset + 1),
     )?;
+    let c = grazing_curve_through(base, axis, to, wheelset, &seed, v_range)?;
+    Ok((seed.param, c))
+}
+
+/// The grazing curve (v, axis) of wheelset `wheelset` (0-based) through `sp`, a grazing of that
+/// wheelset on a period-1 branch in v at the base parameters (the base speed is replaced by
+/// the point's), traced on the full return map in `axis` from its base value towards `to`, v
+/// kept in `v_range`.
+pub fn grazing_curve_through(
+    base: &Params,
+    axis: Param,
+    to: f64,
+    wheelset: usize,
+    sp: &SpecialPoint,
+    v_range: (f64, f64),
+) -> Result<GrazingCurve, String> {
+    orbit_axis(axis)?;
+    check_wheelset(wheelset)?;
     // Which side grazes: the surface of the wheelset whose extremum on the orbit comes nearest
     // its level.
     let sec = sigma_t();
-    let x_seed = sec.embed(&seed.u);
-    let mut at_seed = base.clone();
-    at_seed
-        .set(Param::v, seed.param)
-        .map_err(|e| e.to_string())?;
-    let surface = side_of_seed(&at_seed, &x_seed, wheelset)
+    let x_sp = sec.embed(&sp.u);
+    let at_sp = at_speed(base, sp.param)?;
+    let surface = side_of_seed(&at_sp, &x_sp, wheelset)
         .ok_or("no extremum of the wheelset near its flange at the seed")?;
     let ss = ShootingSettings::default();
-    let map = ReturnMap::new(Bogie::new(at_seed), sec, &ss).map_err(|e| e.to_string())?;
+    let map = ReturnMap::new(Bogie::new(at_sp), sec, &ss).map_err(|e| e.to_string())?;
     let set_v = |b: &mut Bogie, v: f64| b.params.set(Param::v, v).map_err(|e| e.to_string());
     let set_a = move |b: &mut Bogie, a: f64| b.params.set(axis, a).map_err(|e| e.to_string());
     let a0 = base.get(axis);
-    let u_scale: Vec<f64> = seed.u.iter().map(|v| v.abs().max(1e-3)).collect();
+    let u_scale: Vec<f64> = sp.u.iter().map(|v| v.abs().max(1e-3)).collect();
     let s = orbit_curve_settings(a0, to, 2000);
-    let c = grazing_curve(
+    grazing_curve(
         map,
         1,
         set_v,
         set_a,
         surface,
-        (&seed.u, seed.param, a0),
+        (&sp.u, sp.param, a0),
         v_range,
-        (&u_scale, seed.param.abs().max(1.0)),
+        (&u_scale, sp.param.abs().max(1.0)),
         s,
     )
-    .map_err(|e| e.to_string())?;
-    Ok((seed.param, c))
+    .map_err(|e| e.to_string())
 }
 
 /// The surface (side) of wheelset `w` whose extremum on the orbit from x comes nearest its
@@ -224,15 +236,7 @@ pub fn bogie_singular_curve(
                 want.name()
             )
         })?;
-    let sigma = if want == Kind::Fold { 0.0 } else { 2.0 };
-    let c = curve_through(
-        base,
-        axis,
-        to,
-        (&sp, symmetric),
-        Singularity::Multiplier(sigma),
-        v_range,
-    )?;
+    let c = singular_curve_through(base, axis, to, (&sp, symmetric), want, v_range)?;
     Ok((sp.param, c))
 }
 
@@ -251,20 +255,8 @@ pub fn bogie_ns_curve(
     symmetric: bool,
     v_range: (f64, f64),
 ) -> Result<SingularCurve, String> {
-    if seed.kind != Kind::NeimarkSacker {
-        return Err(format!(
-            "the seed is a {} point, not a Neimark-Sacker point",
-            seed.kind.name()
-        ));
-    }
-    curve_through(
-        base,
-        axis,
-        to,
-        (seed, symmetric),
-        Singularity::NeimarkSacker,
-        v_range,
-    )
+    let kind = Kind::NeimarkSacker;
+    singular_curve_through(base, axis, to, (seed, symmetric), kind, v_range)
 }
 
 /// The first Neimark-Sacker point on the period-1 family followed in v from the attractor at
@@ -283,6 +275,14 @@ pub fn bogie_ns_seed(
         &|s: &SpecialPoint| !s.jump,
         "no Neimark-Sacker point",
     )
+}
+
+/// A wheelset index (0-based) is 0, 1 or 2.
+fn check_wheelset(w: usize) -> Result<(), String> {
+    if w > 2 {
+        return Err(format!("--wheelset {}: expected 1, 2 or 3", w + 1));
+    }
+    Ok(())
 }
 
 /// `base` at speed v.
@@ -307,17 +307,32 @@ fn orbit_axis(axis: Param) -> Result<(), String> {
     Ok(())
 }
 
-/// The curve (v, axis) of fixed points with `singularity` through the special point `sp` of a
-/// period-1 branch in v at the base parameters (`symmetric`: on the half-period map, else on
-/// the full return map), traced in `axis` from its base value towards `to`, v in `v_range`.
-fn curve_through(
+/// The curve (v, axis) of the special point `sp` (a fold, period doubling, pitchfork or
+/// Neimark-Sacker point of `kind` of a period-1 branch in v at the base parameters, found on
+/// the half-period map when `symmetric`, else on the full return map; the base speed is
+/// replaced by the point's), traced in `axis` from its base value towards `to` by the
+/// minimally augmented system on that map, v kept in `v_range`.
+pub fn singular_curve_through(
     base: &Params,
     axis: Param,
     to: f64,
     (sp, symmetric): (&SpecialPoint, bool),
-    singularity: Singularity,
+    kind: Kind,
     v_range: (f64, f64),
 ) -> Result<SingularCurve, String> {
+    let singularity = match kind {
+        Kind::Fold => Singularity::Multiplier(0.0),
+        Kind::PeriodDoubling | Kind::Pitchfork => Singularity::Multiplier(2.0),
+        Kind::NeimarkSacker => Singularity::NeimarkSacker,
+        other => return Err(format!("no curve of {} points", other.name())),
+    };
+    if sp.kind != kind {
+        return Err(format!(
+            "the seed is a {} point, not a {} point",
+            sp.kind.name(),
+            kind.name()
+        ));
+    }
     use huntmap_continuation::{HalfPeriodProblem, PeriodicProblem};
     use huntmap_model::state::Y_T;
     use huntmap_shooting::PoincareSection;
