@@ -467,3 +467,89 @@ fn diagram_spec_files_are_checked() {
         }
     }
 }
+
+/// `trace --from` a scan: the scan's class change 1-2-2 -> asymmetric is read as the
+/// pitchfork, seeded from the scan's cell, traced across the scan's K_py range; the curve sits
+/// on the scan's refined boundaries to the scan's tolerance (0.05 m/s) and, at K_py = 5.2 MN/m,
+/// on the symmetry-breaking speed `instability` locates independently (1e-5 m/s).
+#[test]
+fn trace_from_a_scan_follows_its_pitchfork_boundary() {
+    let d = tmpdir("trace-scan");
+    let scan = huntmap(&[
+        "scan",
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../scans/quick-trace.toml"),
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(
+        scan.status.success(),
+        "{}",
+        String::from_utf8_lossy(&scan.stderr)
+    );
+    let o = huntmap(&[
+        "trace",
+        "--from",
+        d.to_str().unwrap(),
+        "--kind",
+        "pitchfork",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let cmp = std::fs::read_to_string(d.join("comparison.csv")).unwrap();
+    let rows: Vec<Vec<String>> = cmp
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    // One pitchfork boundary on each of the three lines, all within the tolerance.
+    assert_eq!(rows.len(), 3, "{cmp}");
+    for r in &rows {
+        assert_eq!(r[1], "pitchfork", "{cmp}");
+        let diff: f64 = r[8]
+            .parse()
+            .unwrap_or_else(|_| panic!("no curve value: {cmp}"));
+        assert!(diff.abs() <= 0.05, "{cmp}");
+    }
+    let curve = std::fs::read_to_string(d.join("curves.csv")).unwrap();
+    let pts: Vec<(f64, f64)> = curve
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            (c[3].parse().unwrap(), c[4].parse().unwrap())
+        })
+        .collect();
+    // Across the scan's range 5.0-5.4 MN/m, falling in v as K_py grows.
+    let (lo, hi) = (pts.first().unwrap(), pts.last().unwrap());
+    assert!(
+        (lo.1 - 5.0e6).abs() < 1.0 && (hi.1 - 5.4e6).abs() < 1.0,
+        "{curve}"
+    );
+    assert!(lo.0 > hi.0 + 3.0, "{curve}");
+    let at = |a: f64| {
+        pts.windows(2)
+            .find(|w| (w[0].1 - a) * (w[1].1 - a) <= 0.0)
+            .map(|w| w[0].0 + (w[1].0 - w[0].0) * (a - w[0].1) / (w[1].1 - w[0].1))
+            .unwrap()
+    };
+    let inst = json(&huntmap(&["instability", "--json"]));
+    let v_sb = inst["v_symmetry_breaking"].as_f64().unwrap();
+    // The seed line is K_py = 5.2 MN/m: the curve passes through the located point itself.
+    assert!(
+        (at(5.2e6) - v_sb).abs() < 1e-5,
+        "curve {} vs instability {v_sb}",
+        at(5.2e6)
+    );
+    for f in ["regions_w1_traced.png", "regions_w1_traced.svg"] {
+        assert!(d.join(f).metadata().unwrap().len() > 1000, "{f}");
+    }
+    // --to does not go with --from a scan; a missing directory is named.
+    let o = huntmap(&["trace", "--from", d.to_str().unwrap(), "--to", "6e6"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.code() == Some(2) && err.contains("--to"), "{err}");
+    let o = huntmap(&["trace", "--from", "/nonexistent/scan"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.code() == Some(2) && err.contains("--from"),
+        "{err}"
+    );
+}

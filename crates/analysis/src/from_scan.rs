@@ -23,6 +23,9 @@ pub enum BoundaryKind {
     Pitchfork,
     /// The period doubles (or halves, ramped the other way).
     PeriodDoubling,
+    /// Period-n motion gives way to quasi-periodic motion (a torus born at a Neimark-Sacker
+    /// point), or back.
+    NeimarkSacker,
 }
 
 impl BoundaryKind {
@@ -33,6 +36,7 @@ impl BoundaryKind {
             BoundaryKind::Grazing => "grazing",
             BoundaryKind::Pitchfork => "pitchfork",
             BoundaryKind::PeriodDoubling => "period-doubling",
+            BoundaryKind::NeimarkSacker => "neimark-sacker",
         }
     }
 
@@ -45,6 +49,7 @@ impl BoundaryKind {
             BoundaryKind::Grazing => Some(Kind::Grazing),
             BoundaryKind::Pitchfork => Some(Kind::Pitchfork),
             BoundaryKind::PeriodDoubling => Some(Kind::PeriodDoubling),
+            BoundaryKind::NeimarkSacker => Some(Kind::NeimarkSacker),
         }
     }
 }
@@ -60,13 +65,17 @@ enum Label {
         q: u64,
         symmetric: bool,
     },
-    /// Quasi-periodic, chaotic, unresolved, diverged.
+    QuasiPeriodic,
+    /// Chaotic, unresolved, diverged.
     Other,
 }
 
 fn parse_label(l: &str) -> Label {
     if l.starts_with("SHM") {
         return Label::Centred;
+    }
+    if l == "quasi-periodic" {
+        return Label::QuasiPeriodic;
     }
     let (symbol, asym) = match l.strip_suffix(" AS") {
         Some(s) => (s, true),
@@ -91,12 +100,14 @@ fn parse_label(l: &str) -> Label {
 /// The bifurcation a class change `before` → `after` (in ramp order) is, if it is one that
 /// can be traced: the centred state to hunting (Hopf) or back (fold); within period-n motion a
 /// change of symmetry (pitchfork), of one wheelset's contact count (grazing), or of the period
-/// by a factor of two (period doubling). Changes to or from quasi-periodic, chaotic,
-/// unresolved or diverged motion are not.
+/// by a factor of two (period doubling); between period-n and quasi-periodic motion
+/// (Neimark-Sacker). Changes to or from chaotic, unresolved or diverged motion are not.
 pub fn boundary_kind(before: &str, after: &str) -> Option<BoundaryKind> {
     match (parse_label(before), parse_label(after)) {
         (Label::Centred, Label::Periodic { .. }) => Some(BoundaryKind::Hopf),
         (Label::Periodic { .. }, Label::Centred) => Some(BoundaryKind::Fold),
+        (Label::Periodic { .. }, Label::QuasiPeriodic)
+        | (Label::QuasiPeriodic, Label::Periodic { .. }) => Some(BoundaryKind::NeimarkSacker),
         (
             Label::Periodic {
                 n: n1,
@@ -129,7 +140,7 @@ pub fn boundary_kind(before: &str, after: &str) -> Option<BoundaryKind> {
 
 /// Boundaries of one kind that one curve should explain: grazing boundaries of one wheelset
 /// between one pair of labels; other kinds (the same event for every wheelset) from the first
-/// mapped wheelset, all label pairs together.
+/// mapped wheelset, all label pairs with the same period before the boundary together.
 #[derive(Clone, Debug)]
 pub struct Group {
     pub kind: BoundaryKind,
@@ -137,6 +148,8 @@ pub struct Group {
     pub wheelset: usize,
     /// The label pair (grazing only; empty otherwise).
     pub labels: (String, String),
+    /// The period n of the motion before the boundaries (0: the centred state).
+    pub period: u64,
     /// (line index, boundary), in line order.
     pub boundaries: Vec<(usize, Boundary)>,
 }
@@ -151,6 +164,10 @@ pub fn group_boundaries(spec: &ScanSpec, lines: &[LineResult], wheelsets: &[usiz
             let Some(kind) = boundary_kind(&b.before, &b.after) else {
                 continue;
             };
+            let period = match parse_label(&b.before) {
+                Label::Periodic { n, .. } => n,
+                _ => 0,
+            };
             let (wheelset, labels) = if kind == BoundaryKind::Grazing {
                 if !wheelsets.is_empty() && !wheelsets.contains(&b.wheelset) {
                     continue;
@@ -162,21 +179,23 @@ pub fn group_boundaries(spec: &ScanSpec, lines: &[LineResult], wheelsets: &[usiz
                 }
                 (first, (String::new(), String::new()))
             };
-            match groups
-                .iter_mut()
-                .find(|g| g.kind == kind && g.wheelset == wheelset && g.labels == labels)
-            {
+            match groups.iter_mut().find(|g| {
+                g.kind == kind && g.wheelset == wheelset && g.labels == labels && g.period == period
+            }) {
                 Some(g) => g.boundaries.push((l.index, b.clone())),
                 None => groups.push(Group {
                     kind,
                     wheelset,
                     labels,
+                    period,
                     boundaries: vec![(l.index, b.clone())],
                 }),
             }
         }
     }
-    groups.sort_by(|a, b| (a.kind, a.wheelset, &a.labels).cmp(&(b.kind, b.wheelset, &b.labels)));
+    groups.sort_by(|a, b| {
+        (a.kind, a.period, a.wheelset, &a.labels).cmp(&(b.kind, b.period, b.wheelset, &b.labels))
+    });
     groups
 }
 
@@ -345,9 +364,42 @@ mod tests {
         assert_eq!(boundary_kind("2-3-3", "1-2-2"), Some(PeriodDoubling));
         assert_eq!(boundary_kind("1-2-2", "3-6-6"), None);
         assert_eq!(boundary_kind("1-2-2", "chaotic"), None);
-        assert_eq!(boundary_kind("quasi-periodic", "1-2-2"), None);
+        assert_eq!(
+            boundary_kind("quasi-periodic", "1-2-2"),
+            Some(NeimarkSacker)
+        );
+        assert_eq!(
+            boundary_kind("1-1-1 AS", "quasi-periodic"),
+            Some(NeimarkSacker)
+        );
+        assert_eq!(boundary_kind("chaotic", "quasi-periodic"), None);
         assert_eq!(boundary_kind("1-2-2", "1-2-2"), None);
         assert_eq!(boundary_kind("SHM and 1-0-0", "unresolved"), None);
+    }
+
+    #[test]
+    fn label_periods() {
+        assert_eq!(
+            parse_label("2-2-4"),
+            Label::Periodic {
+                n: 2,
+                p: 2,
+                q: 4,
+                symmetric: false
+            }
+        );
+        assert_eq!(
+            parse_label("1-2-2"),
+            Label::Periodic {
+                n: 1,
+                p: 2,
+                q: 2,
+                symmetric: true
+            }
+        );
+        assert_eq!(parse_label("SHM and 1-0-0"), Label::Centred);
+        assert_eq!(parse_label("1-2"), Label::Other);
+        assert_eq!(parse_label("chaotic"), Label::Other);
     }
 
     #[test]

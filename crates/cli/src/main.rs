@@ -18,6 +18,7 @@ mod scan;
 mod simulate;
 mod slurm;
 mod trace;
+mod trace_scan;
 
 use clap::{Parser, Subcommand};
 

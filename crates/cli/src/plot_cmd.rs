@@ -57,60 +57,9 @@ pub fn draw(
     spec: &ScanSpec,
     lines: &[Option<LineResult>],
 ) -> Result<Vec<PathBuf>, String> {
-    let (sx, ux) = spec.x.param.display();
-    let (sy, uy) = spec.y.param.display();
-    let xs: Vec<f64> = spec.x.values().iter().map(|v| v * sx).collect();
-    let ys: Vec<f64> = spec.y.values().iter().map(|v| v * sy).collect();
-    let nx = xs.len();
-    // (x index, y index) of cell i on line j.
-    let at = |j: usize, i: usize| match spec.ramp {
-        Which::X => (i, j),
-        Which::Y => (j, i),
-    };
-    // A point (ramp value, line value) in plot coordinates.
-    let point = |ramp: f64, line: f64| match spec.ramp {
-        Which::X => (ramp * sx, line * sy),
-        Which::Y => (line * sx, ramp * sy),
-    };
-    let (ramp_axis, line_axis) = spec.axes();
     let mut files = Vec::new();
     for &w in &spec.wheelsets {
-        let mut labels: Vec<String> = lines
-            .iter()
-            .flatten()
-            .flat_map(|l| l.cells.iter().map(|c| region_label(&c.attractor, w)))
-            .collect();
-        labels.sort_by_key(|l| label_order(l));
-        labels.dedup();
-        let mut cells = vec![usize::MAX; nx * ys.len()];
-        for l in lines.iter().flatten() {
-            for (i, c) in l.cells.iter().enumerate() {
-                let (ix, iy) = at(l.index, i);
-                let label = region_label(&c.attractor, w);
-                cells[iy * nx + ix] = labels
-                    .iter()
-                    .position(|k| *k == label)
-                    .unwrap_or(usize::MAX);
-            }
-        }
-        // Tall enough for the legend: about 28 px a class.
-        let height = DEFAULT_HEIGHT.max(140 + 28 * labels.len() as u32);
-        let classes = labels
-            .iter()
-            .map(|l| ClassStyle::auto(l.as_str()))
-            .collect();
-        let mut map = RegionMap::new(
-            format!("{}: {} wheelset (w{})", spec.name, WHEELSET[w], w + 1),
-            format!("{} [{ux}]", spec.x.param.name()),
-            format!("{} [{uy}]", spec.y.param.name()),
-            xs.clone(),
-            ys.clone(),
-            cells,
-            classes,
-        );
-        for line in boundary_lines(lines, w, ramp_axis.spacing(), line_axis.spacing()) {
-            map = map.with_boundary(line.into_iter().map(|(r, l)| point(r, l)).collect());
-        }
+        let (map, height) = region_map(spec, lines, w);
         files.extend(
             save_region_map_sized(
                 &map,
@@ -122,6 +71,74 @@ pub fn draw(
         );
     }
     Ok(files)
+}
+
+/// A point (ramp value, line value) of the scan in the picture's coordinates (x, y, scaled to
+/// the display units).
+pub fn plot_point(spec: &ScanSpec, ramp: f64, line: f64) -> (f64, f64) {
+    let (sx, _) = spec.x.param.display();
+    let (sy, _) = spec.y.param.display();
+    match spec.ramp {
+        Which::X => (ramp * sx, line * sy),
+        Which::Y => (line * sx, ramp * sy),
+    }
+}
+
+/// The region map of wheelset `w` (cells coloured by class, refined boundaries as lines) and
+/// the picture height its legend needs.
+pub fn region_map(spec: &ScanSpec, lines: &[Option<LineResult>], w: usize) -> (RegionMap, u32) {
+    let (sx, ux) = spec.x.param.display();
+    let (sy, uy) = spec.y.param.display();
+    let xs: Vec<f64> = spec.x.values().iter().map(|v| v * sx).collect();
+    let ys: Vec<f64> = spec.y.values().iter().map(|v| v * sy).collect();
+    let nx = xs.len();
+    // (x index, y index) of cell i on line j.
+    let at = |j: usize, i: usize| match spec.ramp {
+        Which::X => (i, j),
+        Which::Y => (j, i),
+    };
+    let (ramp_axis, line_axis) = spec.axes();
+    let mut labels: Vec<String> = lines
+        .iter()
+        .flatten()
+        .flat_map(|l| l.cells.iter().map(|c| region_label(&c.attractor, w)))
+        .collect();
+    labels.sort_by_key(|l| label_order(l));
+    labels.dedup();
+    let mut cells = vec![usize::MAX; nx * ys.len()];
+    for l in lines.iter().flatten() {
+        for (i, c) in l.cells.iter().enumerate() {
+            let (ix, iy) = at(l.index, i);
+            let label = region_label(&c.attractor, w);
+            cells[iy * nx + ix] = labels
+                .iter()
+                .position(|k| *k == label)
+                .unwrap_or(usize::MAX);
+        }
+    }
+    // Tall enough for the legend: about 28 px a class.
+    let height = DEFAULT_HEIGHT.max(140 + 28 * labels.len() as u32);
+    let classes = labels
+        .iter()
+        .map(|l| ClassStyle::auto(l.as_str()))
+        .collect();
+    let mut map = RegionMap::new(
+        format!("{}: {} wheelset (w{})", spec.name, WHEELSET[w], w + 1),
+        format!("{} [{ux}]", spec.x.param.name()),
+        format!("{} [{uy}]", spec.y.param.name()),
+        xs,
+        ys,
+        cells,
+        classes,
+    );
+    for line in boundary_lines(lines, w, ramp_axis.spacing(), line_axis.spacing()) {
+        map = map.with_boundary(
+            line.into_iter()
+                .map(|(r, l)| plot_point(spec, r, l))
+                .collect(),
+        );
+    }
+    (map, height)
 }
 
 /// Chains the boundary points of neighbouring lines into polylines (ramp value, line value):

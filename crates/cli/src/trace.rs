@@ -1,13 +1,16 @@
 //! `huntmap trace`: a two-parameter curve of special points traced by pseudo-arclength
 //! continuation in the plane. Kinds: `hopf` (the centred equilibrium's Hopf curve, v_L
 //! against a second parameter) and `grazing` (a wheelset's grazing on the period-1 family, in
-//! (v, second parameter)).
+//! (v, second parameter)), and the fold, pitchfork and period-doubling curves of the instability
+//! search. `--from results/<scan>` seeds the curves from a scan's boundaries instead
+//! (`trace_scan`).
 
 use crate::output::{ensure_dir, f, Csv};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::curves::{
-    bogie_grazing_curve, bogie_hopf_curve, bogie_singular_curve, Singular,
+    bogie_grazing_curve, bogie_hopf_curve, bogie_ns_curve, bogie_ns_seed, bogie_singular_curve,
+    Singular,
 };
 use huntmap_model::Param;
 use huntmap_plot::{save_figure, Figure, Series};
@@ -19,28 +22,38 @@ pub struct TraceArgs {
     /// The curve's kind: hopf (the Hopf curve of the centred equilibrium in (axis, v)),
     /// grazing (where a wheelset's flange contacts change on the period-1 family, in (v, axis)),
     /// or the instability search's fold (nonlinear critical speed), pitchfork (symmetry
-    /// breaking) or period-doubling (instability speed), each in (v, axis).
-    #[arg(long, default_value = "hopf")]
-    pub kind: String,
-    /// Grazing: the wheelset (1, 2, 3).
-    #[arg(long, default_value_t = 1)]
-    pub wheelset: usize,
-    /// Grazing: the period-1 attractor is found by simulation at this speed [m/s] and followed
-    /// in v (towards --v-dir) to the wheelset's first grazing, which seeds the curve.
+    /// breaking) or period-doubling (instability speed), each in (v, axis), or neimark-sacker
+    /// (the first torus bifurcation on the period-1 family followed from --v-start).
+    /// With --from a scan: all (default) or one of these kinds.
+    #[arg(long)]
+    pub kind: Option<String>,
+    /// Grazing: the wheelset (1, 2, 3; default 1). With --from a scan: only this wheelset's
+    /// grazing boundaries (default: every mapped wheelset).
+    #[arg(long)]
+    pub wheelset: Option<usize>,
+    /// Grazing, neimark-sacker: the period-1 attractor is found by simulation at this speed
+    /// [m/s] and followed in v (towards --v-dir) to the first such point (for grazing, of the
+    /// wheelset), which seeds the curve.
     #[arg(long, default_value_t = 111.67)]
     pub v_start: f64,
     /// Grazing: up or down from --v-start.
     #[arg(long, default_value = "down")]
     pub v_dir: String,
-    /// The second parameter (K_py, K_px, mu, lambda, ...); the first is v.
+    /// The second parameter (K_py, K_px, mu, lambda, ...); the first is v. With --from a scan:
+    /// the scan's line parameter (may be left out).
     #[arg(long)]
-    pub axis: String,
-    /// The curve is seeded at this value of --axis and traced towards --to.
+    pub axis: Option<String>,
+    /// The curve is seeded at this value of --axis and traced towards --to; or a scan's result
+    /// directory (with map.bin, ramped in v): the curves are seeded from its boundaries, traced
+    /// across its range and drawn over its region maps.
     #[arg(long)]
-    pub from: f64,
-    /// The end of the traced range of --axis.
+    pub from: String,
+    /// The end of the traced range of --axis (not with --from a scan).
     #[arg(long)]
-    pub to: f64,
+    pub to: Option<f64>,
+    /// With --from a scan: trace at most this many boundary groups.
+    #[arg(long, default_value_t = 12)]
+    pub max_curves: usize,
     /// Speeds searched for the seed and kept in the plane [m/s], e.g. 20,400.
     #[arg(long, default_value = "20,400")]
     pub v_range: String,
@@ -49,30 +62,21 @@ pub struct TraceArgs {
     /// Print the curve as JSON.
     #[arg(long)]
     pub json: bool,
-    /// Output directory (curves.csv, curve.png/svg).
+    /// Output directory (curves.csv, curve.png/svg); with --from a scan it defaults to the
+    /// scan's directory.
     #[arg(long)]
-    pub out: PathBuf,
+    pub out: Option<PathBuf>,
+}
+
+/// The traced range of --axis: --from's number and --to.
+struct Range {
+    axis: Param,
+    from: f64,
+    to: f64,
+    out: PathBuf,
 }
 
 pub fn run(a: &TraceArgs) -> Result<(), String> {
-    let base = a.params.resolve()?;
-    let singular = match a.kind.as_str() {
-        "fold" => Some(Singular::Fold),
-        "pitchfork" => Some(Singular::Pitchfork),
-        "period-doubling" => Some(Singular::PeriodDoubling),
-        "hopf" | "grazing" => None,
-        other => {
-            return Err(format!(
-                "--kind {other:?}: expected hopf, grazing, fold, pitchfork or period-doubling"
-            ))
-        }
-    };
-    let axis = Param::from_name(&a.axis).map_err(|e| format!("--axis: {e}"))?;
-    axis.check(a.from).map_err(|e| format!("--from: {e}"))?;
-    axis.check(a.to).map_err(|e| format!("--to: {e}"))?;
-    if a.from == a.to {
-        return Err(format!("--to = {} equals --from: nothing to trace", a.to));
-    }
     let vr: Vec<f64> = a
         .v_range
         .split(',')
@@ -90,21 +94,77 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
             a.v_range
         ));
     }
-    ensure_dir(&a.out)?;
-    if a.kind == "grazing" {
-        return grazing(a, base, axis, (vr[0], vr[1]));
+    let from = match a.from.trim().parse::<f64>() {
+        Ok(x) => x,
+        Err(_) => {
+            let dir = std::path::Path::new(&a.from);
+            if !dir.is_dir() {
+                return Err(format!(
+                    "--from {:?}: neither a number nor a scan's result directory",
+                    a.from
+                ));
+            }
+            if a.to.is_some() {
+                return Err(
+                    "--to: with --from a scan the scan's range is traced; leave --to out".into(),
+                );
+            }
+            return crate::trace_scan::run(a, dir, (vr[0], vr[1]));
+        }
+    };
+    let base = a.params.resolve()?;
+    let kind = a.kind.as_deref().unwrap_or("hopf");
+    let singular = match kind {
+        "fold" => Some(Singular::Fold),
+        "pitchfork" => Some(Singular::Pitchfork),
+        "period-doubling" => Some(Singular::PeriodDoubling),
+        "hopf" | "grazing" | "neimark-sacker" => None,
+        other => {
+            return Err(format!(
+                "--kind {other:?}: expected hopf, grazing, fold, pitchfork, period-doubling or neimark-sacker"
+            ))
+        }
+    };
+    let axis_name = a
+        .axis
+        .as_deref()
+        .ok_or("--axis: required (the second parameter)")?;
+    let axis = Param::from_name(axis_name).map_err(|e| format!("--axis: {e}"))?;
+    let to = a.to.ok_or("--to: required (the end of the traced range)")?;
+    axis.check(from).map_err(|e| format!("--from: {e}"))?;
+    axis.check(to).map_err(|e| format!("--to: {e}"))?;
+    if from == to {
+        return Err(format!("--to = {to} equals --from: nothing to trace"));
     }
-    if let Some(kind) = singular {
-        return singular_curve(a, base, axis, kind, (vr[0], vr[1]));
+    let out = a
+        .out
+        .clone()
+        .ok_or("--out: required (the output directory)")?;
+    ensure_dir(&out)?;
+    let r = Range {
+        axis,
+        from,
+        to,
+        out,
+    };
+    if kind == "grazing" {
+        return grazing(a, &r, base, (vr[0], vr[1]));
+    }
+    if kind == "neimark-sacker" {
+        return neimark_sacker(a, &r, base, (vr[0], vr[1]));
+    }
+    if let Some(k) = singular {
+        return singular_curve(a, &r, base, k, (vr[0], vr[1]));
     }
     let started = std::time::Instant::now();
-    let c = bogie_hopf_curve(&base, axis, (a.from, a.to), (vr[0], vr[1]))?;
+    let c = bogie_hopf_curve(&base, r.axis, (r.from, r.to), (vr[0], vr[1]))?;
+    let axis = r.axis;
     let name = axis.name();
     let mut csv = Csv::new(&[name, "v_linear", "frequency_hz"]);
     for q in &c.points {
         csv.row([f(q.p1), f(q.p2), f(q.omega / (2.0 * std::f64::consts::PI))]);
     }
-    csv.write(&a.out.join("curves.csv"))?;
+    csv.write(&r.out.join("curves.csv"))?;
     let (scale, unit) = axis.display();
     let mut fig = Figure::new(
         &format!("Hopf curve of the centred equilibrium in ({name}, v)"),
@@ -116,7 +176,7 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
             .with_label("Hopf (linear critical speed)")
             .with_color((20, 60, 200)),
     );
-    save_figure(&fig, &a.out.join("curve")).map_err(|e| e.to_string())?;
+    save_figure(&fig, &r.out.join("curve")).map_err(|e| e.to_string())?;
     if a.json {
         crate::say!(
             "{}",
@@ -137,58 +197,84 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
 
 fn grazing(
     a: &TraceArgs,
+    r: &Range,
     mut base: huntmap_model::Params,
-    axis: Param,
     v_range: (f64, f64),
 ) -> Result<(), String> {
-    if !(1..=3).contains(&a.wheelset) {
-        return Err(format!("--wheelset {}: expected 1, 2 or 3", a.wheelset));
+    let axis = r.axis;
+    let wheelset = a.wheelset.unwrap_or(1);
+    if !(1..=3).contains(&wheelset) {
+        return Err(format!("--wheelset {wheelset}: expected 1, 2 or 3"));
     }
-    let dir = match a.v_dir.as_str() {
-        "up" => 1.0,
-        "down" => -1.0,
-        other => return Err(format!("--v-dir {other:?}: expected up or down")),
-    };
-    base.set(axis, a.from).map_err(|e| format!("--from: {e}"))?;
+    let dir = v_direction(&a.v_dir)?;
+    base.set(axis, r.from).map_err(|e| format!("--from: {e}"))?;
     let started = std::time::Instant::now();
     let (v_seed, c) =
-        bogie_grazing_curve(&base, axis, a.to, a.wheelset - 1, (a.v_start, dir), v_range)?;
+        bogie_grazing_curve(&base, axis, r.to, wheelset - 1, (a.v_start, dir), v_range)?;
     let pts: Vec<(f64, f64)> = c.points.iter().map(|q| (q.p1, q.p2)).collect();
-    let what = format!("grazing of wheelset {}", a.wheelset);
-    write_v_curve(a, axis, &what, v_seed, &pts, &c.end, started)
+    let what = format!("grazing of wheelset {wheelset}");
+    write_v_curve(a, r, &what, v_seed, &pts, &c.end, started)
+}
+
+fn neimark_sacker(
+    a: &TraceArgs,
+    r: &Range,
+    mut base: huntmap_model::Params,
+    v_range: (f64, f64),
+) -> Result<(), String> {
+    let dir = v_direction(&a.v_dir)?;
+    base.set(r.axis, r.from)
+        .map_err(|e| format!("--from: {e}"))?;
+    let started = std::time::Instant::now();
+    let (seed, symmetric) = bogie_ns_seed(&base, (a.v_start, dir), v_range)?;
+    let c = bogie_ns_curve(&base, r.axis, r.to, &seed, symmetric, v_range)?;
+    let pts: Vec<(f64, f64)> = c.points.iter().map(|q| (q.p1, q.p2)).collect();
+    write_v_curve(a, r, "neimark-sacker", seed.param, &pts, &c.end, started)
 }
 
 fn singular_curve(
     a: &TraceArgs,
+    r: &Range,
     mut base: huntmap_model::Params,
-    axis: Param,
     kind: Singular,
     v_range: (f64, f64),
 ) -> Result<(), String> {
-    base.set(axis, a.from).map_err(|e| format!("--from: {e}"))?;
+    base.set(r.axis, r.from)
+        .map_err(|e| format!("--from: {e}"))?;
     let started = std::time::Instant::now();
-    let (v_seed, c) = bogie_singular_curve(&base, axis, a.to, kind, v_range)?;
+    let (v_seed, c) = bogie_singular_curve(&base, r.axis, r.to, kind, v_range)?;
     let pts: Vec<(f64, f64)> = c.points.iter().map(|q| (q.p1, q.p2)).collect();
-    write_v_curve(a, axis, &a.kind, v_seed, &pts, &c.end, started)
+    let what = a.kind.clone().unwrap_or_default();
+    write_v_curve(a, r, &what, v_seed, &pts, &c.end, started)
+}
+
+/// --v-dir: +1 up, -1 down.
+fn v_direction(d: &str) -> Result<f64, String> {
+    match d {
+        "up" => Ok(1.0),
+        "down" => Ok(-1.0),
+        other => Err(format!("--v-dir {other:?}: expected up or down")),
+    }
 }
 
 /// Writes a curve (v, axis) seeded at v_seed: curves.csv, curve.png/svg, and the JSON or the
 /// one-line summary.
 fn write_v_curve(
     a: &TraceArgs,
-    axis: Param,
+    r: &Range,
     what: &str,
     v_seed: f64,
     pts: &[(f64, f64)],
     end: &str,
     started: std::time::Instant,
 ) -> Result<(), String> {
+    let axis = r.axis;
     let name = axis.name();
     let mut csv = Csv::new(&["v", name]);
     for &(v, p) in pts {
         csv.row([f(v), f(p)]);
     }
-    csv.write(&a.out.join("curves.csv"))?;
+    csv.write(&r.out.join("curves.csv"))?;
     let (scale, unit) = axis.display();
     let mut fig = Figure::new(
         &format!("{what} on the period-1 family"),
@@ -200,17 +286,17 @@ fn write_v_curve(
             .with_label(what)
             .with_color((200, 40, 40)),
     );
-    save_figure(&fig, &a.out.join("curve")).map_err(|e| e.to_string())?;
+    save_figure(&fig, &r.out.join("curve")).map_err(|e| e.to_string())?;
     if a.json {
         crate::say!(
             "{}",
-            serde_json::to_string_pretty(&serde_json::json!({ "kind": a.kind, "seed_v": v_seed, "points": pts.iter().map(|&(v, p)| serde_json::json!({"v": v, name: p})).collect::<Vec<_>>(), "end": end }))
+            serde_json::to_string_pretty(&serde_json::json!({ "kind": what, "seed_v": v_seed, "points": pts.iter().map(|&(v, p)| serde_json::json!({"v": v, name: p})).collect::<Vec<_>>(), "end": end }))
                 .map_err(|e| e.to_string())?
         );
     } else {
         crate::say!(
             "{what} (seed v = {v_seed:.6} at {name} = {}): {} points to {name} = {} in {:.1} s, ended: {end}",
-            a.from,
+            r.from,
             pts.len(),
             pts.last().map_or(f64::NAN, |q| q.1),
             started.elapsed().as_secs_f64(),
