@@ -98,13 +98,17 @@ fn parse_label(l: &str) -> Label {
 }
 
 /// The bifurcation a class change `before` → `after` (in ramp order) is, if it is one that
-/// can be traced: the centred state to hunting (Hopf) or back (fold); within period-n motion a
+/// can be traced: the centred state to any other motion (Hopf), period-n hunting back to it
+/// (fold); within period-n motion a
 /// change of symmetry (pitchfork), of one wheelset's contact count (grazing), or of the period
 /// by a factor of two (period doubling); between period-n and quasi-periodic motion
 /// (Neimark-Sacker). Changes to or from chaotic, unresolved or diverged motion are not.
 pub fn boundary_kind(before: &str, after: &str) -> Option<BoundaryKind> {
     match (parse_label(before), parse_label(after)) {
-        (Label::Centred, Label::Periodic { .. }) => Some(BoundaryKind::Hopf),
+        // Whatever follows (a transient too slow to classify, even): the centred state has
+        // lost its stability.
+        (Label::Centred, Label::Centred) => None,
+        (Label::Centred, _) => Some(BoundaryKind::Hopf),
         (Label::Periodic { .. }, Label::Centred) => Some(BoundaryKind::Fold),
         (Label::Periodic { .. }, Label::QuasiPeriodic)
         | (Label::QuasiPeriodic, Label::Periodic { .. }) => Some(BoundaryKind::NeimarkSacker),
@@ -374,7 +378,9 @@ mod tests {
         );
         assert_eq!(boundary_kind("chaotic", "quasi-periodic"), None);
         assert_eq!(boundary_kind("1-2-2", "1-2-2"), None);
-        assert_eq!(boundary_kind("SHM and 1-0-0", "unresolved"), None);
+        assert_eq!(boundary_kind("SHM and 1-0-0", "unresolved"), Some(Hopf));
+        assert_eq!(boundary_kind("SHM and 1-0-0", "SHM and 1-0-0"), None);
+        assert_eq!(boundary_kind("unresolved", "SHM and 1-0-0"), None);
     }
 
     #[test]
