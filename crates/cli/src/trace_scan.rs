@@ -238,13 +238,27 @@ fn curve_of(
     let pick = move |s: &huntmap_detect::SpecialPoint| {
         kind != huntmap_detect::Kind::Grazing || s.wheelset == Some(w)
     };
+    // The point must explain the boundary: it is looked for up to two cells past it.
+    let reach = b.to + seed.dir * 2.0 * spec.axes().0.spacing();
+    let window = if seed.dir > 0.0 {
+        (v_range.0, v_range.1.min(reach))
+    } else {
+        (v_range.0.max(reach), v_range.1)
+    };
     let (sp, symmetric) = locate_on_family(
         &seed.params,
         &seed.state,
         (kind, seed.dir),
-        v_range,
+        window,
         &pick,
-        &format!("no {}", g.kind.name()),
+        &format!(
+            "no {} up to v = {reach:.3} (the boundary at line {} = {}: {:.3}..{:.3} m/s)",
+            g.kind.name(),
+            axis.name(),
+            b.line_value,
+            b.from,
+            b.to
+        ),
     )?;
     let mut at = seed.params.clone();
     let a0 = at.get(axis);
