@@ -3,8 +3,9 @@
 //! Hopf; back: fold; within period-n motion: pitchfork, grazing of one wheelset, period
 //! doubling); per kind (and, for grazing, per wheelset and pair of classes) one boundary near
 //! the middle of its lines seeds the curve: the scan's attractor next to it is located on its
-//! family by continuation in v, and the special point found there is traced across the scan's
-//! range of the line parameter. The curves are written to `curves.csv`, compared with every
+//! family by continuation in v (within two cells past the boundary), and the special point
+//! found there is traced across the group's lines and one line beyond (the Hopf curve across
+//! the scan's whole range). The curves are written to `curves.csv`, compared with every
 //! boundary of their group (`comparison.csv`, the difference v_scan - v_curve on each line),
 //! and drawn over the scan's region maps (`regions_w<k>_traced.png/svg`).
 
@@ -264,7 +265,16 @@ fn curve_of(
     let a0 = at.get(axis);
     at.set(huntmap_model::Param::v, sp.param)
         .map_err(|e| e.to_string())?;
-    // Both ways from the seed's line to the ends of the scan's range.
+    // Both ways from the seed's line across the group's lines and one line beyond, within the
+    // scan's range.
+    let step = spec.axes().1.spacing();
+    let (glo, ghi) = g
+        .boundaries
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), (_, b)| {
+            (l.min(b.line_value), h.max(b.line_value))
+        });
+    let (lo, hi) = ((glo - step).max(lo), (ghi + step).min(hi));
     let mut halves = Vec::new();
     let mut ends = Vec::new();
     for to in [lo, hi] {
