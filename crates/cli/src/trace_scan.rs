@@ -371,20 +371,24 @@ fn write(
         }
     }
     cmp.write(&out.join("comparison.csv"))?;
-    const COLORS: [(u8, u8, u8); 6] = [
+    // Bright hues that stand out from the class colours and the black boundaries; each map
+    // numbers its own curves.
+    const COLORS: [(u8, u8, u8); 8] = [
         (220, 20, 60),
         (255, 215, 0),
-        (0, 0, 0),
         (255, 0, 255),
         (0, 255, 255),
+        (255, 140, 0),
+        (0, 255, 0),
+        (255, 255, 255),
         (139, 69, 19),
     ];
     for &w in &spec.wheelsets {
         let (mut map, height) = region_map(spec, lines, w);
-        for (k, t) in traced.iter().enumerate() {
-            if t.points.is_empty() || (t.kind == BoundaryKind::Grazing && t.wheelset != w) {
-                continue;
-            }
+        let shown = traced.iter().filter(|t| {
+            !t.points.is_empty() && (t.kind != BoundaryKind::Grazing || t.wheelset == w)
+        });
+        for (k, t) in shown.enumerate() {
             let pts = t
                 .points
                 .iter()
