@@ -64,10 +64,40 @@ THREADS = 2
 PEERS = {"a0": solveivp.simulate, "a": peer.simulate, "b": nbdop.simulate}
 
 
+def busy_cpu():
+    """CPU seconds the whole machine has been busy (/proc/stat), or None."""
+    try:
+        with open("/proc/stat") as f:
+            v = [int(x) for x in f.readline().split()[1:9]]
+    except OSError:
+        return None
+    return (sum(v) - v[3] - v[4]) / os.sysconf("SC_CLK_TCK")
+
+
+def own_cpu():
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
+
+
+class Timer:
+    """Wall time, the CPU time of this process and its (waited-for) children, and the CPU time
+    the rest of the machine used meanwhile (`other`, from /proc/stat: other sessions' load)."""
+
+    def __enter__(self):
+        self.w0, self.c0, self.b0 = time.perf_counter(), own_cpu(), busy_cpu()
+        return self
+
+    def __exit__(self, *exc):
+        self.wall = time.perf_counter() - self.w0
+        self.cpu = own_cpu() - self.c0
+        b1 = busy_cpu()
+        self.other = None if b1 is None else max(0.0, b1 - self.b0 - self.cpu)
+        return False
+
+
 def run_huntmap(args):
-    t = time.perf_counter()
-    r = subprocess.run([BIN] + args, capture_output=True, text=True)
-    dt = time.perf_counter() - t
+    with Timer() as dt:
+        r = subprocess.run([BIN] + args, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"huntmap {' '.join(args)} failed: {r.stderr}")
     return dt, r.stdout
@@ -99,9 +129,8 @@ def sim_case(name, v, preset):
             j["rhs_evaluations"]["plain"] / simulated
 
     def pe(key):
-        t = time.perf_counter()
-        rec = PEERS[key](P, model.initial_state(), 40.0, 20.0)
-        dt = time.perf_counter() - t
+        with Timer() as dt:
+            rec = PEERS[key](P, model.initial_state(), 40.0, 20.0)
         c = peer.classify(rec)
         return dt, (c["n"], c["symbols"]), rec.nfev, simulated
 
@@ -124,9 +153,8 @@ def ramp_case():
         return dt, cls, None
 
     def pe(key):
-        t = time.perf_counter()
-        res, nfev, simtime = peer.ramp(model.params(), values, sim=PEERS[key])
-        dt = time.perf_counter() - t
+        with Timer() as dt:
+            res, nfev, simtime = peer.ramp(model.params(), values, sim=PEERS[key])
         return dt, [(round(v, 6), c["n"], c["symbols"]) for v, c in res], nfev, simtime
 
     name = "ramp v 115->100.75 (20 pts, down)"
@@ -232,9 +260,8 @@ def scan_case(name, files, peers):
         return hm
 
     def pe(key):
-        t = time.perf_counter()
-        cells, nfev, simtime = peer_scan.run_scan(spec, key, THREADS)
-        dt = time.perf_counter() - t
+        with Timer() as dt:
+            cells, nfev, simtime = peer_scan.run_scan(spec, key, THREADS)
         res = {k: {"kind": c["kind"], "n": c["n"], "symbols": c["symbols"],
                    "symmetric": c.get("symmetric"), "max_abs_y": c["max_abs_y"]}
                for k, c in cells.items()}
@@ -243,6 +270,13 @@ def scan_case(name, files, peers):
     hms = [(label, f"huntmap scan {path} --out DIR --threads {THREADS} --fresh", hm_for(path))
            for label, path, _ in files]
     return {"name": name, "hm": hms, "pe": pe, "peers": peers, "compare": compare_cells}
+
+
+def fmt_runs(ts):
+    """Each run: wall s (CPU s, other load in cores)."""
+    return "[" + ", ".join(
+        f"{t.wall:.3f} ({t.cpu:.2f} cpu" +
+        ("" if t.other is None else f", other {t.other / t.wall:.2f}") + ")" for t in ts) + "]"
 
 
 def warm_up():
@@ -309,37 +343,50 @@ def main():
                         checks.append((label, key, msg))
                         failed |= not ok
         for label, cmd, _ in case["hm"]:
-            mh = statistics.median(th[label])
-            mp = {k: statistics.median(v) for k, v in tp.items()}
-            rows.append((label, cmd, mh, mp, ev, hrhs[label], {k: len(v) for k, v in tp.items()},
-                         len(th[label])))
-            print(f"  {label}: huntmap {[round(t, 3) for t in th[label]]}  " +
-                  "  ".join(f"peer ({k}) {[round(t, 3) for t in v]}" for k, v in tp.items()),
-                  flush=True)
+            rows.append((label, cmd, th[label], tp, ev, hrhs[label]))
+            print(f"  {label}: huntmap {fmt_runs(th[label])}  " +
+                  "  ".join(f"peer ({k}) {fmt_runs(v)}" for k, v in tp.items()), flush=True)
     print()
-    print("| case | huntmap [s] | peer (a0) solve_ivp DOP853 + events [s] | peer (a) scipy "
-          "DOP853 stepper [s] | peer (b) all-numba DOP853 [s] | (a0)/huntmap | (a)/huntmap "
-          "| (b)/huntmap | RHS evals per simulated s: huntmap | (a0) | (a) | (b) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
 
     def f(x, d):
         return "n/a" if x is None else f"{x:.{d}f}"
 
-    def ratio(x, mh, d):
-        return "n/a" if x is None else f"{x / mh:.{d}f}x"
+    def ratio(x, y, d):
+        return "n/a" if x is None or y is None else f"{x / y:.{d}f}x"
 
-    for label, cmd, mh, mp, ev, hr, n, nh in rows:
-        once = {k: " (1 run)" if n.get(k) == 1 and REPS > 1 else "" for k in PEERS}
-        print(f"| {label} | {mh:.3f} | {f(mp.get('a0'), 2)} | {f(mp.get('a'), 2)}{once['a']} | "
-              f"{f(mp.get('b'), 3)} | {ratio(mp.get('a0'), mh, 1)} | {ratio(mp.get('a'), mh, 1)} | "
-              f"{ratio(mp.get('b'), mh, 2)} | {f(hr, 0)} | {f(ev.get('a0'), 0)} | "
-              f"{f(ev.get('a'), 0)} | {f(ev.get('b'), 0)} |")
-    print(f"\nmedians of {REPS} runs each, alternating huntmap / peer (a0) / (a) / (b); huntmap "
-          "timed as a whole process (start-up and output files included), the peers "
-          "in-process after the numba compile; scans on "
-          f"{THREADS} threads / {THREADS} worker processes. huntmap's RHS count: "
-          "`simulate --json` rhs_evaluations.plain / 60 s; `diagram` and `scan` do not print "
-          "it (n/a).")
+    def med(ts, attr):
+        return statistics.median(getattr(t, attr) for t in ts) if ts else None
+
+    for attr, title in (("wall", "wall time"), ("cpu", "CPU time (user + sys, all processes "
+                                                        "of the side)")):
+        print(f"{title}, medians of {REPS} runs:")
+        print(f"| case | huntmap [s] | peer (a0) solve_ivp DOP853 + events [s] | peer (a) scipy "
+              "DOP853 stepper [s] | peer (b) all-numba DOP853 [s] | (a0)/huntmap | (a)/huntmap "
+              "| (b)/huntmap |" + (" RHS evals per simulated s: huntmap | (a0) | (a) | (b) |"
+                                   if attr == "wall" else ""))
+        print("|---|---|---|---|---|---|---|---|" + ("---|---|---|---|" if attr == "wall" else ""))
+        for label, cmd, th, tp, ev, hr in rows:
+            mh = med(th, attr)
+            mp = {k: med(v, attr) for k, v in tp.items()}
+            once = {k: " (1 run)" if len(tp.get(k, [])) == 1 and REPS > 1 else "" for k in PEERS}
+            line = (f"| {label} | {mh:.3f} | {f(mp.get('a0'), 2)} | {f(mp.get('a'), 2)}"
+                    f"{once['a']} | {f(mp.get('b'), 3)} | {ratio(mp.get('a0'), mh, 1)} | "
+                    f"{ratio(mp.get('a'), mh, 1)} | {ratio(mp.get('b'), mh, 2)} |")
+            if attr == "wall":
+                line += (f" {f(hr, 0)} | {f(ev.get('a0'), 0)} | {f(ev.get('a'), 0)} | "
+                         f"{f(ev.get('b'), 0)} |")
+            print(line)
+        print()
+    other = max((t.other / t.wall for _, _, th, tp, _, _ in rows
+                 for t in th + [x for v in tp.values() for x in v] if t.other is not None),
+                default=None)
+    print(f"alternating huntmap / peer (a0) / (a) / (b); huntmap timed as a whole process "
+          "(start-up and output files included), the peers in-process after the numba "
+          f"compile; scans on {THREADS} threads / {THREADS} worker processes. huntmap's RHS "
+          "count: `simulate --json` rhs_evaluations.plain / 60 s; `diagram` and `scan` do not "
+          "print it (n/a). Other load on the machine during the timed runs (CPU seconds of "
+          "other processes per wall second, /proc/stat): at most "
+          f"{'n/a' if other is None else f'{other:.2f}'} cores.")
     print("\naccuracy at v = 114 m/s (new wheels, 40 s + 20 s; one run each): errors against "
           "huntmap at rtol 1e-12 / atol 1e-14")
     print("| side | rtol | atol | period [s] | period error [s] | wheelset 1 impact velocity "

@@ -106,12 +106,19 @@ def run_scan(spec, key, processes=2, lines=None):
     cells = {}
     nfev = 0
     simtime = 0.0
-    with ctx.Pool(processes) as pool:
+    pool = ctx.Pool(processes)
+    try:
         for j, out, n, s in pool.imap_unordered(run_line, jobs, chunksize=1):
             for i, c in out:
                 cells[(j, i)] = c
             nfev += n
             simtime += s
+        pool.close()  # the workers exit and are waited for (their CPU time is then counted)
+        pool.join()
+    except BaseException:
+        pool.terminate()
+        pool.join()
+        raise
     return cells, nfev, simtime
 
 
