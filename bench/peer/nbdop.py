@@ -1,10 +1,15 @@
 """Peer (b): an all-numba DOP853 (a port of scipy's DOP853: the same coefficients, error
-estimate, step-size control and 7th-order dense output) with the event handling of peer (a)
-compiled in: on a step whose end points straddle a switching surface of the current flange
-piece, the crossing is located on the dense output (bisection to 1e-14 s), the state there is
-put exactly on the surface, the piece flips and the integration restarts from it with the step
-size it had. Section events (y_t = 0, ydot_wi = 0) are located on the dense output too.
-Results go into the same Recording as peer (a), so the classification is the same code."""
+estimate, step-size control and 7th-order dense output) with huntmap's treatment of the flange
+switching surfaces compiled in. On every accepted step a cubic Hermite screen of each surface
+of the current flange pieces (values and exact slopes at the step's ends) decides whether the
+step may cross or graze it (`_suspect`); on such a step the dense output is evaluated and
+sampled at NG + 1 points, a sign change is bisected and a small local minimum of the samples
+(an excursion across the surface and back between two samples) is minimised by golden section
+and bisected if below zero (`_crossing`). The state at the earliest crossing is put exactly on
+the surface, the piece flips and the integration restarts from it with the step size it had.
+Section events (y_t = 0, ydot_wi = 0) are located on the dense output too. Peer (a) uses the
+same compiled crossing search. Results go into the same Recording as peer (a), so the
+classification is the same code."""
 
 import numba
 import numpy as np
