@@ -542,6 +542,59 @@ fn trace_from_a_scan_follows_its_pitchfork_boundary() {
     for f in ["regions_w1_traced.png", "regions_w1_traced.svg"] {
         assert!(d.join(f).metadata().unwrap().len() > 1000, "{f}");
     }
+    // A seed given by hand: the pitchfork on the family through the attractor at 114 m/s.
+    let hand = tmpdir("trace-seed");
+    let o = huntmap(&[
+        "trace",
+        "--seed",
+        "v=114,K_py=5.2e6",
+        "--kind",
+        "pitchfork",
+        "--v-dir",
+        "up",
+        "--to",
+        "5.3e6",
+        "--out",
+        hand.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let first = std::fs::read_to_string(hand.join("curves.csv")).unwrap();
+    let v0: f64 = first
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (v0 - v_sb).abs() < 1e-5,
+        "seeded by hand at {v0}, instability {v_sb}"
+    );
+    for bad in [
+        "v=114",
+        "K_py=5e6,K_px=1e7",
+        "v=114,K_py=abc",
+        "v=-1,K_py=5e6",
+    ] {
+        let o = huntmap(&[
+            "trace",
+            "--seed",
+            bad,
+            "--to",
+            "6e6",
+            "--out",
+            hand.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            o.status.code() == Some(2)
+                && err.contains("--seed")
+                && err.trim_end().lines().count() == 1,
+            "{bad}: {err}"
+        );
+    }
     // --to does not go with --from a scan; a missing directory is named.
     let o = huntmap(&["trace", "--from", d.to_str().unwrap(), "--to", "6e6"]);
     let err = String::from_utf8_lossy(&o.stderr);

@@ -10,8 +10,9 @@ use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::curves::{
     bogie_grazing_curve, bogie_hopf_curve, bogie_ns_curve, bogie_ns_seed, bogie_singular_curve,
-    Singular,
+    singular_curve_through, Singular,
 };
+use huntmap_analysis::from_scan::locate_on_family;
 use huntmap_model::Param;
 use huntmap_plot::{save_figure, Figure, Series};
 use std::path::PathBuf;
@@ -46,8 +47,14 @@ pub struct TraceArgs {
     /// The curve is seeded at this value of --axis and traced towards --to; or a scan's result
     /// directory (with map.bin, ramped in v): the curves are seeded from its boundaries, traced
     /// across its range and drawn over its region maps.
-    #[arg(long)]
-    pub from: String,
+    #[arg(long, required_unless_present = "seed")]
+    pub from: Option<String>,
+    /// A seed point given by hand, e.g. v=115,K_py=6e6: the second parameter is the axis and
+    /// its value the start of the curve (instead of --axis and --from); the attractor at v
+    /// (from y_w1 = 5 mm) is followed in --v-dir to the first point of --kind (for fold,
+    /// pitchfork and period-doubling too, instead of the instability search's point).
+    #[arg(long, conflicts_with_all = ["from", "axis"])]
+    pub seed: Option<String>,
     /// The end of the traced range of --axis (not with --from a scan).
     #[arg(long)]
     pub to: Option<f64>,
@@ -74,6 +81,30 @@ struct Range {
     from: f64,
     to: f64,
     out: PathBuf,
+    /// --seed's speed.
+    v_seed: Option<f64>,
+}
+
+/// --seed v=..,AXIS=..: (axis, v, axis value).
+fn parse_seed(text: &str) -> Result<(Param, f64, f64), String> {
+    let bad = || format!("--seed {text:?}: expected v=SPEED,PARAM=VALUE, e.g. v=115,K_py=6e6");
+    let mut v = None;
+    let mut other = None;
+    for part in text.split(',') {
+        let (k, x) = part.split_once('=').ok_or_else(bad)?;
+        let x: f64 = x.trim().parse().map_err(|_| bad())?;
+        let p = Param::from_name(k.trim()).map_err(|e| format!("--seed: {e}"))?;
+        p.check(x).map_err(|e| format!("--seed: {e}"))?;
+        if p == Param::v {
+            v = Some(x);
+        } else if other.replace((p, x)).is_some() {
+            return Err(bad());
+        }
+    }
+    match (v, other) {
+        (Some(v), Some((p, x))) => Ok((p, v, x)),
+        _ => Err(bad()),
+    }
 }
 
 pub fn run(a: &TraceArgs) -> Result<(), String> {
@@ -94,14 +125,16 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
             a.v_range
         ));
     }
-    let from = match a.from.trim().parse::<f64>() {
-        Ok(x) => x,
-        Err(_) => {
-            let dir = std::path::Path::new(&a.from);
+    let hand = a.seed.as_deref().map(parse_seed).transpose()?;
+    let from_text = a.from.clone().unwrap_or_default();
+    let from = match (hand, from_text.trim().parse::<f64>()) {
+        (Some((_, _, value)), _) => value,
+        (None, Ok(x)) => x,
+        (None, Err(_)) => {
+            let dir = std::path::Path::new(&from_text);
             if !dir.is_dir() {
                 return Err(format!(
-                    "--from {:?}: neither a number nor a scan's result directory",
-                    a.from
+                    "--from {from_text:?}: neither a number nor a scan's result directory"
                 ));
             }
             if a.to.is_some() {
@@ -125,11 +158,16 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
             ))
         }
     };
-    let axis_name = a
-        .axis
-        .as_deref()
-        .ok_or("--axis: required (the second parameter)")?;
-    let axis = Param::from_name(axis_name).map_err(|e| format!("--axis: {e}"))?;
+    let axis = match hand {
+        Some((axis, _, _)) => axis,
+        None => {
+            let axis_name = a
+                .axis
+                .as_deref()
+                .ok_or("--axis: required (the second parameter)")?;
+            Param::from_name(axis_name).map_err(|e| format!("--axis: {e}"))?
+        }
+    };
     let to = a.to.ok_or("--to: required (the end of the traced range)")?;
     axis.check(from).map_err(|e| format!("--from: {e}"))?;
     axis.check(to).map_err(|e| format!("--to: {e}"))?;
@@ -146,6 +184,7 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
         from,
         to,
         out,
+        v_seed: hand.map(|h| h.1),
     };
     if kind == "grazing" {
         return grazing(a, &r, base, (vr[0], vr[1]));
@@ -209,8 +248,14 @@ fn grazing(
     let dir = v_direction(&a.v_dir)?;
     base.set(axis, r.from).map_err(|e| format!("--from: {e}"))?;
     let started = std::time::Instant::now();
-    let (v_seed, c) =
-        bogie_grazing_curve(&base, axis, r.to, wheelset - 1, (a.v_start, dir), v_range)?;
+    let (v_seed, c) = bogie_grazing_curve(
+        &base,
+        axis,
+        r.to,
+        wheelset - 1,
+        (r.v_seed.unwrap_or(a.v_start), dir),
+        v_range,
+    )?;
     let pts: Vec<(f64, f64)> = c.points.iter().map(|q| (q.p1, q.p2)).collect();
     let what = format!("grazing of wheelset {wheelset}");
     write_v_curve(a, r, &what, v_seed, &pts, &c.end, started)
@@ -226,7 +271,7 @@ fn neimark_sacker(
     base.set(r.axis, r.from)
         .map_err(|e| format!("--from: {e}"))?;
     let started = std::time::Instant::now();
-    let (seed, symmetric) = bogie_ns_seed(&base, (a.v_start, dir), v_range)?;
+    let (seed, symmetric) = bogie_ns_seed(&base, (r.v_seed.unwrap_or(a.v_start), dir), v_range)?;
     let c = bogie_ns_curve(&base, r.axis, r.to, &seed, symmetric, v_range)?;
     let pts: Vec<(f64, f64)> = c.points.iter().map(|q| (q.p1, q.p2)).collect();
     write_v_curve(a, r, "neimark-sacker", seed.param, &pts, &c.end, started)
@@ -242,7 +287,30 @@ fn singular_curve(
     base.set(r.axis, r.from)
         .map_err(|e| format!("--from: {e}"))?;
     let started = std::time::Instant::now();
-    let (v_seed, c) = bogie_singular_curve(&base, r.axis, r.to, kind, v_range)?;
+    let (v_seed, c) = match r.v_seed {
+        None => bogie_singular_curve(&base, r.axis, r.to, kind, v_range)?,
+        Some(v) => {
+            // By hand: the first such point on the family through the attractor at v.
+            let want = match kind {
+                Singular::Fold => huntmap_detect::Kind::Fold,
+                Singular::Pitchfork => huntmap_detect::Kind::Pitchfork,
+                Singular::PeriodDoubling => huntmap_detect::Kind::PeriodDoubling,
+            };
+            base.set(Param::v, v).map_err(|e| format!("--seed: {e}"))?;
+            let mut x0 = [0.0; huntmap_model::state::DIM];
+            x0[huntmap_model::state::y_w(0)] = 0.005;
+            let (sp, sym) = locate_on_family(
+                &base,
+                &x0,
+                (want, v_direction(&a.v_dir)?),
+                v_range,
+                &|_| true,
+                &format!("no {}", want.name()),
+            )?;
+            let c = singular_curve_through(&base, r.axis, r.to, (&sp, sym), want, v_range)?;
+            (sp.param, c)
+        }
+    };
     let pts: Vec<(f64, f64)> = c.points.iter().map(|q| (q.p1, q.p2)).collect();
     let what = a.kind.clone().unwrap_or_default();
     write_v_curve(a, r, &what, v_seed, &pts, &c.end, started)
