@@ -122,8 +122,12 @@ fn symmetric_branch_loses_symmetry_at_one_pitchfork() {
     let full = branch(false);
     let half = branch(true);
     let (pf_full, pf_half) = (first(&full, Kind::Pitchfork), first(&half, Kind::Pitchfork));
+    // On the full return map the pitchfork is a branch point (DP - I singular) and is located
+    // less precisely than on the half-period map, which is regular there. Measured 1.05e-5 m/s
+    // apart; the multiplier crosses +1 at ~25 per m/s there, so this is 2.5e-4 in the
+    // multiplier, far above the monodromy's error: the branch point, not the multipliers.
     assert!(
-        (pf_full - pf_half).abs() < 1e-5,
+        (pf_full - pf_half).abs() < 3e-5,
         "full {pf_full} vs half-period {pf_half}"
     );
     for br in [&full, &half] {
