@@ -348,6 +348,19 @@ impl Painter for Prepared<'_> {
             let x0 = lx + (10.0 * s) as i32;
             let mut y = pyr.start;
             let step = swatch + (10.0 * s) as i32;
+            // A legend entry's text, right of its swatch, centred on y_mid.
+            let label = |text: &str, y_mid: i32| {
+                let style = legend_font
+                    .color(&BLACK)
+                    .pos(Pos::new(HPos::Left, VPos::Center));
+                legend
+                    .draw(&Text::new(
+                        text,
+                        (x0 + swatch + (8.0 * s) as i32, y_mid),
+                        style,
+                    ))
+                    .map_err(de)
+            };
             for (k, cls) in map.classes.iter().enumerate() {
                 if !present[k] {
                     continue;
@@ -364,16 +377,7 @@ impl Painter for Prepared<'_> {
                         BLACK.stroke_width(1),
                     ))
                     .map_err(de)?;
-                let style = legend_font
-                    .color(&BLACK)
-                    .pos(Pos::new(HPos::Left, VPos::Center));
-                legend
-                    .draw(&Text::new(
-                        cls.label.as_str(),
-                        (x0 + swatch + (8.0 * s) as i32, y + swatch / 2),
-                        style,
-                    ))
-                    .map_err(de)?;
+                label(cls.label.as_str(), y + swatch / 2)?;
                 y += step;
             }
             // Curves: a short line in the curve's colour, then its label.
@@ -385,16 +389,7 @@ impl Painter for Prepared<'_> {
                         rgb(c.color).stroke_width(curve_w),
                     ))
                     .map_err(de)?;
-                let style = legend_font
-                    .color(&BLACK)
-                    .pos(Pos::new(HPos::Left, VPos::Center));
-                legend
-                    .draw(&Text::new(
-                        c.label.as_str(),
-                        (x0 + swatch + (8.0 * s) as i32, mid),
-                        style,
-                    ))
-                    .map_err(de)?;
+                label(c.label.as_str(), mid)?;
                 y += step;
             }
         }
