@@ -65,6 +65,58 @@ pub struct Stats {
     pub rhs_evals: u64,
     /// Steps redone to land on a switching surface or a terminal section.
     pub redos: u64,
+    /// Steps whose 7th-order dense output was computed (3 evaluations each).
+    pub dense: u64,
+    /// Steps put onto a switching surface by an Euler step instead of a further redo.
+    pub euler: u64,
+}
+
+/// A stepper's [`Stats`] and the part of them already added to the process-wide counters
+/// ([`crate::work`]). They are added when the stepper is dropped (or its stats reset), not on
+/// every step: one shared atomic per step would be contended between scan threads.
+#[derive(Debug)]
+struct Tally {
+    /// The field's tangent columns.
+    columns: usize,
+    stats: Stats,
+    flushed: Stats,
+}
+
+impl Tally {
+    fn flush(&mut self) {
+        let (s, f) = (self.stats, self.flushed);
+        crate::work::add(
+            crate::Work {
+                plain: 0,
+                tangent: 0,
+                tangent_columns: 0,
+                steps: s.accepted - f.accepted,
+                rejected: s.rejected - f.rejected,
+                redos: s.redos - f.redos,
+                dense: s.dense - f.dense,
+            },
+            s.rhs_evals - f.rhs_evals,
+            self.columns,
+        );
+        self.flushed = s;
+    }
+}
+
+/// A clone of a stepper adds only the work it does itself.
+impl Clone for Tally {
+    fn clone(&self) -> Self {
+        Tally {
+            columns: self.columns,
+            stats: self.stats,
+            flushed: self.stats,
+        }
+    }
+}
+
+impl Drop for Tally {
+    fn drop(&mut self) {
+        self.flush();
+    }
 }
 
 /// Hairer's safety factor.
@@ -314,6 +366,57 @@ impl<F: VectorField> Probe<'_, F> {
     }
 }
 
+/// Margin of the screen [`hermite_near_zero`], as a fraction of the interpolant's range over
+/// the step: 2.5 times [`GRAZE_REL`], so that the screen passes every step whose dense-output
+/// samples the switch search would look at, as long as the cubic interpolant is within 15 %
+/// of the range of the 7th-order one (its error is O(h^4), the step's O(h^9)).
+const SCREEN_REL: f64 = 2.5 * GRAZE_REL;
+
+/// Whether the cubic Hermite interpolant on θ ∈ [0, 1] with values g0, g1 > 0 and slopes d0,
+/// d1 (d/dθ) at the ends comes within [`SCREEN_REL`] of its range over the step of zero, or
+/// within 10·`atol`. With `leaving`, g0 = 0 is a surface the step leaves (d0 > 0): the start
+/// is not a point that comes near zero, only the rest of the step is.
+fn hermite_near_zero(g0: f64, g1: f64, d0: f64, d1: f64, atol: f64, leaving: bool) -> bool {
+    // H(θ) = g0 + d0 θ + b θ² + c θ³.
+    let dg = g1 - g0;
+    let b = 3.0 * dg - 2.0 * d0 - d1;
+    let c = d0 + d1 - 2.0 * dg;
+    let at = |t: f64| g0 + t * (d0 + t * (b + t * c));
+    let (mut lo, mut hi) = if leaving {
+        (g1, g0.max(g1))
+    } else {
+        (g0.min(g1), g0.max(g1))
+    };
+    let mut consider = |t: f64| {
+        if t > 0.0 && t < 1.0 {
+            let v = at(t);
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    };
+    // H'(θ) = d0 + 2b θ + 3c θ².
+    if c.abs() <= 1e-12 * (b.abs() + d0.abs()) {
+        if b != 0.0 {
+            consider(-d0 / (2.0 * b));
+        }
+    } else {
+        let disc = b * b - 3.0 * c * d0;
+        if disc >= 0.0 {
+            let r = disc.sqrt();
+            // The root of larger magnitude first, the other from the product (no cancellation).
+            let q = -(b + b.signum() * r);
+            if q != 0.0 {
+                consider(q / (3.0 * c));
+                consider(d0 / q);
+            } else {
+                consider(0.0);
+            }
+        }
+    }
+    let range = hi - if leaving { g0.min(lo) } else { lo };
+    !(lo.is_finite() && hi.is_finite()) || lo <= SCREEN_REL * range || lo <= 10.0 * atol
+}
+
 /// The vertex of the parabola with value `v0` and slope `s0` at 0 and value `v1` at `w`, if it
 /// lies strictly inside (0, w).
 fn vertex(v0: f64, s0: f64, v1: f64, w: f64) -> Option<f64> {
@@ -347,8 +450,6 @@ pub struct Dop853<F: VectorField> {
     field: F,
     settings: Settings,
     n: usize,
-    /// The field's tangent columns (for the work counters).
-    columns: usize,
     n_switch: usize,
     t: f64,
     t_old: f64,
@@ -386,7 +487,7 @@ pub struct Dop853<F: VectorField> {
     /// Section functions at the start of the next step (0 = just landed on it).
     g_prev: Vec<f64>,
     queue: Queue,
-    stats: Stats,
+    tally: Tally,
     /// Attempts since the last new/reset/set_t_end.
     steps_run: u64,
     fsal_stale: bool,
@@ -426,7 +527,6 @@ impl<F: VectorField> Dop853<F> {
             field,
             settings,
             n,
-            columns,
             n_switch,
             t: t0,
             t_old: t0,
@@ -455,7 +555,11 @@ impl<F: VectorField> Dop853<F> {
             has_terminal: false,
             g_prev: Vec::new(),
             queue: Queue::with_capacity(2),
-            stats: Stats::default(),
+            tally: Tally {
+                columns,
+                stats: Stats::default(),
+                flushed: Stats::default(),
+            },
             steps_run: 0,
             fsal_stale: false,
         };
@@ -544,8 +648,7 @@ impl<F: VectorField> Dop853<F> {
         self.fsal_stale = false;
         (self.mode, self.on_surface) = self.initial_mode();
         self.field.rhs(t, &self.x, self.mode, &mut self.f);
-        self.stats.rhs_evals += 1;
-        crate::work::add(1, self.columns);
+        self.tally.stats.rhs_evals += 1;
         for (i, c) in self.cont.chunks_exact_mut(tb::N_CONT).enumerate() {
             c.fill(0.0);
             c[0] = self.x[i];
@@ -568,8 +671,7 @@ impl<F: VectorField> Dop853<F> {
         }
         if zero != 0 {
             self.field.rhs(self.t, &self.x, mode, &mut self.f);
-            self.stats.rhs_evals += 1;
-            crate::work::add(1, self.columns);
+            self.tally.stats.rhs_evals += 1;
             for k in (0..self.n_switch).filter(|k| zero & (1 << k) != 0) {
                 let dg = directional_derivative(
                     &self.field,
@@ -622,8 +724,7 @@ impl<F: VectorField> Dop853<F> {
         let n = self.n;
         let f1 = &mut self.k[n..2 * n];
         self.field.rhs(self.t + hs, &self.y, self.mode, f1);
-        self.stats.rhs_evals += 1;
-        crate::work::add(1, self.columns);
+        self.tally.stats.rhs_evals += 1;
         let mut der2 = 0.0;
         for ((&f1, &f0), &x) in f1.iter().zip(&self.f).zip(&self.x) {
             let sk = s.atol + s.rtol * x.abs();
@@ -701,12 +802,14 @@ impl<F: VectorField> Dop853<F> {
 
     /// Work counters.
     pub fn stats(&self) -> Stats {
-        self.stats
+        self.tally.stats
     }
 
     /// Zeroes the work counters.
     pub fn reset_stats(&mut self) {
-        self.stats = Stats::default();
+        self.tally.flush();
+        self.tally.stats = Stats::default();
+        self.tally.flushed = Stats::default();
     }
 
     /// The state at the last reported `Event` or `Switch`.
@@ -822,8 +925,7 @@ impl<F: VectorField> Dop853<F> {
         let n = self.n;
         if self.fsal_stale {
             self.field.rhs(self.t, &self.x, self.mode, &mut self.f);
-            self.stats.rhs_evals += 1;
-            crate::work::add(1, self.columns);
+            self.tally.stats.rhs_evals += 1;
             self.fsal_stale = false;
         }
         self.x_old.copy_from_slice(&self.x);
@@ -834,14 +936,14 @@ impl<F: VectorField> Dop853<F> {
             self.blowup_dim(),
             self.t + h,
         )?;
-        let full = self.settings.dense_output || self.n_switch > 0 || !self.sections.is_empty();
+        let full = self.settings.dense_output || self.needs_dense(h);
         self.dense(h, full);
 
         // Cut the step at the earliest switch or terminal-section crossing.
         let mut cut = None;
         let mut h_step = h;
         let mut theta_end = 1.0;
-        if self.n_switch > 0 || self.has_terminal {
+        if full && (self.n_switch > 0 || self.has_terminal) {
             if let Some(c) = self.find_cut(h) {
                 match self.refine_cut(&c, h, last) {
                     None => {
@@ -867,7 +969,11 @@ impl<F: VectorField> Dop853<F> {
                             self.blowup_dim(),
                             self.t + h_step,
                         )?;
-                        self.dense(h_step, full);
+                        // An earlier switch crossing would have been the cut: only the
+                        // sections may need the dense output of the shortened step.
+                        let full_cut =
+                            self.settings.dense_output || self.sections_need_dense(h_step);
+                        self.dense(h_step, full_cut);
                         cut = Some(c);
                     }
                 }
@@ -885,7 +991,7 @@ impl<F: VectorField> Dop853<F> {
         self.h_dense = h_step;
         std::mem::swap(&mut self.x, &mut self.x_new);
         self.f.copy_from_slice(&self.k[12 * n..13 * n]);
-        self.stats.accepted += 1;
+        self.tally.stats.accepted += 1;
         // Off every surface but the one the step may be cut on (apply_cut marks it).
         self.on_surface = 0;
 
@@ -972,8 +1078,7 @@ impl<F: VectorField> Dop853<F> {
                 &mut self.y,
                 &mut self.x_new,
             );
-            self.stats.rhs_evals += 12;
-            crate::work::add(12, self.columns);
+            self.tally.stats.rhs_evals += 12;
             if s.fixed_step {
                 return Ok((h, last));
             }
@@ -999,9 +1104,72 @@ impl<F: VectorField> Dop853<F> {
                 return Ok((h, last));
             }
             self.h = h / (1.0 / FAC_MIN).min(fac11 / SAFE);
-            self.stats.rejected += 1;
+            self.tally.stats.rejected += 1;
             rejected = true;
         }
+    }
+
+    /// Whether the trial step of size h (in `x_old`, `x_new`, `k`) may cross a section or
+    /// cross or graze a switching surface, and so needs the 7th-order dense output to be
+    /// searched: the cubic Hermite interpolant of each section function and each s·g_k
+    /// (values and slopes at both ends, no evaluation of f) comes near zero (see
+    /// [`hermite_near_zero`]), or the step starts on a switching surface. The other steps
+    /// cannot hold a crossing that the search on the dense output would find, and skip its 3
+    /// evaluations. `x_old`'s slopes are `f`, `x_new`'s the last stage.
+    fn needs_dense(&mut self, h: f64) -> bool {
+        let n = self.n;
+        let atol = self.settings.atol;
+        let f_old = &self.f;
+        let f_new = &self.k[12 * n..13 * n];
+        let dim = self.switch_dim;
+        for k in 0..self.n_switch {
+            let s = sigma(self.mode, k);
+            let landed = self.on_surface & (1 << k) != 0;
+            let g0 = s * self.field.switch_fn(k, &self.x_old[..dim]);
+            let g1 = s * self.field.switch_fn(k, &self.x_new[..dim]);
+            if !((g0 > 0.0 || landed) && g1 > 0.0) {
+                return true;
+            }
+            let y = &mut self.y[..dim];
+            let d0 = s
+                * h
+                * directional_derivative(&self.field, k, &self.x_old[..dim], &f_old[..dim], y);
+            let d1 = s
+                * h
+                * directional_derivative(&self.field, k, &self.x_new[..dim], &f_new[..dim], y);
+            let near = if landed {
+                // Leaving the surface the step starts on: only a return to it counts.
+                d0.is_nan() || d0 <= 0.0 || hermite_near_zero(0.0, g1, d0, d1, atol, true)
+            } else {
+                hermite_near_zero(g0, g1, d0, d1, atol, false)
+            };
+            if near {
+                return true;
+            }
+        }
+        self.sections_need_dense(h)
+    }
+
+    /// The part of [`Dop853::needs_dense`] for the sections.
+    fn sections_need_dense(&self, h: f64) -> bool {
+        let n = self.n;
+        let atol = self.settings.atol;
+        let f_old = &self.f;
+        let f_new = &self.k[12 * n..13 * n];
+        for sec in &self.sections {
+            let (g0, g1) = (sec.g(&self.x_old), sec.g(&self.x_new));
+            // A sign change, a zero or a NaN.
+            let prod = g0 * g1;
+            if prod.is_nan() || prod <= 0.0 {
+                return true;
+            }
+            let s = g0.signum();
+            let (d0, d1) = (h * f_old[sec.index], h * f_new[sec.index]);
+            if hermite_near_zero(s * g0, s * g1, s * d0, s * d1, atol, false) {
+                return true;
+            }
+        }
+        false
     }
 
     /// Dense-output coefficients of the step of size h held in `x_old`, `x_new`, `k`.
@@ -1019,8 +1187,8 @@ impl<F: VectorField> Dop853<F> {
             full,
         );
         if full {
-            self.stats.rhs_evals += 3;
-            crate::work::add(3, self.columns);
+            self.tally.stats.rhs_evals += 3;
+            self.tally.stats.dense += 1;
         }
     }
 
@@ -1322,9 +1490,8 @@ impl<F: VectorField> Dop853<F> {
                 &mut self.y,
                 &mut self.x_new,
             );
-            self.stats.rhs_evals += 12;
-            crate::work::add(12, self.columns);
-            self.stats.redos += 1;
+            self.tally.stats.rhs_evals += 12;
+            self.tally.stats.redos += 1;
             theta_state = theta;
             let p = self.cut_fn(c, &self.x_new);
             let f_new = &self.k[12 * n..13 * n];
@@ -1363,6 +1530,21 @@ impl<F: VectorField> Dop853<F> {
             if newton.abs() <= tol {
                 break;
             }
+            if matches!(c.cut, Cut::Switch(_))
+                && theta + newton > 0.0
+                && theta + newton <= theta_max
+                && self.euler_is_exact(newton * h, theta * h)
+            {
+                // Close enough for one Euler step along f to land on the surface as
+                // accurately as the step itself (f is re-evaluated there at the flip).
+                let dt = newton * h;
+                let (x_new, k) = (&mut self.x_new, &self.k[12 * n..13 * n]);
+                for (x, &f) in x_new.iter_mut().zip(k) {
+                    *x += dt * f;
+                }
+                self.tally.stats.euler += 1;
+                return Some(theta + newton);
+            }
             let mut next = theta + newton;
             if next <= 0.0 {
                 // The crossing lies at (or, within rounding, before) the step's start.
@@ -1384,6 +1566,22 @@ impl<F: VectorField> Dop853<F> {
         Some(theta_state)
     }
 
+    /// Whether moving the end of the step just taken (of size `h_step`, in `x_new` with its
+    /// slope the last stage) by `dt` along f is exact to well within the step's tolerance: the
+    /// Euler error ½dt²|f'|, with f' estimated from the slopes at both ends of the step, is
+    /// below 1 % of atol + rtol·|x| in every component.
+    fn euler_is_exact(&self, dt: f64, h_step: f64) -> bool {
+        let n = self.n;
+        let s = self.settings;
+        let (f0, f1) = (&self.k[..n], &self.k[12 * n..13 * n]);
+        let c = 0.5 * dt * dt / h_step.abs();
+        self.x_new
+            .iter()
+            .zip(f0)
+            .zip(f1)
+            .all(|((&x, &a), &b)| c * (b - a).abs() <= 0.01 * (s.atol + s.rtol * x.abs()))
+    }
+
     /// Acts on a crossing the step has landed on: flips the mode bit and re-evaluates f, or
     /// queues the terminal event.
     fn apply_cut(&mut self, c: &Crossing) {
@@ -1393,8 +1591,7 @@ impl<F: VectorField> Dop853<F> {
                 self.mode ^= 1 << k;
                 self.on_surface |= 1 << k;
                 self.field.rhs(self.t, &self.x, self.mode, &mut self.f);
-                self.stats.rhs_evals += 1;
-                crate::work::add(1, self.columns);
+                self.tally.stats.rhs_evals += 1;
                 if !self.settings.fixed_step {
                     // The controller knows only the old piece: cap its proposal by the
                     // initial-step estimate on the new one (1 evaluation, saves rejections).
@@ -1507,7 +1704,11 @@ mod tests {
 
     #[test]
     fn dense_output_is_exact_for_degree_seven() {
-        let mut ode = Dop853::new(Monomial(6), 0.0, &[0.0], 1.0, Settings::fixed(1.0)).unwrap();
+        let s = Settings {
+            dense_output: true,
+            ..Settings::fixed(1.0)
+        };
+        let mut ode = Dop853::new(Monomial(6), 0.0, &[0.0], 1.0, s).unwrap();
         ode.step().unwrap();
         for j in 0..=10 {
             let t = j as f64 / 10.0;
@@ -1528,6 +1729,24 @@ mod tests {
         assert_eq!(ode.stats().rhs_evals, 1 + 12);
         let y = ode.interpolate_component(0.3, 0);
         assert!((y - 0.027).abs() < 1e-15, "{y}");
+    }
+
+    #[test]
+    fn hermite_screen_sees_dips_and_returns() {
+        let atol = 1e-10;
+        // Far from zero, moving towards it by less than the margin allows: no.
+        assert!(!hermite_near_zero(1.0, 0.9, -0.1, -0.1, atol, false));
+        // Ending within a quarter of the step's travel from zero: yes.
+        assert!(hermite_near_zero(1.0, 0.2, -0.8, -0.8, atol, false));
+        // A dip between positive ends: H(θ) = 1 − 4θ(1 − θ)·0.99 has its minimum 0.01 at
+        // θ = 1/2 (slopes ∓3.96 at the ends); the same shape lifted by 2 is not near.
+        assert!(hermite_near_zero(1.0, 1.0, -3.96, 3.96, atol, false));
+        assert!(!hermite_near_zero(3.0, 3.0, -3.96, 3.96, atol, false));
+        // Near only in absolute terms: within 10 atol.
+        assert!(hermite_near_zero(5e-10, 5e-10, 0.0, 0.0, atol, false));
+        // Leaving a surface: a clean departure is not near, a return is.
+        assert!(!hermite_near_zero(0.0, 1.0, 1.5, 0.5, atol, true));
+        assert!(hermite_near_zero(0.0, 0.05, 1.0, -1.0, atol, true));
     }
 
     #[test]

@@ -46,8 +46,10 @@ pub struct Settings {
     /// Take steps of exactly `h_init` without error control (convergence studies).
     pub fixed_step: bool,
     /// Compute the 7th-order dense output on every step (3 extra evaluations per step). When
-    /// false, and no section or switching surface needs it, [`crate::Dop853::interpolate`]
-    /// falls back to the cubic Hermite interpolant.
+    /// false (the default), it is computed only on the steps whose sections or switching
+    /// surfaces need it (a cubic Hermite screen of their functions comes near zero); on the
+    /// other steps [`crate::Dop853::interpolate`] gives the cubic Hermite interpolant (4th
+    /// order). Set it for output at arbitrary times.
     pub dense_output: bool,
 }
 
@@ -67,7 +69,7 @@ impl Default for Settings {
             error_dim: 0,
             tail_tol_factor: 1.0,
             fixed_step: false,
-            dense_output: true,
+            dense_output: false,
         }
     }
 }

@@ -1,13 +1,18 @@
 //! Process-wide work counters: evaluations of the right-hand side by every integrator, plain
-//! fields and tangent (variational) fields apart. Deterministic for a given computation, so
-//! that the cost of a command can be compared between versions on a machine whose timings are
-//! noisy; `huntmap simulate`/`instability --json` report them.
+//! fields and tangent (variational) fields apart, and the integrators' steps. Deterministic for
+//! a given computation, so that the cost of a command can be compared between versions on a
+//! machine whose timings are noisy; `huntmap simulate`/`instability --json` report them. A
+//! stepper adds its counts when it is dropped (or its stats are reset).
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
 static PLAIN: AtomicU64 = AtomicU64::new(0);
 static TANGENT: AtomicU64 = AtomicU64::new(0);
 static TANGENT_COLUMNS: AtomicU64 = AtomicU64::new(0);
+static STEPS: AtomicU64 = AtomicU64::new(0);
+static REJECTED: AtomicU64 = AtomicU64::new(0);
+static REDOS: AtomicU64 = AtomicU64::new(0);
+static DENSE: AtomicU64 = AtomicU64::new(0);
 
 /// Right-hand-side evaluations so far.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
@@ -18,6 +23,14 @@ pub struct Work {
     pub tangent: u64,
     /// Tangent columns carried, summed over the tangent evaluations (J·v products).
     pub tangent_columns: u64,
+    /// Accepted steps, of either kind of field.
+    pub steps: u64,
+    /// Rejected step attempts.
+    pub rejected: u64,
+    /// Steps redone to land on a switching surface or a terminal section.
+    pub redos: u64,
+    /// Steps with the 7th-order dense output (3 of the evaluations each).
+    pub dense: u64,
 }
 
 impl Work {
@@ -27,6 +40,10 @@ impl Work {
             plain: self.plain - earlier.plain,
             tangent: self.tangent - earlier.tangent,
             tangent_columns: self.tangent_columns - earlier.tangent_columns,
+            steps: self.steps - earlier.steps,
+            rejected: self.rejected - earlier.rejected,
+            redos: self.redos - earlier.redos,
+            dense: self.dense - earlier.dense,
         }
     }
 }
@@ -37,12 +54,20 @@ pub fn work() -> Work {
         plain: PLAIN.load(Ordering::Relaxed),
         tangent: TANGENT.load(Ordering::Relaxed),
         tangent_columns: TANGENT_COLUMNS.load(Ordering::Relaxed),
+        steps: STEPS.load(Ordering::Relaxed),
+        rejected: REJECTED.load(Ordering::Relaxed),
+        redos: REDOS.load(Ordering::Relaxed),
+        dense: DENSE.load(Ordering::Relaxed),
     }
 }
 
-/// Records `k` evaluations of a field with `columns` tangent columns (0: plain).
-#[inline]
-pub(crate) fn add(k: u64, columns: usize) {
+/// Records the step counts of `steps` (its evaluation fields are ignored) and `k` evaluations
+/// of a field with `columns` tangent columns (0: plain).
+pub(crate) fn add(steps: Work, k: u64, columns: usize) {
+    STEPS.fetch_add(steps.steps, Ordering::Relaxed);
+    REJECTED.fetch_add(steps.rejected, Ordering::Relaxed);
+    REDOS.fetch_add(steps.redos, Ordering::Relaxed);
+    DENSE.fetch_add(steps.dense, Ordering::Relaxed);
     if columns == 0 {
         PLAIN.fetch_add(k, Ordering::Relaxed);
     } else {

@@ -66,7 +66,11 @@ fn harmonic_fixed_step_order() {
 
 /// Largest error of the dense output at the middle of each of the fixed steps of size h.
 fn midstep_error(h: f64) -> f64 {
-    let mut ode = Dop853::new(Harmonic, 0.0, &[1.0, 0.0], 4.0, Settings::fixed(h)).unwrap();
+    let s = Settings {
+        dense_output: true,
+        ..Settings::fixed(h)
+    };
+    let mut ode = Dop853::new(Harmonic, 0.0, &[1.0, 0.0], 4.0, s).unwrap();
     let mut worst = 0.0f64;
     let mut x = [0.0; 2];
     loop {
@@ -94,7 +98,11 @@ fn dense_output_is_seventh_order() {
 
 #[test]
 fn dense_output_matches_end_points() {
-    let mut ode = Dop853::new(Harmonic, 0.0, &[1.0, 0.0], 10.0, Settings::default()).unwrap();
+    let s = Settings {
+        dense_output: true,
+        ..Settings::default()
+    };
+    let mut ode = Dop853::new(Harmonic, 0.0, &[1.0, 0.0], 10.0, s).unwrap();
     let mut x = [0.0; 2];
     let mut worst = 0.0f64;
     loop {

@@ -61,6 +61,9 @@ fn dead_band_matches_closed_form_over_many_contacts() {
     );
     assert!(worst_t < 1e-9, "switch times off by {worst_t}");
     assert!(err < 1e-8, "final state off by {err}");
+    // One redo of the crossing step per switch: its start is located on the dense output,
+    // and a residual too large for event_tol is closed by an Euler step, not another redo.
+    assert!(ode.stats().redos <= got.len() as u64, "{:?}", ode.stats());
 }
 
 /// Final-state error and evaluations of the dead band integrated with the given settings,

@@ -133,6 +133,8 @@ impl SimSettings {
             blowup_dim: DIM,
             // A cell that chatters on a switching surface ends as `unresolved`, not forever.
             max_steps: 2_000_000,
+            // Trajectory samples interpolate at arbitrary times.
+            dense_output: self.sample_dt > 0.0,
             ..Settings::default()
         }
     }

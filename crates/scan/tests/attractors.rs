@@ -5,7 +5,7 @@
 use huntmap_model::state::*;
 use huntmap_model::{Bogie, Params, Preset};
 use huntmap_scan::diagram::attractor_at;
-use huntmap_scan::{classify, simulate, ClassifySettings, Kind, Outcome, SimSettings};
+use huntmap_scan::{classify, simulate, ClassifySettings, Impact, Kind, Outcome, SimSettings};
 
 fn bogie(v: f64) -> Bogie {
     let mut p = Params::preset(Preset::New);
@@ -220,4 +220,60 @@ fn a_growing_tiny_motion_is_not_stationary() {
     )
     .unwrap();
     assert_eq!(a.kind, Kind::Stationary, "{a:?}");
+}
+
+/// The 7th-order dense output is computed only on the steps a cubic Hermite screen passes
+/// (a section crossing or a flange surface near). Every step it skips would have shown no
+/// crossing: with the dense output on every step (as trajectory sampling asks for), each
+/// impact, section point and the final state come out bit for bit the same, at 1-2-2 hunting
+/// (v = 114) and in a grazing-rich window (v = 116.6, the period doubling), at several times
+/// fewer dense evaluations.
+#[test]
+fn dense_output_screen_misses_no_event() {
+    for v in [114.0, 116.6] {
+        let run = |sample_dt: f64| {
+            let s = SimSettings {
+                transient: 10.0,
+                record: 10.0,
+                lyapunov: false,
+                sample_dt,
+                ..SimSettings::default()
+            };
+            let w0 = huntmap_ode::work();
+            match simulate(&bogie(v), &x0(), &s).unwrap() {
+                Outcome::Finished(r) => (r, huntmap_ode::work().since(w0)),
+                o => panic!("v = {v}: {o:?}"),
+            }
+        };
+        let (screened, ws) = run(0.0);
+        let (full, wf) = run(0.05);
+        assert!(screened.impacts.len() > 50, "{}", screened.impacts.len());
+        let first_difference = |a: &[Impact], b: &[Impact]| {
+            let i = a.iter().zip(b).position(|(x, y)| x != y);
+            format!(
+                "{} vs {} impacts, first difference at {i:?}",
+                a.len(),
+                b.len()
+            )
+        };
+        assert!(
+            screened.impacts == full.impacts,
+            "v = {v}: {}",
+            first_difference(&screened.impacts, &full.impacts)
+        );
+        assert!(screened.sigma_t == full.sigma_t, "v = {v}: sigma_t");
+        assert!(screened.extrema == full.extrema, "v = {v}: extrema");
+        assert_eq!(screened.final_state, full.final_state, "v = {v}");
+        assert_eq!(screened.steps, full.steps, "v = {v}");
+        println!(
+            "v = {v}: {} impacts; dense steps {} of {} screened, {} of {} with dense output",
+            screened.impacts.len(),
+            ws.dense,
+            ws.steps,
+            wf.dense,
+            wf.steps
+        );
+        // Other tests run in parallel and add to the process-wide counters: compare loosely.
+        assert!(3 * ws.dense < wf.dense, "{ws:?} vs {wf:?}");
+    }
 }
