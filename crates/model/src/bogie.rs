@@ -14,8 +14,11 @@
 //! - Eq.(12): F_yt acts at the middle wheelset, so it carries -d_e psi_t (zero by default);
 //!   without it the printed +d_e F_yt yaw term would make the stiffness matrix unsymmetric.
 
-use crate::contact::{flange_force, wheel_forces, wheelset_roll, FlangePiece, WheelsetMotion};
+use crate::contact::{
+    flange_force, wheel_forces, wheelset_angles, wheelset_roll, FlangePiece, WheelsetMotion,
+};
 use crate::params::Params;
+use crate::scalar::sin_cos_f64;
 use crate::scalar::{Dual, Scalar};
 use crate::state::*;
 use huntmap_system::{Linearize, Mode, Symmetric, VectorField};
@@ -144,6 +147,7 @@ impl Bogie {
         let mut out = [T::cst(0.0); DIM];
         let zero = T::cst(0.0);
         let (mut sum_fx, mut sum_fy, mut sum_fz, mut yaw_fy) = (zero, zero, zero, zero);
+        let delta0_sc = sin_cos_f64(p.delta0);
         for i in 0..3 {
             let (y, ydot) = (x[y_w(i)], x[vy_w(i)]);
             let (phi_w, phidot_w) = wheelset_roll(p, y, ydot);
@@ -154,8 +158,9 @@ impl Bogie {
                 psidot: x[vpsi_w(i)],
                 phidot: phidot_w,
             };
-            let l = wheel_forces(p, 1.0, &w, phi_w);
-            let r = wheel_forces(p, -1.0, &w, phi_w);
+            let a = wheelset_angles(p, &w, phi_w, delta0_sc);
+            let l = wheel_forces(p, 1.0, &w, &a);
+            let r = wheel_forces(p, -1.0, &w, &a);
             let pf = primary_forces(p, i, &w, phi_w, &frame);
             let ft = flange_force(p, y, flange_piece(mode, i));
             // Eq.(10), wheelset lateral.
@@ -210,9 +215,10 @@ impl Bogie {
                 psidot: x[vpsi_w(i)],
                 phidot,
             };
+            let a = wheelset_angles(p, &w, phi, sin_cos_f64(p.delta0));
             m = m
-                .max(wheel_forces(p, 1.0, &w, phi).beta)
-                .max(wheel_forces(p, -1.0, &w, phi).beta);
+                .max(wheel_forces(p, 1.0, &w, &a).beta)
+                .max(wheel_forces(p, -1.0, &w, &a).beta);
         }
         m
     }
@@ -266,6 +272,11 @@ impl VectorField for Bogie {
         } else {
             y + self.params.eta
         }
+    }
+
+    /// d(y_wi ∓ eta)/dt = ydot_wi, which is f's y_wi component.
+    fn switch_rate(&self, k: usize, _x: &[f64], f: &[f64]) -> Option<f64> {
+        Some(f[y_w(k / 2)])
     }
 }
 

@@ -21,16 +21,47 @@ pub struct Geometry<T> {
     pub cos_delta: T,
 }
 
-/// Eq.(1): r_(l,r) = r0 ± lambda y_w, delta_(l,r) = delta0 ± eps0 y_w / b.
+/// The angles of a wheelset that its two wheels share, with their sines and cosines (one
+/// `sin_cos` each per wheelset): yaw psi, roll phi_w, and the contact-angle increment
+/// eps0 y_w / b of Eq.(1); and (sin, cos) of delta0. Each wheel's delta and gamma = delta ±
+/// phi_w follow by the angle-addition formulas, which are exact.
+#[derive(Clone, Copy, Debug)]
+pub struct WheelsetAngles<T> {
+    pub psi_sc: (T, T),
+    pub phi_sc: (T, T),
+    /// (sin, cos) of eps0 y_w / b.
+    pub incr_sc: (T, T),
+    pub delta0_sc: (f64, f64),
+}
+
+/// The [`WheelsetAngles`] of wheelset motion `m` with roll `phi`, given (sin, cos) of delta0.
 #[inline(always)]
-pub fn contact_geometry<T: Scalar>(p: &Params, s: f64, y: T) -> Geometry<T> {
+pub fn wheelset_angles<T: Scalar>(
+    p: &Params,
+    m: &WheelsetMotion<T>,
+    phi: T,
+    delta0_sc: (f64, f64),
+) -> WheelsetAngles<T> {
+    WheelsetAngles {
+        psi_sc: m.psi.sin_cos(),
+        phi_sc: phi.sin_cos(),
+        incr_sc: (m.y * (p.eps0 / p.b)).sin_cos(),
+        delta0_sc,
+    }
+}
+
+/// Eq.(1): r_(l,r) = r0 ± lambda y_w, delta_(l,r) = delta0 ± eps0 y_w / b; sin and cos of
+/// delta by angle addition from those of delta0 and eps0 y_w / b in `a`.
+#[inline(always)]
+pub fn contact_geometry<T: Scalar>(p: &Params, s: f64, y: T, a: &WheelsetAngles<T>) -> Geometry<T> {
     let delta = y * (s * p.eps0 / p.b) + p.delta0;
-    let (sin_delta, cos_delta) = delta.sin_cos();
+    let (s0, c0) = a.delta0_sc;
+    let (si, ci) = a.incr_sc;
     Geometry {
         r: y * (s * p.lambda) + p.r0,
         delta,
-        sin_delta,
-        cos_delta,
+        sin_delta: ci * s0 + si * (s * c0),
+        cos_delta: ci * c0 - si * (s * s0),
     }
 }
 
@@ -193,23 +224,25 @@ pub struct WheelForces<T> {
     pub beta: f64,
 }
 
-/// Eqs.(1)-(8) for wheel `s` of a wheelset in motion `m` with roll `phi`.
+/// Eqs.(1)-(8) for wheel `s` of a wheelset in motion `m` with angles `a` (see
+/// [`wheelset_angles`]). gamma = delta ± phi_w, its sine and cosine by angle addition.
 #[inline(always)]
 pub fn wheel_forces<T: Scalar>(
     p: &Params,
     s: f64,
     m: &WheelsetMotion<T>,
-    phi: T,
+    a: &WheelsetAngles<T>,
 ) -> WheelForces<T> {
-    let g = contact_geometry(p, s, m.y);
+    let g = contact_geometry(p, s, m.y, a);
     let c = creepages(p, s, m, &g);
     let lin = kalker_linear(p, &c);
-    let gamma = g.delta + phi * s;
-    let (sg, cg) = gamma.sin_cos();
+    let (sp, cp) = a.phi_sc;
+    let sg = g.sin_delta * cp + g.cos_delta * sp * s;
+    let cg = g.cos_delta * cp - g.sin_delta * sp * s;
     let (n, ny) = normal_force(p, s, (sg, cg));
     let beta = normalized_creep(p, &lin, n);
     let rev = saturate(&lin, she_coefficient(beta));
-    let tr = to_track_axes(&rev, m.psi.sin_cos(), cg);
+    let tr = to_track_axes(&rev, a.psi_sc, cg);
     WheelForces {
         fx: tr.fx,
         fy: tr.fy,
@@ -251,6 +284,32 @@ mod tests {
     }
 
     #[test]
+    fn angle_addition_gives_the_sines_and_cosines_of_delta_and_gamma() {
+        let p = Params::criterion();
+        let d0 = p.delta0.sin_cos();
+        for (y, phi) in [(0.0, 0.0), (0.004, 0.003), (-0.0093, -0.011), (0.02, 0.05)] {
+            let m = WheelsetMotion {
+                y,
+                ydot: 0.0,
+                psi: 0.002,
+                psidot: 0.0,
+                phidot: 0.0,
+            };
+            let a = wheelset_angles(&p, &m, phi, d0);
+            for s in [1.0, -1.0] {
+                let g = contact_geometry(&p, s, y, &a);
+                assert!((g.sin_delta - g.delta.sin()).abs() < 1e-16, "{y} {s}");
+                assert!((g.cos_delta - g.delta.cos()).abs() < 1e-16, "{y} {s}");
+                let gamma: f64 = g.delta + s * phi;
+                let (sp, cp) = a.phi_sc;
+                let cg = g.cos_delta * cp - g.sin_delta * sp * s;
+                let sg = g.sin_delta * cp + g.cos_delta * sp * s;
+                assert!((sg - gamma.sin()).abs() < 1e-16 && (cg - gamma.cos()).abs() < 1e-16);
+            }
+        }
+    }
+
+    #[test]
     fn pure_lateral_slip_gives_restoring_force() {
         // A wheelset sliding left (ydot > 0) feels creep forces to the right on both wheels.
         let p = Params::criterion();
@@ -261,8 +320,10 @@ mod tests {
             psidot: 0.0,
             phidot: 0.0,
         };
-        let l = wheel_forces(&p, 1.0, &m, 0.0);
-        let r = wheel_forces(&p, -1.0, &m, 0.0);
+        let d0 = p.delta0.sin_cos();
+        let a = wheelset_angles(&p, &m, 0.0, d0);
+        let l = wheel_forces(&p, 1.0, &m, &a);
+        let r = wheel_forces(&p, -1.0, &m, &a);
         assert!(l.fy + r.fy < 0.0);
         // Centred and at rest: the spin-creep lateral forces cancel, normal forces point inwards.
         let m0 = WheelsetMotion {
@@ -272,9 +333,10 @@ mod tests {
             psidot: 0.0,
             phidot: 0.0,
         };
+        let a0 = wheelset_angles(&p, &m0, 0.0, d0);
         let (l, r) = (
-            wheel_forces(&p, 1.0, &m0, 0.0),
-            wheel_forces(&p, -1.0, &m0, 0.0),
+            wheel_forces(&p, 1.0, &m0, &a0),
+            wheel_forces(&p, -1.0, &m0, &a0),
         );
         assert!((l.fy + r.fy).abs() < 1e-9 && (l.mz + r.mz).abs() < 1e-9);
         assert!(l.ny < 0.0 && r.ny > 0.0 && (l.ny + r.ny).abs() < 1e-9);

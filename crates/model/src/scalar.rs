@@ -72,6 +72,10 @@ impl Scalar for f64 {
 /// Largest |x| for which [`sin_cos_f64`] uses its Taylor polynomials.
 pub const SMALL_ANGLE: f64 = 0.5;
 
+/// Largest |x| for which [`sin_cos_f64`] uses the shorter polynomials (yaw, roll and
+/// contact-angle increments of the model are below this but in derailment).
+pub const TINY_ANGLE: f64 = 1.0 / 64.0;
+
 /// sin and cos of x: inline Taylor polynomials to x^13 / x^14 for |x| <= [`SMALL_ANGLE`]
 /// (truncation below 1e-16 relative there, so within an ulp or two of libm; the contact and yaw
 /// angles of the model are a few hundredths of a radian), libm's `sin_cos` beyond.
@@ -81,6 +85,13 @@ pub fn sin_cos_f64(x: f64) -> (f64, f64) {
         return x.sin_cos();
     }
     let z = x * x;
+    if x.abs() <= TINY_ANGLE {
+        // Truncated after x^7 / x^6: the next terms, z^4/9! and z^4/8! relative, are below
+        // 1e-19 for |x| <= 1/64.
+        let s = 1.0 - z * (1.0 / 6.0) * (1.0 - z * (1.0 / 20.0) * (1.0 - z * (1.0 / 42.0)));
+        let c = 1.0 - z * 0.5 * (1.0 - z * (1.0 / 12.0) * (1.0 - z * (1.0 / 30.0)));
+        return (x * s, c);
+    }
     // sin x = x (1 - z/3! (1 - z/(4*5) (1 - z/(6*7) (...)))), likewise cos; the reciprocals
     // are constants folded at compile time.
     let s = 1.0
@@ -294,6 +305,19 @@ mod tests {
                 .max((c - x.cos()).abs() / x.cos());
         }
         assert!(worst < 2.5 * f64::EPSILON, "relative error {worst:e}");
+        // The short polynomials, up to TINY_ANGLE and just past it.
+        let mut worst: f64 = 0.0;
+        for i in 1..=4000 {
+            let x = i as f64 * (1.1 * TINY_ANGLE / 4000.0);
+            let (s, c) = sin_cos_f64(x);
+            worst = worst
+                .max((s - x.sin()).abs() / x.sin())
+                .max((c - x.cos()).abs() / x.cos());
+        }
+        assert!(
+            worst < 2.5 * f64::EPSILON,
+            "tiny angles: relative error {worst:e}"
+        );
         // The dual version carries the derivatives (cos, -sin).
         let (s, c) = Dual::<1>::new(0.3, [2.0]).sin_cos();
         assert!((s.du[0] - 2.0 * 0.3f64.cos()).abs() < 1e-15);

@@ -296,3 +296,25 @@ fn critical_speed_is_a_stability_change() {
     eprintln!("v_L new {:?}, worn {:?}", new, worn);
     assert!(worn.v_linear < new.v_linear);
 }
+
+/// The exact rate of each flange switching function along the flow equals its difference
+/// quotient along f (g_k is linear in x, so the quotient is exact up to rounding).
+#[test]
+fn switch_rate_is_the_derivative_along_the_flow() {
+    let b = Bogie::new(Params::preset(Preset::New));
+    let mut rng = Rng(11);
+    for _ in 0..50 {
+        let x = random_state(&mut rng, 1.0);
+        let f = rhs(&b, &x, mode_of(&b, &x));
+        let eps = 1e-6;
+        let xe: Vec<f64> = x.iter().zip(&f).map(|(a, b)| a + eps * b).collect();
+        for k in 0..b.n_switch() {
+            let rate = b.switch_rate(k, &x, &f).unwrap();
+            let quotient = (b.switch_fn(k, &xe) - b.switch_fn(k, &x)) / eps;
+            assert!(
+                (rate - quotient).abs() <= 1e-8 * (1.0 + rate.abs()),
+                "k = {k}: {rate} vs {quotient}"
+            );
+        }
+    }
+}

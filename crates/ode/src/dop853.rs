@@ -318,8 +318,9 @@ fn check_blowup(x: &[f64], limit: f64, dim_check: usize, t: f64) -> Result<(), O
     Ok(())
 }
 
-/// The derivative of g along f at x, by a forward difference along the flow direction (exact
-/// up to rounding for the linear switching functions of coordinate planes). `y` is scratch.
+/// The derivative of g_k along f at x: the field's [`VectorField::switch_rate`] where it
+/// knows it, else a forward difference along the flow direction (exact up to rounding for the
+/// linear switching functions of coordinate planes). `y` is scratch.
 fn directional_derivative<F: VectorField>(
     field: &F,
     k: usize,
@@ -327,6 +328,9 @@ fn directional_derivative<F: VectorField>(
     f: &[f64],
     y: &mut [f64],
 ) -> f64 {
+    if let Some(rate) = field.switch_rate(k, x, f) {
+        return rate;
+    }
     let xn = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let fnorm = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if fnorm == 0.0 || !fnorm.is_finite() {

@@ -135,6 +135,11 @@ impl<F: Linearize> VectorField for Tangent<F> {
         self.field.switch_fn(k, &x[..self.n])
     }
 
+    #[inline]
+    fn switch_rate(&self, k: usize, x: &[f64], f: &[f64]) -> Option<f64> {
+        self.field.switch_rate(k, &x[..self.n], &f[..self.n])
+    }
+
     fn tangent_columns(&self) -> usize {
         self.m
     }

@@ -35,6 +35,13 @@ pub trait VectorField {
         0.0
     }
 
+    /// The rate of g_k along the flow, ∇g_k(x)·f, when the field knows it exactly (`f` is
+    /// the field at `x`); `None` (the default) lets the integrator take a difference quotient
+    /// of `switch_fn` along f.
+    fn switch_rate(&self, _k: usize, _x: &[f64], _f: &[f64]) -> Option<f64> {
+        None
+    }
+
     /// For a field that carries tangent (variational) columns along with the state: how many
     /// (0 for a plain field). Integrators count the work of the two kinds apart.
     fn tangent_columns(&self) -> usize {
