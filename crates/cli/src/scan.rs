@@ -7,7 +7,7 @@ use clap::Args;
 use huntmap_scan::grid::{evaluations, run_lines, Control};
 use huntmap_scan::scanfile::parse;
 use huntmap_scan::shard::{self, ShardFile, ShardId};
-use huntmap_scan::store::{self, StoreError, StoredMap};
+use huntmap_scan::store::{self, Journal, StoreError, StoredMap};
 use huntmap_scan::{region_label, LineResult, ScanError, ScanSpec};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -118,6 +118,22 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
             Err(e) => return Err(e.to_string()),
         }
     }
+    // Lines finished after the checkpoint was last written whole.
+    let replayed = if a.fresh {
+        store::Replayed::default()
+    } else {
+        store::replay(&map_path, fingerprint, &mut lines).map_err(|e| e.to_string())?
+    };
+    if let Some(d) = &replayed.damaged {
+        eprintln!("scan: warning: {d}; the lines after it are recomputed");
+    }
+    if replayed.applied > 0 {
+        eprintln!(
+            "scan: {} lines from {}",
+            replayed.applied,
+            store::journal_path(&map_path).display()
+        );
+    }
     if let Some(id) = shard_id {
         // Only the shard's own lines count (a shard file never holds others).
         for (j, l) in lines.iter_mut().enumerate() {
@@ -146,11 +162,6 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
     );
     bar.set_position((resumed * cells_per_line) as u64);
     bar.reset_eta();
-    let state = Mutex::new(StoredMap {
-        spec_text: text.clone(),
-        fingerprint,
-        lines: lines.clone(),
-    });
     let scan_file = a.file.display().to_string();
     let save = |m: &StoredMap| -> Result<(), StoreError> {
         match shard_id {
@@ -166,12 +177,42 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
             ),
         }
     };
+    let map0 = StoredMap {
+        spec_text: text.clone(),
+        fingerprint,
+        lines: lines.clone(),
+    };
+    // The journal is emptied below: what it held goes into the checkpoint first.
+    if replayed.applied > 0 {
+        save(&map0).map_err(|e| kept(&e, &map_path))?;
+    }
+    let state = Mutex::new(Checkpoint {
+        journal: Journal::create(&map_path).map_err(|e| kept(&e, &map_path))?,
+        map: map0,
+        // What the checkpoint file already holds counts as folded (unless it is replaced).
+        folded: if a.fresh {
+            0
+        } else {
+            std::fs::metadata(&map_path).map_or(0, |m| m.len())
+        },
+    });
     let line_done = |l: &LineResult| -> Result<(), ScanError> {
-        let mut m = state
+        let mut guard = state
             .lock()
             .map_err(|_| ScanError::Other("checkpoint lock poisoned".into()))?;
-        m.lines[l.index] = Some(l.clone());
-        save(&m).map_err(|e| ScanError::Other(kept(&e, &map_path)))
+        let c = &mut *guard;
+        c.map.lines[l.index] = Some(l.clone());
+        let failed = |e: StoreError| ScanError::Other(kept(&e, &map_path));
+        c.journal.append(fingerprint, l).map_err(failed)?;
+        // Fold the journal into the checkpoint after the first line (so that the results
+        // directory says at once whose it is) and whenever it outgrows what was folded
+        // before: whole rewrites then cost a bounded multiple of the final map's size.
+        if c.folded == 0 || c.journal.bytes() > c.folded.max(JOURNAL_FOLD_MIN) {
+            save(&c.map).map_err(failed)?;
+            c.folded += c.journal.bytes();
+            c.journal = Journal::create(&map_path).map_err(failed)?;
+        }
+        Ok(())
     };
     let control = match a.max_lines {
         Some(n) => Control::with_budget(n),
@@ -189,6 +230,11 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
         lines,
     };
     save(&map).map_err(|e| kept(&e, &map_path))?;
+    let journal = state
+        .into_inner()
+        .map_err(|_| "checkpoint lock poisoned".to_string())?
+        .journal;
+    journal.remove().map_err(|e| e.to_string())?;
     let done = (0..n_lines)
         .filter(|&j| owned(j) && map.lines[j].is_some())
         .count();
@@ -223,6 +269,18 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
             map_path.display()
         )
     })
+}
+
+/// The journal is folded into the checkpoint file when it is larger than this and than all
+/// the journal bytes folded before.
+const JOURNAL_FOLD_MIN: u64 = 1 << 20;
+
+/// A scan's checkpoint while it runs: the map so far, the journal of the lines finished since
+/// the checkpoint file was last written whole, and the journal bytes folded into it so far.
+struct Checkpoint {
+    map: StoredMap,
+    journal: Journal,
+    folded: u64,
 }
 
 /// A failed checkpoint write, in one line: what failed, and that the previous checkpoint (if

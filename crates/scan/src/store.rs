@@ -159,6 +159,158 @@ pub fn save(path: &Path, map: &StoredMap) -> Result<(), StoreError> {
     write_bytes(path, &encode(map))
 }
 
+const JOURNAL_MAGIC: &[u8; 8] = b"HUNTJRN\x01";
+
+/// One finished line, as appended to a checkpoint's journal.
+#[derive(Deserialize)]
+struct JournalEntry {
+    /// The fingerprint of the scan that made the line.
+    fingerprint: u64,
+    line: LineResult,
+}
+
+/// [`JournalEntry`] as written (serde encodes a reference as the value).
+#[derive(Serialize)]
+struct JournalEntryRef<'a> {
+    fingerprint: u64,
+    line: &'a LineResult,
+}
+
+/// The journal of checkpoint file `map_path` (`map.bin` → `map.journal`).
+pub fn journal_path(map_path: &Path) -> PathBuf {
+    map_path.with_extension("journal")
+}
+
+/// The lines finished since a checkpoint file was last written whole, appended one frame each
+/// (the container of [`encode_with`], own magic) and synced. Rewriting the whole checkpoint
+/// after every line would cost time and disk writes quadratic in the number of lines; the
+/// journal is folded into the checkpoint now and then (see the caller) and at the end.
+/// A frame cut short by a crash fails its length or checksum test and is dropped on replay
+/// with everything after it (those lines are recomputed).
+pub struct Journal {
+    path: PathBuf,
+    file: std::fs::File,
+    bytes: u64,
+}
+
+impl Journal {
+    /// An empty journal for `map_path` (an existing one is truncated).
+    pub fn create(map_path: &Path) -> Result<Journal, StoreError> {
+        let path = journal_path(map_path);
+        let file = std::fs::File::create(&path).map_err(|e| StoreError::Write {
+            path: path.clone(),
+            reason: e.to_string(),
+        })?;
+        Ok(Journal {
+            path,
+            file,
+            bytes: 0,
+        })
+    }
+
+    /// Appends a finished line and syncs it to disk. On failure the journal is cut back to
+    /// the lines before (no partial frame is left behind).
+    pub fn append(&mut self, fingerprint: u64, line: &LineResult) -> Result<(), StoreError> {
+        let frame = encode_with(JOURNAL_MAGIC, &JournalEntryRef { fingerprint, line });
+        let r = self
+            .file
+            .write_all(&frame)
+            .and_then(|_| self.file.sync_data());
+        if let Err(e) = r {
+            let _ = self.file.set_len(self.bytes);
+            return Err(StoreError::Write {
+                path: self.path.clone(),
+                reason: e.to_string(),
+            });
+        }
+        self.bytes += frame.len() as u64;
+        Ok(())
+    }
+
+    /// Bytes in the journal.
+    pub fn bytes(&self) -> u64 {
+        self.bytes
+    }
+
+    /// Removes the journal (its lines are in the checkpoint now).
+    pub fn remove(self) -> Result<(), StoreError> {
+        drop(self.file);
+        remove_journal_file(&self.path)
+    }
+}
+
+fn remove_journal_file(path: &Path) -> Result<(), StoreError> {
+    match std::fs::remove_file(path) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(StoreError::Write {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        }),
+    }
+}
+
+/// What [`replay`] found in a journal.
+#[derive(Debug, Default, PartialEq)]
+pub struct Replayed {
+    /// Lines put into the map (entries of this scan, with an index in range).
+    pub applied: usize,
+    /// Entries of another scan (another fingerprint), skipped.
+    pub foreign: usize,
+    /// Why the rest of the journal was dropped, if it was (a frame cut short by a crash).
+    pub damaged: Option<String>,
+}
+
+/// Puts the lines of the journal of `map_path` that the scan with `fingerprint` made into
+/// `lines` (later entries win). No journal: nothing applied.
+pub fn replay(
+    map_path: &Path,
+    fingerprint: u64,
+    lines: &mut [Option<LineResult>],
+) -> Result<Replayed, StoreError> {
+    let path = journal_path(map_path);
+    let Some(bytes) = read_bytes(&path)? else {
+        return Ok(Replayed::default());
+    };
+    let mut r = Replayed::default();
+    let mut at = 0;
+    while at < bytes.len() {
+        let rest = &bytes[at..];
+        let len = rest
+            .get(8..16)
+            .and_then(|b| b.try_into().ok())
+            .map(u64::from_le_bytes)
+            .and_then(|l| usize::try_from(l).ok())
+            .and_then(|l| l.checked_add(24))
+            .filter(|&l| l <= rest.len());
+        let decoded = match len {
+            Some(l) => decode_with::<JournalEntry>(JOURNAL_MAGIC, &rest[..l]).map(|e| (e, l)),
+            None => Err(format!("frame at byte {at} cut short")),
+        };
+        match decoded {
+            Ok((e, l)) => {
+                if e.fingerprint != fingerprint {
+                    r.foreign += 1;
+                } else if let Some(slot) = lines.get_mut(e.line.index) {
+                    *slot = Some(e.line);
+                    r.applied += 1;
+                }
+                at += l;
+            }
+            Err(reason) => {
+                r.damaged = Some(format!("{}: {reason}", path.display()));
+                break;
+            }
+        }
+    }
+    Ok(r)
+}
+
+/// Removes the journal of `map_path`, if any.
+pub fn remove_journal(map_path: &Path) -> Result<(), StoreError> {
+    remove_journal_file(&journal_path(map_path))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -178,6 +330,48 @@ mod tests {
         c[last] ^= 1;
         assert!(decode(&c).unwrap_err().contains("checksum"));
         assert!(decode(b"hello").is_err());
+    }
+
+    fn line(index: usize) -> LineResult {
+        LineResult {
+            index,
+            value: index as f64 * 0.5,
+            cells: Vec::new(),
+            boundaries: Vec::new(),
+            refine_evals: index,
+        }
+    }
+
+    #[test]
+    fn journal_replays_its_lines_and_drops_a_cut_tail() {
+        let dir = std::env::temp_dir().join(format!("huntmap-journal-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let map_path = dir.join("map.bin");
+        let mut j = Journal::create(&map_path).unwrap();
+        j.append(7, &line(2)).unwrap();
+        j.append(8, &line(0)).unwrap(); // another scan's
+        j.append(7, &line(1)).unwrap();
+        j.append(7, &line(9)).unwrap(); // out of range: ignored
+        let len = j.bytes();
+        drop(j);
+        let mut lines = vec![None; 3];
+        let r = replay(&map_path, 7, &mut lines).unwrap();
+        assert_eq!((r.applied, r.foreign, r.damaged), (2, 1, None));
+        assert_eq!(lines, vec![None, Some(line(1)), Some(line(2))]);
+        // A crash in the middle of the last frame: the frames before it are kept.
+        let path = journal_path(&map_path);
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(bytes.len() as u64, len);
+        std::fs::write(&path, &bytes[..bytes.len() - 5]).unwrap();
+        let mut lines = vec![None; 3];
+        let r = replay(&map_path, 7, &mut lines).unwrap();
+        assert_eq!((r.applied, r.foreign), (2, 1));
+        assert!(r.damaged.unwrap().contains("cut short"));
+        // No journal: nothing.
+        remove_journal(&map_path).unwrap();
+        let r = replay(&map_path, 7, &mut lines).unwrap();
+        assert_eq!(r, Replayed::default());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
