@@ -174,8 +174,8 @@ impl Bogie {
                 -contact
             };
             let yaw = -pf.fx * p.b1 + contact + l.mz + r.mz - phidot_w * (p.I_wy * p.omega());
-            out[vy_w(i)] = lat / p.m_w;
-            out[vpsi_w(i)] = yaw / p.I_wz;
+            out[vy_w(i)] = lat * (1.0 / p.m_w);
+            out[vpsi_w(i)] = yaw * (1.0 / p.I_wz);
             out[y_w(i)] = ydot;
             out[psi_w(i)] = w.psidot;
             sum_fx = sum_fx + pf.fx;
@@ -185,9 +185,9 @@ impl Bogie {
         }
         let s = secondary_forces(p, &frame);
         // Eq.(10), frame lateral.
-        out[VY_T] = (-s.fy + sum_fy) / p.m_t;
+        out[VY_T] = (-s.fy + sum_fy) * (1.0 / p.m_t);
         // Eq.(10), frame yaw: -b2 F_xt + d_e F_yt + b1 ΣF_xf + Σ x_i F_yfi.
-        out[VPSI_T] = (-s.fx * p.b2 + s.fy * p.d_e + sum_fx * p.b1 + yaw_fy) / p.I_tz;
+        out[VPSI_T] = (-s.fx * p.b2 + s.fy * p.d_e + sum_fx * p.b1 + yaw_fy) * (1.0 / p.I_tz);
         // Eq.(10), frame roll: +b1 ΣF_zf (printed -b1, slip 2) + h1 ΣF_yf - b2 F_zt + h2 F_yt
         // (printed -h1, -h2: roll sense, see the module doc).
         let primary_roll = if self.equations == Equations::PrintedRoll {
@@ -195,7 +195,7 @@ impl Bogie {
         } else {
             sum_fz * p.b1
         };
-        out[VPHI_T] = (primary_roll + sum_fy * p.h1 - s.fz * p.b2 + s.fy * p.h2) / p.I_tx;
+        out[VPHI_T] = (primary_roll + sum_fy * p.h1 - s.fz * p.b2 + s.fy * p.h2) * (1.0 / p.I_tx);
         out[Y_T] = frame.ydot;
         out[PSI_T] = frame.psidot;
         out[PHI_T] = frame.phidot;

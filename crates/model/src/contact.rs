@@ -102,10 +102,13 @@ pub fn creepages<T: Scalar>(
 ) -> Creepages<T> {
     let v = p.v;
     let omega = p.omega();
+    // Divisions by v as products with 1/v (which depends on the parameters alone, so it is
+    // off the evaluation's dependency chain).
+    let inv_v = 1.0 / v;
     let xi_x = m.y * (-s * p.lambda / p.r0)
-        + (m.psi * m.ydot + g.r * m.psi * m.phidot - m.psidot * (s * p.b)) / v;
-    let xi_y = (m.psi * (-v) + m.ydot + g.r * m.phidot) / (g.cos_delta * v);
-    let xi_sp = ((m.psi * m.phidot - omega) * (s) * g.sin_delta + m.psidot * g.cos_delta) / v;
+        + (m.psi * m.ydot + g.r * m.psi * m.phidot - m.psidot * (s * p.b)) * inv_v;
+    let xi_y = (m.psi * (-v) + m.ydot + g.r * m.phidot) * inv_v / g.cos_delta;
+    let xi_sp = ((m.psi * m.phidot - omega) * (s) * g.sin_delta + m.psidot * g.cos_delta) * inv_v;
     Creepages { xi_x, xi_y, xi_sp }
 }
 
@@ -128,10 +131,11 @@ pub fn kalker_linear<T: Scalar>(p: &Params, c: &Creepages<T>) -> CreepForces<T> 
     }
 }
 
-/// Eq.(5): normalised resultant creep force beta = sqrt(F_x^2 + F_y^2) / (mu N).
+/// Eq.(5): normalised resultant creep force beta = sqrt(F_x^2 + F_y^2) / (mu N). Takes 1/N
+/// (see [`normal_force`]).
 #[inline(always)]
-pub fn normalized_creep<T: Scalar>(p: &Params, f: &CreepForces<T>, normal: T) -> T {
-    (f.fx * f.fx + f.fy * f.fy).sqrt() / (normal * p.mu)
+pub fn normalized_creep<T: Scalar>(p: &Params, f: &CreepForces<T>, inv_normal: T) -> T {
+    (f.fx * f.fx + f.fy * f.fy).sqrt() * inv_normal * (1.0 / p.mu)
 }
 
 /// Eq.(4): Shen-Hedrick-Elkins revision coefficient,
@@ -169,13 +173,13 @@ pub fn to_track_axes<T: Scalar>(f: &CreepForces<T>, (sp, cp): (T, T), cg: T) -> 
 }
 
 /// Eq.(8): normal force of wheel `s` with N_z = W/2 on a straight track:
-/// returns (N, N_y) with N = N_z / cos(gamma) and N_y = ∓ N sin(gamma). Takes (sin gamma,
-/// cos gamma).
+/// returns (N, N_y, 1/N) with N = N_z / cos(gamma), N_y = ∓ N sin(gamma) and 1/N =
+/// cos(gamma) / N_z (no division on the way to Eq.(5)). Takes (sin gamma, cos gamma).
 #[inline(always)]
-pub fn normal_force<T: Scalar>(p: &Params, s: f64, (sg, cg): (T, T)) -> (T, T) {
+pub fn normal_force<T: Scalar>(p: &Params, s: f64, (sg, cg): (T, T)) -> (T, T, T) {
     let nz = 0.5 * p.W;
     let n = cg.recip() * nz;
-    (n, n * sg * (-s))
+    (n, n * sg * (-s), cg * (1.0 / nz))
 }
 
 /// Which piece of the flange law Eq.(9) is active.
@@ -239,8 +243,8 @@ pub fn wheel_forces<T: Scalar>(
     let (sp, cp) = a.phi_sc;
     let sg = g.sin_delta * cp + g.cos_delta * sp * s;
     let cg = g.cos_delta * cp - g.sin_delta * sp * s;
-    let (n, ny) = normal_force(p, s, (sg, cg));
-    let beta = normalized_creep(p, &lin, n);
+    let (_, ny, inv_n) = normal_force(p, s, (sg, cg));
+    let beta = normalized_creep(p, &lin, inv_n);
     let rev = saturate(&lin, she_coefficient(beta));
     let tr = to_track_axes(&rev, a.psi_sc, cg);
     WheelForces {
