@@ -135,6 +135,14 @@ impl Bogie {
     /// Eq.(10): the right-hand side on piece `mode`, over any scalar.
     #[inline(always)]
     pub fn eval<T: Scalar>(&self, x: &[T; DIM], mode: Mode) -> [T; DIM] {
+        let mut out = [T::cst(0.0); DIM];
+        self.eval_into(x, mode, &mut out);
+        out
+    }
+
+    /// [`Bogie::eval`] into `out` (every component is written).
+    #[inline(always)]
+    pub fn eval_into<T: Scalar>(&self, x: &[T; DIM], mode: Mode, out: &mut [T; DIM]) {
         let p = &self.params;
         let frame = Frame {
             y: x[Y_T],
@@ -144,7 +152,6 @@ impl Bogie {
             psidot: x[VPSI_T],
             phidot: x[VPHI_T],
         };
-        let mut out = [T::cst(0.0); DIM];
         let zero = T::cst(0.0);
         let (mut sum_fx, mut sum_fy, mut sum_fz, mut yaw_fy) = (zero, zero, zero, zero);
         let delta0_sc = sin_cos_f64(p.delta0);
@@ -199,7 +206,6 @@ impl Bogie {
         out[Y_T] = frame.ydot;
         out[PSI_T] = frame.psidot;
         out[PHI_T] = frame.phidot;
-        out
     }
 
     /// Largest beta of Eq.(5) over the six contacts (> 3: sliding), for diagnostics.
@@ -256,9 +262,9 @@ impl VectorField for Bogie {
     }
 
     fn rhs(&self, _t: f64, x: &[f64], mode: Mode, out: &mut [f64]) {
-        let mut xs = [0.0; DIM];
-        xs.copy_from_slice(&x[..DIM]);
-        out[..DIM].copy_from_slice(&self.eval(&xs, mode));
+        let xs: &[f64; DIM] = x[..DIM].try_into().expect("state of dimension DIM");
+        let out: &mut [f64; DIM] = (&mut out[..DIM]).try_into().expect("output of dimension DIM");
+        self.eval_into(xs, mode, out);
     }
 
     fn n_switch(&self) -> usize {
