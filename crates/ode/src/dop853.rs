@@ -243,8 +243,10 @@ fn error_norm(
             s5 += c5 * kj;
             s3 += c3 * kj;
         }
-        e5 += (s5 / sk) * (s5 / sk);
-        e3 += (s3 / sk) * (s3 / sk);
+        let inv = 1.0 / sk;
+        let (a5, a3) = (s5 * inv, s3 * inv);
+        e5 += a5 * a5;
+        e3 += a3 * a3;
     }
     let mut deno = e5 + 0.01 * e3;
     if deno <= 0.0 {
