@@ -150,7 +150,7 @@ def ramp_case():
             rows = list(csv.DictReader(f))
         cls = [(round(float(r["v"]), 6), int(r["n"]) if r["n"] else None,
                 [r["symbol_w1"], r["symbol_w2"], r["symbol_w3"]]) for r in rows]
-        return dt, cls, None
+        return dt, cls, {"evals": meta_evaluations(out)}
 
     def pe(key):
         with Timer() as dt:
@@ -160,6 +160,13 @@ def ramp_case():
     name = "ramp v 115->100.75 (20 pts, down)"
     return {"name": name, "hm": [(name, "huntmap " + " ".join(args), hm)], "pe": pe,
             "peers": ["a0", "a", "b"], "compare": strict}
+
+
+def meta_evaluations(out):
+    """Right-hand-side evaluations (plain + tangent) from a diagram's or scan's meta.json."""
+    with open(os.path.join(out, "meta.json")) as f:
+        w = json.load(f)["rhs_evaluations"]
+    return w["plain"] + w["tangent"]
 
 
 def read_cells(path):
@@ -248,13 +255,14 @@ def scan_case(name, files, peers):
     """files: [(row label, scan file, same_work)]; the peer runs the first (same-work) file."""
     spec = peer_scan.read_scan(os.path.join(ROOT, files[0][1]))
 
-    def hm_for(path):
+    def hm_for(path, same_work):
         def hm():
             out = tempfile.mkdtemp(prefix="bench-scan-")
             try:
                 dt, _ = run_huntmap(["scan", path, "--out", out, "--threads", str(THREADS),
                                      "--fresh"])
-                return dt, read_cells(os.path.join(out, "cells.csv")), None
+                evals = {"evals": meta_evaluations(out)} if same_work else None
+                return dt, read_cells(os.path.join(out, "cells.csv")), evals
             finally:
                 shutil.rmtree(out, ignore_errors=True)
         return hm
@@ -267,8 +275,9 @@ def scan_case(name, files, peers):
                for k, c in cells.items()}
         return dt, res, nfev, simtime
 
-    hms = [(label, f"huntmap scan {path} --out DIR --threads {THREADS} --fresh", hm_for(path))
-           for label, path, _ in files]
+    hms = [(label, f"huntmap scan {path} --out DIR --threads {THREADS} --fresh",
+            hm_for(path, same_work))
+           for label, path, same_work in files]
     return {"name": name, "hm": hms, "pe": pe, "peers": peers, "compare": compare_cells}
 
 
@@ -336,6 +345,11 @@ def main():
                 dt, cp, nfev, simtime = case["pe"](key)
                 tp[key].append(dt)
                 ev[key] = nfev / simtime
+                # huntmap's count of a ramp or scan over the simulated seconds of the same
+                # schedule (the peers count them; the same for every peer)
+                for label in hrhs:
+                    if isinstance(hrhs[label], dict):
+                        hrhs[label] = hrhs[label]["evals"] / simtime
                 if rep == 0:
                     for label, _, _ in case["hm"]:
                         ok, msg, *rest = case["compare"](results[label], cp)
@@ -383,8 +397,9 @@ def main():
     print(f"alternating huntmap / peer (a0) / (a) / (b); huntmap timed as a whole process "
           "(start-up and output files included), the peers in-process after the numba "
           f"compile; scans on {THREADS} threads / {THREADS} worker processes. huntmap's RHS "
-          "count: `simulate --json` rhs_evaluations.plain / 60 s; `diagram` and `scan` do not "
-          "print it (n/a). Other load on the machine during the timed runs (CPU seconds of "
+          "count: `simulate --json` rhs_evaluations.plain / 60 s; for `diagram` and `scan` "
+          "meta.json's rhs_evaluations (plain + tangent) over the simulated seconds of the "
+          "same schedule as the peers count them (n/a where the work differs). Other load on the machine during the timed runs (CPU seconds of "
           "other processes per wall second, /proc/stat): at most "
           f"{'n/a' if other is None else f'{other:.2f}'} cores.")
     print("\naccuracy at v = 114 m/s (new wheels, 40 s + 20 s; one run each): errors against "

@@ -82,12 +82,15 @@ fn tmpdir(name: &str) -> PathBuf {
     d
 }
 
-/// Every file of a results directory with its bytes (sorted by name).
+/// Every file of a results directory with its bytes (sorted by name), but the checkpoint's
+/// journal: a line finished before the disk filled up is appended there (whole, see
+/// [`journal_is_whole`]) rather than lost, and the rerun resumes from it.
 fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    journal_is_whole(dir);
     let mut v: Vec<(String, Vec<u8>)> = fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().path())
-        .filter(|p| p.is_file())
+        .filter(|p| p.is_file() && p.extension().is_none_or(|x| x != "journal"))
         .map(|p| {
             (
                 p.file_name().unwrap().to_string_lossy().to_string(),
@@ -97,6 +100,13 @@ fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
         .collect();
     v.sort();
     v
+}
+
+/// The journal of `dir`'s map.bin, if there is one, holds whole frames only.
+fn journal_is_whole(dir: &Path) {
+    let mut lines = vec![None; 64];
+    let r = store::replay(&dir.join("map.bin"), 0, &mut lines).unwrap();
+    assert!(r.damaged.is_none(), "{:?}", r.damaged);
 }
 
 fn names(s: &[(String, Vec<u8>)]) -> Vec<&str> {

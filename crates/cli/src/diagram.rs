@@ -220,6 +220,7 @@ pub fn run(args: &DiagramArgs) -> Result<(), String> {
     let progress = |_: usize, _: usize| bar.inc(1);
     let cls = ClassifySettings::default();
     let started = Instant::now();
+    let w0 = huntmap_ode::work();
     let run_one =
         |spec: &RampSpec| ramp(&p, spec, &x0, &sim, &cls, &progress).map_err(|e| e.to_string());
     let mut ramps: Vec<(&str, Vec<RampPoint>)> = Vec::new();
@@ -240,6 +241,7 @@ pub fn run(args: &DiagramArgs) -> Result<(), String> {
         "directions": ramps.iter().map(|r| r.0).collect::<Vec<_>>(),
         "params": p, "simulation": sim, "first_transient": a.first_transient,
         "huntmap_version": env!("CARGO_PKG_VERSION"), "wall_time_s": wall,
+        "rhs_evaluations": huntmap_ode::work().since(w0),
     });
     write_atomic(
         &a.out.join("meta.json"),

@@ -219,6 +219,7 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
         None => Control::default(),
     };
     let started = Instant::now();
+    let w0 = huntmap_ode::work();
     let lines = pool
         .install(|| run_lines(&spec, lines, &owned, &control, &|| bar.inc(1), &line_done))
         .map_err(|e| e.to_string())?;
@@ -262,6 +263,7 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
         resumed,
         computed,
         shards: None,
+        rhs_evaluations: Some(huntmap_ode::work().since(w0)),
     };
     write_results(&out, &spec, &map, &run).map_err(|e| {
         format!(
@@ -300,6 +302,8 @@ struct RunInfo {
     resumed: usize,
     computed: usize,
     shards: Option<usize>,
+    /// Right-hand-side evaluations of this run (the lines computed; none for a merge).
+    rhs_evaluations: Option<huntmap_ode::Work>,
 }
 
 /// The outputs of a finished scan: cells.csv, boundaries.csv, the region maps and meta.json.
@@ -337,6 +341,7 @@ fn write_results(
         "lines_resumed": run.resumed,
         "lines_computed": run.computed,
         "merged_shards": run.shards,
+        "rhs_evaluations": run.rhs_evaluations,
         "cells_per_s": if wall > 0.0 && run.shards.is_none() { (cells_computed as f64) / wall } else { 0.0 },
         "evaluations": ev,
         "fingerprint": format!("{fingerprint:016x}"),
@@ -390,6 +395,7 @@ pub fn merge(a: &MergeArgs) -> Result<(), String> {
         resumed: map.lines.len(),
         computed: 0,
         shards: Some(n),
+        rhs_evaluations: None,
     };
     write_results(&a.dir, &spec, &map, &run)
 }

@@ -263,7 +263,9 @@ impl VectorField for Bogie {
 
     fn rhs(&self, _t: f64, x: &[f64], mode: Mode, out: &mut [f64]) {
         let xs: &[f64; DIM] = x[..DIM].try_into().expect("state of dimension DIM");
-        let out: &mut [f64; DIM] = (&mut out[..DIM]).try_into().expect("output of dimension DIM");
+        let out: &mut [f64; DIM] = (&mut out[..DIM])
+            .try_into()
+            .expect("output of dimension DIM");
         self.eval_into(xs, mode, out);
     }
 

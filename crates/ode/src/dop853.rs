@@ -127,6 +127,17 @@ const FAC_MIN: f64 = 0.333;
 const FAC_MAX: f64 = 6.0;
 /// Error exponent 1/8 (Hairer's `expo1` with `beta = 0`).
 const EXPO: f64 = 0.125;
+/// Slots of the per-piece memory of first-step sizes (pieces beyond share slots).
+const ENTRY_SLOTS: usize = 64;
+/// An empty slot (no piece has all bits set).
+const NO_ENTRY: (Mode, f64) = (Mode::MAX, 0.0);
+
+/// The slot of piece `mode` in the first-step memory.
+#[inline]
+fn entry_slot(mode: Mode) -> usize {
+    (mode % ENTRY_SLOTS as Mode) as usize
+}
+
 /// Redos allowed to pin a crossing.
 const MAX_REDO: usize = 8;
 
@@ -497,6 +508,9 @@ pub struct Dop853<F: VectorField> {
     /// Attempts since the last new/reset/set_t_end.
     steps_run: u64,
     fsal_stale: bool,
+    /// Per piece (by [`entry_slot`]): the mode and the step size the controller proposed
+    /// after the first step on it, the last time the integration entered it at a switch.
+    entry_step: [(Mode, f64); ENTRY_SLOTS],
 }
 
 impl<F: VectorField> Dop853<F> {
@@ -568,6 +582,7 @@ impl<F: VectorField> Dop853<F> {
             },
             steps_run: 0,
             fsal_stale: false,
+            entry_step: [NO_ENTRY; ENTRY_SLOTS],
         };
         s.reset(t0, x0)?;
         Ok(s)
@@ -652,6 +667,7 @@ impl<F: VectorField> Dop853<F> {
         self.queue.clear();
         self.steps_run = 0;
         self.fsal_stale = false;
+        self.entry_step = [NO_ENTRY; ENTRY_SLOTS];
         (self.mode, self.on_surface) = self.initial_mode();
         self.field.rhs(t, &self.x, self.mode, &mut self.f);
         self.tally.stats.rhs_evals += 1;
@@ -1105,6 +1121,9 @@ impl<F: VectorField> Dop853<F> {
                 let mut h_new = (h / fac).abs().min(s.h_max);
                 if rejected {
                     h_new = h_new.min(h.abs());
+                }
+                if self.on_surface != 0 {
+                    self.entry_step[entry_slot(self.mode)] = (self.mode, h_new);
                 }
                 self.h = self.dir * h_new;
                 return Ok((h, last));
@@ -1604,6 +1623,13 @@ impl<F: VectorField> Dop853<F> {
                     let h0 = self.hinit();
                     if h0.abs() < self.h.abs() {
                         self.h = h0;
+                    }
+                    // In a periodic motion the same piece is entered again and again under
+                    // much the same conditions: cap by what the controller proposed after
+                    // the first step the last time it entered this piece.
+                    let (m, he) = self.entry_step[entry_slot(self.mode)];
+                    if m == self.mode && he > 0.0 && he < self.h.abs() {
+                        self.h = self.dir * he;
                     }
                 }
                 self.queue.push(

@@ -189,39 +189,44 @@ pub fn journal_path(map_path: &Path) -> PathBuf {
 /// with everything after it (those lines are recomputed).
 pub struct Journal {
     path: PathBuf,
-    file: std::fs::File,
+    /// Opened at the first append.
+    file: Option<std::fs::File>,
     bytes: u64,
 }
 
 impl Journal {
-    /// An empty journal for `map_path` (an existing one is truncated).
+    /// An empty journal for `map_path`. An existing journal file is removed; the new one is
+    /// created at the first append (a run that finishes no line leaves none).
     pub fn create(map_path: &Path) -> Result<Journal, StoreError> {
         let path = journal_path(map_path);
-        let file = std::fs::File::create(&path).map_err(|e| StoreError::Write {
-            path: path.clone(),
-            reason: e.to_string(),
-        })?;
+        remove_journal_file(&path)?;
         Ok(Journal {
             path,
-            file,
+            file: None,
             bytes: 0,
         })
     }
 
     /// Appends a finished line and syncs it to disk. On failure the journal is cut back to
-    /// the lines before (no partial frame is left behind).
+    /// the lines before (no partial frame is left behind; no file, if it held none).
     pub fn append(&mut self, fingerprint: u64, line: &LineResult) -> Result<(), StoreError> {
         let frame = encode_with(JOURNAL_MAGIC, &JournalEntryRef { fingerprint, line });
-        let r = self
-            .file
-            .write_all(&frame)
-            .and_then(|_| self.file.sync_data());
-        if let Err(e) = r {
-            let _ = self.file.set_len(self.bytes);
-            return Err(StoreError::Write {
-                path: self.path.clone(),
-                reason: e.to_string(),
-            });
+        let fail = |e: std::io::Error| StoreError::Write {
+            path: self.path.clone(),
+            reason: e.to_string(),
+        };
+        if self.file.is_none() {
+            self.file = Some(std::fs::File::create(&self.path).map_err(fail)?);
+        }
+        let file = self.file.as_mut().expect("opened above");
+        if let Err(e) = file.write_all(&frame).and_then(|_| file.sync_data()) {
+            if self.bytes == 0 {
+                self.file = None;
+                let _ = std::fs::remove_file(&self.path);
+            } else {
+                let _ = file.set_len(self.bytes);
+            }
+            return Err(fail(e));
         }
         self.bytes += frame.len() as u64;
         Ok(())

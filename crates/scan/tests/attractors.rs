@@ -266,14 +266,57 @@ fn dense_output_screen_misses_no_event() {
         assert_eq!(screened.final_state, full.final_state, "v = {v}");
         assert_eq!(screened.steps, full.steps, "v = {v}");
         println!(
-            "v = {v}: {} impacts; dense steps {} of {} screened, {} of {} with dense output",
+            "v = {v}: {} impacts, {} steps; {} evaluations screened, {} with dense output \
+             (process-wide counts, other tests included: dense steps {} vs {})",
             screened.impacts.len(),
+            screened.steps,
+            screened.rhs_evals,
+            full.rhs_evals,
             ws.dense,
-            ws.steps,
-            wf.dense,
-            wf.steps
+            wf.dense
         );
-        // Other tests run in parallel and add to the process-wide counters: compare loosely.
-        assert!(3 * ws.dense < wf.dense, "{ws:?} vs {wf:?}");
+        // The dense output costs 3 evaluations a step: at least two thirds of the steps skip it.
+        assert!(
+            full.rhs_evals - screened.rhs_evals >= 2 * screened.steps,
+            "{} vs {} evaluations over {} steps",
+            screened.rhs_evals,
+            full.rhs_evals,
+            screened.steps
+        );
     }
+}
+
+/// In periodic hunting each flange piece is entered under much the same conditions every
+/// period. The step size the controller proposes on the piece it leaves is too large for the
+/// first step on the new one about 40 % of the time at v = 114 (663 of 1660 switches in these
+/// 40 s); capped by what the controller proposed after the first step the last time it entered
+/// the same piece, 10 % (166).
+#[test]
+fn first_steps_after_flange_switches_are_seldom_rejected() {
+    use huntmap_ode::{Dop853, Settings, StopReason};
+    let mut ode = Dop853::new(bogie(114.0), 0.0, &x0(), 40.0, Settings::default()).unwrap();
+    let (mut switches, mut first_rejected) = (0u32, 0u32);
+    let mut after_switch = false;
+    loop {
+        let before = ode.stats().rejected;
+        let r = ode.step().unwrap();
+        if after_switch && !matches!(r, StopReason::Switch { .. }) {
+            first_rejected += u32::from(ode.stats().rejected > before);
+            after_switch = false;
+        }
+        match r {
+            StopReason::Switch { .. } => {
+                switches += 1;
+                after_switch = true;
+            }
+            StopReason::Done => break,
+            _ => {}
+        }
+    }
+    println!("{first_rejected} of {switches} first steps after a switch rejected");
+    assert!(switches > 1000, "{switches}");
+    assert!(
+        f64::from(first_rejected) < 0.2 * f64::from(switches),
+        "{first_rejected} of {switches}"
+    );
 }
