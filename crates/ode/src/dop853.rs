@@ -6,14 +6,17 @@
 //! Around the step it does what a piecewise-smooth field needs: a step that carries a switching
 //! function g_k across zero is redone from its start, still on the old piece, with the step
 //! size shortened to the crossing, refined by Newton on g_k until the crossing is pinned to
-//! `event_tol` in t; there the mode bit flips and f is re-evaluated on the new piece. A
-//! crossing is seen as a sign change at the step's end or at one of three interior
-//! dense-output points, or, for an excursion across the surface and back between them
-//! (grazing), by minimising g_k on the dense output where its samples come close to zero
-//! (see `find_switch_cut`). Only the first [`Settings::switch_dim`] components are
+//! `event_tol` in t, or until the Newton correction is small enough for an Euler step along f
+//! to close it exactly (to 1 % of the tolerance); there the mode bit flips and f is
+//! re-evaluated on the new piece. A crossing is seen as a sign change at the step's end or at
+//! one of three interior dense-output points, or, for an excursion across the surface and back
+//! between them (grazing), by minimising g_k on the dense output where its samples come close
+//! to zero (see `find_switch_cut`). Only the first [`Settings::switch_dim`] components are
 //! interpolated for these tests. Terminal sections cut the step the same way. Crossings of the
 //! other sections are located on the dense output of the accepted step and queued, so that
-//! `step()` returns them one by one, in time order.
+//! `step()` returns them one by one, in time order. The dense output (3 evaluations) is
+//! computed only on steps that a cubic Hermite screen of the switching and section functions
+//! passes (`needs_dense`), unless [`Settings::dense_output`] asks for it on every step.
 //!
 //! All buffers are allocated in [`Dop853::new`] (and [`Dop853::set_sections`]); `step()` does
 //! not allocate.
