@@ -27,6 +27,7 @@ pub struct Geometry<T> {
 /// phi_w follow by the angle-addition formulas, which are exact.
 #[derive(Clone, Copy, Debug)]
 pub struct WheelsetAngles<T> {
+    pub phi: T,
     pub psi_sc: (T, T),
     pub phi_sc: (T, T),
     /// (sin, cos) of eps0 y_w / b.
@@ -43,6 +44,7 @@ pub fn wheelset_angles<T: Scalar>(
     delta0_sc: (f64, f64),
 ) -> WheelsetAngles<T> {
     WheelsetAngles {
+        phi,
         psi_sc: m.psi.sin_cos(),
         phi_sc: phi.sin_cos(),
         incr_sc: (m.y * (p.eps0 / p.b)).sin_cos(),
@@ -57,11 +59,12 @@ pub fn contact_geometry<T: Scalar>(p: &Params, s: f64, y: T, a: &WheelsetAngles<
     let delta = y * (s * p.eps0 / p.b) + p.delta0;
     let (s0, c0) = a.delta0_sc;
     let (si, ci) = a.incr_sc;
+    let (sin_delta, cos_delta) = T::sin_cos_of_sum(delta, (T::cst(s0), T::cst(c0)), (si * s, ci));
     Geometry {
         r: y * (s * p.lambda) + p.r0,
         delta,
-        sin_delta: ci * s0 + si * (s * c0),
-        cos_delta: ci * c0 - si * (s * s0),
+        sin_delta,
+        cos_delta,
     }
 }
 
@@ -241,8 +244,8 @@ pub fn wheel_forces<T: Scalar>(
     let c = creepages(p, s, m, &g);
     let lin = kalker_linear(p, &c);
     let (sp, cp) = a.phi_sc;
-    let sg = g.sin_delta * cp + g.cos_delta * sp * s;
-    let cg = g.cos_delta * cp - g.sin_delta * sp * s;
+    let gamma = g.delta + a.phi * s;
+    let (sg, cg) = T::sin_cos_of_sum(gamma, (g.sin_delta, g.cos_delta), (sp * s, cp));
     let (_, ny, inv_n) = normal_force(p, s, (sg, cg));
     let beta = normalized_creep(p, &lin, inv_n);
     let rev = saturate(&lin, she_coefficient(beta));

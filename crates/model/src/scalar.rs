@@ -30,6 +30,14 @@ pub trait Scalar:
     fn sin_cos(self) -> (Self, Self) {
         (self.sin(), self.cos())
     }
+    /// (sin, cos) of an angle `sum` = a + b, given also (sin, cos) of a and of b: by angle
+    /// addition (default: four products, no sine), or directly from `sum` where that is
+    /// cheaper (dual numbers: one `sin_cos` and the chain rule against four dual products).
+    #[inline(always)]
+    fn sin_cos_of_sum(sum: Self, (sa, ca): (Self, Self), (sb, cb): (Self, Self)) -> (Self, Self) {
+        let _ = sum;
+        (sa * cb + ca * sb, ca * cb - sa * sb)
+    }
     /// Square root; at exactly zero the derivative is taken as zero (a subgradient), which is
     /// exact wherever the root is multiplied by a quantity that vanishes there.
     fn sqrt(self) -> Self;
@@ -279,6 +287,17 @@ impl<const N: usize> Scalar for Dual<N> {
         let (s, c) = sin_cos_f64(self.re);
         (self.chain(s, c), self.chain(c, -s))
     }
+    /// Four dual products cost about 4N multiplications against one `sin_cos` and 2N for the
+    /// chain rule: angle addition for few infinitesimals, `sin_cos` for many (the crossover
+    /// measured with `model/benches/rhs.rs`: N = 1 faster by addition, N = 18 by `sin_cos`).
+    #[inline(always)]
+    fn sin_cos_of_sum(sum: Self, (sa, ca): (Self, Self), (sb, cb): (Self, Self)) -> (Self, Self) {
+        if N <= 4 {
+            (sa * cb + ca * sb, ca * cb - sa * sb)
+        } else {
+            sum.sin_cos()
+        }
+    }
     #[inline(always)]
     fn sqrt(self) -> Self {
         let s = self.re.sqrt();
@@ -322,6 +341,38 @@ mod tests {
         let (s, c) = Dual::<1>::new(0.3, [2.0]).sin_cos();
         assert!((s.du[0] - 2.0 * 0.3f64.cos()).abs() < 1e-15);
         assert!((c.du[0] + 2.0 * 0.3f64.sin()).abs() < 1e-15);
+    }
+
+    /// Both ways of `sin_cos_of_sum` (angle addition for few infinitesimals, `sin_cos` for
+    /// many) give the same values and derivatives.
+    #[test]
+    fn sin_cos_of_sum_agrees_for_few_and_many_infinitesimals() {
+        fn check<const N: usize>() {
+            let mut da = [0.0; N];
+            let mut db = [0.0; N];
+            for k in 0..N {
+                da[k] = 0.3 + k as f64;
+                db[k] = -1.1 + 0.5 * k as f64;
+            }
+            let (a, b) = (Dual::<N>::new(0.04, da), Dual::<N>::new(-0.013, db));
+            let (s, c) = Dual::sin_cos_of_sum(a + b, a.sin_cos(), b.sin_cos());
+            let (se, ce) = (a + b).sin_cos();
+            assert!(
+                (s.re - se.re).abs() < 4.0 * f64::EPSILON
+                    && (c.re - ce.re).abs() < 4.0 * f64::EPSILON,
+                "N = {N}: {} vs {}, {} vs {}",
+                s.re,
+                se.re,
+                c.re,
+                ce.re
+            );
+            for k in 0..N {
+                assert!((s.du[k] - se.du[k]).abs() < 1e-14, "N = {N}, k = {k}");
+                assert!((c.du[k] - ce.du[k]).abs() < 1e-14, "N = {N}, k = {k}");
+            }
+        }
+        check::<1>();
+        check::<18>();
     }
 
     #[test]
