@@ -397,6 +397,17 @@ const SCREEN_REL: f64 = 2.5 * GRAZE_REL;
 /// within 10·`atol`. With `leaving`, g0 = 0 is a surface the step leaves (d0 > 0): the start
 /// is not a point that comes near zero, only the rest of the step is.
 fn hermite_near_zero(g0: f64, g1: f64, d0: f64, d1: f64, atol: f64, leaving: bool) -> bool {
+    // Quick answer for a function far from zero: H = g0 h00 + g1 h01 + d0 h10 + d1 h11 with
+    // h00 + h01 = 1 (both in [0, 1]) and |h10|, |h11| <= 4/27, so H lies within
+    // [min(g0, g1) - w, max(g0, g1) + w], w = 4/27 (|d0| + |d1|). Where that bound already
+    // passes the test, the exact extrema below would too.
+    if !leaving {
+        let w = (4.0 / 27.0) * (d0.abs() + d1.abs());
+        let (lo, hi) = (g0.min(g1) - w, g0.max(g1) + w);
+        if lo > SCREEN_REL * (hi - lo) && lo > 10.0 * atol {
+            return false;
+        }
+    }
     // H(θ) = g0 + d0 θ + b θ² + c θ³.
     let dg = g1 - g0;
     let b = 3.0 * dg - 2.0 * d0 - d1;
