@@ -85,23 +85,24 @@ struct Tally {
     flushed: Stats,
 }
 
+impl Stats {
+    /// The counts since `earlier`.
+    fn since(self, earlier: Stats) -> Stats {
+        Stats {
+            accepted: self.accepted - earlier.accepted,
+            rejected: self.rejected - earlier.rejected,
+            rhs_evals: self.rhs_evals - earlier.rhs_evals,
+            redos: self.redos - earlier.redos,
+            dense: self.dense - earlier.dense,
+            euler: self.euler - earlier.euler,
+        }
+    }
+}
+
 impl Tally {
     fn flush(&mut self) {
-        let (s, f) = (self.stats, self.flushed);
-        crate::work::add(
-            crate::Work {
-                plain: 0,
-                tangent: 0,
-                tangent_columns: 0,
-                steps: s.accepted - f.accepted,
-                rejected: s.rejected - f.rejected,
-                redos: s.redos - f.redos,
-                dense: s.dense - f.dense,
-            },
-            s.rhs_evals - f.rhs_evals,
-            self.columns,
-        );
-        self.flushed = s;
+        crate::work::add(&self.stats.since(self.flushed), self.columns);
+        self.flushed = self.stats;
     }
 }
 
@@ -436,11 +437,10 @@ fn hermite_near_zero(g0: f64, g1: f64, d0: f64, d1: f64, atol: f64, leaving: boo
             let r = disc.sqrt();
             // The root of larger magnitude first, the other from the product (no cancellation).
             let q = -(b + b.signum() * r);
+            // (q = 0 only with b = d0 = 0: the one critical point is the start.)
             if q != 0.0 {
                 consider(q / (3.0 * c));
                 consider(d0 / q);
-            } else {
-                consider(0.0);
             }
         }
     }

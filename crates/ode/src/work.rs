@@ -61,13 +61,13 @@ pub fn work() -> Work {
     }
 }
 
-/// Records the step counts of `steps` (its evaluation fields are ignored) and `k` evaluations
-/// of a field with `columns` tangent columns (0: plain).
-pub(crate) fn add(steps: Work, k: u64, columns: usize) {
-    STEPS.fetch_add(steps.steps, Ordering::Relaxed);
-    REJECTED.fetch_add(steps.rejected, Ordering::Relaxed);
-    REDOS.fetch_add(steps.redos, Ordering::Relaxed);
-    DENSE.fetch_add(steps.dense, Ordering::Relaxed);
+/// Records a stepper's counts `d` (of a field with `columns` tangent columns, 0: plain).
+pub(crate) fn add(d: &crate::Stats, columns: usize) {
+    STEPS.fetch_add(d.accepted, Ordering::Relaxed);
+    REJECTED.fetch_add(d.rejected, Ordering::Relaxed);
+    REDOS.fetch_add(d.redos, Ordering::Relaxed);
+    DENSE.fetch_add(d.dense, Ordering::Relaxed);
+    let k = d.rhs_evals;
     if columns == 0 {
         PLAIN.fetch_add(k, Ordering::Relaxed);
     } else {
