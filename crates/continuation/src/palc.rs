@@ -539,13 +539,23 @@ fn newton_fixed_p<P: Problem>(
     let n = problem.dim();
     let mut u = u0.to_vec();
     let (mut f, mut ju, mut jp) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
+    let mut last_step = f64::INFINITY;
     for it in 1..=s.max_newton * 2 {
         problem.jacobian(&u, p0, &mut f, &mut ju, &mut jp)?;
+        // Converged by the corrector's rule (`Palc::newton`): F below the tolerance, or at the
+        // integrator's noise floor; a Newton step that keeps jittering at the noise level
+        // would otherwise never pass the step test below.
+        let fnorm = f.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        if fnorm <= s.newton_tol || (fnorm <= 10.0 * s.newton_tol && last_step <= NEGLIGIBLE_STEP) {
+            return Ok((u, it - 1));
+        }
         let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
         let delta = solve(&ju, &rhs).ok_or(ContError::Singular { p: p0 })?;
         for (ui, d) in u.iter_mut().zip(&delta) {
             *ui += d;
         }
+        let scale = 1.0 + u.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        last_step = delta.iter().fold(0.0_f64, |m, v| m.max(v.abs())) / scale;
         if norm(&delta) <= s.newton_tol * (1.0 + norm(&u)) {
             return Ok((u, it));
         }
