@@ -1632,18 +1632,19 @@ impl<F: VectorField> Dop853<F> {
                 self.field.rhs(self.t, &self.x, self.mode, &mut self.f);
                 self.tally.stats.rhs_evals += 1;
                 if !self.settings.fixed_step {
-                    // The controller knows only the old piece: cap its proposal by the
-                    // initial-step estimate on the new one (1 evaluation, saves rejections).
-                    let h0 = self.hinit();
-                    if h0.abs() < self.h.abs() {
-                        self.h = h0;
-                    }
-                    // In a periodic motion the same piece is entered again and again under
-                    // much the same conditions: cap by what the controller proposed after
-                    // the first step the last time it entered this piece.
+                    // The controller knows only the old piece. In a periodic motion the same
+                    // piece is entered again and again under much the same conditions: cap
+                    // its proposal by what it proposed after the first step the last time
+                    // the integration entered this piece; the first time, by the
+                    // initial-step estimate on it (1 evaluation, saves rejections).
                     let (m, he) = self.entry_step[entry_slot(self.mode)];
-                    if m == self.mode && he > 0.0 && he < self.h.abs() {
-                        self.h = self.dir * he;
+                    let cap = if m == self.mode && he > 0.0 {
+                        self.dir * he
+                    } else {
+                        self.hinit()
+                    };
+                    if cap.abs() < self.h.abs() {
+                        self.h = cap;
                     }
                 }
                 self.queue.push(
