@@ -233,7 +233,7 @@ pub fn seed_of(spec: &ScanSpec, line: &LineResult, b: &Boundary) -> Result<ScanS
         .min_by(|a, c| (dir * (b.from - a.value)).total_cmp(&(dir * (b.from - c.value))))
         .ok_or_else(|| format!("no cell of line {} lies before v = {}", line.index, b.from))?;
     let params =
-        huntmap_scan::grid::params_at(spec, line.value, cell.value).map_err(|e| e.to_string())?;
+        huntmap_scan::cell::params_at(spec, line.value, cell.value).map_err(|e| e.to_string())?;
     Ok(ScanSeed {
         params,
         state: cell.end_state,

@@ -2,9 +2,11 @@
 //! one picture per mapped wheelset: cells coloured by class, the refined boundaries as lines.
 
 use clap::Args;
+use huntmap_model::linear::critical_speed;
+use huntmap_model::Param;
 use huntmap_plot::{save_region_map_sized, ClassStyle, RegionMap, DEFAULT_HEIGHT, DEFAULT_WIDTH};
 use huntmap_scan::scanfile::{parse, Which};
-use huntmap_scan::{region_label, store, LineResult, ScanSpec};
+use huntmap_scan::{label_key, region_label, set_label, store, Boundary, LineResult, ScanSpec};
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
@@ -32,45 +34,97 @@ pub fn run(a: &PlotArgs) -> Result<(), String> {
 
 const WHEELSET: [&str; 3] = ["leading", "middle", "trailing"];
 
-/// Legend order: no contact first, then periodic classes by (n, p, q, AS), then the rest.
-fn label_order(l: &str) -> (u8, Vec<u64>, String) {
-    if l.starts_with("SHM") {
-        return (0, vec![], l.into());
-    }
-    let nums: Vec<u64> = l
-        .split(|c: char| c == '-' || c == ' ')
-        .filter_map(|p| p.parse().ok())
-        .collect();
-    if nums.len() == 3 {
-        return (1, nums, l.into());
-    }
-    let rank = ["quasi-periodic", "chaotic", "unresolved", "diverged"]
-        .iter()
-        .position(|k| *k == l)
-        .unwrap_or(4);
-    (2 + rank as u8, vec![], l.into())
+/// Which map of a scan: the primary ramp's attractor (the paper's convention: up), the down
+/// ramp's, or the set of coexisting attractors every start reached.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MapKind {
+    Primary,
+    Down,
+    Coexist,
 }
 
-/// Region-map pictures `regions_w<k>.png/.svg` for every mapped wheelset.
+impl MapKind {
+    fn suffix(self) -> &'static str {
+        match self {
+            MapKind::Primary => "",
+            MapKind::Down => "_down",
+            MapKind::Coexist => "_coexist",
+        }
+    }
+    /// The maps a scan has.
+    pub fn of(spec: &ScanSpec) -> Vec<MapKind> {
+        let mut v = vec![MapKind::Primary];
+        if spec.both {
+            v.push(MapKind::Down);
+        }
+        if spec.both || !spec.starts.is_empty() {
+            v.push(MapKind::Coexist);
+        }
+        v
+    }
+}
+
+/// Region-map pictures `regions_w<k>.png/.svg` (primary ramp), `regions_w<k>_down` and
+/// `regions_w<k>_coexist` for every mapped wheelset, with the Hopf curve (v_L) where v is an
+/// axis.
 pub fn draw(
     dir: &Path,
     spec: &ScanSpec,
     lines: &[Option<LineResult>],
 ) -> Result<Vec<PathBuf>, String> {
+    let hopf = hopf_curve(spec);
     let mut files = Vec::new();
     for &w in &spec.wheelsets {
-        let (map, height) = region_map(spec, lines, w);
-        files.extend(
-            save_region_map_sized(
-                &map,
-                DEFAULT_WIDTH,
-                height,
-                &dir.join(format!("regions_w{}", w + 1)),
-            )
-            .map_err(|e| e.to_string())?,
-        );
+        for kind in MapKind::of(spec) {
+            let (mut map, height) = region_map(spec, lines, w, kind);
+            if let Some(c) = &hopf {
+                map = map.with_curve("Hopf (v_L)", (0, 0, 0), c.clone());
+            }
+            files.extend(
+                save_region_map_sized(
+                    &map,
+                    DEFAULT_WIDTH,
+                    height,
+                    &dir.join(format!("regions_w{}{}", w + 1, kind.suffix())),
+                )
+                .map_err(|e| e.to_string())?,
+            );
+        }
     }
     Ok(files)
+}
+
+/// The linear critical speed v_L (Hopf of the centred equilibrium, bisected to 1e-4 m/s) along
+/// the other axis of a plane with v on one axis, in picture coordinates; None without a v axis.
+/// A value where no v_L lies in (1, 500) m/s breaks the curve.
+pub fn hopf_curve(spec: &ScanSpec) -> Option<Vec<(f64, f64)>> {
+    let (v_is_x, other) = if spec.x.param == Param::v {
+        (true, &spec.y)
+    } else if spec.y.param == Param::v {
+        (false, &spec.x)
+    } else {
+        return None;
+    };
+    let (sx, _) = spec.x.param.display();
+    let (sy, _) = spec.y.param.display();
+    let n = 41;
+    let pts = (0..n)
+        .map(|k| {
+            let o = other.from + (other.to - other.from) * k as f64 / (n - 1) as f64;
+            let mut p = spec.params.clone();
+            let v = p
+                .set(other.param, o)
+                .ok()
+                .and_then(|_| critical_speed(&p, 1.0, 500.0, 1.0, 1e-4).ok())
+                .map_or(f64::NAN, |c| c.v_linear);
+            if v_is_x {
+                (v * sx, o * sy)
+            } else {
+                (o * sx, v * sy)
+            }
+        })
+        .collect();
+    Some(pts)
 }
 
 /// A point (ramp value, line value) of the scan in the picture's coordinates (x, y, scaled to
@@ -84,9 +138,29 @@ pub fn plot_point(spec: &ScanSpec, ramp: f64, line: f64) -> (f64, f64) {
     }
 }
 
-/// The region map of wheelset `w` (cells coloured by class, refined boundaries as lines) and
-/// the picture height its legend needs.
-pub fn region_map(spec: &ScanSpec, lines: &[Option<LineResult>], w: usize) -> (RegionMap, u32) {
+/// The label of cell `i` of line `l` in map `kind` for wheelset `w`.
+fn cell_label(
+    spec: &ScanSpec,
+    l: &LineResult,
+    i: usize,
+    w: usize,
+    kind: MapKind,
+) -> Option<String> {
+    match kind {
+        MapKind::Primary => l.cells.get(i).map(|c| region_label(&c.attractor, w)),
+        MapKind::Down => l.down.get(i).map(|c| region_label(&c.attractor, w)),
+        MapKind::Coexist => Some(set_label(&l.distinct(i, spec.up), w)),
+    }
+}
+
+/// The region map `kind` of wheelset `w` (cells coloured by class, refined boundaries as
+/// lines) and the picture height its legend needs.
+pub fn region_map(
+    spec: &ScanSpec,
+    lines: &[Option<LineResult>],
+    w: usize,
+    kind: MapKind,
+) -> (RegionMap, u32) {
     let (sx, ux) = spec.x.param.display();
     let (sy, uy) = spec.y.param.display();
     let xs: Vec<f64> = spec.x.values().iter().map(|v| v * sx).collect();
@@ -101,15 +175,17 @@ pub fn region_map(spec: &ScanSpec, lines: &[Option<LineResult>], w: usize) -> (R
     let mut labels: Vec<String> = lines
         .iter()
         .flatten()
-        .flat_map(|l| l.cells.iter().map(|c| region_label(&c.attractor, w)))
+        .flat_map(|l| (0..l.cells.len()).filter_map(move |i| cell_label(spec, l, i, w, kind)))
         .collect();
-    labels.sort_by_key(|l| label_order(l));
+    labels.sort_by_key(|l| label_key(l));
     labels.dedup();
     let mut cells = vec![usize::MAX; nx * ys.len()];
     for l in lines.iter().flatten() {
-        for (i, c) in l.cells.iter().enumerate() {
+        for i in 0..l.cells.len() {
             let (ix, iy) = at(l.index, i);
-            let label = region_label(&c.attractor, w);
+            let Some(label) = cell_label(spec, l, i, w, kind) else {
+                continue;
+            };
             cells[iy * nx + ix] = labels
                 .iter()
                 .position(|k| *k == label)
@@ -122,8 +198,19 @@ pub fn region_map(spec: &ScanSpec, lines: &[Option<LineResult>], w: usize) -> (R
         .iter()
         .map(|l| ClassStyle::auto(l.as_str()))
         .collect();
+    let what = match kind {
+        MapKind::Primary if spec.up => "ramped up",
+        MapKind::Primary => "ramped down",
+        MapKind::Down => "ramped down",
+        MapKind::Coexist => "coexisting attractors",
+    };
     let mut map = RegionMap::new(
-        format!("{}: {} wheelset (w{})", spec.name, WHEELSET[w], w + 1),
+        format!(
+            "{}: {} wheelset (w{}), {what}",
+            spec.name,
+            WHEELSET[w],
+            w + 1
+        ),
         format!("{} [{ux}]", spec.x.param.name()),
         format!("{} [{uy}]", spec.y.param.name()),
         xs,
@@ -131,7 +218,14 @@ pub fn region_map(spec: &ScanSpec, lines: &[Option<LineResult>], w: usize) -> (R
         cells,
         classes,
     );
-    for line in boundary_lines(lines, w, ramp_axis.spacing(), line_axis.spacing()) {
+    let picked = |l: &LineResult| -> Vec<Boundary> {
+        match kind {
+            MapKind::Primary => l.boundaries.clone(),
+            MapKind::Down => l.down_boundaries.clone(),
+            MapKind::Coexist => vec![],
+        }
+    };
+    for line in boundary_lines(lines, &picked, w, ramp_axis.spacing(), line_axis.spacing()) {
         map = map.with_boundary(
             line.into_iter()
                 .map(|(r, l)| plot_point(spec, r, l))
@@ -146,6 +240,7 @@ pub fn region_map(spec: &ScanSpec, lines: &[Option<LineResult>], w: usize) -> (R
 /// pair of classes, within three cells; a point left alone is drawn as a tick across its line.
 pub fn boundary_lines(
     lines: &[Option<LineResult>],
+    boundaries: &dyn Fn(&LineResult) -> Vec<Boundary>,
     wheelset: usize,
     ramp_spacing: f64,
     line_spacing: f64,
@@ -164,7 +259,7 @@ pub fn boundary_lines(
                 .collect(),
             _ => vec![],
         };
-        for b in l.boundaries.iter().filter(|b| b.wheelset == wheelset) {
+        for b in boundaries(l).iter().filter(|b| b.wheelset == wheelset) {
             let key = (b.before.clone(), b.after.clone());
             let here = b.at();
             let best = open

@@ -8,7 +8,7 @@ use huntmap_scan::grid::{evaluations, run_lines, Control};
 use huntmap_scan::scanfile::parse;
 use huntmap_scan::shard::{self, ShardFile, ShardId};
 use huntmap_scan::store::{self, Journal, StoreError, StoredMap};
-use huntmap_scan::{region_label, LineResult, ScanError, ScanSpec};
+use huntmap_scan::{region_label, set_label, LineResult, ScanError, ScanSpec};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -150,7 +150,7 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
         .build()
         .map_err(|e| format!("--threads: {e}"))?;
     let threads = pool.current_num_threads();
-    let cells_per_line = spec.axes().0.points;
+    let cells_per_line = spec.axes().0.points * (1 + usize::from(spec.both) + spec.starts.len());
     let total = (n_owned * cells_per_line) as u64;
     let resumed = lines.iter().filter(|l| l.is_some()).count();
     let bar = ProgressBar::new(total);
@@ -220,6 +220,7 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
     };
     let started = Instant::now();
     let w0 = huntmap_ode::work();
+    let x0 = huntmap_scan::cell::extension_cpu_s();
     let lines = pool
         .install(|| run_lines(&spec, lines, &owned, &control, &|| bar.inc(1), &line_done))
         .map_err(|e| e.to_string())?;
@@ -264,6 +265,7 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
         computed,
         shards: None,
         rhs_evaluations: Some(huntmap_ode::work().since(w0)),
+        extension_cpu_s: Some(huntmap_scan::cell::extension_cpu_s() - x0),
     };
     write_results(&out, &spec, &map, &run).map_err(|e| {
         format!(
@@ -304,6 +306,32 @@ struct RunInfo {
     shards: Option<usize>,
     /// Right-hand-side evaluations of this run (the lines computed; none for a merge).
     rhs_evaluations: Option<huntmap_ode::Work>,
+    /// Thread time (summed over workers) after each cell's first simulation (centre checks, extensions, Lyapunov split)
+    /// in this run (none for a merge) [s].
+    extension_cpu_s: Option<f64>,
+}
+
+/// What the centre check and the extension did, over every cell of every start: cells the
+/// first record left without a period (`unresolved_before`) and those still unresolved at the
+/// end, SHM answers replaced because the centred equilibrium is unstable, cells left as an
+/// unstable equilibrium, and the simulated time the extensions cost.
+fn cell_checks(lines: &[Option<LineResult>]) -> serde_json::Value {
+    use huntmap_scan::classify::Kind;
+    let cells: Vec<&huntmap_scan::Cell> =
+        lines.iter().flatten().flat_map(|l| l.all_cells()).collect();
+    let count = |f: &dyn Fn(&huntmap_scan::Cell) -> bool| cells.iter().filter(|c| f(c)).count();
+    let simulated: f64 = cells.iter().map(|c| c.simulated).sum();
+    let extended: f64 = cells.iter().map(|c| c.extended).sum();
+    serde_json::json!({
+        "cells": cells.len(),
+        "unresolved_before": count(&|c| c.first_kind == Kind::Unresolved),
+        "unresolved_after": count(&|c| c.attractor.kind == Kind::Unresolved),
+        "shm_replaced": count(&|c| c.first_kind == Kind::Stationary && c.attractor.kind != Kind::Stationary),
+        "unstable_equilibrium": count(&|c| c.attractor.kind == Kind::UnstableEquilibrium),
+        "extended_cells": count(&|c| c.extended > 0.0),
+        "simulated_s": simulated,
+        "extension_simulated_s": extended,
+    })
 }
 
 /// The outputs of a finished scan: cells.csv, boundaries.csv, the region maps and meta.json.
@@ -314,7 +342,7 @@ fn write_results(
     run: &RunInfo,
 ) -> Result<(), String> {
     let fingerprint = map.fingerprint;
-    let cells_per_line = spec.axes().0.points;
+    let cells_per_line = spec.axes().0.points * (1 + usize::from(spec.both) + spec.starts.len());
     let wall = run.wall;
     let ev = evaluations(spec, &map.lines);
     write_cells(out, spec, &map.lines)?;
@@ -328,7 +356,13 @@ fn write_results(
         "preset": spec.preset,
         "params": spec.params,
         "x": spec.x, "y": spec.y,
-        "ramped_axis": spec.ramp, "direction": if spec.up { "up" } else { "down" },
+        "ramped_axis": spec.ramp,
+        "direction": if spec.both { "both" } else if spec.up { "up" } else { "down" },
+        "starts": spec.starts.iter().map(|x| huntmap_model::state::NAMES.iter().zip(x).filter(|(_, v)| **v != 0.0).map(|(k, v)| (k.to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>()).collect::<Vec<_>>(),
+        "extend_cap": spec.extend_cap,
+        "centre_cap": spec.centre_cap,
+        "cell_checks": cell_checks(&map.lines),
+        "checks_thread_s": run.extension_cpu_s,
         "first_transient": spec.first_transient,
         "simulation": spec.sim,
         "classify": spec.cls,
@@ -396,6 +430,7 @@ pub fn merge(a: &MergeArgs) -> Result<(), String> {
         computed: 0,
         shards: Some(n),
         rhs_evaluations: None,
+        extension_cpu_s: None,
     };
     write_results(&a.dir, &spec, &map, &run)
 }
@@ -415,8 +450,12 @@ fn joined(v: &[f64]) -> String {
     v.iter().map(|x| f7(*x)).collect::<Vec<_>>().join(";")
 }
 
-/// `cells.csv`: one row per cell and mapped wheelset (the lists of values with 7 digits; map.bin
-/// has them in full).
+/// `cells.csv`: one row per cell, distinct attractor of the cell and mapped wheelset.
+/// `attractor` numbers the cell's distinct attractors (0: the primary ramp's, the map of the
+/// paper's convention), `starts` lists the starts that reached it ("up", "down", "start1", ..),
+/// `mirror_pair` says its mirror image was reached too (folded into the row), `set` is the
+/// cell's coexistence label. Lists of values have 7 digits (map.bin has them in full); a
+/// stationary attractor has no sigma_t values.
 fn write_cells(dir: &Path, spec: &ScanSpec, lines: &[Option<LineResult>]) -> Result<(), String> {
     let (ramp, line) = spec.axes();
     let mut csv = Csv::new(&[
@@ -424,8 +463,12 @@ fn write_cells(dir: &Path, spec: &ScanSpec, lines: &[Option<LineResult>]) -> Res
         "cell",
         line.param.name(),
         ramp.param.name(),
+        "attractor",
+        "starts",
+        "mirror_pair",
         "wheelset",
         "label",
+        "set",
         "symbol",
         "kind",
         "n",
@@ -434,6 +477,7 @@ fn write_cells(dir: &Path, spec: &ScanSpec, lines: &[Option<LineResult>]) -> Res
         "symmetric",
         "period",
         "lyapunov",
+        "growth",
         "max_abs_y",
         "impact_velocities_right",
         "impact_velocities_left",
@@ -441,32 +485,41 @@ fn write_cells(dir: &Path, spec: &ScanSpec, lines: &[Option<LineResult>]) -> Res
     ]);
     for l in lines.iter().flatten() {
         for (i, c) in l.cells.iter().enumerate() {
-            let a = &c.attractor;
-            for &w in &spec.wheelsets {
-                let ws = &a.wheelsets[w];
-                csv.row([
-                    l.index.to_string(),
-                    i.to_string(),
-                    f(l.value),
-                    f(c.value),
-                    (w + 1).to_string(),
-                    region_label(a, w),
-                    ws.symbol.clone(),
-                    serde_json::to_value(a.kind)
-                        .ok()
-                        .and_then(|v| v.as_str().map(str::to_string))
-                        .unwrap_or_default(),
-                    opt(a.n),
-                    opt(ws.p),
-                    opt(ws.q),
-                    opt(ws.symmetric),
-                    opt(a.period.map(f)),
-                    opt(a.lyapunov.map(f)),
-                    f(ws.max_abs_y),
-                    joined(&ws.impact_velocities_right),
-                    joined(&ws.impact_velocities_left),
-                    joined(&a.sigma_t),
-                ]);
+            let found = l.distinct(i, spec.up);
+            for (k, fd) in found.iter().enumerate() {
+                let a = fd.attractor;
+                let starts: Vec<String> = fd.starts.iter().map(|s| s.name()).collect();
+                for &w in &spec.wheelsets {
+                    let ws = &a.wheelsets[w];
+                    csv.row([
+                        l.index.to_string(),
+                        i.to_string(),
+                        f(l.value),
+                        f(c.value),
+                        k.to_string(),
+                        starts.join(";"),
+                        fd.mirror_pair.to_string(),
+                        (w + 1).to_string(),
+                        region_label(a, w),
+                        set_label(&found, w),
+                        ws.symbol.clone(),
+                        serde_json::to_value(a.kind)
+                            .ok()
+                            .and_then(|v| v.as_str().map(str::to_string))
+                            .unwrap_or_default(),
+                        opt(a.n),
+                        opt(ws.p),
+                        opt(ws.q),
+                        opt(ws.symmetric),
+                        opt(a.period.map(f)),
+                        opt(a.lyapunov.map(f)),
+                        opt(a.growth.map(f)),
+                        f(ws.max_abs_y),
+                        joined(&ws.impact_velocities_right),
+                        joined(&ws.impact_velocities_left),
+                        joined(&a.sigma_t),
+                    ]);
+                }
             }
         }
     }
@@ -482,6 +535,7 @@ fn write_boundaries(
     let (ramp, line) = spec.axes();
     let r = ramp.param.name();
     let mut csv = Csv::new(&[
+        "direction",
         "wheelset",
         line.param.name(),
         r,
@@ -490,9 +544,12 @@ fn write_boundaries(
         "before",
         "after",
     ]);
+    let primary = if spec.up { "up" } else { "down" };
     for l in lines.iter().flatten() {
-        for b in &l.boundaries {
+        let both = l.boundaries.iter().map(|b| (primary, b));
+        for (dir, b) in both.chain(l.down_boundaries.iter().map(|b| ("down", b))) {
             csv.row([
+                dir.to_string(),
                 (b.wheelset + 1).to_string(),
                 f(b.line_value),
                 f(b.at()),

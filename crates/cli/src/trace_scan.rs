@@ -384,7 +384,7 @@ fn write(
         (139, 69, 19),
     ];
     for &w in &spec.wheelsets {
-        let (mut map, height) = region_map(spec, lines, w);
+        let (mut map, height) = region_map(spec, lines, w, crate::plot_cmd::MapKind::Primary);
         let shown = traced.iter().filter(|t| {
             !t.points.is_empty() && (t.kind != BoundaryKind::Grazing || t.wheelset == w)
         });

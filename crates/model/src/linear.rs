@@ -43,6 +43,55 @@ pub fn spectral_abscissa(params: &Params) -> Result<(f64, f64), ModelError> {
     Ok((ev[0].re, ev[0].im.abs()))
 }
 
+/// The least stable mode of the centred equilibrium: its eigenvalue (growth rate = real part
+/// [1/s], angular frequency = |imaginary part| [rad/s]) and a real direction in the state space
+/// (the eigenvector rotated so that its largest component is real, real part kept), scaled so
+/// that the largest lateral wheelset displacement |y_wi| of it is 1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mode {
+    pub growth: f64,
+    pub omega: f64,
+    pub direction: [f64; DIM],
+}
+
+/// [`Mode`] of the centred equilibrium's eigenvalue with the largest real part.
+pub fn least_stable_mode(params: &Params) -> Result<Mode, ModelError> {
+    let j = jacobian_at(&Bogie::new(params.clone()), &[0.0; DIM]);
+    let m = Mat::<f64>::from_fn(DIM, DIM, |r, c| j[r * DIM + c]);
+    let e = m.eigen().map_err(|e| ModelError::Linear {
+        what: format!("eigen solver failed: {e:?}"),
+    })?;
+    let (u, s) = (e.U(), e.S().column_vector());
+    let k = (0..DIM)
+        .max_by(|&a, &b| s[a].re.total_cmp(&s[b].re))
+        .unwrap_or(0);
+    let v: Vec<c64> = (0..DIM).map(|r| u[(r, k)]).collect();
+    let big = v
+        .iter()
+        .copied()
+        .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+        .unwrap_or(c64::new(1.0, 0.0));
+    let rot = big.conj() / big.norm().max(f64::MIN_POSITIVE);
+    let mut direction = [0.0; DIM];
+    for (d, z) in direction.iter_mut().zip(&v) {
+        *d = (z * rot).re;
+    }
+    let scale = (0..3)
+        .map(|i| direction[crate::state::y_w(i)].abs())
+        .fold(0.0_f64, f64::max);
+    if !(scale > 0.0 && scale.is_finite()) {
+        return Err(ModelError::Linear {
+            what: "the least stable mode moves no wheelset laterally".into(),
+        });
+    }
+    direction.iter_mut().for_each(|d| *d /= scale);
+    Ok(Mode {
+        growth: s[k].re,
+        omega: s[k].im.abs(),
+        direction,
+    })
+}
+
 /// Result of the critical-speed search.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct CriticalSpeed {

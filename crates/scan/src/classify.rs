@@ -83,6 +83,9 @@ pub enum Kind {
     Chaotic,
     Unresolved,
     Diverged,
+    /// Still near the centre line when the time allowed for leaving it ran out, while the
+    /// centred equilibrium is unstable (growth rate in [`Attractor::growth`]): not SHM.
+    UnstableEquilibrium,
 }
 
 /// One wheelset's class.
@@ -121,6 +124,41 @@ pub struct Attractor {
     pub sigma_t: Vec<f64>,
     /// Why the run diverged.
     pub diverged: Option<String>,
+    /// Growth rate of the centred equilibrium's least stable mode [1/s], where it was
+    /// computed (for motion ending near the centre line).
+    pub growth: Option<f64>,
+}
+
+impl Attractor {
+    /// The attractor "unstable equilibrium": the motion stayed near the centre line for the
+    /// time allowed although the centred equilibrium grows at `growth` [1/s].
+    pub fn unstable_equilibrium(growth: f64, max_abs_y: [f64; 3]) -> Attractor {
+        Attractor {
+            kind: Kind::UnstableEquilibrium,
+            n: None,
+            period: None,
+            symmetric: None,
+            wheelsets: (0..3)
+                .map(|i| WheelsetClass {
+                    symbol: "unstable equilibrium".into(),
+                    p: None,
+                    q: None,
+                    symmetric: None,
+                    impact_velocities_right: vec![],
+                    impact_velocities_left: vec![],
+                    max_abs_y: max_abs_y[i],
+                })
+                .collect(),
+            lyapunov: None,
+            sigma_t: vec![],
+            diverged: None,
+            growth: Some(growth),
+        }
+    }
+    /// Largest max |y_wi| of the three wheelsets [m].
+    pub fn amplitude(&self) -> f64 {
+        self.wheelsets.iter().fold(0.0, |m, w| m.max(w.max_abs_y))
+    }
 }
 
 /// Scales for comparing section points: per component the largest magnitude seen, but no less
@@ -247,8 +285,14 @@ fn uniform(kind: Kind, symbol: &str, rec: &Recording) -> Attractor {
             })
             .collect(),
         lyapunov: rec.lyapunov,
-        sigma_t: rec.sigma_t.iter().map(|p| p.x[VY_T]).collect(),
+        sigma_t: if kind == Kind::Stationary {
+            // Round-off of a decayed motion, not section points of an attractor.
+            vec![]
+        } else {
+            rec.sigma_t.iter().map(|p| p.x[VY_T]).collect()
+        },
         diverged: None,
+        growth: None,
     }
 }
 
@@ -323,5 +367,6 @@ pub fn classify_recording(rec: &Recording, c: &ClassifySettings) -> Attractor {
         lyapunov: rec.lyapunov,
         sigma_t: period.iter().map(|p| p.x[VY_T]).collect(),
         diverged: None,
+        growth: None,
     }
 }

@@ -1,66 +1,75 @@
 //! The grid scanner: a parameter plane as lines of the paper's ramp. Each line (one value of the
 //! line axis) is swept along the ramped axis with warm starts, the attractor at one cell starting
-//! the next; lines are independent and run in parallel (rayon), so the result of a line, and of
-//! the scan, does not depend on the number of threads or on which lines were resumed from a
-//! checkpoint. After its sweep a line's class changes are refined (`refine.rs`).
+//! the next; with `direction = "both"` the line is then swept back down from the hunting state
+//! found at its top, and every extra start of the scan file is tried cold at every cell. Lines are
+//! independent and run in parallel (rayon), so the result of a line, and of the scan, does not
+//! depend on the number of threads or on which lines were resumed from a checkpoint. After its
+//! sweeps a line's class changes are refined (`refine.rs`); each cell's coexisting attractors
+//! are those its starts reached (`starts.rs`).
 
-use crate::classify::{Attractor, Kind};
-use crate::diagram::attractor_at;
+pub use crate::cell::Cell;
+use crate::cell::{evaluate_warm, params_at};
+use crate::classify::Kind;
 use crate::error::ScanError;
 use crate::refine::{refine_line, Boundary};
 use crate::scanfile::ScanSpec;
-use crate::simulate::{Outcome, SimSettings};
+use crate::starts::{distinct, Found, Start};
 use huntmap_model::state::DIM;
-use huntmap_model::{Bogie, Params};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-/// One evaluated cell.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Cell {
-    /// The ramped parameter's value.
-    pub value: f64,
-    pub attractor: Attractor,
-    /// The state at the end of the cell's simulation (the warm start of the next one).
-    pub end_state: [f64; DIM],
-    /// Simulated time spent on the cell, transient included [s].
-    pub simulated: f64,
-}
+pub use crate::label::region_label;
 
 /// A finished line: its cells in the order of the ramped axis' values (ascending index, whatever
-/// the sweep direction) and its refined boundaries.
+/// the sweep direction) and its refined boundaries, for the primary ramp, the down ramp (with
+/// `direction = "both"`) and each extra start.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LineResult {
     pub index: usize,
     /// The line axis' value.
     pub value: f64,
+    /// The primary ramp (up, or down for `direction = "down"`).
     pub cells: Vec<Cell>,
     pub boundaries: Vec<Boundary>,
-    /// Cell evaluations spent on refinement.
+    /// Cell evaluations spent on refinement (both ramps).
     pub refine_evals: usize,
+    /// The down ramp of `direction = "both"` (empty otherwise).
+    pub down: Vec<Cell>,
+    pub down_boundaries: Vec<Boundary>,
+    /// Per extra start of the scan file, its cell at every value.
+    pub extra: Vec<Vec<Cell>>,
 }
 
-/// The label a cell gets in a region map, per wheelset, as the paper draws them: "SHM and
-/// 1-0-0" for motion without flange contact, "n-p-q" (with " AS" for an asymmetric orbit whose
-/// p = q), "quasi-periodic", "chaotic", "unresolved", "diverged".
-pub fn region_label(a: &Attractor, wheelset: usize) -> String {
-    match a.kind {
-        Kind::Stationary => "SHM and 1-0-0".into(),
-        Kind::Periodic => {
-            let w = &a.wheelsets[wheelset];
-            match (a.n, w.p, w.q) {
-                (Some(1), Some(0), Some(0)) => "SHM and 1-0-0".into(),
-                (_, Some(p), Some(q)) if p == q && a.symmetric == Some(false) => {
-                    format!("{} AS", w.symbol)
-                }
-                _ => w.symbol.clone(),
+impl LineResult {
+    /// Every start's cell at index `i`, in the order up (or the primary ramp), down, extras.
+    pub fn reached(&self, i: usize, up: bool) -> Vec<(Start, &Cell)> {
+        let first = if up { Start::Up } else { Start::Down };
+        let mut v = vec![(first, &self.cells[i])];
+        if let Some(c) = self.down.get(i) {
+            v.push((Start::Down, c));
+        }
+        for (k, e) in self.extra.iter().enumerate() {
+            if let Some(c) = e.get(i) {
+                v.push((Start::Extra(k), c));
             }
         }
-        Kind::QuasiPeriodic => "quasi-periodic".into(),
-        Kind::Chaotic => "chaotic".into(),
-        Kind::Unresolved => "unresolved".into(),
-        Kind::Diverged => "diverged".into(),
+        v
+    }
+    /// The distinct attractors of cell `i` (mirror pairs folded).
+    pub fn distinct(&self, i: usize, up: bool) -> Vec<Found<'_>> {
+        distinct(
+            self.reached(i, up)
+                .into_iter()
+                .map(|(s, c)| (s, &c.attractor)),
+        )
+    }
+    /// Every cell of the line, all starts.
+    pub fn all_cells(&self) -> impl Iterator<Item = &Cell> {
+        self.cells
+            .iter()
+            .chain(&self.down)
+            .chain(self.extra.iter().flatten())
     }
 }
 
@@ -93,51 +102,43 @@ impl Control {
     }
 }
 
-/// Evaluates one cell at `params` from `x0`; a diverged start state (or none) restarts from the
-/// scan's initial state with the first-cell transient.
-pub(crate) fn evaluate(
+/// Motion that the down ramp can start from: anything but the centred state or a
+/// divergence.
+fn hunting(c: &Cell) -> bool {
+    !matches!(
+        c.attractor.kind,
+        Kind::Stationary | Kind::UnstableEquilibrium | Kind::Diverged
+    )
+}
+
+/// One sweep of the line at `line_value` over `values`, up or down, warm-started from `first`
+/// (or the scan's initial state). Cells come back in ascending index order.
+fn sweep(
     spec: &ScanSpec,
-    params: &Params,
-    value: f64,
-    warm: Option<&[f64; DIM]>,
-) -> Result<Cell, ScanError> {
-    let (x0, transient) = match warm {
-        Some(x) => (x, spec.sim.transient),
-        None => (&spec.init, spec.first_transient),
-    };
-    let sim = SimSettings {
-        transient,
-        ..spec.sim.clone()
-    };
-    let bogie = Bogie::new(params.clone());
-    let (attractor, outcome) = attractor_at(&bogie, x0, &sim, &spec.cls)?;
-    let (end_state, simulated) = match &outcome {
-        Outcome::Finished(rec) => (rec.final_state, rec.t1),
-        Outcome::Diverged { t, partial, .. } => (partial.final_state, *t),
-    };
-    Ok(Cell {
-        value,
-        attractor,
-        end_state,
-        simulated,
-    })
+    line_value: f64,
+    values: &[f64],
+    up: bool,
+    first: Option<[f64; DIM]>,
+    cell_done: &(dyn Fn() + Sync),
+) -> Result<Vec<Cell>, ScanError> {
+    let mut order: Vec<usize> = (0..values.len()).collect();
+    if !up {
+        order.reverse();
+    }
+    let mut cells: Vec<Option<Cell>> = vec![None; values.len()];
+    let mut warm = first;
+    for &i in &order {
+        let p = params_at(spec, line_value, values[i])?;
+        let c = evaluate_warm(spec, &p, values[i], warm.as_ref())?;
+        warm = crate::cell::warm_start(&c).copied();
+        cells[i] = Some(c);
+        cell_done();
+    }
+    Ok(cells.into_iter().flatten().collect())
 }
 
-/// The warm start a cell hands to the next: its end state, unless it diverged.
-pub(crate) fn warm_start(c: &Cell) -> Option<&[f64; DIM]> {
-    (c.attractor.kind != Kind::Diverged).then_some(&c.end_state)
-}
-
-/// The parameters of line `j` with the ramped parameter at `value`.
-pub fn params_at(spec: &ScanSpec, line_value: f64, value: f64) -> Result<Params, ScanError> {
-    let (ramp, line) = spec.axes();
-    let mut p = spec.params.clone();
-    p.set(line.param, line_value)?;
-    p.set(ramp.param, value)?;
-    Ok(p)
-}
-
-/// Sweeps line `j` (and refines its boundaries). `cell_done` is called after each grid cell.
+/// Sweeps line `j` (and refines its boundaries). `cell_done` is called after each cell of each
+/// start.
 pub fn run_line(
     spec: &ScanSpec,
     j: usize,
@@ -146,27 +147,43 @@ pub fn run_line(
     let (ramp, line) = spec.axes();
     let line_value = line.values()[j];
     let values = ramp.values();
-    let mut order: Vec<usize> = (0..values.len()).collect();
-    if !spec.up {
-        order.reverse();
+    let cells = sweep(spec, line_value, &values, spec.up, None, cell_done)?;
+    let (boundaries, mut refine_evals) = refine_line(spec, line_value, &cells, spec.up)?;
+    let (down, down_boundaries) = if spec.both {
+        // The paper's down ramp: from the hunting state found at the top of the line.
+        let top = cells.last().filter(|c| hunting(c)).map(|c| c.end_state);
+        let down = sweep(spec, line_value, &values, false, top, cell_done)?;
+        let (b, e) = refine_line(spec, line_value, &down, false)?;
+        refine_evals += e;
+        (down, b)
+    } else {
+        (vec![], vec![])
+    };
+    let mut extra = Vec::with_capacity(spec.starts.len());
+    for x0 in &spec.starts {
+        let mut cs = Vec::with_capacity(values.len());
+        for &v in &values {
+            let p = params_at(spec, line_value, v)?;
+            cs.push(crate::cell::evaluate(
+                spec,
+                &p,
+                v,
+                x0,
+                spec.first_transient,
+            )?);
+            cell_done();
+        }
+        extra.push(cs);
     }
-    let mut cells: Vec<Option<Cell>> = vec![None; values.len()];
-    let mut warm: Option<[f64; DIM]> = None;
-    for &i in &order {
-        let p = params_at(spec, line_value, values[i])?;
-        let c = evaluate(spec, &p, values[i], warm.as_ref())?;
-        warm = warm_start(&c).copied();
-        cells[i] = Some(c);
-        cell_done();
-    }
-    let cells: Vec<Cell> = cells.into_iter().flatten().collect();
-    let (boundaries, refine_evals) = refine_line(spec, line_value, &cells)?;
     Ok(LineResult {
         index: j,
         value: line_value,
         cells,
         boundaries,
         refine_evals,
+        down,
+        down_boundaries,
+        extra,
     })
 }
 
@@ -227,16 +244,18 @@ pub struct Evaluations {
 
 pub fn evaluations(spec: &ScanSpec, lines: &[Option<LineResult>]) -> Evaluations {
     let (ramp, line) = spec.axes();
-    let grid_cells = lines.iter().flatten().map(|l| l.cells.len()).sum();
+    let grid_cells = lines.iter().flatten().map(|l| l.all_cells().count()).sum();
     let refine_evals = lines.iter().flatten().map(|l| l.refine_evals).sum();
     let per_line = if spec.refine_tol > 0.0 {
         ((ramp.to - ramp.from) / spec.refine_tol).ceil() as usize + 1
     } else {
         ramp.points
     };
+    let ramps = 1 + usize::from(spec.both);
     Evaluations {
         grid_cells,
         refine_evals,
-        uniform_equivalent: per_line * line.points,
+        uniform_equivalent: per_line * line.points * ramps
+            + spec.starts.len() * ramp.points * line.points,
     }
 }

@@ -1,6 +1,10 @@
 //! Simulation and classification of the bogie's attractors, one-parameter ramps (brute-force
 //! bifurcation diagrams) and parameter-plane scans.
 //!
+//! - `cell`: one cell from one start, made true to the centred equilibrium's stability
+//!   (no SHM where it is unstable) and extended where the period has not settled;
+//! - `starts`: the distinct attractors several starts reach (mirror pairs folded);
+//! - `label`: region-map labels and their order;
 //! - `simulate`: event-exact integration with the Poincaré sections of Eqs.(14)-(15);
 //! - `classify`: the paper's n-p-q symbol per wheelset, SHM, S/AS, quasi-periodic vs chaotic;
 //! - `diagram`: the paper's ramp, the attractor at one parameter value starting the next;
@@ -10,22 +14,27 @@
 //! - `store`: the map and checkpoint file (bincode with a checksum);
 //! - `shard`: slices of a scan for clusters (`--shard I/N`) and their merge.
 
+pub mod cell;
 pub mod classify;
 pub mod diagram;
 pub mod error;
 pub mod grid;
+pub mod label;
 pub mod refine;
 pub mod scanfile;
 pub mod shard;
 pub mod simulate;
+pub mod starts;
 pub mod store;
 
 pub use classify::{classify, Attractor, ClassifySettings, Kind, WheelsetClass};
 pub use error::ScanError;
-pub use grid::{region_label, run_line, run_scan, Cell, Control, LineResult};
+pub use grid::{run_line, run_scan, Cell, Control, LineResult};
+pub use label::{label_key, region_label, set_label};
 pub use refine::Boundary;
 pub use scanfile::{ScanSpec, SpecError};
 pub use simulate::{
     simulate, EarlyStop, Impact, Outcome, Recording, SectionPoint, Side, SimSettings,
 };
+pub use starts::{Found, Start};
 pub use store::StoredMap;

@@ -9,9 +9,10 @@
 //! diverged are not refined: inside a chaotic region the label flips from cell to cell and
 //! bisection would only chase that.
 
+use crate::cell::{evaluate_warm, params_at, warm_start, Cell};
 use crate::classify::Kind;
 use crate::error::ScanError;
-use crate::grid::{evaluate, params_at, region_label, warm_start, Cell};
+use crate::label::region_label;
 use crate::scanfile::ScanSpec;
 use serde::{Deserialize, Serialize};
 
@@ -41,14 +42,16 @@ fn gray(a: &crate::classify::Attractor) -> bool {
     !matches!(a.kind, Kind::Periodic | Kind::Stationary)
 }
 
-/// Refines every label change of the line; returns the boundaries and the evaluations spent.
+/// Refines every label change of the line's sweep `cells` (made going up, or down); returns the
+/// boundaries and the evaluations spent.
 pub fn refine_line(
     spec: &ScanSpec,
     line_value: f64,
     cells: &[Cell],
+    up: bool,
 ) -> Result<(Vec<Boundary>, usize), ScanError> {
     let mut order: Vec<usize> = (0..cells.len()).collect();
-    if !spec.up {
+    if !up {
         order.reverse();
     }
     let mut out = Vec::new();
@@ -73,7 +76,7 @@ pub fn refine_line(
                     Some(c) => c.clone(),
                     None => {
                         let p = params_at(spec, line_value, m)?;
-                        let c = evaluate(spec, &p, m, warm_start(a))?;
+                        let c = evaluate_warm(spec, &p, m, warm_start(a))?;
                         evals += 1;
                         memo.push(c.clone());
                         c

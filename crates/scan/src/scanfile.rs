@@ -19,10 +19,11 @@
 //! param = "K_py"
 //! from = 4e6
 //! to = 8e6
-//! points = 3
+//! points = 3                  # or: values = [4e6, 5.2e6, 8e6] (increasing)
 //! [sweep]
 //! axis = "x"                  # the ramped axis: "x" or "y"
-//! direction = "up"            # or "down"
+//! direction = "both"          # "up", "down", or "both" (default): each line up, then down
+//!                             # from the hunting state found at its top
 //! [simulation]
 //! first_transient = 40.0      # at the first cell of a line [s]
 //! transient = 10.0            # at each following cell [s]
@@ -31,6 +32,8 @@
 //! atol = 1e-10
 //! early_stop = 1e-6           # stop on section points repeating to this (0: off)
 //! lyapunov = false            # true: at every cell; false: only where not periodic
+//! extend_cap = 30.0           # extra simulated time for a cell whose period is not found [s]
+//! centre_cap = 300.0          # time allowed to leave an unstable centred equilibrium [s]
 //! [classify]
 //! n_max = 16
 //! period_tol = 1e-4
@@ -40,6 +43,8 @@
 //! tolerance = 0.05            # boundaries located to this along the ramped axis (0: off)
 //! [init]                      # initial state (Eq.(13) names), default y_w1 = 5 mm
 //! y_w1 = 0.005
+//! [[starts]]                  # extra initial states tried at every cell (cold, first_transient)
+//! y_w1 = 0.009
 //! ```
 
 use crate::classify::ClassifySettings;
@@ -65,17 +70,34 @@ fn key_err(key: &str, reason: impl Into<String>) -> SpecError {
     }
 }
 
-/// One axis of the plane: `points` values evenly spaced from `from` to `to`, both included.
+/// One axis of the plane: `points` values evenly spaced from `from` to `to`, both included, or
+/// the increasing list `list` (a scan file's `values = [..]`; then `from`, `to` and `points`
+/// are its first, last and count).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Axis {
     pub param: Param,
     pub from: f64,
     pub to: f64,
     pub points: usize,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub list: Vec<f64>,
 }
 
 impl Axis {
+    /// An evenly spaced axis.
+    pub fn uniform(param: Param, from: f64, to: f64, points: usize) -> Axis {
+        Axis {
+            param,
+            from,
+            to,
+            points,
+            list: vec![],
+        }
+    }
     pub fn values(&self) -> Vec<f64> {
+        if !self.list.is_empty() {
+            return self.list.clone();
+        }
         let n = self.points;
         (0..n)
             .map(|k| {
@@ -87,8 +109,15 @@ impl Axis {
             })
             .collect()
     }
-    /// Distance between neighbouring values.
+    /// Distance between neighbouring values (the smallest, for a list).
     pub fn spacing(&self) -> f64 {
+        if !self.list.is_empty() {
+            return self
+                .list
+                .windows(2)
+                .map(|w| w[1] - w[0])
+                .fold(f64::INFINITY, f64::min);
+        }
         (self.to - self.from) / (self.points - 1) as f64
     }
 }
@@ -113,8 +142,19 @@ pub struct ScanSpec {
     pub y: Axis,
     /// The ramped axis; the other one numbers the lines.
     pub ramp: Which,
-    /// Ramp from `from` to `to` (true) or back (false).
+    /// Ramp from `from` to `to` (true) or back (false): the primary ramp, whose attractors
+    /// make the map of the paper's convention.
     pub up: bool,
+    /// Each line is also ramped back down, from the hunting state found at its top (only with
+    /// `up`).
+    pub both: bool,
+    /// Extra initial states tried cold at every cell (`[[starts]]`).
+    pub starts: Vec<[f64; DIM]>,
+    /// Extra simulated time, in chunks of `sim.transient` (or 10 s), for a cell whose period
+    /// detector has not converged [s].
+    pub extend_cap: f64,
+    /// Simulated time allowed for leaving an unstable centred equilibrium [s].
+    pub centre_cap: f64,
     /// Transient at the first cell of a line (and after a diverged cell) [s].
     pub first_transient: f64,
     pub sim: SimSettings,
@@ -244,6 +284,47 @@ fn axis(t: &mut Table, which: &str) -> Result<Axis, SpecError> {
     let mut a = t.table(which, true)?;
     let name = a.string("param", None)?;
     let param = Param::from_name(&name).map_err(|e| key_err(&a.key("param"), e.to_string()))?;
+    if let Some(v) = a.take("values") {
+        let key = a.key("values");
+        let toml::Value::Array(items) = v else {
+            return Err(key_err(&key, "is not a list of numbers"));
+        };
+        let mut list = Vec::with_capacity(items.len());
+        for it in &items {
+            let x = match it {
+                toml::Value::Float(f) => *f,
+                toml::Value::Integer(i) => *i as f64,
+                other => return Err(key_err(&key, format!("{other} is not a number"))),
+            };
+            param.check(x).map_err(|e| key_err(&key, e.to_string()))?;
+            list.push(x);
+        }
+        if !(2..=100_000).contains(&list.len()) {
+            return Err(key_err(
+                &key,
+                format!("{} values: must be between 2 and 100000", list.len()),
+            ));
+        }
+        if let Some(w) = list.windows(2).find(|w| w[1] <= w[0]) {
+            return Err(key_err(
+                &key,
+                format!("{} after {} (values must increase)", w[1], w[0]),
+            ));
+        }
+        for k in ["from", "to", "points"] {
+            if a.take(k).is_some() {
+                return Err(key_err(&a.key(k), "give either values or from/to/points"));
+            }
+        }
+        a.done()?;
+        return Ok(Axis {
+            param,
+            from: list[0],
+            to: list[list.len() - 1],
+            points: list.len(),
+            list,
+        });
+    }
     let from = a.number("from", None)?;
     let to = a.number("to", None)?;
     let points = a.count("points", None)?;
@@ -265,12 +346,38 @@ fn axis(t: &mut Table, which: &str) -> Result<Axis, SpecError> {
         ));
     }
     a.done()?;
-    Ok(Axis {
-        param,
-        from,
-        to,
-        points,
-    })
+    Ok(Axis::uniform(param, from, to, points))
+}
+
+/// A state given by Eq.(13) names (`y_w1 = 0.005`, ...), the others zero.
+fn state_table(v: toml::Value, key: &str) -> Result<[f64; DIM], SpecError> {
+    let toml::Value::Table(tab) = v else {
+        return Err(key_err(key, "is not a table"));
+    };
+    let mut x = [0.0; DIM];
+    for (k, v) in tab {
+        let key = format!("{key}.{k}");
+        let i = state::index_of(&k).ok_or_else(|| {
+            key_err(
+                &key,
+                format!(
+                    "unknown state component (one of {})",
+                    state::NAMES.join(", ")
+                ),
+            )
+        })?;
+        x[i] = match v {
+            toml::Value::Float(f) if f.is_finite() && f.abs() <= 1.0 => f,
+            toml::Value::Integer(n) if n.abs() <= 1 => n as f64,
+            other => {
+                return Err(key_err(
+                    &key,
+                    format!("{other} is not a finite number of magnitude at most 1"),
+                ))
+            }
+        };
+    }
+    Ok(x)
 }
 
 /// Parses and checks a scan file's text.
@@ -346,13 +453,14 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
             ))
         }
     };
-    let up = match sw.string("direction", Some("up"))?.as_str() {
-        "up" => true,
-        "down" => false,
+    let (up, both) = match sw.string("direction", Some("both"))?.as_str() {
+        "up" => (true, false),
+        "down" => (false, false),
+        "both" => (true, true),
         other => {
             return Err(key_err(
                 "sweep.direction",
-                format!("{other:?} must be \"up\" or \"down\""),
+                format!("{other:?} must be \"up\", \"down\" or \"both\""),
             ))
         }
     };
@@ -374,6 +482,16 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
         sample_dt: 0.0,
         early_stop: None,
     };
+    let extend_cap = s.nonneg("extend_cap", 30.0)?;
+    let centre_cap = s.nonneg("centre_cap", 300.0)?;
+    for (k, v) in [("extend_cap", extend_cap), ("centre_cap", centre_cap)] {
+        if v > 1e4 {
+            return Err(key_err(
+                &format!("simulation.{k}"),
+                format!("{v} s must be at most 1e4 s"),
+            ));
+        }
+    }
     s.done()?;
     let mut c = t.table("classify", false)?;
     let cls = ClassifySettings {
@@ -427,28 +545,26 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
     let mut init = [0.0; DIM];
     init[state::y_w(0)] = 0.005;
     if let Some(v) = t.take("init") {
-        let toml::Value::Table(tab) = v else {
-            return Err(key_err("init", "is not a table"));
-        };
-        init = [0.0; DIM];
-        for (k, v) in tab {
-            let key = format!("init.{k}");
-            let i = state::index_of(&k).ok_or_else(|| {
-                key_err(
-                    &key,
-                    format!(
-                        "unknown state component (one of {})",
-                        state::NAMES.join(", ")
-                    ),
-                )
-            })?;
-            init[i] = match v {
-                toml::Value::Float(f) if f.is_finite() => f,
-                toml::Value::Integer(n) => n as f64,
-                other => return Err(key_err(&key, format!("{other} is not a finite number"))),
-            };
-        }
+        init = state_table(v, "init")?;
     }
+    let starts = match t.take("starts") {
+        None => vec![],
+        Some(toml::Value::Array(a)) => {
+            if a.len() > 16 {
+                return Err(key_err("starts", format!("{} starts: at most 16", a.len())));
+            }
+            a.into_iter()
+                .enumerate()
+                .map(|(k, v)| state_table(v, &format!("starts[{k}]")))
+                .collect::<Result<_, _>>()?
+        }
+        Some(v) => {
+            return Err(key_err(
+                "starts",
+                format!("{v} is not a list of tables ([[starts]])"),
+            ))
+        }
+    };
     t.done()?;
     Ok(ScanSpec {
         name,
@@ -459,6 +575,10 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
         y,
         ramp,
         up,
+        both,
+        starts,
+        extend_cap,
+        centre_cap,
         first_transient,
         sim,
         cls,
