@@ -36,7 +36,18 @@
 //! [`SVG_MAX_POINT_ELEMENTS`] such rectangles, the SVG (only) is thinned
 //! deterministically by keeping every k-th rectangle and a small
 //! "SVG thinned" note is written in the plot corner. The PNG is never thinned.
-
+//!
+//! # Region maps
+//!
+//! [`save_region_map`] draws a [`RegionMap`] at a fixed size
+//! ([`REGION_MAP_WIDTH`] × [`REGION_MAP_HEIGHT`]) with a close-to-square plot
+//! area and a legend that adapts (cell counts, columns, a smaller font, the
+//! rarest classes grouped) instead of the picture growing, see [`regions`].
+//! [`ClassStyle::auto`] colours every class by the project-wide palette of
+//! [`palette`] (one fixed colour per label on every map; a coexistence set
+//! "A + B" in stripes of its members' colours); [`class_order`] is the legend
+//! order. [`MapCurve::hopf`] and [`MapCurve::fold`] draw the critical-speed
+//! curves on a white halo.
 //!
 //! # Example
 //!
@@ -59,15 +70,18 @@
 
 pub mod figure;
 pub mod font;
+pub mod palette;
 pub mod panels;
 pub mod regions;
 
 use std::path::{Path, PathBuf};
 
 pub use figure::{save_figure, Annotation, Figure, Series, Style, DEFAULT_HEIGHT, DEFAULT_WIDTH};
+pub use palette::{class_color, class_fill, class_members, class_order, ClassFill, Rgb};
 pub use panels::save_panels;
 pub use regions::{
-    class_color, save_region_map, save_region_map_sized, ClassStyle, MapCurve, RegionMap,
+    save_region_map, save_region_map_sized, ClassStyle, MapCurve, RegionMap, FOLD_LABEL,
+    HOPF_LABEL, REGION_MAP_HEIGHT, REGION_MAP_WIDTH,
 };
 
 /// Upper bound on the number of SVG elements used to draw the

@@ -1,35 +1,102 @@
-//! Region maps: a grid of cells, each labelled with a hunting class, drawn
-//! as coloured rectangles with a legend and optional boundary polylines.
+//! Region maps: a grid of cells, each labelled with a hunting class, drawn as
+//! coloured rectangles (plain, striped for a coexistence set, hatched for
+//! unresolved cells) with boundary polylines, labelled curves and a legend.
+//!
+//! # Layout
+//!
+//! A map is drawn at a fixed picture size ([`REGION_MAP_WIDTH`] ×
+//! [`REGION_MAP_HEIGHT`] for [`save_region_map`]), whatever the number of
+//! classes: the title spans the picture, the plot area is close to square
+//! (its width between 0.75 and 1.15 times its height) and the legend takes
+//! the rest on the right. Each legend entry shows its class's cell count
+//! ("1-2-2 (57)", [`RegionMap::show_counts`]); when the entries do not fit
+//! in one column at the largest font, the legend uses a smaller font and up
+//! to three columns, and when they still do not fit, the rarest classes are
+//! grouped into one hatched entry "other (k classes, m cells)" (their cells
+//! keep their own colours). Legend text is never cut and entries never
+//! overlap.
+//!
+//! # Colours
+//!
+//! [`ClassStyle::auto`] takes the project-wide palette of
+//! [`crate::palette`]: one fixed colour per class label, never by order of
+//! appearance. A coexistence set "A + B" is drawn in diagonal stripes of its
+//! members' colours, in the cells and in its legend swatch.
+//!
+//! # Curves
+//!
+//! [`MapCurve`]s (traced bifurcation curves) are drawn over everything on a
+//! white halo, so that they stay visible over any class colour; a dashed
+//! curve shows its colour and the halo's white in turn. [`MapCurve::hopf`]
+//! and [`MapCurve::fold`] give the two critical-speed curves their standard
+//! look (black solid and black dashed).
 
 use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::figure::{clip_polyline, rgb, scale_for, tick_label, DEFAULT_HEIGHT, DEFAULT_WIDTH};
+use crate::figure::{clip_polyline, rgb, scale_for, tick_label};
 use crate::font::FONT_FAMILY;
+use crate::palette::{class_color, class_fill, ClassFill, Rgb};
 use crate::{de, save_both, Painter, PlotError, Target};
 
-/// Name and colour of one class of a [`RegionMap`].
+/// Width in pixels of a region map drawn by [`save_region_map`].
+pub const REGION_MAP_WIDTH: u32 = 1200;
+/// Height in pixels of a region map drawn by [`save_region_map`].
+pub const REGION_MAP_HEIGHT: u32 = 800;
+
+/// Label of the Hopf curve ([`MapCurve::hopf`]).
+pub const HOPF_LABEL: &str = "Hopf (v_L)";
+/// Label of the fold curve ([`MapCurve::fold`]).
+pub const FOLD_LABEL: &str = "fold (nonlinear critical speed)";
+
+/// Name, colour and fill of one class of a [`RegionMap`].
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ClassStyle {
     pub label: String,
-    pub color: (u8, u8, u8),
+    /// The cell colour (for [`ClassFill::Stripes`], the first stripe's).
+    pub color: Rgb,
+    /// How cells are filled over `color`.
+    pub fill: ClassFill,
+    /// The count shown in the legend ("1-2-2 (57)"); `None` counts the
+    /// map's cells of this class.
+    pub count: Option<usize>,
 }
 
 impl ClassStyle {
-    pub fn new(label: impl Into<String>, color: (u8, u8, u8)) -> Self {
+    /// A plain class of the given colour.
+    pub fn new(label: impl Into<String>, color: Rgb) -> Self {
         ClassStyle {
             label: label.into(),
             color,
+            fill: ClassFill::Solid,
+            count: None,
         }
     }
-    /// A class coloured with [`class_color`] of its label.
+    /// A class coloured and filled by the project palette:
+    /// [`class_color`] and [`class_fill`] of its label (stripes of the
+    /// members' colours for a coexistence set "A + B").
     pub fn auto(label: impl Into<String>) -> Self {
         let label = label.into();
-        let color = class_color(&label);
-        ClassStyle { label, color }
+        ClassStyle {
+            color: class_color(&label),
+            fill: class_fill(&label),
+            label,
+            count: None,
+        }
+    }
+    /// Sets the fill.
+    pub fn with_fill(mut self, fill: ClassFill) -> Self {
+        self.fill = fill;
+        self
+    }
+    /// Sets the count shown in the legend (instead of the map's cell count).
+    pub fn with_count(mut self, count: usize) -> Self {
+        self.count = Some(count);
+        self
     }
 }
 
@@ -48,21 +115,55 @@ pub struct RegionMap {
     pub x: Vec<f64>,
     pub y: Vec<f64>,
     pub cells: Vec<usize>,
+    /// The classes, in legend order (the legend lists those with cells).
     pub classes: Vec<ClassStyle>,
     /// Polylines drawn on top of the cells (black); non-finite points break
     /// a line, parts outside the grid are clipped.
     pub boundaries: Vec<Vec<(f64, f64)>>,
-    /// Labelled, coloured curves drawn over the cells and boundaries (e.g. traced
+    /// Labelled curves drawn over the cells and boundaries (e.g. traced
     /// bifurcation curves), each with a legend entry below the classes.
     pub curves: Vec<MapCurve>,
+    /// Whether legend entries show their cell counts ("1-2-2 (57)");
+    /// `true` from [`RegionMap::new`].
+    pub show_counts: bool,
 }
 
-/// A labelled polyline of a [`RegionMap`] (clipped like the boundaries).
+/// A labelled polyline of a [`RegionMap`] (clipped like the boundaries),
+/// drawn on a white halo.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapCurve {
     pub label: String,
-    pub color: (u8, u8, u8),
+    pub color: Rgb,
     pub points: Vec<(f64, f64)>,
+    /// Dashed (the colour and the halo's white in turn) instead of solid.
+    pub dashed: bool,
+}
+
+impl MapCurve {
+    /// A solid curve.
+    pub fn new(label: impl Into<String>, color: Rgb, points: Vec<(f64, f64)>) -> Self {
+        MapCurve {
+            label: label.into(),
+            color,
+            points,
+            dashed: false,
+        }
+    }
+    /// The same curve, dashed.
+    pub fn dashed(mut self) -> Self {
+        self.dashed = true;
+        self
+    }
+    /// The Hopf curve (linear critical speed v_L): black, solid, labelled
+    /// [`HOPF_LABEL`].
+    pub fn hopf(points: Vec<(f64, f64)>) -> Self {
+        MapCurve::new(HOPF_LABEL, (0, 0, 0), points)
+    }
+    /// The fold curve of the period-1 family (nonlinear critical speed):
+    /// black, dashed, labelled [`FOLD_LABEL`].
+    pub fn fold(points: Vec<(f64, f64)>) -> Self {
+        MapCurve::new(FOLD_LABEL, (0, 0, 0), points).dashed()
+    }
 }
 
 impl RegionMap {
@@ -85,20 +186,16 @@ impl RegionMap {
             classes,
             boundaries: Vec::new(),
             curves: Vec::new(),
+            show_counts: true,
         }
     }
-    /// Adds a labelled curve.
-    pub fn with_curve(
-        mut self,
-        label: impl Into<String>,
-        color: (u8, u8, u8),
-        points: Vec<(f64, f64)>,
-    ) -> Self {
-        self.curves.push(MapCurve {
-            label: label.into(),
-            color,
-            points,
-        });
+    /// Adds a labelled solid curve.
+    pub fn with_curve(self, label: impl Into<String>, color: Rgb, points: Vec<(f64, f64)>) -> Self {
+        self.with_map_curve(MapCurve::new(label, color, points))
+    }
+    /// Adds a curve (e.g. [`MapCurve::hopf`], [`MapCurve::fold`]).
+    pub fn with_map_curve(mut self, curve: MapCurve) -> Self {
+        self.curves.push(curve);
         self
     }
     /// Adds a boundary polyline.
@@ -106,15 +203,41 @@ impl RegionMap {
         self.boundaries.push(line);
         self
     }
+    /// Legend entries without cell counts.
+    pub fn without_counts(mut self) -> Self {
+        self.show_counts = false;
+        self
+    }
+    /// The number of cells of each class (`classes` order; blank cells are
+    /// not counted).
+    pub fn cell_counts(&self) -> Vec<usize> {
+        let mut n = vec![0; self.classes.len()];
+        for &c in &self.cells {
+            if let Some(k) = n.get_mut(c) {
+                *k += 1;
+            }
+        }
+        n
+    }
+    /// The count each class's legend entry shows: [`ClassStyle::count`] where
+    /// set, else its number of cells.
+    pub fn class_counts(&self) -> Vec<usize> {
+        self.cell_counts()
+            .into_iter()
+            .zip(&self.classes)
+            .map(|(n, c)| c.count.unwrap_or(n))
+            .collect()
+    }
 }
 
-/// Writes `base.png` and `base.svg` (1000 × 700 px) for `map`.
+/// Writes `base.png` and `base.svg` ([`REGION_MAP_WIDTH`] ×
+/// [`REGION_MAP_HEIGHT`] px, whatever the number of classes) for `map`.
 ///
 /// Errors: [`PlotError::Empty`] when `x` or `y` is empty,
 /// [`PlotError::Invalid`] when `cells.len() != x.len() * y.len()` or the
 /// centres are non-finite or repeated.
 pub fn save_region_map(map: &RegionMap, base: &Path) -> Result<Vec<PathBuf>, PlotError> {
-    save_region_map_sized(map, DEFAULT_WIDTH, DEFAULT_HEIGHT, base)
+    save_region_map_sized(map, REGION_MAP_WIDTH, REGION_MAP_HEIGHT, base)
 }
 
 /// [`save_region_map`] with an explicit picture size.
@@ -204,6 +327,399 @@ impl Grid {
     }
 }
 
+/// What a legend entry stands for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum EntryKind {
+    /// A class (index into `RegionMap::classes`).
+    Class(usize),
+    /// The rarest classes, grouped.
+    Other,
+    /// A curve (index into `RegionMap::curves`).
+    Curve(usize),
+}
+
+/// One placed legend entry: its swatch at `(x, y)` (size `Legend::swatch`),
+/// its text right of it; `w` is the whole entry's width.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Entry {
+    pub kind: EntryKind,
+    pub text: String,
+    pub x: i32,
+    pub y: i32,
+    pub w: i32,
+}
+
+/// A legend laid out in a box (origin top left).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Legend {
+    /// Font size in pixels.
+    pub font: f64,
+    /// Swatch side (class entries) and height (curve entries: twice as wide).
+    pub swatch: i32,
+    /// Space between a swatch and its text.
+    pub gap: i32,
+    /// Height of one row.
+    pub row: i32,
+    pub cols: usize,
+    pub entries: Vec<Entry>,
+    /// Width and height used.
+    pub width: i32,
+    pub height: i32,
+    /// Classes grouped into the "other" entry.
+    pub grouped: Vec<usize>,
+}
+
+/// Lays out the legend of `classes` (class index, label, count) and `curves`
+/// (labels) in at most `max_h` pixels of height: preferably within
+/// `square_w` pixels of width (what a square plot leaves), else within
+/// `max_w`. Within a width, the largest font (from 15·s px down to 11·s px)
+/// and then the fewest columns (up to 3) at which all classes fit are taken;
+/// failing that at `max_w`, the layout that shows most classes, with the
+/// rarest grouped into "other (k classes, m cells)". Classes fill the columns
+/// top to bottom; curves follow in full-width rows. `measure(text, font_px)`
+/// is a text's width. Fonts below 11·s px are used only when even one column
+/// does not fit `max_w`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn layout_legend(
+    classes: &[(usize, String, usize)],
+    show_counts: bool,
+    curves: &[String],
+    square_w: i32,
+    max_w: i32,
+    max_h: i32,
+    s: f64,
+    measure: &mut dyn FnMut(&str, f64) -> i32,
+) -> Legend {
+    if square_w < max_w {
+        let l = layout_within(classes, show_counts, curves, square_w, max_h, s, measure);
+        if l.grouped.is_empty() && l.width <= square_w && l.font >= 11.0 * s - 1e-9 {
+            return l;
+        }
+    }
+    layout_within(classes, show_counts, curves, max_w, max_h, s, measure)
+}
+
+/// [`layout_legend`] within one width.
+fn layout_within(
+    classes: &[(usize, String, usize)],
+    show_counts: bool,
+    curves: &[String],
+    max_w: i32,
+    max_h: i32,
+    s: f64,
+    measure: &mut dyn FnMut(&str, f64) -> i32,
+) -> Legend {
+    let text_of = |label: &str, n: usize| {
+        if show_counts {
+            format!("{label} ({n})")
+        } else {
+            label.to_string()
+        }
+    };
+    let texts: Vec<String> = classes.iter().map(|(_, l, n)| text_of(l, *n)).collect();
+    let mut fonts: Vec<f64> = [15.0, 14.0, 13.0, 12.0, 11.0]
+        .iter()
+        .map(|f| (f * s).max(7.0))
+        .collect();
+    for f in [10.0, 9.0, 8.0, 7.0, 6.0] {
+        if f < fonts[fonts.len() - 1] {
+            fonts.push(f);
+        }
+    }
+    let readable = 5;
+    let n = classes.len();
+    // (font index, cols, capacity) of the best grouped layout so far.
+    let mut best: Option<(usize, usize, usize)> = None;
+    for (fi, &font) in fonts.iter().enumerate() {
+        let m = Metrics::new(font);
+        let widest = texts.iter().map(|t| measure(t, font)).max().unwrap_or(0);
+        let curve_w = curves
+            .iter()
+            .map(|t| 2 * m.swatch + m.gap + measure(t, font))
+            .max()
+            .unwrap_or(0);
+        let curve_h = if curves.is_empty() {
+            0
+        } else {
+            m.row * curves.len() as i32 + if n > 0 { m.row / 2 } else { 0 }
+        };
+        let rows = ((max_h - curve_h) / m.row).max(0) as usize;
+        if curve_w > max_w || (rows == 0 && n > 0) {
+            continue;
+        }
+        let other_w = measure(&other_text(n, usize::MAX / 2), font);
+        for cols in 1..=3usize {
+            let col_w = m.swatch + m.gap + widest;
+            let width = cols as i32 * col_w + (cols as i32 - 1) * m.pad;
+            if width.max(curve_w) > max_w {
+                break;
+            }
+            if n.div_ceil(cols) <= rows {
+                return place(classes, &texts, curves, &fonts, fi, cols, n, measure);
+            }
+            let grouped_w =
+                cols as i32 * (m.swatch + m.gap + widest.max(other_w)) + (cols as i32 - 1) * m.pad;
+            let cap = cols * rows;
+            if grouped_w.max(curve_w) <= max_w
+                && cap >= 2
+                && (fi < readable || best.is_none())
+                && best.is_none_or(|(_, _, c)| cap > c)
+            {
+                best = Some((fi, cols, cap));
+            }
+        }
+        if fi + 1 >= readable && best.is_some() {
+            break;
+        }
+    }
+    let (fi, cols, keep) = match best {
+        Some((fi, cols, cap)) => (fi, cols, cap - 1),
+        None => {
+            // Nothing fits the width: the smallest font, one column.
+            let fi = fonts.len() - 1;
+            let m = Metrics::new(fonts[fi]);
+            let curve_h = m.row * (curves.len() as i32 + 1);
+            let rows = ((max_h - curve_h) / m.row).max(2) as usize;
+            (fi, 1, if n <= rows { n } else { rows - 1 })
+        }
+    };
+    place(classes, &texts, curves, &fonts, fi, cols, keep, measure)
+}
+
+fn other_text(k: usize, cells: usize) -> String {
+    format!("other ({k} classes, {cells} cells)")
+}
+
+/// Sizes derived from a font size.
+struct Metrics {
+    swatch: i32,
+    gap: i32,
+    row: i32,
+    pad: i32,
+}
+
+impl Metrics {
+    fn new(font: f64) -> Metrics {
+        let swatch = (font * 1.1).round() as i32;
+        Metrics {
+            swatch,
+            gap: (font * 0.5).round() as i32,
+            row: ((font * 1.5).round() as i32).max(swatch + 3),
+            pad: (font * 1.0).round() as i32,
+        }
+    }
+}
+
+/// Places the `keep` most common classes (all when `keep >= classes.len()`)
+/// and an "other" entry for the rest, in `cols` columns, then the curves.
+#[allow(clippy::too_many_arguments)]
+fn place(
+    classes: &[(usize, String, usize)],
+    texts: &[String],
+    curves: &[String],
+    fonts: &[f64],
+    fi: usize,
+    cols: usize,
+    keep: usize,
+    measure: &mut dyn FnMut(&str, f64) -> i32,
+) -> Legend {
+    let font = fonts[fi];
+    let m = Metrics::new(font);
+    let mut shown: Vec<usize> = (0..classes.len()).collect();
+    let mut grouped = Vec::new();
+    if keep < classes.len() {
+        // Most cells first; the earlier class first among equal counts.
+        let mut by_count = shown.clone();
+        by_count.sort_by(|&a, &b| classes[b].2.cmp(&classes[a].2).then(a.cmp(&b)));
+        grouped = by_count.split_off(keep);
+        grouped.sort_unstable();
+        shown = by_count;
+        shown.sort_unstable();
+    }
+    let mut items: Vec<(EntryKind, String)> = shown
+        .iter()
+        .map(|&i| (EntryKind::Class(classes[i].0), texts[i].clone()))
+        .collect();
+    if !grouped.is_empty() {
+        let cells = grouped.iter().map(|&i| classes[i].2).sum();
+        items.push((EntryKind::Other, other_text(grouped.len(), cells)));
+    }
+    let widths: Vec<i32> = items
+        .iter()
+        .map(|(_, t)| m.swatch + m.gap + measure(t, font))
+        .collect();
+    let col_w = widths.iter().copied().max().unwrap_or(0);
+    let rows = items.len().div_ceil(cols.max(1)).max(1);
+    let mut entries = Vec::new();
+    let mut width = 0;
+    for (i, ((kind, text), w)) in items.into_iter().zip(widths).enumerate() {
+        let (c, r) = ((i / rows) as i32, (i % rows) as i32);
+        let x = c * (col_w + m.pad);
+        width = width.max(x + w);
+        entries.push(Entry {
+            kind,
+            text,
+            x,
+            y: r * m.row,
+            w,
+        });
+    }
+    let mut height = if entries.is_empty() {
+        0
+    } else {
+        rows as i32 * m.row
+    };
+    if !curves.is_empty() && height > 0 {
+        height += m.row / 2;
+    }
+    for (k, t) in curves.iter().enumerate() {
+        let w = 2 * m.swatch + m.gap + measure(t, font);
+        width = width.max(w);
+        entries.push(Entry {
+            kind: EntryKind::Curve(k),
+            text: t.clone(),
+            x: 0,
+            y: height,
+            w,
+        });
+        height += m.row;
+    }
+    Legend {
+        font,
+        swatch: m.swatch,
+        gap: m.gap,
+        row: m.row,
+        cols,
+        entries,
+        width,
+        height,
+        grouped: grouped.iter().map(|&i| classes[i].0).collect(),
+    }
+}
+
+/// The part of the convex polygon `poly` where `k·u >= k·c` for
+/// `u = x + dir·y` (Sutherland–Hodgman against one line).
+fn clip_half(poly: &[(f64, f64)], dir: f64, c: f64, keep_above: bool) -> Vec<(f64, f64)> {
+    let side = |p: (f64, f64)| {
+        let u = p.0 + dir * p.1 - c;
+        if keep_above {
+            u
+        } else {
+            -u
+        }
+    };
+    let mut out = Vec::with_capacity(poly.len() + 2);
+    for i in 0..poly.len() {
+        let (p, q) = (poly[i], poly[(i + 1) % poly.len()]);
+        let (sp, sq) = (side(p), side(q));
+        if sp >= 0.0 {
+            out.push(p);
+        }
+        if (sp >= 0.0) != (sq >= 0.0) {
+            let t = sp / (sp - sq);
+            out.push((p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1)));
+        }
+    }
+    out
+}
+
+/// The polygons of the diagonal bands `u0 + k·period <= u < u0 + k·period +
+/// width` (`u = x + dir·y` in pixels, `u0 = phase`) inside the rectangle from
+/// `a` to `b` (pixel edges); the bands line up across neighbouring rectangles.
+fn bands(
+    a: (i32, i32),
+    b: (i32, i32),
+    dir: i32,
+    period: i32,
+    width: i32,
+    phase: i32,
+) -> Vec<Vec<(i32, i32)>> {
+    let rect = [
+        (f64::from(a.0), f64::from(a.1)),
+        (f64::from(b.0), f64::from(a.1)),
+        (f64::from(b.0), f64::from(b.1)),
+        (f64::from(a.0), f64::from(b.1)),
+    ];
+    let us = rect.map(|p| p.0 as i32 + dir * p.1 as i32);
+    let (lo, hi) = (
+        *us.iter().min().unwrap_or(&0),
+        *us.iter().max().unwrap_or(&0),
+    );
+    let period = period.max(1);
+    let mut out = Vec::new();
+    let mut u = (lo - phase).div_euclid(period) * period + phase;
+    while u < hi {
+        let piece = clip_half(&rect, f64::from(dir), f64::from(u), true);
+        let piece = clip_half(&piece, f64::from(dir), f64::from(u + width), false);
+        if piece.len() >= 3 {
+            let mut px: Vec<(i32, i32)> = piece
+                .iter()
+                .map(|p| (p.0.round() as i32, p.1.round() as i32))
+                .collect();
+            px.dedup();
+            if px.len() >= 3 {
+                out.push(px);
+            }
+        }
+        u += period;
+    }
+    out
+}
+
+/// Sizes of the patterns drawn inside cells and swatches.
+#[derive(Debug, Clone, Copy)]
+struct Pattern {
+    /// Width of one stripe of a coexistence set.
+    stripe: i32,
+    /// Spacing and width of hatch lines.
+    hatch_gap: i32,
+    hatch_w: i32,
+}
+
+/// Fills the rectangle `a`–`b` (pixel edges, `a` top left) with `color` and
+/// the pattern of `fill`.
+fn paint_fill<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    a: (i32, i32),
+    b: (i32, i32),
+    color: Rgb,
+    fill: &ClassFill,
+    pat: Pattern,
+) -> Result<(), String> {
+    if b.0 <= a.0 || b.1 <= a.1 {
+        return Ok(());
+    }
+    let base = match fill {
+        ClassFill::Stripes(c) if !c.is_empty() => c[0],
+        _ => color,
+    };
+    area.draw(&Rectangle::new([a, b], rgb(base).filled()))
+        .map_err(de)?;
+    match fill {
+        ClassFill::Solid => {}
+        ClassFill::Stripes(colors) => {
+            let k = colors.len() as i32;
+            for (j, &c) in colors.iter().enumerate().skip(1) {
+                let style = rgb(c).filled();
+                for poly in bands(a, b, 1, k * pat.stripe, pat.stripe, j as i32 * pat.stripe) {
+                    area.draw(&Polygon::new(poly, style)).map_err(de)?;
+                }
+            }
+        }
+        ClassFill::Hatch(c) => {
+            let style = rgb(*c).filled();
+            for poly in bands(a, b, -1, pat.hatch_gap, pat.hatch_w, 0) {
+                area.draw(&Polygon::new(poly, style)).map_err(de)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The "other" legend entry's look: a neutral hatch.
+const OTHER_BASE: Rgb = (238, 238, 238);
+const OTHER_HATCH: Rgb = (130, 130, 130);
+
 struct Prepared<'a> {
     map: &'a RegionMap,
     grid: Grid,
@@ -219,55 +735,119 @@ impl Painter for Prepared<'_> {
         let g = &self.grid;
         area.fill(&WHITE).map_err(de)?;
         let (w, h) = area.dim_in_pixel();
-        let s = scale_for(w, h);
+        let (w, h) = (w as i32, h as i32);
+        let s = scale_for(w as u32, h as u32);
+        let px = |v: f64| (v * s).round() as i32;
+        let margin = px(14.0);
+        let (x_area, y_area) = (px(60.0), px(90.0));
 
-        // Classes shown in the legend: those present (all if none is).
-        let mut present = vec![false; map.classes.len()];
-        for &c in &map.cells {
-            if let Some(p) = present.get_mut(c) {
-                *p = true;
+        // Title over the whole picture (smaller when it would not fit).
+        let mut title_h = 0;
+        if !map.title.is_empty() {
+            let mut size = 26.0 * s;
+            let mut font: TextStyle = (FONT_FAMILY, size).into();
+            let (mut tw, mut th) = area.estimate_text_size(&map.title, &font).map_err(de)?;
+            while tw as i32 > w - 2 * margin && size > 8.0 {
+                size *= 0.9;
+                font = (FONT_FAMILY, size).into();
+                (tw, th) = area.estimate_text_size(&map.title, &font).map_err(de)?;
             }
+            let pad = px(6.0);
+            area.draw(&Text::new(
+                map.title.as_str(),
+                (w / 2, pad),
+                font.color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top)),
+            ))
+            .map_err(de)?;
+            title_h = th as i32 + 2 * pad;
         }
-        if !present.iter().any(|&p| p) {
-            present.iter_mut().for_each(|p| *p = true);
-        }
-        let legend_font: TextStyle = (FONT_FAMILY, 16.0 * s).into();
-        let swatch = (18.0 * s).max(8.0) as i32;
-        let mut text_w = 0i32;
-        let shown = map
+        let body = area.split_vertically(title_h).1;
+        let bh = h - title_h;
+        let plot_h = (bh - 2 * margin - x_area).max(10);
+
+        // Legend entries: the classes present (all if none is), the curves.
+        let counts = map.class_counts();
+        let cells = map.cell_counts();
+        let any = cells.iter().any(|&n| n > 0);
+        let classes: Vec<(usize, String, usize)> = map
             .classes
             .iter()
             .enumerate()
-            .filter(|(k, _)| present[*k])
-            .map(|(_, c)| &c.label)
-            .chain(map.curves.iter().map(|c| &c.label));
-        for label in shown {
-            let (tw, _) = area.estimate_text_size(label, &legend_font).map_err(de)?;
-            text_w = text_w.max(tw as i32);
-        }
-        let legend_w = if present.iter().any(|&p| p) || !map.curves.is_empty() {
-            (swatch + text_w + (40.0 * s) as i32).min(w as i32 / 3)
-        } else {
-            0
+            .filter(|(k, _)| !any || cells[*k] > 0)
+            .map(|(k, c)| (k, c.label.clone(), counts[k]))
+            .collect();
+        let curve_labels: Vec<String> = map.curves.iter().map(|c| c.label.clone()).collect();
+        let chrome_x = 2 * margin + y_area;
+        let legend_gap = px(12.0);
+        let legend_room = |plot_w: f64| w - chrome_x - legend_gap - margin - plot_w as i32;
+        let (square_w, max_legend_w) = (
+            legend_room(plot_h as f64),
+            legend_room(0.75 * plot_h as f64),
+        );
+        let max_legend_h = bh - 2 * margin;
+        let mut measure = |t: &str, font: f64| {
+            area.estimate_text_size(t, &TextStyle::from((FONT_FAMILY, font)))
+                .map(|(tw, _)| tw as i32)
+                .unwrap_or((t.len() as f64 * font) as i32)
         };
-        let (plot_area, legend_area) = area.split_horizontally(w as i32 - legend_w);
+        let legend = layout_legend(
+            &classes,
+            map.show_counts && any,
+            &curve_labels,
+            square_w,
+            max_legend_w.max(px(60.0)),
+            max_legend_h,
+            s,
+            &mut measure,
+        );
+        let legend_w = if legend.entries.is_empty() {
+            0
+        } else {
+            legend.width + legend_gap + margin
+        };
+        let plot_w = (w - chrome_x - legend_w)
+            .min((1.15 * plot_h as f64) as i32)
+            .max(10);
+        let chart_w = chrome_x + plot_w;
+        let plot_area = body.split_horizontally(chart_w).0;
 
         let (xr, yr) = (
             (g.x_edges[0], *g.x_edges.last().unwrap_or(&1.0)),
             (g.y_edges[0], *g.y_edges.last().unwrap_or(&1.0)),
         );
-        let mut builder = ChartBuilder::on(&plot_area);
-        builder
-            .margin((14.0 * s) as u32)
-            .x_label_area_size((60.0 * s) as u32)
-            .y_label_area_size((90.0 * s) as u32);
-        if !map.title.is_empty() {
-            builder.caption(&map.title, (FONT_FAMILY, 26.0 * s));
-        }
-        let mut chart = builder
+        let mut chart = ChartBuilder::on(&plot_area)
+            .margin(margin as u32)
+            .x_label_area_size(x_area as u32)
+            .y_label_area_size(y_area as u32)
             .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
             .map_err(de)?;
         let screen = chart.plotting_area().use_screen_coord();
+
+        // Pattern sizes: stripes narrow enough that a cell shows them.
+        let min_cell = |e: &[f64], span: f64, pixels: i32| {
+            e.windows(2)
+                .map(|w| (w[1] - w[0]) / span * f64::from(pixels))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let cell_px = min_cell(&g.x_edges, xr.1 - xr.0, plot_w).min(min_cell(
+            &g.y_edges,
+            yr.1 - yr.0,
+            plot_h,
+        ));
+        let max_members = map
+            .classes
+            .iter()
+            .map(|c| match &c.fill {
+                ClassFill::Stripes(v) => v.len().max(1),
+                _ => 1,
+            })
+            .max()
+            .unwrap_or(1);
+        let cell_pat = Pattern {
+            stripe: ((cell_px / max_members as f64).floor() as i32).clamp(2, px(6.0).max(2)),
+            hatch_gap: px(7.0).max(4),
+            hatch_w: px(1.5).max(1),
+        };
 
         // Cells, merged into horizontal runs of equal class.
         let nx = map.x.len();
@@ -286,34 +866,49 @@ impl Painter for Prepared<'_> {
                 };
                 let a = chart.backend_coord(&(g.x_edges[start], y_hi));
                 let b = chart.backend_coord(&(g.x_edges[ii], y_lo));
-                if b.0 > a.0 && b.1 > a.1 {
-                    screen
-                        .draw(&Rectangle::new([a, b], rgb(cls.color).filled()))
-                        .map_err(de)?;
-                }
+                paint_fill(&screen, a, b, cls.color, &cls.fill, cell_pat)?;
             }
         }
 
-        let line_w = ((2.0 * s).round() as u32).max(1);
-        let curve_w = ((4.0 * s).round() as u32).max(2);
-        let lines = map.boundaries.iter().map(|l| (l, BLACK, line_w));
-        let curves = map
-            .curves
-            .iter()
-            .map(|c| (&c.points, rgb(c.color), curve_w));
-        for (line, color, width) in lines.chain(curves) {
-            for piece in clip_polyline(line, xr, yr) {
-                let mut px: Vec<(i32, i32)> = Vec::with_capacity(piece.len());
-                for p in &piece {
-                    let b = chart.backend_coord(p);
-                    if px.last() != Some(&b) {
-                        px.push(b);
+        let pixels = |line: &[(f64, f64)]| -> Vec<Vec<(i32, i32)>> {
+            clip_polyline(line, xr, yr)
+                .into_iter()
+                .map(|piece| {
+                    let mut p: Vec<(i32, i32)> = Vec::with_capacity(piece.len());
+                    for q in &piece {
+                        let b = chart.backend_coord(q);
+                        if p.last() != Some(&b) {
+                            p.push(b);
+                        }
                     }
-                }
-                if px.len() >= 2 {
+                    p
+                })
+                .filter(|p| p.len() >= 2)
+                .collect()
+        };
+        let line_w = px(2.0).max(1) as u32;
+        for line in &map.boundaries {
+            for p in pixels(line) {
+                screen
+                    .draw(&PathElement::new(p, BLACK.stroke_width(line_w)))
+                    .map_err(de)?;
+            }
+        }
+        let curve_w = px(3.5).max(2) as u32;
+        let halo_w = curve_w + 2 * px(2.5).max(1) as u32;
+        let (dash, dash_gap) = (px(14.0).max(4), px(8.0).max(3));
+        for c in &map.curves {
+            for p in pixels(&c.points) {
+                screen
+                    .draw(&PathElement::new(p.clone(), WHITE.stroke_width(halo_w)))
+                    .map_err(de)?;
+                let style = rgb(c.color).stroke_width(curve_w);
+                if c.dashed {
                     screen
-                        .draw(&PathElement::new(px, color.stroke_width(width)))
+                        .draw(&DashedPathElement::new(p, dash, dash_gap, style))
                         .map_err(de)?;
+                } else {
+                    screen.draw(&PathElement::new(p, style)).map_err(de)?;
                 }
             }
         }
@@ -341,193 +936,201 @@ impl Painter for Prepared<'_> {
             ))
             .map_err(de)?;
 
-        // Legend column to the right of the plot, top-aligned with it.
-        if legend_w > 0 {
-            let legend = legend_area.use_screen_coord();
-            let (lx, _) = legend_area.get_base_pixel();
-            let x0 = lx + (10.0 * s) as i32;
-            let mut y = pyr.start;
-            let step = swatch + (10.0 * s) as i32;
-            // A legend entry's text, right of its swatch, centred on y_mid.
-            let label = |text: &str, y_mid: i32| {
-                let style = legend_font
-                    .color(&BLACK)
-                    .pos(Pos::new(HPos::Left, VPos::Center));
-                legend
-                    .draw(&Text::new(
-                        text,
-                        (x0 + swatch + (8.0 * s) as i32, y_mid),
-                        style,
-                    ))
-                    .map_err(de)
+        // Legend right of the plot, top-aligned with it.
+        let x0 = chart_w + legend_gap;
+        let y0 = title_h + margin;
+        let font: TextStyle = (FONT_FAMILY, legend.font).into();
+        let text_style = font.color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
+        let sw = legend.swatch;
+        for e in &legend.entries {
+            let (ex, ey) = (x0 + e.x, y0 + e.y);
+            let mid = ey + sw / 2;
+            let sample_w = match e.kind {
+                EntryKind::Curve(_) => 2 * sw,
+                _ => sw,
             };
-            for (k, cls) in map.classes.iter().enumerate() {
-                if !present[k] {
-                    continue;
+            match e.kind {
+                EntryKind::Class(k) => {
+                    let c = &map.classes[k];
+                    let members = match &c.fill {
+                        ClassFill::Stripes(v) => v.len().max(1) as i32,
+                        _ => 1,
+                    };
+                    let pat = Pattern {
+                        stripe: (sw / (2 * members)).max(2),
+                        ..cell_pat
+                    };
+                    paint_fill(area, (ex, ey), (ex + sw, ey + sw), c.color, &c.fill, pat)?;
                 }
-                legend
-                    .draw(&Rectangle::new(
-                        [(x0, y), (x0 + swatch, y + swatch)],
-                        rgb(cls.color).filled(),
-                    ))
-                    .map_err(de)?;
-                legend
-                    .draw(&Rectangle::new(
-                        [(x0, y), (x0 + swatch, y + swatch)],
-                        BLACK.stroke_width(1),
-                    ))
-                    .map_err(de)?;
-                label(cls.label.as_str(), y + swatch / 2)?;
-                y += step;
+                EntryKind::Other => {
+                    paint_fill(
+                        area,
+                        (ex, ey),
+                        (ex + sw, ey + sw),
+                        OTHER_BASE,
+                        &ClassFill::Hatch(OTHER_HATCH),
+                        Pattern {
+                            hatch_gap: (sw / 3).max(3),
+                            ..cell_pat
+                        },
+                    )?;
+                }
+                EntryKind::Curve(k) => {
+                    let c = &map.curves[k];
+                    let p = vec![(ex, mid), (ex + 2 * sw, mid)];
+                    let style = rgb(c.color).stroke_width(curve_w);
+                    if c.dashed {
+                        area.draw(&DashedPathElement::new(p, sw * 2 / 5, sw / 4, style))
+                            .map_err(de)?;
+                    } else {
+                        area.draw(&PathElement::new(p, style)).map_err(de)?;
+                    }
+                }
             }
-            // Curves: a short line in the curve's colour, then its label.
-            for c in &map.curves {
-                let mid = y + swatch / 2;
-                legend
-                    .draw(&PathElement::new(
-                        vec![(x0, mid), (x0 + swatch, mid)],
-                        rgb(c.color).stroke_width(curve_w),
-                    ))
-                    .map_err(de)?;
-                label(c.label.as_str(), mid)?;
-                y += step;
+            if !matches!(e.kind, EntryKind::Curve(_)) {
+                area.draw(&Rectangle::new(
+                    [(ex, ey), (ex + sw, ey + sw)],
+                    BLACK.stroke_width(1),
+                ))
+                .map_err(de)?;
             }
+            area.draw(&Text::new(
+                e.text.as_str(),
+                (ex + sample_w + legend.gap, mid),
+                text_style.clone(),
+            ))
+            .map_err(de)?;
         }
         Ok(())
     }
 }
 
-/// Light blue: stationary motion ("SHM and 1-0-0").
-const STATIONARY: (u8, u8, u8) = (166, 206, 227);
-/// Olive: quasi-periodic motion.
-const QUASI_PERIODIC: (u8, u8, u8) = (128, 128, 0);
-/// Near-black: chaotic motion.
-const CHAOTIC: (u8, u8, u8) = (30, 30, 30);
-/// Gray: the classifier could not decide.
-const UNRESOLVED: (u8, u8, u8) = (170, 170, 170);
-/// Dark red: the integration diverged (derailment, blow-up).
-const DIVERGED: (u8, u8, u8) = (165, 0, 38);
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-/// Strong hues for symmetric periodic classes "1-1-1", "1-2-2", …
-const SYMMETRIC: [(u8, u8, u8); 8] = [
-    (31, 120, 180), // 1-1-1 blue
-    (51, 160, 44),  // 1-2-2 green
-    (255, 127, 0),  // 1-3-3 orange
-    (106, 61, 154), // 1-4-4 purple
-    (177, 89, 40),  // 1-5-5 brown
-    (0, 150, 150),  // 1-6-6 teal
-    (231, 41, 138), // 1-7-7 magenta
-    (70, 70, 190),  // 1-8-8 indigo
-];
-
-/// Pale hues for asymmetric periodic classes "1-p-q", p ≠ q.
-const ASYMMETRIC: [(u8, u8, u8); 8] = [
-    (178, 223, 138), // light green
-    (253, 191, 111), // light orange
-    (202, 178, 214), // lavender
-    (240, 228, 66),  // yellow
-    (251, 154, 153), // pink
-    (141, 211, 199), // aqua
-    (217, 187, 154), // tan
-    (188, 128, 189), // orchid
-];
-
-/// The asymmetric pairs that get their own palette slot, in order.
-const ASYM_ORDER: [(u64, u64); 8] = [
-    (1, 2),
-    (2, 1),
-    (1, 3),
-    (3, 1),
-    (2, 3),
-    (3, 2),
-    (1, 4),
-    (4, 1),
-];
-
-fn parse_triple(l: &str) -> Option<(u64, u64, u64)> {
-    let mut it = l.split('-').map(|p| p.trim().parse::<u64>());
-    let a = it.next()?.ok()?;
-    let b = it.next()?.ok()?;
-    let c = it.next()?.ok()?;
-    if it.next().is_some() {
-        return None;
-    }
-    Some((a, b, c))
-}
-
-fn fnv1a(s: &str) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in s.bytes() {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    h
-}
-
-fn hsl_to_rgb(h: f64, s: f64, l: f64) -> (u8, u8, u8) {
-    let c = (1.0 - (2.0 * l - 1.0).abs()) * s;
-    let hp = (h / 60.0) % 6.0;
-    let x = c * (1.0 - (hp % 2.0 - 1.0).abs());
-    let (r, g, b) = match hp as u32 {
-        0 => (c, x, 0.0),
-        1 => (x, c, 0.0),
-        2 => (0.0, c, x),
-        3 => (0.0, x, c),
-        4 => (x, 0.0, c),
-        _ => (c, 0.0, x),
-    };
-    let m = l - c / 2.0;
-    let to = |v: f64| ((v + m) * 255.0).round().clamp(0.0, 255.0) as u8;
-    (to(r), to(g), to(b))
-}
-
-/// A deterministic, paper-like colour for a hunting-class label.
-///
-/// Matching is case-insensitive on the trimmed label:
-/// * "SHM and 1-0-0" (anything containing "shm"), "1-0-0", any "k-0-0",
-///   "stationary", "stable": light blue;
-/// * symmetric periodic "a-p-p": strong hues by `p` (1-1-1 blue, 1-2-2 green,
-///   1-3-3 orange, 1-4-4 purple, 1-5-5 brown, …, cycling after 8; `a > 1`
-///   shifts the cycle);
-/// * asymmetric "a-p-q" (p ≠ q): pale hues (1-1-2 … are assigned in the order
-///   (1,2), (2,1), (1,3), (3,1), (2,3), (3,2), (1,4), (4,1), others hashed);
-/// * "quasi-periodic" (also "quasiperiodic", "qp", "torus"): olive;
-/// * "chaotic"/"chaos": near-black;
-/// * "unresolved"/"unknown"/"undetermined": gray;
-/// * "diverged"/"derailed"/"blow-up": dark red;
-/// * anything else: a hue hashed from the label (FNV-1a), mid saturation.
-pub fn class_color(label: &str) -> (u8, u8, u8) {
-    let l = label.trim().to_ascii_lowercase();
-    if l.contains("shm") || l == "stationary" || l == "stable" {
-        return STATIONARY;
-    }
-    if l.starts_with("quasi") || l == "qp" || l == "torus" {
-        return QUASI_PERIODIC;
-    }
-    if l.starts_with("chao") {
-        return CHAOTIC;
-    }
-    if l.starts_with("unresolved") || l == "unknown" || l == "undetermined" {
-        return UNRESOLVED;
-    }
-    if l.starts_with("diverg") || l.contains("derail") || l.contains("blow") {
-        return DIVERGED;
-    }
-    if let Some((a, p, q)) = parse_triple(&l) {
-        if p == 0 && q == 0 {
-            return STATIONARY;
+    /// Text widths from the embedded font, as the painter measures them.
+    fn measure() -> impl FnMut(&str, f64) -> i32 {
+        crate::font::ensure_font().unwrap();
+        |t: &str, font: f64| {
+            let mut buf = vec![0u8; 3 * 4 * 4];
+            let root = BitMapBackend::with_buffer(&mut buf, (4, 4)).into_drawing_area();
+            root.estimate_text_size(t, &TextStyle::from((FONT_FAMILY, font)))
+                .unwrap()
+                .0 as i32
         }
-        let shift = a.saturating_sub(1) as usize * 3;
-        if p == q {
-            let i = (p.saturating_sub(1) as usize + shift) % SYMMETRIC.len();
-            return SYMMETRIC[i];
+    }
+
+    fn classes(n: usize) -> Vec<(usize, String, usize)> {
+        (0..n)
+            .map(|k| {
+                let label = if k % 7 == 3 {
+                    format!("SHM and 1-0-0 + {}-{}-{} AS", k + 1, 2 * k, 2 * k)
+                } else {
+                    format!("{}-{}-{}", k / 5 + 1, k, k + 1)
+                };
+                // A few big classes, many rare ones.
+                (k, label, if k < 6 { 1000 - k } else { 1 + k % 9 })
+            })
+            .collect()
+    }
+
+    /// Entries lie inside the box, their texts do not overlap.
+    fn check_inside(l: &Legend, max_w: i32, max_h: i32) {
+        assert!(
+            l.width <= max_w && l.height <= max_h,
+            "{} x {}",
+            l.width,
+            l.height
+        );
+        for (i, a) in l.entries.iter().enumerate() {
+            assert!(a.x >= 0 && a.y >= 0 && a.x + a.w <= max_w && a.y + l.row <= max_h);
+            for b in &l.entries[i + 1..] {
+                let apart = a.x + a.w <= b.x
+                    || b.x + b.w <= a.x
+                    || a.y + l.row <= b.y
+                    || b.y + l.row <= a.y;
+                assert!(apart, "{:?} overlaps {:?}", a.text, b.text);
+            }
         }
-        let i = ASYM_ORDER
+    }
+
+    #[test]
+    fn legend_columns_and_grouping() {
+        let mut m = measure();
+        let curves = vec![HOPF_LABEL.to_string(), FOLD_LABEL.to_string()];
+        // Few classes: one column at the largest font, with counts.
+        let l = layout_legend(&classes(8), true, &curves, 400, 600, 740, 1.0, &mut m);
+        assert_eq!((l.cols, l.font), (1, 15.0));
+        assert!(l.grouped.is_empty());
+        assert_eq!(l.entries[0].text, "1-0-1 (1000)");
+        assert_eq!(l.entries.len(), 10);
+        check_inside(&l, 400, 740);
+        // 45 classes: more columns or a smaller font, nothing grouped.
+        let l = layout_legend(&classes(45), true, &curves, 400, 600, 740, 1.0, &mut m);
+        assert!(l.grouped.is_empty() && (l.cols > 1 || l.font < 15.0));
+        assert_eq!(l.entries.len(), 47);
+        check_inside(&l, 600, 740);
+        // 200 classes: the rarest grouped into one "other" entry that counts them.
+        let cl = classes(200);
+        let l = layout_legend(&cl, true, &curves, 400, 600, 740, 1.0, &mut m);
+        assert!(!l.grouped.is_empty());
+        check_inside(&l, 600, 740);
+        let other: Vec<&Entry> = l
+            .entries
             .iter()
-            .position(|&pq| pq == (p, q))
-            .unwrap_or((fnv1a(&l) % ASYMMETRIC.len() as u64) as usize);
-        return ASYMMETRIC[(i + shift) % ASYMMETRIC.len()];
+            .filter(|e| e.kind == EntryKind::Other)
+            .collect();
+        assert_eq!(other.len(), 1);
+        let cells: usize = l.grouped.iter().map(|&k| cl[k].2).sum();
+        assert_eq!(
+            other[0].text,
+            format!("other ({} classes, {cells} cells)", l.grouped.len())
+        );
+        let shown = l
+            .entries
+            .iter()
+            .filter(|e| matches!(e.kind, EntryKind::Class(_)))
+            .count();
+        assert_eq!(shown + l.grouped.len(), 200);
+        // The big classes are never grouped; the curves are always shown.
+        assert!(l.grouped.iter().all(|&k| k >= 6));
+        assert_eq!(
+            l.entries
+                .iter()
+                .filter(|e| matches!(e.kind, EntryKind::Curve(_)))
+                .count(),
+            2
+        );
+        // A narrow box: a smaller font rather than cut text.
+        let l = layout_legend(&classes(10), true, &curves, 150, 150, 740, 1.0, &mut m);
+        check_inside(&l, 150, 740);
     }
-    let h = fnv1a(&l);
-    hsl_to_rgb((h % 360) as f64, 0.55, 0.5)
+
+    #[test]
+    fn bands_tile_a_rectangle() {
+        // Two interleaved band sets cover each pixel of the rectangle about once.
+        let (a, b) = ((3, 5), (40, 30));
+        let area = |p: &Vec<(i32, i32)>| {
+            let n = p.len();
+            (0..n)
+                .map(|i| {
+                    let (x0, y0) = p[i];
+                    let (x1, y1) = p[(i + 1) % n];
+                    f64::from(x0 * y1 - x1 * y0)
+                })
+                .sum::<f64>()
+                .abs()
+                / 2.0
+        };
+        let even: f64 = bands(a, b, 1, 8, 4, 0).iter().map(area).sum();
+        let odd: f64 = bands(a, b, 1, 8, 4, 4).iter().map(area).sum();
+        let total = f64::from((b.0 - a.0) * (b.1 - a.1));
+        assert!(
+            (even + odd - total).abs() < 0.02 * total,
+            "{even} + {odd} vs {total}"
+        );
+        assert!((even - odd).abs() < 0.1 * total);
+        assert!(bands(a, b, -1, 7, 2, 0).len() > 5);
+    }
 }

@@ -375,7 +375,7 @@ fn region_map_renders_class_colors() {
     check_outputs(
         &paths,
         &base,
-        (1000, 700),
+        (REGION_MAP_WIDTH, REGION_MAP_HEIGHT),
         &[
             "Hunting regions",
             "speed v [m/s]",
@@ -416,7 +416,12 @@ fn region_map_draws_labelled_curves_with_legend() {
         ],
     );
     let paths = save_region_map(&map, &base).unwrap();
-    let svg = check_outputs(&paths, &base, (1000, 700), &["grazing w2", "1-1-1"]);
+    let svg = check_outputs(
+        &paths,
+        &base,
+        (REGION_MAP_WIDTH, REGION_MAP_HEIGHT),
+        &["grazing w2", "1-1-1"],
+    );
     assert!(svg.contains("grazing w2"));
     let (with, without) = (
         count_color(&decode_png(&paths[0]), red, 2),
@@ -478,44 +483,318 @@ fn region_map_unsorted_axes_blank_cells_and_errors() {
     ));
 }
 
+/// CIELAB (D65) of an sRGB colour, computed here independently of the crate.
+fn lab(c: (u8, u8, u8)) -> (f64, f64, f64) {
+    let lin = |v: u8| {
+        let v = f64::from(v) / 255.0;
+        if v <= 0.04045 {
+            v / 12.92
+        } else {
+            ((v + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    let (r, g, b) = (lin(c.0), lin(c.1), lin(c.2));
+    let x = (0.4124 * r + 0.3576 * g + 0.1805 * b) / 0.95047;
+    let y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+    let z = (0.0193 * r + 0.1192 * g + 0.9505 * b) / 1.08883;
+    let f = |t: f64| {
+        if t > 216.0 / 24389.0 {
+            t.cbrt()
+        } else {
+            (24389.0 / 27.0 * t + 16.0) / 116.0
+        }
+    };
+    let (fx, fy, fz) = (f(x), f(y), f(z));
+    (116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz))
+}
+
+/// CIE76 colour difference.
+fn delta_e(a: (u8, u8, u8), b: (u8, u8, u8)) -> f64 {
+    let (p, q) = (lab(a), lab(b));
+    ((p.0 - q.0).powi(2) + (p.1 - q.1).powi(2) + (p.2 - q.2).powi(2)).sqrt()
+}
+
+/// The ~40 most common labels of the project's maps.
+const COMMON: [&str; 40] = [
+    "SHM and 1-0-0",
+    "1-1-1",
+    "1-1-1 AS",
+    "1-2-2",
+    "1-2-2 AS",
+    "1-3-3",
+    "1-3-3 AS",
+    "1-4-4",
+    "1-5-5",
+    "1-0-1",
+    "1-1-0",
+    "1-0-2",
+    "1-2-0",
+    "1-1-2",
+    "1-2-1",
+    "1-1-2 AS",
+    "1-2-1 AS",
+    "1-2-3",
+    "1-3-2",
+    "2-2-4",
+    "2-4-2",
+    "2-0-4",
+    "2-4-0",
+    "2-4-4",
+    "2-4-4 AS",
+    "2-2-2",
+    "2-3-1",
+    "2-4-1",
+    "3-3-3",
+    "3-4-4",
+    "3-6-6",
+    "4-8-8",
+    "4-0-9",
+    "5-10-10",
+    "7-16-16",
+    "quasi-periodic",
+    "chaotic",
+    "unresolved",
+    "unstable equilibrium",
+    "diverged",
+];
+
 #[test]
-fn class_colors_are_deterministic_and_distinct() {
-    let labels = [
-        "SHM and 1-0-0",
-        "1-1-1",
-        "1-2-2",
-        "1-3-3",
-        "1-4-4",
-        "1-5-5",
-        "1-1-2",
-        "1-2-1",
-        "1-1-3",
-        "1-2-3",
-        "quasi-periodic",
-        "chaotic",
-        "unresolved",
-        "diverged",
-    ];
-    let colors: Vec<_> = labels.iter().map(|l| class_color(l)).collect();
-    for (i, a) in colors.iter().enumerate() {
-        assert_eq!(*a, class_color(labels[i]), "deterministic");
-        for (j, b) in colors.iter().enumerate().skip(i + 1) {
-            let d = (a.0 as i32 - b.0 as i32).abs()
-                + (a.1 as i32 - b.1 as i32).abs()
-                + (a.2 as i32 - b.2 as i32).abs();
-            assert!(
-                d > 40,
-                "{} and {} too similar: {a:?} {b:?}",
-                labels[i],
-                labels[j]
-            );
+fn common_class_colors_are_pairwise_distinct() {
+    let mut min = (f64::INFINITY, "", "");
+    for (i, a) in COMMON.iter().enumerate() {
+        assert_eq!(class_color(a), class_color(a), "deterministic");
+        for b in &COMMON[i + 1..] {
+            let d = delta_e(class_color(a), class_color(b));
+            if d < min.0 {
+                min = (d, a, b);
+            }
         }
     }
-    // Case / whitespace insensitive; 1-0-0 alone is the stationary colour.
+    println!(
+        "minimum CIE76 delta-E over {} labels: {:.1} ({} vs {})",
+        COMMON.len(),
+        min.0,
+        min.1,
+        min.2
+    );
+    assert!(
+        min.0 > 10.0,
+        "{} and {}: delta-E {:.1}",
+        min.1,
+        min.2,
+        min.0
+    );
+    // The crate's documented set is this set.
+    let mut doc = palette::DOCUMENTED_LABELS.to_vec();
+    let mut common = COMMON.to_vec();
+    doc.sort_unstable();
+    common.sort_unstable();
+    assert_eq!(doc, common);
+
+    // Families: n = 2 lighter than period 1 on average, n >= 3 darker;
+    // quasi-periodic and chaotic neutral (no chroma), chaotic the darker.
+    let l = |s: &str| lab(class_color(s)).0;
+    let chroma = |s: &str| {
+        let (_, a, b) = lab(class_color(s));
+        a.hypot(b)
+    };
+    let mean = |ls: &[&str]| ls.iter().map(|s| l(s)).sum::<f64>() / ls.len() as f64;
+    let p1 = mean(&[
+        "1-1-1", "1-2-2", "1-3-3", "1-4-4", "1-5-5", "1-1-2", "1-2-1",
+    ]);
+    let n2 = mean(&[
+        "2-2-2", "2-2-4", "2-4-2", "2-0-4", "2-4-0", "2-4-4", "2-4-1",
+    ]);
+    let n3 = mean(&["3-3-3", "3-4-4", "3-6-6", "4-8-8", "5-10-10", "7-16-16"]);
+    assert!(n2 > p1 && p1 > n3, "lightness {p1} {n2} {n3}");
+    assert!(chroma("quasi-periodic") < 1.0 && chroma("chaotic") < 1.0);
+    assert!(l("chaotic") < l("quasi-periodic") && l("quasi-periodic") < l("unresolved"));
+    // An AS class: the same hue as its symmetric class, lighter.
+    for c in ["1-1-1", "1-2-2", "1-3-3", "2-4-4"] {
+        let (s, a) = (lab(class_color(c)), lab(class_color(&format!("{c} AS"))));
+        assert!(a.0 > s.0 + 5.0, "{c} AS lighter");
+        let hue = |p: (f64, f64, f64)| p.2.atan2(p.1);
+        let dh = (hue(s) - hue(a)).abs();
+        // (A tint towards white in sRGB turns the CIELAB hue a little.)
+        assert!(dh.min(std::f64::consts::TAU - dh) < 0.4, "{c} AS hue");
+    }
+    // Case and whitespace do not matter; any k-0-0 is stationary.
     assert_eq!(class_color(" Chaotic "), class_color("chaotic"));
     assert_eq!(class_color("1-0-0"), class_color("SHM and 1-0-0"));
-    // Unknown labels still get a stable colour.
     assert_eq!(class_color("something else"), class_color("something else"));
+}
+
+/// The RGB of pixel (x, y).
+fn pixel(img: &(u32, u32, usize, Vec<u8>), x: u32, y: u32) -> (u8, u8, u8) {
+    let (w, _, bpp, data) = img;
+    let k = (y * w + x) as usize * bpp;
+    (data[k], data[k + 1], data[k + 2])
+}
+
+#[test]
+fn same_label_same_colour_in_maps_with_different_class_sets() {
+    let dir = TempDir::new("same-colour");
+    // Two maps: "1-2-2" is the 2nd class of one and the 5th of the other.
+    let a = RegionMap::new(
+        "a",
+        "x",
+        "y",
+        vec![1.0, 2.0],
+        vec![1.0],
+        vec![0, 1],
+        vec![ClassStyle::auto("SHM and 1-0-0"), ClassStyle::auto("1-2-2")],
+    );
+    let b = RegionMap::new(
+        "b",
+        "x",
+        "y",
+        vec![1.0, 2.0, 3.0, 4.0, 5.0],
+        vec![1.0],
+        vec![0, 1, 2, 3, 4],
+        ["chaotic", "2-4-4", "1-1-1 AS", "3-3-3", "1-2-2"]
+            .iter()
+            .map(|l| ClassStyle::auto(*l))
+            .collect(),
+    );
+    assert_eq!(a.classes[1], b.classes[4]);
+    let want = class_color("1-2-2");
+    for (map, name) in [(a, "a"), (b, "b")] {
+        let paths = save_region_map(&map, &dir.path(name)).unwrap();
+        let img = decode_png(&paths[0]);
+        assert!(count_color(&img, want, 0) > 5000, "map {name}");
+    }
+}
+
+#[test]
+fn coexistence_cells_are_striped_in_member_colours() {
+    let dir = TempDir::new("coexist");
+    let set = "SHM and 1-0-0 + 1-2-2";
+    let classes = vec![
+        ClassStyle::auto("1-1-1"),
+        ClassStyle::auto(set),
+        ClassStyle::auto("1-2-2 + 1-1-1 AS"),
+    ];
+    assert_eq!(
+        classes[1].fill,
+        ClassFill::Stripes(vec![class_color("SHM and 1-0-0"), class_color("1-2-2")])
+    );
+    // Three cells side by side; the set's cell in the middle.
+    let map = RegionMap::new(
+        "coexistence",
+        "v",
+        "k",
+        vec![1.0, 2.0, 3.0],
+        vec![1.0],
+        vec![0, 1, 2],
+        classes,
+    );
+    let paths = save_region_map(&map, &dir.path("c")).unwrap();
+    let svg = std::fs::read_to_string(&paths[1]).unwrap();
+    assert!(svg.contains(set) && svg.contains("<polygon"), "SVG stripes");
+    let img = decode_png(&paths[0]);
+    // Find the middle cell: the columns where the 1-1-1 cell ends and the
+    // third cell begins, on the row through the picture's middle.
+    let y = img.1 / 2;
+    let blue = class_color("1-1-1");
+    let xs: Vec<u32> = (0..img.0).filter(|&x| pixel(&img, x, y) == blue).collect();
+    let left_end = *xs.iter().max().unwrap();
+    let (shm, p122, as111) = (
+        class_color("SHM and 1-0-0"),
+        class_color("1-2-2"),
+        class_color("1-1-1 AS"),
+    );
+    // Inside the middle cell (a band one cell wide right of the blue one).
+    let width = xs.len() as u32;
+    let mut seen = std::collections::HashMap::new();
+    for yy in (y - 40)..(y + 40) {
+        for x in (left_end + 10)..(left_end + width - 10) {
+            *seen.entry(pixel(&img, x, yy)).or_insert(0usize) += 1;
+        }
+    }
+    let n = |c| seen.get(&c).copied().unwrap_or(0);
+    let total: usize = seen.values().sum();
+    assert!(n(shm) > total / 4 && n(p122) > total / 4, "{seen:?}");
+    assert!(
+        n(shm) + n(p122) > total * 95 / 100,
+        "only the members: {seen:?}"
+    );
+    // The third cell shows both of its members, and its colours are not
+    // in the middle one.
+    assert_eq!(n(as111), 0);
+    assert!(count_color(&img, as111, 0) > 5000);
+}
+
+#[test]
+fn legend_with_many_classes_fits_a_fixed_picture() {
+    let dir = TempDir::new("many");
+    // 64 classes of very different sizes, with long coexistence labels.
+    let mut labels: Vec<String> = COMMON.iter().map(|s| s.to_string()).collect();
+    for (a, b) in [
+        ("SHM and 1-0-0", "1-2-2"),
+        ("SHM and 1-0-0", "1-1-1 AS"),
+        ("1-2-2", "1-1-1 AS"),
+        ("SHM and 1-0-0", "1-3-3"),
+    ] {
+        labels.push(format!("{a} + {b}"));
+    }
+    for k in 0..20 {
+        labels.push(format!("{}-{}-{}", 6 + k, 2 * k + 3, 2 * k + 5));
+    }
+    labels.sort_by_key(|l| class_order(l));
+    let n = labels.len();
+    let (nx, ny) = (60, 40);
+    let mut cells = Vec::with_capacity(nx * ny);
+    for j in 0..ny {
+        for i in 0..nx {
+            // Class k gets about n - k cells' share: the later the rarer.
+            let t = ((i * 7 + j * 13) % (nx * ny / 8)) as f64 / (nx * ny / 8) as f64;
+            cells.push(((t * t * n as f64) as usize).min(n - 1));
+        }
+    }
+    let classes: Vec<ClassStyle> = labels.iter().map(ClassStyle::auto).collect();
+    let x: Vec<f64> = (0..nx).map(|i| 50.0 + i as f64 * 2.0).collect();
+    let y: Vec<f64> = (0..ny).map(|j| 1.0 + j as f64 * 0.3).collect();
+    let curve: Vec<(f64, f64)> = (0..50)
+        .map(|i| (60.0 + i as f64, 2.0 + i as f64 * 0.2))
+        .collect();
+    let map = RegionMap::new(
+        "many classes",
+        "v [m/s]",
+        "K_py [MN/m]",
+        x,
+        y,
+        cells,
+        classes,
+    )
+    .with_map_curve(MapCurve::hopf(curve.clone()))
+    .with_map_curve(MapCurve::fold(
+        curve.iter().map(|p| (p.0 + 10.0, p.1)).collect(),
+    ));
+    let counts = map.cell_counts();
+    let present = counts.iter().filter(|&&c| c > 0).count();
+    assert!(present > 40, "{present} classes present");
+    let paths = save_region_map(&map, &dir.path("many")).unwrap();
+    let svg = check_outputs(
+        &paths,
+        &dir.path("many"),
+        (REGION_MAP_WIDTH, REGION_MAP_HEIGHT),
+        &[HOPF_LABEL, FOLD_LABEL, "many classes"],
+    );
+    // The classes shown carry their counts (plotters writes each SVG text on
+    // a line of its own); the rest are grouped.
+    let lines: std::collections::HashSet<&str> = svg.lines().map(str::trim).collect();
+    let mut shown = 0;
+    for (k, l) in labels.iter().enumerate() {
+        if counts[k] > 0 && lines.contains(format!("{} ({})", l, counts[k]).as_str()) {
+            shown += 1;
+        }
+    }
+    let other = lines.iter().any(|l| l.starts_with("other ("));
+    assert!(shown >= 30, "{shown} classes in the legend");
+    assert!(
+        shown == present || other,
+        "grouped classes get an 'other' entry"
+    );
 }
 
 /// Timing check for a full-size bifurcation diagram (10^6 points); run with
