@@ -32,23 +32,11 @@ pub fn run(a: &PlotArgs) -> Result<(), String> {
 
 const WHEELSET: [&str; 3] = ["leading", "middle", "trailing"];
 
-/// Legend order: no contact first, then periodic classes by (n, p, q, AS), then the rest.
-fn label_order(l: &str) -> (u8, Vec<u64>, String) {
-    if l.starts_with("SHM") {
-        return (0, vec![], l.into());
-    }
-    let nums: Vec<u64> = l
-        .split(|c: char| c == '-' || c == ' ')
-        .filter_map(|p| p.parse().ok())
-        .collect();
-    if nums.len() == 3 {
-        return (1, nums, l.into());
-    }
-    let rank = ["quasi-periodic", "chaotic", "unresolved", "diverged"]
-        .iter()
-        .position(|k| *k == l)
-        .unwrap_or(4);
-    (2 + rank as u8, vec![], l.into())
+/// Legend order (the plot crate's, the same on every map): single classes before coexistence
+/// sets "A + B"; no contact first, then periodic classes by (n, p, q, S before AS), then
+/// quasi-periodic, chaotic, unstable equilibrium, unresolved, diverged; a set by its members.
+fn label_order(l: &str) -> (bool, Vec<(u8, Vec<u64>, String)>) {
+    huntmap_plot::class_order(l)
 }
 
 /// Region-map pictures `regions_w<k>.png/.svg` for every mapped wheelset.
