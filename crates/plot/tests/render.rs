@@ -833,3 +833,39 @@ fn million_points_timing() {
     let svg = std::fs::metadata(&paths[1]).unwrap().len();
     eprintln!("1e6 points (size 2): {dt:?}, SVG {svg} bytes");
 }
+
+#[test]
+fn hopf_and_fold_curves_stay_visible_over_dark_cells() {
+    let dir = TempDir::new("halo");
+    let x: Vec<f64> = (0..20).map(|i| 60.0 + 5.0 * i as f64).collect();
+    let y: Vec<f64> = (0..10).map(|j| 2.0 + j as f64).collect();
+    // Dark cells only: chaotic and diverged.
+    let cells = (0..200).map(|k| usize::from(k % 20 >= 10)).collect();
+    let classes = vec![ClassStyle::auto("chaotic"), ClassStyle::auto("diverged")];
+    let plain = RegionMap::new("halo", "v [m/s]", "K_py [MN/m]", x, y, cells, classes);
+    let k: Vec<f64> = (0..=40).map(|i| 1.5 + i as f64 * 0.25).collect();
+    let map = plain
+        .clone()
+        .with_map_curve(MapCurve::hopf(
+            k.iter().map(|&k| (150.0 - 5.0 * k, k)).collect(),
+        ))
+        .with_map_curve(MapCurve::fold(
+            k.iter().map(|&k| (120.0 - 4.0 * k, k)).collect(),
+        ));
+    let with = save_region_map(&map, &dir.path("with")).unwrap();
+    let without = save_region_map(&plain, &dir.path("without")).unwrap();
+    let svg = check_outputs(
+        &with,
+        &dir.path("with"),
+        (REGION_MAP_WIDTH, REGION_MAP_HEIGHT),
+        &["Hopf (v_L)", "fold (nonlinear critical speed)"],
+    );
+    assert!(svg.contains("stroke=\"#FFFFFF\""), "white halo in the SVG");
+    let (a, b) = (decode_png(&with[0]), decode_png(&without[0]));
+    // The halo (and the fold curve's gaps) add white over the dark cells,
+    // the curves add black.
+    let white = count_color(&a, (255, 255, 255), 0) - count_color(&b, (255, 255, 255), 0);
+    let black = count_color(&a, (0, 0, 0), 10) - count_color(&b, (0, 0, 0), 10);
+    assert!(white > 3000, "{white} halo pixels");
+    assert!(black > 2000, "{black} curve pixels");
+}
