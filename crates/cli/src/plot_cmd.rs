@@ -4,9 +4,9 @@
 use clap::Args;
 use huntmap_model::linear::critical_speed;
 use huntmap_model::Param;
-use huntmap_plot::{save_region_map_sized, ClassStyle, RegionMap, DEFAULT_HEIGHT, DEFAULT_WIDTH};
+use huntmap_plot::{save_region_map, ClassStyle, MapCurve, RegionMap};
 use huntmap_scan::scanfile::{parse, Which};
-use huntmap_scan::{label_key, region_label, set_label, store, Boundary, LineResult, ScanSpec};
+use huntmap_scan::{region_label, set_label, store, Boundary, LineResult, ScanSpec};
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
@@ -76,15 +76,13 @@ pub fn draw(
     let mut files = Vec::new();
     for &w in &spec.wheelsets {
         for kind in MapKind::of(spec) {
-            let (mut map, height) = region_map(spec, lines, w, kind);
+            let mut map = region_map(spec, lines, w, kind);
             if let Some(c) = &hopf {
-                map = map.with_curve("Hopf (v_L)", (0, 0, 0), c.clone());
+                map = map.with_map_curve(MapCurve::hopf(c.clone()));
             }
             files.extend(
-                save_region_map_sized(
+                save_region_map(
                     &map,
-                    DEFAULT_WIDTH,
-                    height,
                     &dir.join(format!("regions_w{}{}", w + 1, kind.suffix())),
                 )
                 .map_err(|e| e.to_string())?,
@@ -154,13 +152,13 @@ fn cell_label(
 }
 
 /// The region map `kind` of wheelset `w` (cells coloured by class, refined boundaries as
-/// lines) and the picture height its legend needs.
+/// lines).
 pub fn region_map(
     spec: &ScanSpec,
     lines: &[Option<LineResult>],
     w: usize,
     kind: MapKind,
-) -> (RegionMap, u32) {
+) -> RegionMap {
     let (sx, ux) = spec.x.param.display();
     let (sy, uy) = spec.y.param.display();
     let xs: Vec<f64> = spec.x.values().iter().map(|v| v * sx).collect();
@@ -177,7 +175,7 @@ pub fn region_map(
         .flatten()
         .flat_map(|l| (0..l.cells.len()).filter_map(move |i| cell_label(spec, l, i, w, kind)))
         .collect();
-    labels.sort_by_key(|l| label_key(l));
+    labels.sort_by_key(|l| huntmap_plot::class_order(l));
     labels.dedup();
     let mut cells = vec![usize::MAX; nx * ys.len()];
     for l in lines.iter().flatten() {
@@ -192,8 +190,6 @@ pub fn region_map(
                 .unwrap_or(usize::MAX);
         }
     }
-    // Tall enough for the legend: about 28 px a class.
-    let height = DEFAULT_HEIGHT.max(140 + 28 * labels.len() as u32);
     let classes = labels
         .iter()
         .map(|l| ClassStyle::auto(l.as_str()))
@@ -232,7 +228,7 @@ pub fn region_map(
                 .collect(),
         );
     }
-    (map, height)
+    map
 }
 
 /// Chains the boundary points of neighbouring lines into polylines (ramp value, line value):

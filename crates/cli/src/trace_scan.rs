@@ -16,7 +16,7 @@ use huntmap_analysis::curves::{bogie_hopf_curve, grazing_curve_through, singular
 use huntmap_analysis::from_scan::{
     compare, group_boundaries, locate_on_family, seed_of, BoundaryKind, Comparison, Group,
 };
-use huntmap_plot::{save_region_map_sized, DEFAULT_WIDTH};
+use huntmap_plot::save_region_map;
 use huntmap_scan::scanfile::parse;
 use huntmap_scan::{store, LineResult, ScanSpec};
 use std::path::Path;
@@ -380,11 +380,11 @@ fn write(
         (0, 255, 255),
         (255, 140, 0),
         (0, 255, 0),
-        (255, 255, 255),
+        (0, 90, 181),
         (139, 69, 19),
     ];
     for &w in &spec.wheelsets {
-        let (mut map, height) = region_map(spec, lines, w, crate::plot_cmd::MapKind::Primary);
+        let mut map = region_map(spec, lines, w, crate::plot_cmd::MapKind::Primary);
         let shown = traced.iter().filter(|t| {
             !t.points.is_empty() && (t.kind != BoundaryKind::Grazing || t.wheelset == w)
         });
@@ -400,12 +400,7 @@ fn write(
                 pts,
             );
         }
-        save_region_map_sized(
-            &map,
-            DEFAULT_WIDTH,
-            height + 28 * traced.len() as u32,
-            &out.join(format!("regions_w{}_traced", w + 1)),
-        )
+        save_region_map(&map, &out.join(format!("regions_w{}_traced", w + 1)))
         .map_err(|e| e.to_string())?;
     }
     Ok(())
