@@ -5,6 +5,7 @@
 //! for two-parameter curves from a scan's boundaries (`from_scan`).
 
 pub mod branches;
+pub mod critical_curves;
 pub mod curves;
 pub mod from_scan;
 pub mod instability;

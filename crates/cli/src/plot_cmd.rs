@@ -2,7 +2,7 @@
 //! one picture per mapped wheelset: cells coloured by class, the refined boundaries as lines.
 
 use clap::Args;
-use huntmap_model::linear::critical_speed;
+use huntmap_analysis::critical_curves::{critical_curves, hopf_samples, CriticalCurves};
 use huntmap_model::Param;
 use huntmap_plot::{save_region_map, ClassStyle, MapCurve, RegionMap};
 use huntmap_scan::scanfile::{parse, Which};
@@ -21,7 +21,9 @@ pub fn run(a: &PlotArgs) -> Result<(), String> {
         .map_err(|e| e.to_string())?
         .ok_or_else(|| format!("{} not found (run huntmap scan first)", path.display()))?;
     let spec = parse(&map.spec_text).map_err(|e| format!("{}: scan file: {e}", path.display()))?;
-    let files = draw(&a.dir, &spec, &map.lines)?;
+    let done: Vec<LineResult> = map.lines.iter().flatten().cloned().collect();
+    let curves = critical_curves(&spec, &done);
+    let files = draw(&a.dir, &spec, &map.lines, curves.as_ref())?;
     let done = map.lines.iter().filter(|l| l.is_some()).count();
     crate::say!(
         "plot: {} pictures from {done} of {} lines, written to {}",
@@ -66,19 +68,20 @@ impl MapKind {
 
 /// Region-map pictures `regions_w<k>.png/.svg` (primary ramp), `regions_w<k>_down` and
 /// `regions_w<k>_coexist` for every mapped wheelset, with the Hopf curve (v_L) where v is an
-/// axis.
+/// axis and the fold curve (nonlinear critical speed) where `curves` has it.
 pub fn draw(
     dir: &Path,
     spec: &ScanSpec,
     lines: &[Option<LineResult>],
+    curves: Option<&CriticalCurves>,
 ) -> Result<Vec<PathBuf>, String> {
-    let hopf = hopf_curve(spec);
+    let over = curves_of(spec, curves);
     let mut files = Vec::new();
     for &w in &spec.wheelsets {
         for kind in MapKind::of(spec) {
             let mut map = region_map(spec, lines, w, kind);
-            if let Some(c) = &hopf {
-                map = map.with_map_curve(MapCurve::hopf(c.clone()));
+            for c in &over {
+                map = map.with_map_curve(c.clone());
             }
             files.extend(
                 save_region_map(
@@ -92,37 +95,37 @@ pub fn draw(
     Ok(files)
 }
 
-/// The linear critical speed v_L (Hopf of the centred equilibrium, bisected to 1e-4 m/s) along
-/// the other axis of a plane with v on one axis, in picture coordinates; None without a v axis.
-/// A value where no v_L lies in (1, 500) m/s breaks the curve.
-pub fn hopf_curve(spec: &ScanSpec) -> Option<Vec<(f64, f64)>> {
-    let (v_is_x, other) = if spec.x.param == Param::v {
-        (true, &spec.y)
-    } else if spec.y.param == Param::v {
-        (false, &spec.x)
-    } else {
-        return None;
-    };
+/// The Hopf curve v_L (41 values of the other axis) and, where the scan has a down ramp in v,
+/// the fold of the period-1 family per line, in picture coordinates.
+fn curves_of(spec: &ScanSpec, curves: Option<&CriticalCurves>) -> Vec<MapCurve> {
     let (sx, _) = spec.x.param.display();
     let (sy, _) = spec.y.param.display();
-    let n = 41;
-    let pts = (0..n)
-        .map(|k| {
-            let o = other.from + (other.to - other.from) * k as f64 / (n - 1) as f64;
-            let mut p = spec.params.clone();
-            let v = p
-                .set(other.param, o)
-                .ok()
-                .and_then(|_| critical_speed(&p, 1.0, 500.0, 1.0, 1e-4).ok())
-                .map_or(f64::NAN, |c| c.v_linear);
-            if v_is_x {
-                (v * sx, o * sy)
-            } else {
-                (o * sx, v * sy)
-            }
-        })
-        .collect();
-    Some(pts)
+    let v_is_x = spec.x.param == Param::v;
+    let point = |v: f64, o: f64| {
+        if v_is_x {
+            (v * sx, o * sy)
+        } else {
+            (o * sx, v * sy)
+        }
+    };
+    let mut out = Vec::new();
+    if let Some(h) = hopf_samples(spec, 41) {
+        out.push(MapCurve::hopf(
+            h.iter().map(|&(o, v)| point(v, o)).collect(),
+        ));
+    }
+    if let Some(c) = curves {
+        if c.v_fold.iter().any(Option::is_some) {
+            let pts = c
+                .line_values
+                .iter()
+                .zip(&c.v_fold)
+                .map(|(&o, v)| point(v.unwrap_or(f64::NAN), o))
+                .collect();
+            out.push(MapCurve::fold(pts));
+        }
+    }
+    out
 }
 
 /// A point (ramp value, line value) of the scan in the picture's coordinates (x, y, scaled to

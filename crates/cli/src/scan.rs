@@ -347,7 +347,14 @@ fn write_results(
     let ev = evaluations(spec, &map.lines);
     write_cells(out, spec, &map.lines)?;
     write_boundaries(out, spec, &map.lines)?;
-    staged(out, |dir| crate::plot_cmd::draw(dir, spec, &map.lines))?;
+    let done: Vec<LineResult> = map.lines.iter().flatten().cloned().collect();
+    let curves = huntmap_analysis::critical_curves::critical_curves(spec, &done);
+    if let Some(c) = &curves {
+        write_critical(out, spec, c)?;
+    }
+    staged(out, |dir| {
+        crate::plot_cmd::draw(dir, spec, &map.lines, curves.as_ref())
+    })?;
     let cells_computed = run.computed * cells_per_line;
     let meta = serde_json::json!({
         "name": spec.name,
@@ -524,6 +531,41 @@ fn write_cells(dir: &Path, spec: &ScanSpec, lines: &[Option<LineResult>]) -> Res
         }
     }
     csv.write(&dir.join("cells.csv"))
+}
+
+/// `critical.csv`: per line, the linear critical speed v_L (Hopf of the centred equilibrium)
+/// and the fold of the period-1 family (nonlinear critical speed, by continuation), beside the
+/// scan's own boundaries where the centred state gives way (up ramp) and where hunting stops
+/// (down ramp), and the width of the bistable band (v_L - fold).
+fn write_critical(
+    dir: &Path,
+    spec: &ScanSpec,
+    c: &huntmap_analysis::critical_curves::CriticalCurves,
+) -> Result<(), String> {
+    let (_, line) = spec.axes();
+    let mut csv = Csv::new(&[
+        line.param.name(),
+        "v_linear",
+        "v_fold",
+        "v_leave_scan",
+        "v_fold_scan",
+        "bistable_width",
+    ]);
+    for k in 0..c.line_values.len() {
+        let width = match (c.v_linear[k], c.v_fold[k]) {
+            (Some(l), Some(f)) => Some(f7(l - f)),
+            _ => None,
+        };
+        csv.row([
+            f(c.line_values[k]),
+            opt(c.v_linear[k].map(f7)),
+            opt(c.v_fold[k].map(f7)),
+            opt(c.v_leave_scan[k].map(f7)),
+            opt(c.v_fold_scan[k].map(f7)),
+            opt(width),
+        ]);
+    }
+    csv.write(&dir.join("critical.csv"))
 }
 
 /// `boundaries.csv`: every refined class change.

@@ -401,7 +401,7 @@ fn write(
             );
         }
         save_region_map(&map, &out.join(format!("regions_w{}_traced", w + 1)))
-        .map_err(|e| e.to_string())?;
+            .map_err(|e| e.to_string())?;
     }
     Ok(())
 }

@@ -8,14 +8,15 @@
 //!   the unstable mode, in chunks until it leaves the centre line (|y_wi| > [`LEFT_CENTRE`]) or
 //!   the scan's `centre_cap` is spent. Having left, it is classified after the first-cell
 //!   transient; otherwise the cell is an `unstable equilibrium` with its growth rate.
-//! - A cell whose period detector has not converged (no period, and not the step limit) gets
-//!   its record extended in chunks, up to the scan's `extend_cap`, before the Lyapunov exponent
-//!   splits the gray class: a transient is not called chaotic.
+//! - A cell whose period detector has not converged (no period, and not the step limit) while
+//!   its section points are still settling (a period-m mismatch shrinking steadily over the
+//!   record) gets its record extended in chunks, up to the scan's `extend_cap`, before the
+//!   Lyapunov exponent splits the gray class: a transient is not called chaotic.
 //!
 //! Every loop here is bounded by a cap in seconds of simulated time and a count of chunks that
 //! no input can raise above [`MAX_CHUNKS`].
 
-use crate::classify::{classify, Attractor, Kind};
+use crate::classify::{classify, settling, Attractor, Kind};
 use crate::error::ScanError;
 use crate::scanfile::ScanSpec;
 use crate::simulate::{simulate, Outcome, SimSettings};
@@ -177,13 +178,14 @@ pub fn evaluate(
             }
         }
     }
-    // No period yet (and not chattering on a surface): extend the record in chunks.
+    // No period yet (and not chattering on a surface), but the section points are settling:
+    // extend the record in chunks.
     let no_period = |a: &Attractor, out: &Outcome| {
         matches!(
             a.kind,
             Kind::Unresolved | Kind::QuasiPeriodic | Kind::Chaotic
-        ) && matches!(out, Outcome::Finished(_))
-            && a.amplitude() >= LEFT_CENTRE
+        ) && a.amplitude() >= LEFT_CENTRE
+            && matches!(out, Outcome::Finished(rec) if settling(&rec.sigma_t, spec.cls.n_max))
     };
     if no_period(&a, &out) && spec.extend_cap > 0.0 {
         let chunk = spec.sim.record.max(1.0);

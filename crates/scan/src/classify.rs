@@ -220,6 +220,14 @@ fn converging(points: &[SectionPoint], m: usize, s: &[f64; DIM]) -> bool {
     quarters.windows(2).all(|w| w[1] < w[0]) && quarters[3] < 0.8 * quarters[0]
 }
 
+/// True when the sigma_t points of a record without a detected period are still settling: for
+/// some m <= n_max the period-m mismatch shrinks steadily over the record (see `converging`),
+/// as on a transient towards a periodic orbit and not on chaos or a torus.
+pub fn settling(points: &[SectionPoint], n_max: usize) -> bool {
+    let s = scales(points);
+    (1..=n_max).any(|m| converging(points, m, &s))
+}
+
 fn sorted_by_magnitude(mut v: Vec<f64>) -> Vec<f64> {
     v.sort_by(|a, b| b.abs().total_cmp(&a.abs()));
     v

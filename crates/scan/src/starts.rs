@@ -13,8 +13,12 @@
 use crate::classify::{Attractor, Kind, WheelsetClass};
 use serde::{Deserialize, Serialize};
 
-/// Relative tolerance for two attractors' section values to agree.
-pub const SAME_TOL: f64 = 1e-3;
+/// Relative tolerance for two attractors' section values to agree: lists of values (impact
+/// velocities, sigma_t points) are compared to this fraction of their largest magnitude, as
+/// the classification compares section points to a fraction of their scale (a small impact
+/// velocity near a grazing converges slowly, so a per-value relative test would split one
+/// orbit recorded twice).
+pub const SAME_TOL: f64 = 1e-2;
 /// Absolute floor of that comparison [m/s, s].
 const FLOOR: f64 = 1e-6;
 
@@ -54,7 +58,11 @@ fn close(a: f64, b: f64) -> bool {
 }
 
 fn close_lists(a: &[f64], b: &[f64], sign: f64) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| close(*x, sign * y))
+    let scale = a.iter().chain(b).fold(0.0_f64, |m, v| m.max(v.abs()));
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| (x - sign * y).abs() <= SAME_TOL * scale + FLOOR)
 }
 
 fn sorted(v: &[f64]) -> Vec<f64> {

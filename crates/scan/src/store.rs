@@ -344,6 +344,9 @@ mod tests {
             cells: Vec::new(),
             boundaries: Vec::new(),
             refine_evals: index,
+            down: Vec::new(),
+            down_boundaries: Vec::new(),
+            extra: Vec::new(),
         }
     }
 

@@ -624,6 +624,12 @@ fn check_outcome(
                 att.kind
             );
         }
+        Kind::UnstableEquilibrium => {
+            let g = att
+                .growth
+                .ok_or("unstable equilibrium without a growth rate")?;
+            ensure!(g > 0.0 && g.is_finite(), "growth rate {g}");
+        }
         Kind::Unresolved | Kind::Diverged => {}
     }
     Ok(())
