@@ -180,7 +180,7 @@ fn bad_scan_files_are_one_line_errors_and_lose_nothing() {
         ),
         (
             "unknown direction",
-            text.replace("direction = \"up\"", "direction = \"sideways\""),
+            text.replace("direction = \"both\"", "direction = \"sideways\""),
             "sweep.direction",
         ),
         (

@@ -207,8 +207,13 @@ pub fn evaluate(
         }
         extended += used;
     }
-    // Still no period: the largest Lyapunov exponent splits the gray class.
-    if a.kind == Kind::Unresolved && !spec.sim.lyapunov {
+    // Still no period: a second record from where the last ended, with the largest Lyapunov
+    // exponent, splits the gray class (taken whether or not the scan computes the exponent
+    // everywhere, so that the class does not depend on that setting).
+    if matches!(
+        a.kind,
+        Kind::Unresolved | Kind::QuasiPeriodic | Kind::Chaotic
+    ) {
         if let Outcome::Finished(rec) = &out {
             let again = SimSettings {
                 transient: 0.0,
