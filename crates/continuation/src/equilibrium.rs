@@ -2,7 +2,7 @@
 //! F_x = the exact Jacobian of the field (`Linearize`) and F_p by central differences.
 
 use crate::error::ContError;
-use crate::problem::Problem;
+use crate::problem::{central_difference, Problem};
 use huntmap_system::{mode_of, Linearize};
 
 /// The equilibrium problem of the field `field`, whose parameter is set by `set(field, p)`.
@@ -56,13 +56,8 @@ impl<F: Linearize, S: FnMut(&mut F, f64) -> Result<(), String>> Problem for Equi
         jp: &mut [f64],
     ) -> Result<(), ContError> {
         let n = self.field.dim();
-        let h = self.dp_rel * (1.0 + p.abs());
-        let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
-        self.residual(x, p + h, &mut fp)?;
-        self.residual(x, p - h, &mut fm)?;
-        for i in 0..n {
-            jp[i] = (fp[i] - fm[i]) / (2.0 * h);
-        }
+        let rel = self.dp_rel;
+        central_difference(p, rel, &mut jp[..n], |q, out| self.residual(x, q, out))?;
         self.at(p)?;
         let mode = mode_of(&self.field, x);
         let mut eye = vec![0.0; n * n];

@@ -14,5 +14,5 @@ pub use equilibrium::Equilibrium;
 pub use error::ContError;
 pub use palc::{EndReason, Palc, Point, Step};
 pub use periodic::{HalfPeriodProblem, PeriodicProblem};
-pub use problem::Problem;
+pub use problem::{central_difference, Problem};
 pub use settings::ContSettings;

@@ -12,7 +12,7 @@
 //! equations (n + n^2) only for F_u; F_p is a central difference of plain flows.
 
 use crate::error::ContError;
-use crate::problem::Problem;
+use crate::problem::{central_difference, Problem};
 use huntmap_ode::{Dop853, Section, Settings, StopReason};
 use huntmap_shooting::{PoincareSection, Return, ReturnMap};
 use huntmap_system::{Linearize, Symmetric};
@@ -221,14 +221,15 @@ fn fixed_point_jacobian<T: SectionMap>(
     ju: &mut [f64],
     jp: &mut [f64],
 ) -> Result<(), ContError> {
-    let h = t.dp_rel() * (1.0 + p.abs());
-    let plus = t.image(u, p + h)?;
-    let minus = t.image(u, p - h)?;
+    let m = u.len();
+    let rel = t.dp_rel();
+    central_difference(p, rel, &mut jp[..m], |q, out| {
+        out.copy_from_slice(&t.image(u, q)?);
+        Ok(())
+    })?;
     let dmap = t.reduced_derivative(u, p)?;
     let img = t.image(u, p)?;
-    let m = u.len();
     for i in 0..m {
-        jp[i] = (plus[i] - minus[i]) / (2.0 * h);
         f[i] = img[i] - u[i];
         for j in 0..m {
             ju[i * m + j] = dmap[i * m + j] - if i == j { 1.0 } else { 0.0 };

@@ -20,3 +20,51 @@ pub trait Problem {
         jp: &mut [f64],
     ) -> Result<(), ContError>;
 }
+
+/// The default F_p (or the derivative in any one scalar): the central difference
+/// `out = (F(s + h) − F(s − h)) / 2h`, h = `rel` · (1 + |s|), where `eval(s, buf)` writes F at
+/// s into `buf` (of `out`'s length). F is evaluated at s + h first, then at s − h.
+pub fn central_difference(
+    s: f64,
+    rel: f64,
+    out: &mut [f64],
+    mut eval: impl FnMut(f64, &mut [f64]) -> Result<(), ContError>,
+) -> Result<(), ContError> {
+    let h = rel * (1.0 + s.abs());
+    let n = out.len();
+    let (mut plus, mut minus) = (vec![0.0; n], vec![0.0; n]);
+    eval(s + h, &mut plus)?;
+    eval(s - h, &mut minus)?;
+    for i in 0..n {
+        out[i] = (plus[i] - minus[i]) / (2.0 * h);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Exact for quadratics (up to rounding), with the step relative to 1 + |s|.
+    #[test]
+    fn central_difference_of_a_quadratic() {
+        let mut d = [0.0; 2];
+        let mut calls = vec![];
+        central_difference(3.0, 1e-3, &mut d, |s, f| {
+            calls.push(s);
+            f[0] = s * s;
+            f[1] = 2.0 * s - 1.0;
+            Ok(())
+        })
+        .unwrap();
+        assert!(
+            (d[0] - 6.0).abs() < 1e-9 && (d[1] - 2.0).abs() < 1e-9,
+            "{d:?}"
+        );
+        assert_eq!(calls, vec![3.0 + 4e-3, 3.0 - 4e-3]);
+        let err = central_difference(0.0, 1e-6, &mut d, |_, _| {
+            Err(ContError::Singular { p: 0.0 })
+        });
+        assert_eq!(err, Err(ContError::Singular { p: 0.0 }));
+    }
+}
