@@ -17,25 +17,12 @@ pub fn sigma_t() -> PoincareSection {
     PoincareSection::rising(Y_T, 0.0)
 }
 
-/// The grazing surfaces y_wi = ±eta of the three wheelsets (label = wheelset).
+/// The grazing surfaces y_wi = ±eta of the three wheelsets (label = wheelset): the model's
+/// [`huntmap_model::flange_surfaces`], as the detectors watch them.
 pub fn bogie_surfaces(eta: f64) -> Vec<GrazingSurface> {
-    (0..3)
-        .flat_map(|i| {
-            [
-                GrazingSurface {
-                    coord: y_w(i),
-                    rate: vy_w(i),
-                    level: eta,
-                    label: i,
-                },
-                GrazingSurface {
-                    coord: y_w(i),
-                    rate: vy_w(i),
-                    level: -eta,
-                    label: i,
-                },
-            ]
-        })
+    huntmap_model::flange_surfaces(eta)
+        .iter()
+        .map(|s| GrazingSurface::new(s.coord, s.rate, s.level, s.wheelset))
         .collect()
 }
 

@@ -28,6 +28,18 @@ pub struct GrazingSurface {
     pub label: usize,
 }
 
+impl GrazingSurface {
+    /// The surface x[coord] = level, crossed at the rate x[rate], reported with `label`.
+    pub fn new(coord: usize, rate: usize, level: f64, label: usize) -> Self {
+        GrazingSurface {
+            coord,
+            rate,
+            level,
+            label,
+        }
+    }
+}
+
 /// Settings of an orbit branch.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct OrbitSettings {

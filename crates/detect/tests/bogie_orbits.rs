@@ -31,25 +31,11 @@ fn attractor_point(b: &Bogie) -> Vec<f64> {
     st.state().to_vec()
 }
 
+/// The model's flange-contact surfaces at the criterion eta.
 fn surfaces() -> Vec<GrazingSurface> {
-    let eta = Params::criterion().eta;
-    (0..3)
-        .flat_map(|i| {
-            [
-                GrazingSurface {
-                    coord: y_w(i),
-                    rate: vy_w(i),
-                    level: eta,
-                    label: i,
-                },
-                GrazingSurface {
-                    coord: y_w(i),
-                    rate: vy_w(i),
-                    level: -eta,
-                    label: i,
-                },
-            ]
-        })
+    huntmap_model::flange_surfaces(Params::criterion().eta)
+        .iter()
+        .map(|s| GrazingSurface::new(s.coord, s.rate, s.level, s.wheelset))
         .collect()
 }
 

@@ -124,6 +124,31 @@ pub fn flange_piece(mode: Mode, i: usize) -> FlangePiece {
     }
 }
 
+/// A flange-contact surface of the bogie, y_w(wheelset) = level (level = ±eta, Eq.(8)),
+/// crossed at the rate vy_w(wheelset): what the grazing detectors watch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlangeSurface {
+    /// State index of the lateral displacement y_wi.
+    pub coord: usize,
+    /// State index of its rate ydot_wi.
+    pub rate: usize,
+    /// The contact level: +eta (right flange) or -eta (left).
+    pub level: f64,
+    /// Wheelset index (0-based).
+    pub wheelset: usize,
+}
+
+/// The flange-contact surfaces y_wi = ±eta of the three wheelsets, in wheelset order, +eta
+/// first.
+pub fn flange_surfaces(eta: f64) -> [FlangeSurface; 6] {
+    std::array::from_fn(|k| FlangeSurface {
+        coord: y_w(k / 2),
+        rate: vy_w(k / 2),
+        level: if k % 2 == 0 { eta } else { -eta },
+        wheelset: k / 2,
+    })
+}
+
 impl Bogie {
     pub fn new(params: Params) -> Self {
         Bogie {

@@ -5,7 +5,8 @@
 //!
 //! - `params`: the parameters (serde/TOML), presets `new` and `worn`;
 //! - `contact`: Eqs.(1)-(9), one function per equation;
-//! - `bogie`: Eqs.(10)-(12), the vector field, its exact Jacobian (dual numbers), the symmetry S;
+//! - `bogie`: Eqs.(10)-(12), the vector field, its exact Jacobian (dual numbers), the symmetry S,
+//!   and the flange-contact surfaces y_wi = ±eta the grazing detectors watch (`flange_surfaces`);
 //! - `linear`: the linearisation about the centred equilibrium and the linear critical speed.
 //!
 //! Sign conventions: left/right follow Eq.(1) (the left wheel at +y); the impact classification
@@ -19,7 +20,7 @@ pub mod params;
 pub mod scalar;
 pub mod state;
 
-pub use bogie::{Bogie, Equations};
+pub use bogie::{flange_surfaces, Bogie, Equations, FlangeSurface};
 pub use error::ModelError;
 pub use params::{Param, Params, Preset};
 pub use state::DIM;
