@@ -3,22 +3,8 @@
 
 use huntmap_model::state::*;
 
-/// SplitMix64: a small seeded generator so that every test is reproducible.
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [-1, 1).
-    pub fn sym(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-}
+/// SplitMix64, the workspace's seeded test generator.
+pub use huntmap_testkit::SplitMix64 as Rng;
 
 /// Typical magnitude of each state component on a hunting attractor.
 pub fn scales() -> [f64; DIM] {

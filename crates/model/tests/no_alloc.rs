@@ -3,27 +3,9 @@
 
 use huntmap_model::{Bogie, Params, DIM};
 use huntmap_system::{Linearize, VectorField};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-struct Counting;
-
-thread_local! {
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: huntmap_testkit::Counting = huntmap_testkit::Counting;
 
 #[test]
 fn rhs_and_jacobian_products_do_not_allocate() {
@@ -32,13 +14,13 @@ fn rhs_and_jacobian_products_do_not_allocate() {
     let mut out = [0.0; DIM];
     let v = [0.5; DIM * DIM];
     let mut jv = [0.0; DIM * DIM];
-    let before = ALLOCS.with(|c| c.get());
+    let before = huntmap_testkit::allocations();
     for mode in [0u64, 0b101010, 0b111111] {
         b.rhs(0.0, &x, mode, &mut out);
         b.rhs_and_jv(0.0, &x, mode, &v, DIM, &mut out, &mut jv);
         b.rhs_and_jv(0.0, &x, mode, &v[..DIM], 1, &mut out, &mut jv[..DIM]);
     }
-    let after = ALLOCS.with(|c| c.get());
+    let after = huntmap_testkit::allocations();
     assert_eq!(after - before, 0, "allocations in rhs / rhs_and_jv");
     assert!(out.iter().all(|v| v.is_finite()));
 }

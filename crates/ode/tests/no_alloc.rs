@@ -5,34 +5,13 @@ mod common;
 
 use common::{DeadBand, HarmonicWithSurface, VanDerPol};
 use huntmap_ode::{Direction, Dop853, Section, Settings, StopReason, Tangent};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-struct Counting;
-
-thread_local! {
-    static ALLOCS: Cell<u64> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: huntmap_testkit::Counting = huntmap_testkit::Counting;
 
+/// Allocations made by this thread so far.
 fn allocs() -> u64 {
-    ALLOCS.with(|c| c.get())
+    huntmap_testkit::allocations()
 }
 
 #[test]

@@ -37,38 +37,12 @@ use huntmap_shooting::{shoot, PoincareSection, ShootingError, ShootingSettings};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::{Duration, Instant};
 
-/// xorshift64* (Vigna 2016): small, deterministic, good enough to draw test cases.
-struct Rng(u64);
-
-impl Rng {
-    fn new(seed: u64) -> Self {
-        Rng(seed.max(1))
-    }
-    fn next(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    /// Uniform in [0, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.unit()
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-    fn chance(&mut self, p: f64) -> bool {
-        self.unit() < p
-    }
-    fn pick<T: Copy>(&mut self, v: &[T]) -> T {
-        v[self.below(v.len())]
-    }
-}
+/// xorshift64* (Vigna 2016), the workspace's test generator (crates/testkit), included by
+/// path.
+#[allow(dead_code)]
+#[path = "../../testkit/src/rng.rs"]
+mod rng;
+use rng::XorShift as Rng;
 
 /// The physical range of a parameter, written out independently of the model crate.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,28 +1,10 @@
-//! Test problems with known answers.
+//! Test problems with known answers: the textbook systems come from `huntmap-testkit`; the
+//! ones only the integrator's tests need are here.
 #![allow(dead_code)]
 
 use huntmap_system::{Linearize, Mode, VectorField};
-use std::f64::consts::PI;
-
-/// x'' = −x as (x, v); from (1, 0): x = cos t, v = −sin t.
-#[derive(Debug, Clone, Copy)]
-pub struct Harmonic;
-
-impl Harmonic {
-    pub fn exact(t: f64) -> [f64; 2] {
-        [t.cos(), -t.sin()]
-    }
-}
-
-impl VectorField for Harmonic {
-    fn dim(&self) -> usize {
-        2
-    }
-    fn rhs(&self, _t: f64, x: &[f64], _m: Mode, out: &mut [f64]) {
-        out[0] = x[1];
-        out[1] = -x[0];
-    }
-}
+#[allow(unused_imports)]
+pub use huntmap_testkit::{DeadBand, DeadBandExact, Harmonic, VanDerPol};
 
 /// Harmonic oscillator with a switching function that changes nothing: g = x − level.
 /// Tests the switch location by itself (the crossing times are acos-known).
@@ -60,108 +42,6 @@ impl VectorField for CosGrowth {
     }
 }
 
-/// Van der Pol: x' = v, v' = μ(1 − x²)v − x.
-#[derive(Debug, Clone, Copy)]
-pub struct VanDerPol {
-    pub mu: f64,
-}
-
-impl VectorField for VanDerPol {
-    fn dim(&self) -> usize {
-        2
-    }
-    fn rhs(&self, _t: f64, x: &[f64], _m: Mode, out: &mut [f64]) {
-        out[0] = x[1];
-        out[1] = self.mu * (1.0 - x[0] * x[0]) * x[1] - x[0];
-    }
-}
-
-impl Linearize for VanDerPol {
-    fn rhs_and_jv(
-        &self,
-        t: f64,
-        x: &[f64],
-        mode: Mode,
-        v: &[f64],
-        m: usize,
-        f_out: &mut [f64],
-        jv_out: &mut [f64],
-    ) {
-        self.rhs(t, x, mode, f_out);
-        let j10 = -2.0 * self.mu * x[0] * x[1] - 1.0;
-        let j11 = self.mu * (1.0 - x[0] * x[0]);
-        for j in 0..m {
-            jv_out[j] = v[m + j];
-            jv_out[m + j] = j10 * v[j] + j11 * v[m + j];
-        }
-    }
-}
-
-/// Undamped dead-band oscillator x'' = −F(x), F = k(x − e) for x > e, 0 in the band,
-/// k(x + e) for x < −e. Switching functions g0 = x − e (right contact), g1 = −x − e (left).
-#[derive(Debug, Clone, Copy)]
-pub struct DeadBand {
-    pub k: f64,
-    pub e: f64,
-}
-
-impl DeadBand {
-    fn force(&self, x: f64, mode: Mode) -> (f64, f64) {
-        let mut f = 0.0;
-        let mut df = 0.0;
-        if mode & 1 != 0 {
-            f += self.k * (x - self.e);
-            df += self.k;
-        }
-        if mode & 2 != 0 {
-            f += self.k * (x + self.e);
-            df += self.k;
-        }
-        (f, df)
-    }
-}
-
-impl VectorField for DeadBand {
-    fn dim(&self) -> usize {
-        2
-    }
-    fn rhs(&self, _t: f64, x: &[f64], mode: Mode, out: &mut [f64]) {
-        out[0] = x[1];
-        out[1] = -self.force(x[0], mode).0;
-    }
-    fn n_switch(&self) -> usize {
-        2
-    }
-    fn switch_fn(&self, k: usize, x: &[f64]) -> f64 {
-        if k == 0 {
-            x[0] - self.e
-        } else {
-            -x[0] - self.e
-        }
-    }
-}
-
-impl Linearize for DeadBand {
-    fn rhs_and_jv(
-        &self,
-        _t: f64,
-        x: &[f64],
-        mode: Mode,
-        v: &[f64],
-        m: usize,
-        f_out: &mut [f64],
-        jv_out: &mut [f64],
-    ) {
-        let (f, df) = self.force(x[0], mode);
-        f_out[0] = x[1];
-        f_out[1] = -f;
-        for j in 0..m {
-            jv_out[j] = v[m + j];
-            jv_out[m + j] = -df * v[j];
-        }
-    }
-}
-
 /// The same dead-band oscillator without switching surfaces: the kink is evaluated on the fly
 /// by the sign of the actual argument, so the integrator steps across it blindly.
 #[derive(Debug, Clone, Copy)]
@@ -184,67 +64,6 @@ impl VectorField for DeadBandBlind {
         };
         out[0] = x[1];
         out[1] = -f;
-    }
-}
-
-/// The closed-form motion of [`DeadBand`] from x = 0, v = v0 > 0 at t = 0: free flight to e,
-/// a half oscillation of duration π/ω in contact, flight back across the band, and so on.
-#[derive(Debug, Clone, Copy)]
-pub struct DeadBandExact {
-    pub k: f64,
-    pub e: f64,
-    pub v0: f64,
-}
-
-impl DeadBandExact {
-    pub fn omega(&self) -> f64 {
-        self.k.sqrt()
-    }
-    /// Period 4e/v0 + 2π/ω.
-    pub fn period(&self) -> f64 {
-        4.0 * self.e / self.v0 + 2.0 * PI / self.omega()
-    }
-    /// Switch times within the first period: (t, index, rising).
-    pub fn switches_in_period(&self) -> [(f64, usize, bool); 4] {
-        let (e, v0, w) = (self.e, self.v0, self.omega());
-        let t1 = e / v0;
-        let t2 = t1 + PI / w;
-        let t3 = t2 + 2.0 * e / v0;
-        let t4 = t3 + PI / w;
-        [(t1, 0, true), (t2, 0, false), (t3, 1, true), (t4, 1, false)]
-    }
-    /// All switches in [0, t_end).
-    pub fn switches(&self, t_end: f64) -> Vec<(f64, usize, bool)> {
-        let mut out = Vec::new();
-        let mut p = 0;
-        loop {
-            for (t, i, r) in self.switches_in_period() {
-                let t = t + p as f64 * self.period();
-                if t >= t_end {
-                    return out;
-                }
-                out.push((t, i, r));
-            }
-            p += 1;
-        }
-    }
-    pub fn state(&self, t: f64) -> [f64; 2] {
-        let (e, v0, w) = (self.e, self.v0, self.omega());
-        let s = self.switches_in_period();
-        let tau = t.rem_euclid(self.period());
-        if tau < s[0].0 {
-            [v0 * tau, v0]
-        } else if tau < s[1].0 {
-            let u = tau - s[0].0;
-            [e + v0 / w * (w * u).sin(), v0 * (w * u).cos()]
-        } else if tau < s[2].0 {
-            [e - v0 * (tau - s[1].0), -v0]
-        } else if tau < s[3].0 {
-            let u = tau - s[2].0;
-            [-e - v0 / w * (w * u).sin(), -v0 * (w * u).cos()]
-        } else {
-            [-e + v0 * (tau - s[3].0), v0]
-        }
     }
 }
 

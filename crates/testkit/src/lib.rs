@@ -1,0 +1,22 @@
+//! `huntmap-testkit`: the fixtures the crates' tests share, in one place (a dev-dependency
+//! only; nothing in it is part of a numerical crate's API).
+//!
+//! * [`systems`] — textbook systems with known answers, in the manner of diffsol's
+//!   `test_models`: the harmonic oscillator ([`Harmonic`]), Van der Pol ([`VanDerPol`], with
+//!   its period at mu = 1), the Hopf normal form ([`StuartLandau`]), the dead-band oscillator
+//!   ([`DeadBand`] with its closed-form motion [`DeadBandExact`], and the variant with an
+//!   attracting energy level, [`AttractingDeadBand`]), an odd system with a pair of
+//!   non-symmetric cycles ([`TwinCycles`]) and a flow that never returns ([`Drift`]);
+//! * [`rng`] — small seeded generators, so that every randomised test sees the same cases;
+//! * [`alloc`] — a counting global allocator for the tests that a hot path does not allocate.
+
+pub mod alloc;
+pub mod rng;
+pub mod systems;
+
+pub use alloc::{allocations, Counting};
+pub use rng::{SplitMix64, XorShift};
+pub use systems::{
+    apply, AttractingDeadBand, DeadBand, DeadBandExact, Drift, Harmonic, StuartLandau, TwinCycles,
+    VanDerPol, VanDerPolDivergence, VDP1_PERIOD,
+};
