@@ -1,6 +1,7 @@
 //! Pseudo-arclength continuation of solutions of F(u, p) = 0 in any parameter: the stepper
-//! (`palc`), the problems it follows (`problem`; equilibria of a vector field in `equilibrium`),
-//! branch storage (`branch`).
+//! (`palc`), the problems it follows (`problem`, with the one default F_p, the central
+//! difference [`central_difference`]; equilibria of a vector field in `equilibrium`, periodic
+//! orbits on a Poincaré section in `periodic`), branch storage (`branch`).
 
 pub mod equilibrium;
 pub mod error;

@@ -16,8 +16,10 @@
 //! Failures are values ([`OdeError`]), never panics; `step()` never allocates.
 //!
 //! Modules, one per part of the method: [`tableau`] (coefficients), [`settings`], [`error`],
-//! [`events`] (sections, crossing tests, root finder), [`dop853`] (the stepper),
-//! [`variational`].
+//! [`events`] (sections, crossing tests, root finder), [`dop853`] (the stepper, itself one
+//! file per part: the Runge–Kutta core and step-size control, dense output, the Hermite
+//! screen, switching surfaces, sections, statistics), [`variational`], [`work`] (process-wide
+//! counters).
 //!
 //! # Shooting to a Poincaré section
 //!
