@@ -1,7 +1,7 @@
 //! A global allocator that counts the allocations (and reallocations) each thread makes, for
 //! the tests that a hot path allocates nothing. A test binary installs it with
 //!
-//! ```ignore
+//! ```text
 //! #[global_allocator]
 //! static GLOBAL: huntmap_testkit::Counting = huntmap_testkit::Counting;
 //! ```

@@ -3,7 +3,8 @@
 //!
 //! * [`systems`] — textbook systems with known answers, in the manner of diffsol's
 //!   `test_models`: the harmonic oscillator ([`Harmonic`]), Van der Pol ([`VanDerPol`], with
-//!   its period at mu = 1), the Hopf normal form ([`StuartLandau`]), the dead-band oscillator
+//!   its period at mu = 1), the Hopf normal form ([`StuartLandau`]), a focus whose Hopf curve is a
+//!   parabola ([`Focus`]), the dead-band oscillator
 //!   ([`DeadBand`] with its closed-form motion [`DeadBandExact`], and the variant with an
 //!   attracting energy level, [`AttractingDeadBand`]), an odd system with a pair of
 //!   non-symmetric cycles ([`TwinCycles`]) and a flow that never returns ([`Drift`]);
@@ -17,6 +18,6 @@ pub mod systems;
 pub use alloc::{allocations, Counting};
 pub use rng::{SplitMix64, XorShift};
 pub use systems::{
-    apply, AttractingDeadBand, DeadBand, DeadBandExact, Drift, Harmonic, StuartLandau, TwinCycles,
-    VanDerPol, VanDerPolDivergence, VDP1_PERIOD,
+    apply, AttractingDeadBand, DeadBand, DeadBandExact, Drift, Focus, Harmonic, StuartLandau,
+    TwinCycles, VanDerPol, VanDerPolDivergence, VDP1_PERIOD,
 };

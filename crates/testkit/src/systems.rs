@@ -65,6 +65,33 @@ impl VectorField for Harmonic {
 }
 linearize_from_jac!(Harmonic, 2);
 
+/// x' = (a − b²) x − y, y' = x + (a − b²) y: the equilibrium 0 has the eigenvalues a − b² ± i,
+/// its Hopf curve in the (b, a) plane is the parabola a = b², with frequency 1.
+#[derive(Debug, Clone, Copy)]
+pub struct Focus {
+    pub a: f64,
+    pub b: f64,
+}
+
+impl Focus {
+    fn jac(&self, _x: &[f64], _mode: Mode) -> [f64; 4] {
+        let r = self.a - self.b * self.b;
+        [r, -1.0, 1.0, r]
+    }
+}
+
+impl VectorField for Focus {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, _t: f64, x: &[f64], _m: Mode, out: &mut [f64]) {
+        let r = self.a - self.b * self.b;
+        out[0] = r * x[0] - x[1];
+        out[1] = x[0] + r * x[1];
+    }
+}
+linearize_from_jac!(Focus, 2);
+
 /// Van der Pol: x' = v, v' = μ(1 − x²)v − x. Odd: f(−x) = −f(x).
 #[derive(Debug, Clone, Copy)]
 pub struct VanDerPol {
@@ -81,26 +108,17 @@ impl VectorField for VanDerPol {
     }
 }
 
-impl Linearize for VanDerPol {
-    fn rhs_and_jv(
-        &self,
-        t: f64,
-        x: &[f64],
-        mode: Mode,
-        v: &[f64],
-        m: usize,
-        f_out: &mut [f64],
-        jv_out: &mut [f64],
-    ) {
-        self.rhs(t, x, mode, f_out);
-        let j10 = -2.0 * self.mu * x[0] * x[1] - 1.0;
-        let j11 = self.mu * (1.0 - x[0] * x[0]);
-        for j in 0..m {
-            jv_out[j] = v[m + j];
-            jv_out[m + j] = j10 * v[j] + j11 * v[m + j];
-        }
+impl VanDerPol {
+    fn jac(&self, x: &[f64], _mode: Mode) -> [f64; 4] {
+        [
+            0.0,
+            1.0,
+            -2.0 * self.mu * x[0] * x[1] - 1.0,
+            self.mu * (1.0 - x[0] * x[0]),
+        ]
     }
 }
+linearize_from_jac!(VanDerPol, 2);
 
 impl Symmetric for VanDerPol {
     fn apply_symmetry(&self, x: &[f64], out: &mut [f64]) {
@@ -211,26 +229,12 @@ impl VectorField for DeadBand {
     }
 }
 
-impl Linearize for DeadBand {
-    fn rhs_and_jv(
-        &self,
-        _t: f64,
-        x: &[f64],
-        mode: Mode,
-        v: &[f64],
-        m: usize,
-        f_out: &mut [f64],
-        jv_out: &mut [f64],
-    ) {
-        let (f, df) = self.force(x[0], mode);
-        f_out[0] = x[1];
-        f_out[1] = -f;
-        for j in 0..m {
-            jv_out[j] = v[m + j];
-            jv_out[m + j] = -df * v[j];
-        }
+impl DeadBand {
+    fn jac(&self, x: &[f64], mode: Mode) -> [f64; 4] {
+        [0.0, 1.0, -self.force(x[0], mode).1, 0.0]
     }
 }
+linearize_from_jac!(DeadBand, 2);
 
 /// The closed-form motion of [`DeadBand`] from x = 0, v = v0 > 0 at t = 0: free flight to e,
 /// a half oscillation of duration π/ω in contact, flight back across the band, and so on.

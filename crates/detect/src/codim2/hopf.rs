@@ -136,43 +136,7 @@ pub fn hopf_curve<F: Linearize, S: FnMut(&mut F, f64, f64) -> Result<(), String>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use huntmap_system::{Mode, VectorField};
-
-    /// x' = (a - b^2) x - y, y' = x + (a - b^2) y: eigenvalues a - b^2 ± i, Hopf curve a = b^2.
-    struct Focus {
-        a: f64,
-        b: f64,
-    }
-    impl VectorField for Focus {
-        fn dim(&self) -> usize {
-            2
-        }
-        fn rhs(&self, _t: f64, x: &[f64], _m: Mode, out: &mut [f64]) {
-            let r = self.a - self.b * self.b;
-            out[0] = r * x[0] - x[1];
-            out[1] = x[0] + r * x[1];
-        }
-    }
-    impl Linearize for Focus {
-        #[allow(clippy::too_many_arguments)]
-        fn rhs_and_jv(
-            &self,
-            t: f64,
-            x: &[f64],
-            mode: Mode,
-            v: &[f64],
-            m: usize,
-            f: &mut [f64],
-            jv: &mut [f64],
-        ) {
-            self.rhs(t, x, mode, f);
-            let r = self.a - self.b * self.b;
-            for c in 0..m {
-                jv[c] = r * v[c] - v[m + c];
-                jv[m + c] = v[c] + r * v[m + c];
-            }
-        }
-    }
+    use huntmap_testkit::Focus;
 
     #[test]
     fn hopf_curve_of_a_focus_is_the_parabola() {
