@@ -144,7 +144,7 @@ pub fn flange_surfaces(eta: f64) -> [FlangeSurface; 6] {
     std::array::from_fn(|k| FlangeSurface {
         coord: y_w(k / 2),
         rate: vy_w(k / 2),
-        level: if k % 2 == 0 { eta } else { -eta },
+        level: [eta, -eta][k % 2],
         wheelset: k / 2,
     })
 }

@@ -258,7 +258,7 @@ fn multiple_shooting_matches_single_on_stiff_van_der_pol() {
     // 2.4 below, single shooting still converges, the orbit being strongly attracting, but
     // multiple shooting does not: it has no contraction to help it.)
     let guess = [0.0, 3.5];
-    let single = shoot(vdp.clone(), VanDerPol::section(), &guess, 1, &settings()).unwrap();
+    let single = shoot(vdp, VanDerPol::section(), &guess, 1, &settings()).unwrap();
     let s4 = ShootingSettings {
         segments: 4,
         ..settings()

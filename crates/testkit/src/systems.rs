@@ -316,7 +316,14 @@ pub struct AttractingDeadBand {
     pub c: f64,
 }
 
+impl Default for AttractingDeadBand {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl AttractingDeadBand {
+    /// k = 4, e = 0.5, E0 = 0.5, a = 0.2, c = 0.5.
     pub fn new() -> Self {
         AttractingDeadBand {
             k: 4.0,
