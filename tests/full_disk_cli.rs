@@ -3,7 +3,7 @@
 //! no temporary left behind), and once there is space again the same command resumes and ends
 //! with the bytes of a scan that never met a full disk.
 //!
-//! The disk is a real one where we can have it: a 1 MiB tmpfs, mounted when the tests run as
+//! The disk is a real one where we can have it: a 4 MiB tmpfs, mounted when the tests run as
 //! root (as in CI) and filled up by a filler file (skipped, with the reason printed, where
 //! `mount` is refused). Everywhere, the same checks also run with the temporary file of the
 //! write redirected to /dev/full (a symbolic link at its name), whose writes fail with ENOSPC.
@@ -240,7 +240,7 @@ impl Drop for TinyFs {
 fn full_tmpfs_keeps_results_and_resumes() {
     let root = tmpdir("tmpfs");
     let fs_dir = root.join("mnt");
-    let tiny = match TinyFs::mount(&fs_dir, 1 << 20) {
+    let tiny = match TinyFs::mount(&fs_dir, 4 << 20) {
         Ok(t) => t,
         Err(why) => {
             println!("skipping the tmpfs test: {why} (the /dev/full test still runs)");

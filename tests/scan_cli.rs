@@ -70,13 +70,27 @@ fn stopped_and_killed_scans_resume_to_identical_bytes() {
     }
     let meta: serde_json::Value =
         serde_json::from_slice(&std::fs::read(a.join("meta.json")).unwrap()).unwrap();
-    assert_eq!(meta["evaluations"]["grid_cells"], 12);
-    assert!(meta["evaluations"]["uniform_equivalent"].as_u64().unwrap() > 12);
+    // Both ramps: 12 cells up and 12 down.
+    assert_eq!(meta["evaluations"]["grid_cells"], 24);
+    assert!(meta["evaluations"]["uniform_equivalent"].as_u64().unwrap() > 24);
+    assert_eq!(meta["direction"], "both");
     let cells = std::fs::read_to_string(a.join("cells.csv")).unwrap();
+    // One row per cell, distinct attractor and wheelset; attractor 0 (the up ramp's) in every
+    // cell, at most one more (the down ramp's) per cell.
+    let rows: Vec<Vec<&str>> = cells
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
     assert_eq!(
-        cells.lines().count(),
-        1 + 12 * 2,
-        "one row per cell and wheelset"
+        rows.iter().filter(|r| r[4] == "0").count(),
+        12 * 2,
+        "{cells}"
+    );
+    assert!(rows.len() <= 12 * 2 * 2, "{cells}");
+    assert!(
+        rows.iter().all(|r| r[5].contains("up") || r[5] == "down"),
+        "{cells}"
     );
 
     // A line budget stops it; the same command (other thread count) resumes.

@@ -87,7 +87,7 @@ fn threads_and_resume_give_identical_bytes_and_early_stop_keeps_classes() {
     let t_slow = t0.elapsed();
     let mut labels = Vec::new();
     for (a, b) in one.iter().flatten().zip(slow.iter().flatten()) {
-        for (ca, cb) in a.cells.iter().zip(&b.cells) {
+        for (ca, cb) in a.all_cells().zip(b.all_cells()) {
             for w in 0..3 {
                 let (la, lb) = (
                     region_label(&ca.attractor, w),
@@ -110,15 +110,18 @@ fn threads_and_resume_give_identical_bytes_and_early_stop_keeps_classes() {
 
     // Boundaries: inside a pair of neighbouring cells of different label, to the tolerance.
     let e = evaluations(&s, &one);
-    assert_eq!(e.grid_cells, 12);
+    // Both ramps (the default): 12 cells up, 12 down.
+    assert_eq!(e.grid_cells, 24);
     let mut n = 0;
     for l in one.iter().flatten() {
-        for b in &l.boundaries {
+        assert_eq!(l.down.len(), l.cells.len());
+        let up = l.boundaries.iter().map(|b| (b, &l.cells));
+        for (b, cells) in up.chain(l.down_boundaries.iter().map(|b| (b, &l.down))) {
             n += 1;
             assert!((b.to - b.from).abs() <= s.refine_tol + 1e-12, "{b:?}");
             assert_ne!(b.before, b.after);
-            let k = l.cells.iter().position(|c| c.value > b.at()).unwrap();
-            let (lo, hi) = (&l.cells[k - 1], &l.cells[k]);
+            let k = cells.iter().position(|c| c.value > b.at()).unwrap();
+            let (lo, hi) = (&cells[k - 1], &cells[k]);
             assert_ne!(
                 region_label(&lo.attractor, b.wheelset),
                 region_label(&hi.attractor, b.wheelset),
