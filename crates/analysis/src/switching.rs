@@ -32,8 +32,13 @@ pub fn hopf_point(base: &Params, axis: Param, a: f64, b: f64, tol: f64) -> Resul
         let f_hi = abscissa(hi)?;
         if f_lo.signum() != f_hi.signum() {
             let mut hi = hi;
-            while (hi - lo).abs() > tol {
+            // At most 64 halvings, none once the midpoint rounds onto an end (a tolerance
+            // below the float spacing is never met).
+            for _ in 0..64 {
                 let mid = 0.5 * (lo + hi);
+                if (hi - lo).abs() <= tol || mid == lo || mid == hi {
+                    break;
+                }
                 if abscissa(mid)?.signum() == f_lo.signum() {
                     lo = mid;
                 } else {

@@ -60,8 +60,12 @@ pub struct ContinueArgs {
 pub fn run(a: &ContinueArgs) -> Result<(), String> {
     let base = a.params.resolve()?;
     let axis = Param::from_name(&a.axis).map_err(|e| format!("--axis: {e}"))?;
-    axis.check(a.from).map_err(|e| format!("--from: {e}"))?;
-    axis.check(a.to).map_err(|e| format!("--to: {e}"))?;
+    a.params
+        .check(axis, a.from)
+        .map_err(|e| format!("--from: {e}"))?;
+    a.params
+        .check(axis, a.to)
+        .map_err(|e| format!("--to: {e}"))?;
     if a.from == a.to {
         return Err(format!(
             "--to = {} equals --from: nothing to continue",

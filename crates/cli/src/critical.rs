@@ -2,7 +2,13 @@
 
 use crate::params::ParamArgs;
 use clap::Args;
+use huntmap_model::error::short;
 use huntmap_model::linear::critical_speed;
+use huntmap_model::Param;
+
+/// The finest tolerance of a bisection, relative to the values bisected (about 4500 float
+/// spacings: well above rounding, far below any physical resolution).
+pub const RELATIVE_FLOOR: f64 = 1e-12;
 
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
@@ -27,13 +33,29 @@ pub fn run(a: &CriticalArgs) -> Result<(), String> {
     let p = a.params.resolve()?;
     for (name, v) in [("--v-min", a.v_min), ("--v-max", a.v_max), ("--tol", a.tol)] {
         if !(v.is_finite() && v > 0.0) {
-            return Err(format!("{name} = {v}: must be a positive number"));
+            return Err(format!("{name} = {}: must be a positive number", short(v)));
         }
+    }
+    for (name, v) in [("--v-min", a.v_min), ("--v-max", a.v_max)] {
+        a.params
+            .check(Param::v, v)
+            .map_err(|e| format!("{name}: {e}"))?;
+    }
+    // Bisection cannot resolve v more finely than the float spacing near --v-max.
+    let floor = RELATIVE_FLOOR * a.v_max;
+    if a.tol < floor {
+        return Err(format!(
+            "--tol = {}: below what v can resolve near --v-max = {} (at least {} m/s)",
+            short(a.tol),
+            short(a.v_max),
+            short(floor)
+        ));
     }
     if a.v_max <= a.v_min {
         return Err(format!(
             "--v-max = {} must exceed --v-min = {}",
-            a.v_max, a.v_min
+            short(a.v_max),
+            short(a.v_min)
         ));
     }
     let c = critical_speed(&p, a.v_min, a.v_max, 1.0, a.tol).map_err(|e| e.to_string())?;

@@ -164,8 +164,10 @@ fn curve(
         (Some(x), Some(y)) => (x, y),
         _ => return Err("--axis needs --from and --to".into()),
     };
-    axis.check(from).map_err(|e| format!("--from: {e}"))?;
-    axis.check(to).map_err(|e| format!("--to: {e}"))?;
+    a.params
+        .check(axis, from)
+        .map_err(|e| format!("--from: {e}"))?;
+    a.params.check(axis, to).map_err(|e| format!("--to: {e}"))?;
     if a.points < 2 || a.points > 1000 {
         return Err(format!("--points = {}: must lie in [2, 1000]", a.points));
     }

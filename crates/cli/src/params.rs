@@ -1,7 +1,7 @@
 //! Parameters from the command line: `--preset`, `--params FILE`, `--set NAME=VALUE`.
 
 use clap::Args;
-use huntmap_model::{Params, Preset};
+use huntmap_model::{ModelError, Param, Params, Preset};
 
 #[derive(Args, Debug, Clone)]
 pub struct ParamArgs {
@@ -14,6 +14,10 @@ pub struct ParamArgs {
     /// Override one parameter, e.g. --set K_py=7e6 (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
+    /// Accept parameter values outside their physical ranges (still finite and of the right
+    /// sign), to explore the model beyond a real bogie.
+    #[arg(long)]
+    pub unchecked: bool,
 }
 
 impl ParamArgs {
@@ -45,6 +49,19 @@ impl ParamArgs {
             p.apply_assignment(s).map_err(|e| e.to_string())?;
         }
         p.validate().map_err(|e| e.to_string())?;
+        if !self.unchecked {
+            p.check_physical().map_err(|e| e.to_string())?;
+        }
         Ok(p)
+    }
+
+    /// Checks a value of `axis` given on the command line (a range's end): its sign, and its
+    /// physical range unless --unchecked.
+    pub fn check(&self, axis: Param, value: f64) -> Result<(), ModelError> {
+        if self.unchecked {
+            axis.check(value)
+        } else {
+            axis.check_physical(value)
+        }
     }
 }

@@ -169,8 +169,10 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
         }
     };
     let to = a.to.ok_or("--to: required (the end of the traced range)")?;
-    axis.check(from).map_err(|e| format!("--from: {e}"))?;
-    axis.check(to).map_err(|e| format!("--to: {e}"))?;
+    a.params
+        .check(axis, from)
+        .map_err(|e| format!("--from: {e}"))?;
+    a.params.check(axis, to).map_err(|e| format!("--to: {e}"))?;
     if from == to {
         return Err(format!("--to = {to} equals --from: nothing to trace"));
     }

@@ -74,6 +74,15 @@ pub fn critical_speed(
             what: format!("the centred equilibrium is already unstable at v = {v_min} m/s (max Re = {a0:.4e} 1/s)"),
         });
     }
+    // The scan in steps of dv is bounded too (v_max = 1e308 with dv = 1 would never end).
+    if !((v_max - v_min) / dv <= 1e6) {
+        return Err(ModelError::Linear {
+            what: format!(
+                "{} steps of {dv} m/s from {v_min} to {v_max} m/s: at most 1e6",
+                crate::error::short((v_max - v_min) / dv)
+            ),
+        });
+    }
     let mut lo = v_min;
     let mut hi = None;
     let mut v = v_min;
@@ -90,8 +99,13 @@ pub fn critical_speed(
         what: format!("the centred equilibrium stays stable up to v = {v_max} m/s"),
     })?;
     let bracket = (lo, hi);
-    while hi - lo > tol {
+    // A tolerance below the float spacing of v is never met: at most 64 halvings, and none
+    // once the midpoint rounds onto an end.
+    for _ in 0..64 {
         let mid = 0.5 * (lo + hi);
+        if hi - lo <= tol || mid <= lo || mid >= hi {
+            break;
+        }
         if at(mid)?.0 < 0.0 {
             lo = mid;
         } else {

@@ -6,7 +6,7 @@
 //! three per-wheelset lateral stiffnesses `K_py1`, `K_py2`, `K_py3` at once (in a file it is
 //! applied before the per-wheelset keys, so `K_py2` can refine it).
 
-use crate::error::ModelError;
+use crate::error::{cut, toml_value, ModelError};
 use serde::{Deserialize, Serialize};
 
 /// What values a parameter may take.
@@ -23,7 +23,7 @@ enum Range {
 }
 
 macro_rules! parameters {
-    ($( $(#[$doc:meta])* $field:ident : $name:literal, $range:ident, $default:expr; )*) => {
+    ($( $(#[$doc:meta])* $field:ident : $name:literal, $range:ident, [$lo:expr, $hi:expr], $default:expr; )*) => {
         /// The bogie's parameters. Field docs give symbol and unit.
         #[allow(non_snake_case)]
         #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -60,6 +60,15 @@ macro_rules! parameters {
                     Param::K_py => Range::NonNegative,
                 }
             }
+
+            /// The physical range [lo, hi] (both included) in the parameter's unit: about two
+            /// orders of magnitude around a locomotive bogie's values.
+            pub fn physical(self) -> (f64, f64) {
+                match self {
+                    $( Param::$field => ($lo, $hi), )*
+                    Param::K_py => Param::K_py1.physical(),
+                }
+            }
         }
 
         impl Params {
@@ -92,87 +101,87 @@ macro_rules! parameters {
 
 parameters! {
     /// m_t, frame mass [kg]
-    m_t: "m_t", Positive, 24_373.0;
+    m_t: "m_t", Positive, [100.0, 1e6], 24_373.0;
     /// m_w, wheelset mass [kg]
-    m_w: "m_w", Positive, 3_239.0;
+    m_w: "m_w", Positive, [100.0, 1e5], 3_239.0;
     /// I_tx, frame roll moment of inertia [kg m^2]
-    I_tx: "I_tx", Positive, 7_475.0;
+    I_tx: "I_tx", Positive, [10.0, 1e7], 7_475.0;
     /// I_tz, frame yaw moment of inertia [kg m^2]
-    I_tz: "I_tz", Positive, 52_561.0;
+    I_tz: "I_tz", Positive, [100.0, 1e7], 52_561.0;
     /// I_wy, wheelset spin moment of inertia [kg m^2]
-    I_wy: "I_wy", NonNegative, 4_051.0;
+    I_wy: "I_wy", NonNegative, [0.0, 1e5], 4_051.0;
     /// I_wz, wheelset yaw moment of inertia [kg m^2]
-    I_wz: "I_wz", Positive, 2_450.0;
+    I_wz: "I_wz", Positive, [10.0, 1e5], 2_450.0;
     /// K_px, primary longitudinal stiffness per axle box [N/m]
-    K_px: "K_px", NonNegative, 4.113e7;
+    K_px: "K_px", NonNegative, [0.0, 1e10], 4.113e7;
     /// K_py1, primary lateral stiffness per axle box, leading wheelset [N/m]
-    K_py1: "K_py1", NonNegative, 5.2e6;
+    K_py1: "K_py1", NonNegative, [0.0, 1e10], 5.2e6;
     /// K_py2, primary lateral stiffness per axle box, middle wheelset [N/m]
-    K_py2: "K_py2", NonNegative, 5.2e6;
+    K_py2: "K_py2", NonNegative, [0.0, 1e10], 5.2e6;
     /// K_py3, primary lateral stiffness per axle box, trailing wheelset [N/m]
-    K_py3: "K_py3", NonNegative, 5.2e6;
+    K_py3: "K_py3", NonNegative, [0.0, 1e10], 5.2e6;
     /// K_pz, primary vertical stiffness per axle box [N/m]
-    K_pz: "K_pz", NonNegative, 2.1e6;
+    K_pz: "K_pz", NonNegative, [0.0, 1e10], 2.1e6;
     /// C_px, primary longitudinal damping per axle box [N s/m]
-    C_px: "C_px", NonNegative, 0.0;
+    C_px: "C_px", NonNegative, [0.0, 1e8], 0.0;
     /// C_py, primary lateral damping per axle box [N s/m]
-    C_py: "C_py", NonNegative, 0.0;
+    C_py: "C_py", NonNegative, [0.0, 1e8], 0.0;
     /// C_pz, primary vertical damping per axle box [N s/m]
-    C_pz: "C_pz", NonNegative, 5.0e4;
+    C_pz: "C_pz", NonNegative, [0.0, 1e8], 5.0e4;
     /// K_sx, secondary longitudinal stiffness per side [N/m]
-    K_sx: "K_sx", NonNegative, 1.2336e5;
+    K_sx: "K_sx", NonNegative, [0.0, 1e10], 1.2336e5;
     /// K_sy, secondary lateral stiffness per side [N/m]
-    K_sy: "K_sy", NonNegative, 5.36e5;
+    K_sy: "K_sy", NonNegative, [0.0, 1e10], 5.36e5;
     /// K_sz, secondary vertical stiffness per side [N/m]
-    K_sz: "K_sz", NonNegative, 2.326e6;
+    K_sz: "K_sz", NonNegative, [0.0, 1e10], 2.326e6;
     /// C_sx, secondary longitudinal damping per side [N s/m]
-    C_sx: "C_sx", NonNegative, 0.0;
+    C_sx: "C_sx", NonNegative, [0.0, 1e8], 0.0;
     /// C_sy, secondary lateral damping per side [N s/m]
-    C_sy: "C_sy", NonNegative, 9.0e4;
+    C_sy: "C_sy", NonNegative, [0.0, 1e8], 9.0e4;
     /// C_sz, secondary vertical damping per side [N s/m]
-    C_sz: "C_sz", NonNegative, 9.0e4;
+    C_sz: "C_sz", NonNegative, [0.0, 1e8], 9.0e4;
     /// b1, half lateral spacing of the primary suspension [m]
-    b1: "b1", Positive, 1.025;
+    b1: "b1", Positive, [0.1, 5.0], 1.025;
     /// b2, half lateral spacing of the secondary suspension [m]
-    b2: "b2", Positive, 1.025;
+    b2: "b2", Positive, [0.1, 5.0], 1.025;
     /// l1, longitudinal distance from the middle to the outer wheelsets [m]
-    l1: "l1", NonNegative, 2.15;
+    l1: "l1", NonNegative, [0.0, 10.0], 2.15;
     /// h1, height of the frame's centre of mass above the wheelset axle plane [m]
-    h1: "h1", Finite, 0.032;
+    h1: "h1", Finite, [-5.0, 5.0], 0.032;
     /// h2, height of the secondary lateral suspension above the frame's centre of mass [m]
-    h2: "h2", Finite, 0.478;
+    h2: "h2", Finite, [-5.0, 5.0], 0.478;
     /// r0, nominal rolling radius [m]
-    r0: "r0", Positive, 0.625;
+    r0: "r0", Positive, [0.1, 2.0], 0.625;
     /// eta, flange clearance [m]
-    eta: "eta", Positive, 0.0091;
+    eta: "eta", Positive, [1e-4, 0.1], 0.0091;
     /// b, half distance between the contact points of a wheelset [m]
-    b: "b", Positive, 0.7465;
+    b: "b", Positive, [0.3, 2.0], 0.7465;
     /// mu, wheel-rail friction coefficient [-]
-    mu: "mu", Positive, 0.15;
+    mu: "mu", Positive, [1e-3, 1.0], 0.15;
     /// K_r, flange contact stiffness, Eq.(9) [N/m]
-    K_r: "K_r", NonNegative, 146.0e6;
+    K_r: "K_r", NonNegative, [0.0, 1e11], 146.0e6;
     /// lambda, equivalent conicity of the tread, Eq.(1) [-]
-    lambda: "lambda", NonNegative, 0.056;
+    lambda: "lambda", NonNegative, [0.0, 1.0], 0.056;
     /// W, axle load; N_z = W/2 per wheel, Eq.(8) [N] (assumption: 21 t axle load)
-    W: "W", Positive, 2.06e5;
+    W: "W", Positive, [1e3, 1e7], 2.06e5;
     /// f11, longitudinal Kalker creep coefficient, Eq.(3) [N] (assumption)
-    f11: "f11", NonNegative, 1.64e7;
+    f11: "f11", NonNegative, [0.0, 1e10], 1.64e7;
     /// f22, lateral Kalker creep coefficient, Eq.(3) [N] (assumption)
-    f22: "f22", NonNegative, 1.54e7;
+    f22: "f22", NonNegative, [0.0, 1e10], 1.54e7;
     /// f23, lateral/spin Kalker creep coefficient, Eq.(3) [N m] (assumption)
-    f23: "f23", NonNegative, 5.0e4;
+    f23: "f23", NonNegative, [0.0, 1e8], 5.0e4;
     /// f33, spin Kalker creep coefficient, Eq.(3) [N m^2] (assumption)
-    f33: "f33", NonNegative, 1.4e2;
+    f33: "f33", NonNegative, [0.0, 1e6], 1.4e2;
     /// delta0, contact angle of the centred wheelset, Eq.(1) [rad] (assumption: 1:20 cone)
-    delta0: "delta0", Angle, 0.05;
+    delta0: "delta0", Angle, [0.0, 0.5], 0.05;
     /// eps0, contact-angle parameter, Eq.(1) [-] (assumption)
-    eps0: "eps0", Finite, 0.0;
+    eps0: "eps0", Finite, [-1e3, 1e3], 0.0;
     /// sigma, roll-angle parameter of the wheelset, Eq.(1) [-] (assumption)
-    sigma: "sigma", Finite, 0.05;
+    sigma: "sigma", Finite, [-10.0, 10.0], 0.05;
     /// d_e, longitudinal offset of the frame's centre of mass from the middle wheelset [m] (assumption)
-    d_e: "d_e", Finite, 0.0;
+    d_e: "d_e", Finite, [-5.0, 5.0], 0.0;
     /// v, forward speed [m/s]
-    v: "v", Positive, 100.0;
+    v: "v", Positive, [0.01, 1000.0], 100.0;
 }
 
 /// Named parameter sets.
@@ -215,7 +224,43 @@ impl Param {
             })
     }
 
-    /// Checks one value against the parameter's physical range.
+    /// Checks one value against the parameter's physical range (`physical`) as well as `check`.
+    /// Input from a user goes through this (unless they ask to explore outside the ranges).
+    pub fn check_physical(self, value: f64) -> Result<(), ModelError> {
+        self.check(value)?;
+        let (lo, hi) = self.physical();
+        if (lo..=hi).contains(&value) {
+            Ok(())
+        } else {
+            Err(ModelError::Unphysical {
+                name: self.name().to_string(),
+                value,
+                lo,
+                hi,
+                unit: self.unit(),
+            })
+        }
+    }
+
+    /// The parameter's unit, as in its field doc.
+    pub fn unit(self) -> &'static str {
+        let n = self.name();
+        match n {
+            "m_t" | "m_w" => "kg",
+            "I_tx" | "I_tz" | "I_wy" | "I_wz" => "kg m^2",
+            "v" => "m/s",
+            "W" | "f11" | "f22" => "N",
+            "f23" => "N m",
+            "f33" => "N m^2",
+            "delta0" => "rad",
+            _ if n.starts_with("K_") => "N/m",
+            _ if n.starts_with("C_") => "N s/m",
+            _ => self.display().1,
+        }
+    }
+
+    /// Checks one value: finite, and of the sign (or in the interval) that keeps the equations
+    /// meaningful; `check_physical` adds the physical range.
     pub fn check(self, value: f64) -> Result<(), ModelError> {
         let bad = |reason: &'static str| {
             Err(ModelError::InvalidParameter {
@@ -305,11 +350,15 @@ impl Params {
     /// Applies `NAME=VALUE` (the CLI's `--set`).
     pub fn apply_assignment(&mut self, s: &str) -> Result<(), ModelError> {
         let (name, value) = s.split_once('=').ok_or_else(|| ModelError::Syntax {
-            what: format!("--set {s:?}: expected NAME=VALUE"),
+            what: format!("--set {:?}: expected NAME=VALUE", cut(s)),
         })?;
         let name = name.trim();
         let value: f64 = value.trim().parse().map_err(|_| ModelError::Syntax {
-            what: format!("--set {name}: {:?} is not a number", value.trim()),
+            what: format!(
+                "--set {}: {:?} is not a number",
+                cut(name),
+                cut(value.trim())
+            ),
         })?;
         self.set_named(name, value)
     }
@@ -326,9 +375,14 @@ impl Params {
             let value = match &table[key] {
                 toml::Value::Float(f) => *f,
                 toml::Value::Integer(i) => *i as f64,
+                toml::Value::Datetime(d) => {
+                    return Err(ModelError::Syntax {
+                        what: format!("{} = {d}: is a date, not a number", cut(key)),
+                    })
+                }
                 other => {
                     return Err(ModelError::Syntax {
-                        what: format!("{key} = {other}: expected a number"),
+                        what: format!("{} = {}: expected a number", cut(key), toml_value(other)),
                     })
                 }
             };
@@ -349,7 +403,10 @@ impl Params {
             Some(toml::Value::String(s)) => Params::preset(Preset::from_name(s)?),
             Some(other) => {
                 return Err(ModelError::Syntax {
-                    what: format!("preset = {other}: expected \"new\" or \"worn\""),
+                    what: format!(
+                        "preset = {}: expected \"new\" or \"worn\"",
+                        toml_value(other)
+                    ),
                 })
             }
         };
@@ -362,6 +419,16 @@ impl Params {
         for &p in Param::ALL {
             if p != Param::K_py {
                 p.check(self.get(p))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks every field against its physical range (`Param::check_physical`).
+    pub fn check_physical(&self) -> Result<(), ModelError> {
+        for &p in Param::ALL {
+            if p != Param::K_py {
+                p.check_physical(self.get(p))?;
             }
         }
         Ok(())
@@ -436,6 +503,31 @@ mod tests {
             assert!(e.contains(name), "{text:?} -> {e}");
             assert!(!e.contains('\n'), "one line: {e}");
         }
+        // Outside the physical ranges: masses, stiffnesses, geometry, mu, lambda, v.
+        let unphysical = [
+            ("m_w", 1e308),
+            ("m_t", 5e-324),
+            ("K_r", 1e308),
+            ("I_wz", 1e9),
+            ("C_sy", 1e12),
+            ("eta", 2.0),
+            ("mu", 3.0),
+            ("lambda", 5.0),
+            ("v", 1e5),
+            ("h2", -100.0),
+        ];
+        for (name, value) in unphysical {
+            let p = Param::from_name(name).unwrap();
+            assert!(
+                p.check(value).is_ok(),
+                "{name} = {value} has the right sign"
+            );
+            let e = p.check_physical(value).unwrap_err().to_string();
+            assert!(e.contains(name) && e.contains("range"), "{e}");
+            assert!(e.len() < 200, "short: {e}");
+        }
+        assert!(Params::criterion().check_physical().is_ok());
+        assert!(Params::preset(Preset::Worn).check_physical().is_ok());
         let mut p = Params::criterion();
         let e = p.apply_assignment("K_py=abc").unwrap_err().to_string();
         assert!(e.contains("K_py"), "{e}");

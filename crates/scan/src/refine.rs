@@ -36,6 +36,9 @@ impl Boundary {
     }
 }
 
+/// Bisection steps per interval at most (2^-64 of any interval is below the float spacing).
+const MAX_HALVINGS: usize = 64;
+
 /// Neither periodic nor stationary.
 fn gray(a: &crate::classify::Attractor) -> bool {
     !matches!(a.kind, Kind::Periodic | Kind::Stationary)
@@ -67,8 +70,17 @@ pub fn refine_line(
             }
             let (mut lo, mut hi) = (a.value, b.value);
             let mut l_hi = lb;
-            while spec.refine_tol > 0.0 && (hi - lo).abs() > spec.refine_tol {
+            // At most MAX_HALVINGS, none once the midpoint rounds onto an end: no tolerance
+            // (one below the float spacing of the axis) can keep the loop going.
+            for _ in 0..MAX_HALVINGS {
                 let m = 0.5 * (lo + hi);
+                if spec.refine_tol <= 0.0
+                    || (hi - lo).abs() <= spec.refine_tol
+                    || m == lo
+                    || m == hi
+                {
+                    break;
+                }
                 let c = match memo.iter().find(|c| c.value.to_bits() == m.to_bits()) {
                     Some(c) => c.clone(),
                     None => {
