@@ -4,7 +4,7 @@ use thiserror::Error;
 
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ScanError {
-    #[error("setting {field} = {value}: {reason}")]
+    #[error("setting {field} = {}: {reason}", huntmap_model::error::short(*value))]
     InvalidSetting {
         field: &'static str,
         value: f64,

@@ -43,7 +43,8 @@
 //! ```
 
 use crate::classify::ClassifySettings;
-use crate::simulate::{EarlyStop, SimSettings};
+use crate::simulate::{EarlyStop, SimSettings, MAX_SIMULATED};
+use huntmap_model::error::{cut, short, toml_value};
 use huntmap_model::state::{self, DIM};
 use huntmap_model::{Param, Params, Preset};
 use serde::Serialize;
@@ -124,6 +125,10 @@ pub struct ScanSpec {
     pub wheelsets: Vec<usize>,
     /// Boundary tolerance along the ramped axis, in its units (0: no refinement).
     pub refine_tol: f64,
+    /// Parameters outside their physical ranges allowed (`allow_unphysical = true`; not in the
+    /// fingerprint when false, so older checkpoints stay valid).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub allow_unphysical: bool,
 }
 
 impl ScanSpec {
@@ -174,7 +179,14 @@ impl Table {
             None => default.ok_or_else(|| key_err(&self.key(k), "missing")),
             Some(toml::Value::Float(f)) => Ok(f),
             Some(toml::Value::Integer(i)) => Ok(i as f64),
-            Some(v) => Err(key_err(&self.key(k), format!("{v} is not a number"))),
+            Some(toml::Value::Datetime(d)) => Err(key_err(
+                &self.key(k),
+                format!("{d} is a date, not a number"),
+            )),
+            Some(v) => Err(key_err(
+                &self.key(k),
+                format!("{} is not a number", toml_value(&v)),
+            )),
         }
     }
     fn positive(&mut self, k: &str, default: f64) -> Result<f64, SpecError> {
@@ -184,7 +196,7 @@ impl Table {
         } else {
             Err(key_err(
                 &self.key(k),
-                format!("{v} must be a positive number"),
+                format!("{} must be a positive number", short(v)),
             ))
         }
     }
@@ -193,7 +205,10 @@ impl Table {
         if v.is_finite() && v >= 0.0 {
             Ok(v)
         } else {
-            Err(key_err(&self.key(k), format!("{v} must be a number >= 0")))
+            Err(key_err(
+                &self.key(k),
+                format!("{} must be a number >= 0", short(v)),
+            ))
         }
     }
     fn count(&mut self, k: &str, default: Option<usize>) -> Result<usize, SpecError> {
@@ -202,7 +217,7 @@ impl Table {
             Some(toml::Value::Integer(i)) if i >= 0 => Ok(i as usize),
             Some(v) => Err(key_err(
                 &self.key(k),
-                format!("{v} is not a whole number >= 0"),
+                format!("{} is not a whole number >= 0", toml_value(&v)),
             )),
         }
     }
@@ -212,14 +227,20 @@ impl Table {
                 .map(str::to_string)
                 .ok_or_else(|| key_err(&self.key(k), "missing")),
             Some(toml::Value::String(s)) => Ok(s),
-            Some(v) => Err(key_err(&self.key(k), format!("{v} is not a string"))),
+            Some(v) => Err(key_err(
+                &self.key(k),
+                format!("{} is not a string", toml_value(&v)),
+            )),
         }
     }
     fn boolean(&mut self, k: &str, default: bool) -> Result<bool, SpecError> {
         match self.take(k) {
             None => Ok(default),
             Some(toml::Value::Boolean(b)) => Ok(b),
-            Some(v) => Err(key_err(&self.key(k), format!("{v} is not true or false"))),
+            Some(v) => Err(key_err(
+                &self.key(k),
+                format!("{} is not true or false", toml_value(&v)),
+            )),
         }
     }
     fn table(&mut self, k: &str, required: bool) -> Result<Table, SpecError> {
@@ -228,19 +249,19 @@ impl Table {
             None if required => Err(key_err(&key, "missing table")),
             None => Ok(Table::new(&key, toml::Table::new())),
             Some(toml::Value::Table(t)) => Ok(Table::new(&key, t)),
-            Some(v) => Err(key_err(&key, format!("{v} is not a table"))),
+            Some(v) => Err(key_err(&key, format!("{} is not a table", toml_value(&v)))),
         }
     }
     /// Refuses whatever keys were not taken.
     fn done(self) -> Result<(), SpecError> {
         match self.t.keys().next() {
-            Some(k) => Err(key_err(&self.key(k), "unknown key")),
+            Some(k) => Err(key_err(&cut(&self.key(k)), "unknown key")),
             None => Ok(()),
         }
     }
 }
 
-fn axis(t: &mut Table, which: &str) -> Result<Axis, SpecError> {
+fn axis(t: &mut Table, which: &str, allow_unphysical: bool) -> Result<Axis, SpecError> {
     let mut a = t.table(which, true)?;
     let name = a.string("param", None)?;
     let param = Param::from_name(&name).map_err(|e| key_err(&a.key("param"), e.to_string()))?;
@@ -248,20 +269,44 @@ fn axis(t: &mut Table, which: &str) -> Result<Axis, SpecError> {
     let to = a.number("to", None)?;
     let points = a.count("points", None)?;
     for (k, v) in [("from", from), ("to", to)] {
-        param
-            .check(v)
-            .map_err(|e| key_err(&a.key(k), e.to_string()))?;
+        if allow_unphysical {
+            param.check(v)
+        } else {
+            param.check_physical(v)
+        }
+        .map_err(|e| key_err(&a.key(k), e.to_string()))?;
     }
     if from >= to {
         return Err(key_err(
             &a.key("to"),
-            format!("{to} must be above from = {from} (empty or reversed range)"),
+            format!(
+                "{} must be above from = {} (empty or reversed range)",
+                short(to),
+                short(from)
+            ),
         ));
     }
     if !(2..=100_000).contains(&points) {
         return Err(key_err(
             &a.key("points"),
             format!("{points} must be between 2 and 100000"),
+        ));
+    }
+    // A range at the float spacing of its values computes nothing new: neighbouring values
+    // would round onto each other.
+    let scale = from.abs().max(to.abs());
+    if to - from <= MIN_RELATIVE_RANGE * scale
+        || (to - from) / (points - 1) as f64 <= MIN_RELATIVE_SPACING * scale
+    {
+        return Err(key_err(
+            &a.key("to"),
+            format!(
+                "{} is too close to from = {} for {points} points (the range must exceed {} of the values, and the spacing {})",
+                short(to),
+                short(from),
+                short(MIN_RELATIVE_RANGE),
+                short(MIN_RELATIVE_SPACING)
+            ),
         ));
     }
     a.done()?;
@@ -272,6 +317,12 @@ fn axis(t: &mut Table, which: &str) -> Result<Axis, SpecError> {
         points,
     })
 }
+
+/// The narrowest axis range, relative to its largest value.
+pub const MIN_RELATIVE_RANGE: f64 = 1e-9;
+/// The finest spacing of axis values and the finest refinement tolerance, relative to the
+/// axis' largest value (about 4500 float spacings).
+pub const MIN_RELATIVE_SPACING: f64 = 1e-12;
 
 /// Parses and checks a scan file's text.
 pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
@@ -286,9 +337,13 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
     {
         return Err(key_err(
             "name",
-            format!("{name:?} must be non-empty letters, digits, - and _"),
+            format!(
+                "{:?} must be non-empty letters, digits, - and _",
+                cut(&name)
+            ),
         ));
     }
+    let allow_unphysical = t.boolean("allow_unphysical", false)?;
     let description = t.string("description", Some(""))?;
     let preset_name = t.string("preset", Some("new"))?;
     let preset = Preset::from_name(&preset_name).map_err(|e| key_err("preset", e.to_string()))?;
@@ -303,6 +358,11 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
         params
             .apply_table(&p)
             .map_err(|e| SpecError::Syntax(format!("params: {e}")))?;
+        if !allow_unphysical {
+            params
+                .check_physical()
+                .map_err(|e| SpecError::Syntax(format!("params: {e}")))?;
+        }
     }
     let wheelsets = match t.take("wheelsets") {
         None => vec![0],
@@ -314,7 +374,7 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
                     _ => {
                         return Err(key_err(
                             "wheelsets",
-                            format!("{v} must be 1, 2 or 3, each once"),
+                            format!("{} must be 1, 2 or 3, each once", toml_value(v)),
                         ))
                     }
                 }
@@ -325,10 +385,15 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
             w.sort_unstable();
             w
         }
-        Some(v) => return Err(key_err("wheelsets", format!("{v} is not a list"))),
+        Some(v) => {
+            return Err(key_err(
+                "wheelsets",
+                format!("{} is not a list", toml_value(&v)),
+            ))
+        }
     };
-    let x = axis(&mut t, "x")?;
-    let y = axis(&mut t, "y")?;
+    let x = axis(&mut t, "x", allow_unphysical)?;
+    let y = axis(&mut t, "y", allow_unphysical)?;
     if x.param == y.param {
         return Err(key_err(
             "y.param",
@@ -342,7 +407,7 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
         other => {
             return Err(key_err(
                 "sweep.axis",
-                format!("{other:?} must be \"x\" or \"y\""),
+                format!("{:?} must be \"x\" or \"y\"", cut(other)),
             ))
         }
     };
@@ -352,7 +417,7 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
         other => {
             return Err(key_err(
                 "sweep.direction",
-                format!("{other:?} must be \"up\" or \"down\""),
+                format!("{:?} must be \"up\" or \"down\"", cut(other)),
             ))
         }
     };
@@ -361,6 +426,15 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
     let mut s = t.table("simulation", false)?;
     let d = SimSettings::default();
     let first_transient = s.nonneg("first_transient", 40.0)?;
+    if first_transient > MAX_SIMULATED {
+        return Err(key_err(
+            "simulation.first_transient",
+            format!(
+                "{} must be at most 1e5 s of simulated time",
+                short(first_transient)
+            ),
+        ));
+    }
     let early = s.nonneg("early_stop", 1e-6)?;
     let cls_d = ClassifySettings::default();
     let sim = SimSettings {
@@ -395,17 +469,22 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
             field,
             value,
             reason,
-        } => key_err(&format!("{table}.{field}"), format!("{value} {reason}")),
+        } => key_err(
+            &format!("{table}.{field}"),
+            format!("{} {reason}", short(value)),
+        ),
         other => SpecError::Syntax(other.to_string()),
     };
-    sim.validate().map_err(|e| named(e, "simulation"))?;
+    // The classification first: early_stop.n_max is a copy of classify.n_max.
     cls.validate().map_err(|e| named(e, "classify"))?;
+    sim.validate().map_err(|e| named(e, "simulation"))?;
     if early >= cls.period_tol {
         return Err(key_err(
             "simulation.early_stop",
             format!(
-                "{early} must be below classify.period_tol = {} (or 0 for off)",
-                cls.period_tol
+                "{} must be below classify.period_tol = {} (or 0 for off)",
+                short(early),
+                short(cls.period_tol)
             ),
         ));
     }
@@ -418,8 +497,20 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
         return Err(key_err(
             "refine.tolerance",
             format!(
-                "{refine_tol} must be below the ramped axis' spacing {} (or 0 for off)",
-                ramp_axis.spacing()
+                "{} must be below the ramped axis' spacing {} (or 0 for off)",
+                short(refine_tol),
+                short(ramp_axis.spacing())
+            ),
+        ));
+    }
+    let finest = MIN_RELATIVE_SPACING * ramp_axis.from.abs().max(ramp_axis.to.abs());
+    if refine_tol > 0.0 && refine_tol < finest {
+        return Err(key_err(
+            "refine.tolerance",
+            format!(
+                "{} is below what the ramped axis can resolve (at least {}, or 0 for off)",
+                short(refine_tol),
+                short(finest)
             ),
         ));
     }
@@ -432,7 +523,7 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
         };
         init = [0.0; DIM];
         for (k, v) in tab {
-            let key = format!("init.{k}");
+            let key = format!("init.{}", cut(&k));
             let i = state::index_of(&k).ok_or_else(|| {
                 key_err(
                     &key,
@@ -445,7 +536,12 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
             init[i] = match v {
                 toml::Value::Float(f) if f.is_finite() => f,
                 toml::Value::Integer(n) => n as f64,
-                other => return Err(key_err(&key, format!("{other} is not a finite number"))),
+                other => {
+                    return Err(key_err(
+                        &key,
+                        format!("{} is not a finite number", toml_value(&other)),
+                    ))
+                }
             };
         }
     }
@@ -465,6 +561,7 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
         init,
         wheelsets,
         refine_tol,
+        allow_unphysical,
     })
 }
 
@@ -538,5 +635,63 @@ tolerance = 0.5
             .contains("refine.tolerance"));
         // one line each
         assert!(!err("[sweep]\nfoo = 1\n").contains('\n'));
+    }
+
+    #[test]
+    fn refuses_what_cannot_be_computed() {
+        // Refinement below the float spacing of the ramped axis (it would bisect forever).
+        for tol in ["1e-15", "1e-300", "5e-324"] {
+            let e = parse(&OK.replace("tolerance = 0.5", &format!("tolerance = {tol}")))
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.starts_with("refine.tolerance: ") && e.contains(tol),
+                "{e}"
+            );
+        }
+        // Ranges at the float spacing of their values, by range and by spacing.
+        for (to, points) in [("90.00000000000001", "5"), ("90.0000000001", "100000")] {
+            let text = OK
+                .replace("to = 130", &format!("to = {to}"))
+                .replace("points = 5", &format!("points = {points}"));
+            let e = parse(&text).unwrap_err().to_string();
+            assert!(e.starts_with("x.to: ") && e.contains("too close"), "{e}");
+        }
+        // Durations beyond 1e5 s of simulated time.
+        for key in ["first_transient", "transient", "record"] {
+            let e = err(&format!("[simulation]\n{key} = 1e308\n"));
+            assert!(e.starts_with(&format!("simulation.{key}: 1e308")), "{e}");
+        }
+        // A parameter or an axis outside its physical range, unless allowed.
+        let e = err("[params]\nm_w = 5e-324\n");
+        assert!(
+            e.contains("m_w = 5e-324") && e.contains("physical range"),
+            "{e}"
+        );
+        let big = OK.replace("to = 8e6", "to = 1e300");
+        let e = parse(&big).unwrap_err().to_string();
+        assert!(e.starts_with("y.to: ") && e.contains("1e300"), "{e}");
+        let allowed = format!("allow_unphysical = true\n{big}[params]\nm_w = 1e7\n");
+        let spec = parse(&allowed).unwrap();
+        assert!(spec.allow_unphysical && spec.params.m_w == 1e7);
+        // The flag stays out of the fingerprint when off.
+        assert!(!serde_json::to_string(&parse(OK).unwrap())
+            .unwrap()
+            .contains("allow_unphysical"));
+        // The key that is wrong, a date called a date, values cut short.
+        let e = err("[classify]\nn_max = 0\n");
+        assert!(e.starts_with("classify.n_max: 0 "), "{e}");
+        let e = err("[params]\nK_py = 1979-05-27\n");
+        assert!(
+            e.contains("is a date") && !e.contains("toml_private"),
+            "{e}"
+        );
+        let long = format!("name = \"{}\"\n", "x y".repeat(100_000));
+        let e = parse(&format!("{long}{}", OK.replace("name = \"t\"", "")))
+            .unwrap_err()
+            .to_string();
+        assert!(e.len() < 200, "{}", e.len());
+        let e = err("[simulation]\nrecord = 1e300\n");
+        assert!(e.contains("1e300") && e.len() < 200, "{e}");
     }
 }

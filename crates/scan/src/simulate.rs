@@ -69,6 +69,10 @@ impl Default for SimSettings {
     }
 }
 
+/// The longest transient or record [s]: at 1e5 s a cell costs minutes of CPU and runs into
+/// the integrator's step limit; longer ones would only come out `unresolved`.
+pub const MAX_SIMULATED: f64 = 1e5;
+
 fn bad(field: &'static str, value: f64, reason: &'static str) -> ScanError {
     ScanError::InvalidSetting {
         field,
@@ -96,6 +100,11 @@ impl SimSettings {
         };
         nonneg("transient", self.transient)?;
         pos("record", self.record)?;
+        for (f, v) in [("transient", self.transient), ("record", self.record)] {
+            if v > MAX_SIMULATED {
+                return Err(bad(f, v, "must be at most 1e5 s of simulated time"));
+            }
+        }
         pos("rtol", self.rtol)?;
         pos("atol", self.atol)?;
         pos("lyapunov_renorm", self.lyapunov_renorm)?;
