@@ -60,6 +60,21 @@ fn sbatch_value(flag: &str, v: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// Whether `t` is one of sbatch's time formats: `M`, `M:S`, `H:M:S`, `D-H`, `D-H:M`,
+/// `D-H:M:S` (whole numbers; sbatch also takes "infinite"/"unlimited").
+fn slurm_time(t: &str) -> bool {
+    if matches!(t, "infinite" | "unlimited" | "UNLIMITED") {
+        return true;
+    }
+    let num = |x: &str| !x.is_empty() && x.len() <= 9 && x.bytes().all(|b| b.is_ascii_digit());
+    let (days, rest) = match t.split_once('-') {
+        Some((d, r)) => (Some(d), r),
+        None => (None, t),
+    };
+    let parts: Vec<&str> = rest.split(':').collect();
+    parts.len() <= 3 && parts.iter().all(|p| num(p)) && days.map_or(true, num)
+}
+
 pub fn run(a: &SlurmArgs) -> Result<(), String> {
     if a.tasks == 0 {
         return Err("--tasks 0: must be at least 1".into());
@@ -72,16 +87,23 @@ pub fn run(a: &SlurmArgs) -> Result<(), String> {
             sbatch_value(flag, v)?;
         }
     }
+    if let Some(t) = &a.time {
+        if !slurm_time(t) {
+            return Err(format!(
+                "--time {:?}: not a Slurm time (minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS)",
+                huntmap_model::error::cut(t)
+            ));
+        }
+    }
     let text = std::fs::read_to_string(&a.file)
         .map_err(|e| format!("scan file {}: {e}", a.file.display()))?;
     let spec = parse(&text).map_err(|e| format!("scan file {}: {e}", a.file.display()))?;
     let lines = spec.axes().1.points;
     if a.tasks > lines {
-        eprintln!(
-            "slurm: warning: {} tasks for {lines} lines; {} tasks have no line to compute",
-            a.tasks,
-            a.tasks - lines
-        );
+        return Err(format!(
+            "--tasks {}: more than the scan's {lines} lines (a task would have no line to compute)",
+            a.tasks
+        ));
     }
     let out = abs(&a
         .out
@@ -201,4 +223,40 @@ pub fn run(a: &SlurmArgs) -> Result<(), String> {
         "slurm: submitted {n} tasks as job {array} and the merge as job {merge_id}; results in {out_s}"
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::slurm_time;
+
+    #[test]
+    fn slurm_time_formats() {
+        for t in [
+            "30",
+            "30:00",
+            "4:00:00",
+            "1-0",
+            "1-12",
+            "1-12:30",
+            "1-12:30:00",
+            "infinite",
+        ] {
+            assert!(slurm_time(t), "{t}");
+        }
+        for t in [
+            "abc",
+            "",
+            "1 h",
+            "1:2:3:4",
+            "-1",
+            "1-",
+            "1-2:3:4:5",
+            "1.5",
+            ":30",
+            "2h",
+            "1--2",
+        ] {
+            assert!(!slurm_time(t), "{t}");
+        }
+    }
 }
