@@ -11,6 +11,97 @@ pub fn ensure_dir(dir: &Path) -> Result<(), String> {
         .map_err(|e| format!("cannot create output directory {}: {e}", dir.display()))
 }
 
+/// The file in an output folder naming the command whose results it holds.
+const OWNER_FILE: &str = ".huntmap-owner";
+/// The file in an output folder that a running huntmap holds an advisory lock on (a shard
+/// of a scan locks its own, so that the shards of one scan run side by side).
+pub const LOCK_FILE: &str = ".lock";
+
+/// An output folder claimed by one run: the advisory lock on its `.lock` is held (and so no
+/// other huntmap run writes into it) until this is dropped.
+pub struct Claim {
+    _lock: fs::File,
+}
+
+/// The command whose results a folder of an older huntmap (without an owner file) holds, from
+/// the files it left.
+fn owner_from_files(dir: &Path) -> Option<&'static str> {
+    let has = |f: &str| dir.join(f).exists();
+    let shard = fs::read_dir(dir).ok()?.filter_map(|e| e.ok()).any(|e| {
+        let n = e.file_name().to_string_lossy().to_string();
+        n.starts_with("shard-") && n.ends_with(".bin")
+    });
+    if has("map.bin") || has("map.journal") || shard {
+        Some("scan")
+    } else if has("classes.csv") {
+        Some("diagram")
+    } else if has("attractor.json") {
+        Some("simulate")
+    } else if has("branch.json") {
+        Some("continue")
+    } else {
+        None
+    }
+}
+
+/// Creates `dir`, locks its file `lock` for this run and claims it for `command`: a folder
+/// holding another command's results (`.huntmap-owner`, or for older folders the files they
+/// hold) is refused unless `force`, and so is one that another huntmap run holds (one line
+/// each).
+pub fn claim(dir: &Path, command: &str, lock: &str, force: bool) -> Result<Claim, String> {
+    ensure_dir(dir)?;
+    let lock_path = dir.join(lock);
+    let lock = fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&lock_path)
+        .map_err(|e| format!("cannot open {}: {e}", lock_path.display()))?;
+    match lock.try_lock() {
+        Ok(()) => {}
+        Err(fs::TryLockError::WouldBlock) => {
+            return Err(format!(
+                "another huntmap run holds {} (it has the lock on {}); wait for it to end, or use another --out",
+                dir.display(),
+                lock_path.display()
+            ))
+        }
+        Err(fs::TryLockError::Error(e)) => {
+            return Err(format!("cannot lock {}: {e}", lock_path.display()))
+        }
+    }
+    let owner_path = dir.join(OWNER_FILE);
+    let owner = match fs::read_to_string(&owner_path) {
+        Ok(s) => Some(s.trim().to_string()),
+        Err(_) => owner_from_files(dir).map(str::to_string),
+    };
+    let mine = format!("{command}\n");
+    match owner {
+        Some(o) if o == command => {}
+        Some(o) if !force => {
+            return Err(format!(
+                "{} holds the results of huntmap {}; use another --out, or --force to let {command} replace them",
+                dir.display(),
+                huntmap_model::error::cut(&o)
+            ))
+        }
+        Some(_) => write_atomic(&owner_path, mine.as_bytes())?,
+        // Shards of one scan may start together: the first to create the file names the owner.
+        None => match fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&owner_path)
+        {
+            Ok(mut f) => f
+                .write_all(mine.as_bytes())
+                .map_err(|e| format!("cannot write {}: {e}", owner_path.display()))?,
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+            Err(e) => return Err(format!("cannot write {}: {e}", owner_path.display())),
+        },
+    }
+    Ok(Claim { _lock: lock })
+}
+
 /// Writes `bytes` to `path` atomically (temporary file + rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
     let tmp: PathBuf = path.with_extension(format!(

@@ -2,7 +2,7 @@
 //! in parallel, each finished line is checkpointed in `map.bin`; a stopped scan rerun with the
 //! same command resumes and ends with the same bytes as an uninterrupted one.
 
-use crate::output::{ensure_dir, f, f7, opt, staged, write_atomic, Csv};
+use crate::output::{claim, f, f7, opt, staged, write_atomic, Csv};
 use clap::Args;
 use huntmap_scan::grid::{evaluations, run_lines, Control};
 use huntmap_scan::scanfile::parse;
@@ -38,12 +38,58 @@ pub struct ScanArgs {
     /// output directory; `huntmap merge` combines the shards.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
+    /// Run a scan larger than 1e6 cells (its estimated time is printed).
+    #[arg(long)]
+    pub yes: bool,
 }
 
 #[derive(Args, Debug)]
 pub struct MergeArgs {
     /// The results directory holding shard-I-of-N.bin files (e.g. results/<name>).
     pub dir: PathBuf,
+    /// Replace the results of another scan (a map.bin made from a different scan file) in the
+    /// directory.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// The most worker threads: 4 per core, and never above 1024.
+fn max_threads() -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    (4 * cores).min(1024)
+}
+
+/// CPU seconds per second of simulated time, measured on scans/quick-vkpy.toml (253 cells of
+/// 10 s transient + 10 s record, 11 first transients of 40 s: 10.5 s on one thread, with the
+/// refinement), about 2e-3.
+const CPU_PER_SIMULATED_S: f64 = 2e-3;
+
+/// Cells above which a scan runs only with --yes.
+const MAX_CELLS_UNASKED: f64 = 1e6;
+
+/// Refuses a scan of more than `MAX_CELLS_UNASKED` cells without --yes, saying how long it would
+/// take; prints the estimate for one above 1e5 cells.
+fn check_size(spec: &ScanSpec, lines: usize, threads: usize, yes: bool) -> Result<(), String> {
+    let (ramp, _) = spec.axes();
+    let cells = lines as f64 * ramp.points as f64;
+    let simulated =
+        cells * (spec.sim.transient + spec.sim.record) + lines as f64 * spec.first_transient;
+    let hours = simulated * CPU_PER_SIMULATED_S / 3600.0;
+    let estimate = format!(
+        "{} cells, about {} CPU hours ({} h on {threads} threads, at {CPU_PER_SIMULATED_S:e} s of CPU per simulated second)",
+        huntmap_model::error::short(cells),
+        huntmap_model::error::short((hours * 10.0).round() / 10.0),
+        huntmap_model::error::short((hours / threads as f64 * 10.0).round() / 10.0),
+    );
+    if cells > MAX_CELLS_UNASKED && !yes {
+        return Err(format!(
+            "scan of {estimate}: more than 1e6 cells; add --yes to run it, or use fewer points"
+        ));
+    }
+    if cells > 1e5 {
+        eprintln!("scan: {estimate}");
+    }
+    Ok(())
 }
 
 pub fn run(a: &ScanArgs) -> Result<(), String> {
@@ -53,17 +99,37 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
     if a.threads == Some(0) {
         return Err("--threads 0: must be at least 1".into());
     }
+    if let Some(t) = a.threads.filter(|&t| t > max_threads()) {
+        return Err(format!(
+            "--threads {t}: at most {} (4 per core of this machine, at most 1024)",
+            max_threads()
+        ));
+    }
+    let shard_id = a.shard.as_deref().map(ShardId::parse).transpose()?;
+    let n_lines = spec.axes().1.points;
+    if let Some(id) = shard_id.filter(|id| id.count > n_lines) {
+        return Err(format!(
+            "--shard {id}: N = {} is above the scan's {n_lines} lines (a shard would own no line)",
+            id.count
+        ));
+    }
+    let n_owned_lines =
+        shard_id.map_or(n_lines, |id| (n_lines + id.count - 1 - id.index) / id.count);
+    let threads_est = a.threads.unwrap_or_else(|| rayon::current_num_threads());
+    check_size(&spec, n_owned_lines, threads_est, a.yes)?;
     let out = a
         .out
         .clone()
         .unwrap_or_else(|| Path::new("results").join(&spec.name));
-    ensure_dir(&out)?;
-    let shard_id = a.shard.as_deref().map(ShardId::parse).transpose()?;
+    // Held until the scan returns: a second run into the same folder is refused.
+    let lock = shard_id.map_or(crate::output::LOCK_FILE.to_string(), |id| {
+        format!(".{}.lock", id.file_name())
+    });
+    let _claim = claim(&out, "scan", &lock, a.force)?;
     let map_path = match shard_id {
         Some(id) => out.join(id.file_name()),
         None => out.join("map.bin"),
     };
-    let n_lines = spec.axes().1.points;
     let fingerprint = spec.fingerprint();
     let mut lines: Vec<Option<LineResult>> = vec![None; n_lines];
     // Never overwrite another scan's results unasked (a damaged map.bin is recomputed below).
@@ -74,6 +140,21 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
                     "{} holds the results of another scan (its map.bin was made from a different scan file); use --force to replace them, or another --out",
                     out.display()
                 ));
+            }
+        }
+        // Nor mix shards of two scan files in one folder (merge would refuse them only later).
+        if let Some(other) = shard::shard_paths(&out)?
+            .into_iter()
+            .find(|p| *p != map_path)
+        {
+            if let Ok(Some(s)) = shard::load(&other) {
+                if s.map.fingerprint != fingerprint {
+                    return Err(format!(
+                        "{} holds shards of another scan ({} was made from a different scan file); use --force to add to them anyway, or another --out",
+                        out.display(),
+                        other.display()
+                    ));
+                }
             }
         }
     }
@@ -378,7 +459,22 @@ fn write_results(
 /// the same bytes as an unsharded scan.
 pub fn merge(a: &MergeArgs) -> Result<(), String> {
     let started = Instant::now();
+    if !a.dir.is_dir() {
+        return Err(format!("{}: no such directory", a.dir.display()));
+    }
+    let _claim = claim(&a.dir, "scan", crate::output::LOCK_FILE, a.force)?;
     let (map, scan_file) = shard::merge(&a.dir)?;
+    // Never replace another scan's finished map unasked (as scan refuses the same).
+    if !a.force {
+        if let Ok(Some(m)) = store::load(&a.dir.join("map.bin")) {
+            if m.fingerprint != map.fingerprint {
+                return Err(format!(
+                    "{} holds the results of another scan (its map.bin was made from a different scan file than the shards); use --force to replace them",
+                    a.dir.display()
+                ));
+            }
+        }
+    }
     let spec = parse(&map.spec_text).map_err(|e| format!("scan file stored in the shards: {e}"))?;
     if spec.fingerprint() != map.fingerprint {
         return Err(format!(
