@@ -2,7 +2,7 @@
 //! simulation, in any parameter, with its special points; writes the branch, a table of special
 //! points and a plot.
 
-use crate::output::{ensure_dir, f, write_atomic, Csv};
+use crate::output::{claim, f, write_atomic, Csv, LOCK_FILE};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::branches::{section_point, Formulation};
@@ -55,6 +55,9 @@ pub struct ContinueArgs {
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace the results of another command (a scan, a diagram) in --out.
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn run(a: &ContinueArgs) -> Result<(), String> {
@@ -84,7 +87,8 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
             a.start
         ));
     }
-    ensure_dir(&a.out)?;
+    // Held until the branch is written: another command's folder, or a second run, refused.
+    let _claim = claim(&a.out, "continue", LOCK_FILE, a.force)?;
     let range = (a.from.min(a.to), a.from.max(a.to));
     let dir = if a.to > a.from { 1.0 } else { -1.0 };
     let (begin, formulation, n_returns, origin) = start(a, &base, axis)?;

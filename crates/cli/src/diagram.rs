@@ -1,10 +1,11 @@
 //! `huntmap diagram`: brute-force bifurcation diagram by ramping one parameter (the paper's
 //! Fig. 3 and its kin), in either or both directions.
 
-use crate::output::{ensure_dir, f, f7, opt, write_atomic, Csv};
+use crate::output::{claim, f, f7, opt, staged, write_atomic, Csv, LOCK_FILE};
 use crate::params::ParamArgs;
 use crate::simulate::parse_init;
 use clap::Args;
+use huntmap_model::error::short;
 use huntmap_model::Param;
 use huntmap_plot::{save_panels, Figure, Series};
 use huntmap_scan::diagram::{ramp, RampPoint, RampSpec};
@@ -62,6 +63,9 @@ pub struct DiagramArgs {
     /// Output directory.
     #[arg(long, required_unless_present = "spec")]
     pub out: Option<PathBuf>,
+    /// Replace the results of another command (a scan, a simulation) in the output directory.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// A diagram spec file: the ramp of one of the paper's bifurcation diagrams.
@@ -180,11 +184,53 @@ fn job(a: &DiagramArgs) -> Result<Job, String> {
     })
 }
 
+/// Checks the ramp of a job: low to high (--down ramps down), wider than the float spacing of
+/// its values, a first transient of at most 1e5 s, ends inside the axis' physical range.
+fn check_job(a: &Job, axis: Param, args: &DiagramArgs) -> Result<(), String> {
+    for (flag, v) in [("--from", a.from), ("--to", a.to)] {
+        args.params
+            .check(axis, v)
+            .map_err(|e| format!("{flag}: {e}"))?;
+    }
+    if a.from > a.to {
+        return Err(format!(
+            "--from {} is above --to {}: give the range low to high, and --down to ramp down",
+            short(a.from),
+            short(a.to)
+        ));
+    }
+    let scale = a.from.abs().max(a.to.abs());
+    if a.to - a.from <= 1e-9 * scale {
+        return Err(format!(
+            "--to {} is too close to --from {} (the range must exceed 1e-9 of the values)",
+            short(a.to),
+            short(a.from)
+        ));
+    }
+    if a.step <= 1e-12 * scale {
+        return Err(format!(
+            "--step {}: below what {} can resolve near {} (at least {})",
+            short(a.step),
+            axis.name(),
+            short(scale),
+            short(1e-12 * scale)
+        ));
+    }
+    if !(a.first_transient >= 0.0 && a.first_transient <= huntmap_scan::simulate::MAX_SIMULATED) {
+        return Err(format!(
+            "--first-transient {}: must lie in [0, 1e5] s",
+            short(a.first_transient)
+        ));
+    }
+    Ok(())
+}
+
 pub fn run(args: &DiagramArgs) -> Result<(), String> {
     let x0 = parse_init(args.init.as_deref())?;
     let a = &job(args)?;
     let p = a.params.clone();
     let axis = Param::from_name(&a.axis).map_err(|e| format!("--axis: {e}"))?;
+    check_job(a, axis, args)?;
     let sim = SimSettings {
         transient: a.transient,
         record: a.record,
@@ -192,7 +238,7 @@ pub fn run(args: &DiagramArgs) -> Result<(), String> {
         lyapunov: false,
         ..SimSettings::default()
     };
-    sim.validate().map_err(|e| e.to_string())?;
+    sim.validate().map_err(crate::simulate::flag_error)?;
     let (lo, hi) = (a.from.min(a.to), a.from.max(a.to));
     let up = RampSpec {
         axis,
@@ -211,7 +257,8 @@ pub fn run(args: &DiagramArgs) -> Result<(), String> {
         keep: a.keep,
     };
     let total = up.values().map_err(|e| e.to_string())?.len() * if a.both { 2 } else { 1 };
-    ensure_dir(&a.out)?;
+    // Held until the diagram is written: a second run into the folder is refused.
+    let _claim = claim(&a.out, "diagram", LOCK_FILE, args.force)?;
     let bar = ProgressBar::new(total as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {per_sec}  eta {eta}")
@@ -235,7 +282,6 @@ pub fn run(args: &DiagramArgs) -> Result<(), String> {
     }
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
-    write_outputs(&a.out, axis, &ramps)?;
     let meta = serde_json::json!({
         "axis": axis.name(), "from": a.from, "to": a.to, "step": a.step,
         "directions": ramps.iter().map(|r| r.0).collect::<Vec<_>>(),
@@ -243,12 +289,20 @@ pub fn run(args: &DiagramArgs) -> Result<(), String> {
         "huntmap_version": env!("CARGO_PKG_VERSION"), "wall_time_s": wall,
         "rhs_evaluations": huntmap_ode::work().since(w0),
     });
-    write_atomic(
-        &a.out.join("meta.json"),
-        serde_json::to_string_pretty(&meta)
-            .map_err(|e| e.to_string())?
-            .as_bytes(),
-    )?;
+    // Every file is written into a staging folder and moved in at the end: a failure (a full
+    // disk) leaves the folder as the previous run left it, never half of each.
+    staged(&a.out, |dir| {
+        let mut files = write_outputs(dir, axis, &ramps)?;
+        let path = dir.join("meta.json");
+        write_atomic(
+            &path,
+            serde_json::to_string_pretty(&meta)
+                .map_err(|e| e.to_string())?
+                .as_bytes(),
+        )?;
+        files.push(path);
+        Ok(files)
+    })?;
     eprintln!(
         "diagram: {} steps in {:.1} s, written to {}",
         total,
@@ -258,7 +312,12 @@ pub fn run(args: &DiagramArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn write_outputs(dir: &Path, axis: Param, ramps: &[(&str, Vec<RampPoint>)]) -> Result<(), String> {
+/// Writes sections.csv, classes.csv and diagram.png/.svg into `dir`; returns their paths.
+fn write_outputs(
+    dir: &Path,
+    axis: Param,
+    ramps: &[(&str, Vec<RampPoint>)],
+) -> Result<Vec<PathBuf>, String> {
     let name = axis.name();
     let mut sections = Csv::new(&["direction", name, "section", "wheelset", "side", "value"]);
     let mut classes = Csv::new(&[
@@ -357,12 +416,13 @@ fn write_outputs(dir: &Path, axis: Param, ramps: &[(&str, Vec<RampPoint>)]) -> R
                 .push(Series::points(pts, 2).with_color(c).with_label(*dir_name));
         }
     }
-    save_panels(
+    let mut files = save_panels(
         &figs,
         2,
         &format!("Bifurcation diagram in {name}"),
         &dir.join("diagram"),
     )
     .map_err(|e| e.to_string())?;
-    Ok(())
+    files.extend([dir.join("sections.csv"), dir.join("classes.csv")]);
+    Ok(files)
 }

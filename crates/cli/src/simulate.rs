@@ -1,6 +1,6 @@
 //! `huntmap simulate`: one attractor at one speed, classified per wheelset.
 
-use crate::output::{ensure_dir, f, staged, write_atomic, Csv};
+use crate::output::{claim, ensure_dir, f, staged, write_atomic, Csv, LOCK_FILE};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_model::state::{self, DIM};
@@ -44,6 +44,9 @@ pub struct SimulateArgs {
     /// Write the time series (CSV) and phase portraits (PNG, SVG) here.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Replace the results of another command (a diagram, a scan) in --out.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Parses `--init`: comma-separated NAME=VALUE over the default y_w1 = 5 mm.
@@ -75,6 +78,16 @@ pub fn parse_init(s: Option<&str>) -> Result<[f64; DIM], String> {
     Ok(x)
 }
 
+/// A settings error as a flag's: `--record: setting record = 1e308: ...`.
+pub fn flag_error(e: huntmap_scan::ScanError) -> String {
+    match e {
+        huntmap_scan::ScanError::InvalidSetting { field, .. } => {
+            format!("--{}: {e}", field.replace('_', "-"))
+        }
+        other => other.to_string(),
+    }
+}
+
 /// The JSON object of an attractor.
 pub fn attractor_json(v: f64, a: &Attractor) -> serde_json::Value {
     let wheelsets: Vec<_> = a
@@ -97,6 +110,9 @@ pub fn attractor_json(v: f64, a: &Attractor) -> serde_json::Value {
 
 pub fn run(a: &SimulateArgs) -> Result<(), String> {
     let mut p = a.params.resolve()?;
+    a.params
+        .check(Param::v, a.v)
+        .map_err(|e| format!("--v: {e}"))?;
     p.set(Param::v, a.v).map_err(|e| e.to_string())?;
     let x0 = parse_init(a.init.as_deref())?;
     let sim = SimSettings {
@@ -107,6 +123,12 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         lyapunov: !a.no_lyapunov,
         sample_dt: if a.out.is_some() { 0.002 } else { 0.0 },
         ..SimSettings::default()
+    };
+    sim.validate().map_err(flag_error)?;
+    // Held until the outputs are written: another command's folder, or a second run, refused.
+    let _claim = match &a.out {
+        Some(dir) => Some(claim(dir, "simulate", LOCK_FILE, a.force)?),
+        None => None,
     };
     let bogie = Bogie::new(p);
     let w0 = huntmap_ode::work();
