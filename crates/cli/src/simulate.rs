@@ -6,7 +6,7 @@ use clap::Args;
 use huntmap_model::state::{self, DIM};
 use huntmap_model::{Bogie, Param};
 use huntmap_plot::{save_panels, Figure, Series};
-use huntmap_scan::diagram::attractor_at;
+use huntmap_scan::diagram::attractor_split;
 use huntmap_scan::{Attractor, ClassifySettings, Outcome, SimSettings};
 use std::path::PathBuf;
 
@@ -132,13 +132,23 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
     };
     let bogie = Bogie::new(p);
     let w0 = huntmap_ode::work();
-    let (att, outcome) =
-        attractor_at(&bogie, &x0, &sim, &ClassifySettings::default()).map_err(|e| e.to_string())?;
+    let (att, outcome) = attractor_split(
+        &bogie,
+        &x0,
+        &sim,
+        &ClassifySettings::default(),
+        !a.no_lyapunov,
+    )
+    .map_err(|e| e.to_string())?;
     if let Some(dir) = &a.out {
         write_outputs(dir, a.v, bogie.params.eta, &att, &outcome)?;
     }
+    let note = unresolved_note(&att, a.record, a.no_lyapunov);
     if a.json {
         let mut j = attractor_json(a.v, &att);
+        if let Some(n) = &note {
+            j["note"] = serde_json::Value::String(n.clone());
+        }
         // The work of the simulation and classification: right-hand-side evaluations.
         j["rhs_evaluations"] =
             serde_json::to_value(huntmap_ode::work().since(w0)).map_err(|e| e.to_string())?;
@@ -148,8 +158,30 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         );
     } else {
         print_human(a.v, &att);
+        if let Some(n) = &note {
+            crate::say!("  {n}");
+        }
     }
     Ok(())
+}
+
+/// Why an attractor is `unresolved`, where the record says: too few sigma_t crossings to
+/// decide, or no exponent to split quasi-periodic from chaotic (--no-lyapunov).
+fn unresolved_note(a: &Attractor, record: f64, no_lyapunov: bool) -> Option<String> {
+    if a.kind != huntmap_scan::Kind::Unresolved || a.diverged.is_some() {
+        return None;
+    }
+    if a.sigma_t.len() < huntmap_scan::classify::MIN_POINTS_TO_DECIDE {
+        Some(format!(
+            "record too short: {} sigma_t crossings in {record} s, {} needed to decide; give a longer --record",
+            a.sigma_t.len(),
+            huntmap_scan::classify::MIN_POINTS_TO_DECIDE
+        ))
+    } else if no_lyapunov {
+        Some("no period found; without the Lyapunov exponent (--no-lyapunov) quasi-periodic and chaotic are not told apart".into())
+    } else {
+        None
+    }
 }
 
 fn print_human(v: f64, a: &Attractor) {

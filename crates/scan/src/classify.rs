@@ -210,6 +210,12 @@ fn growing(rec: &Recording) -> bool {
     last > 1.05 * first
 }
 
+/// Fewer sigma_t points than this in a record that shows no period cannot tell an aperiodic
+/// attractor from a slow approach to a periodic one (it tests periods up to 4 only on 3 pairs),
+/// nor give an exponent worth splitting the gray class on: the record is too short, and the
+/// attractor `unresolved`.
+pub const MIN_POINTS_TO_DECIDE: usize = 8;
+
 /// Classifies a simulation outcome.
 pub fn classify(outcome: &Outcome, c: &ClassifySettings) -> Attractor {
     match outcome {
@@ -265,6 +271,10 @@ pub fn classify_recording(rec: &Recording, c: &ClassifySettings) -> Attractor {
     let Some(n) = detect_period(&rec.sigma_t, c.n_max, c.period_tol) else {
         if decaying(&rec.sigma_t) && rec.impacts.is_empty() {
             return uniform(Kind::Stationary, "SHM", rec);
+        }
+        // Too few points to call it aperiodic: unresolved, whatever a short exponent says.
+        if rec.sigma_t.len() < MIN_POINTS_TO_DECIDE {
+            return uniform(Kind::Unresolved, "unresolved", rec);
         }
         return match rec.lyapunov {
             Some(l) if l > c.chaos_threshold => uniform(Kind::Chaotic, "chaotic", rec),

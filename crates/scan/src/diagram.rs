@@ -11,17 +11,34 @@ use huntmap_model::{Bogie, Param, Params};
 use serde::Serialize;
 
 /// Simulates from `x0` and classifies; when the attractor is neither periodic nor stationary
-/// and no exponent was computed, records once more with the Lyapunov exponent to split the
-/// gray class. Returns the attractor and the outcome of the last simulation.
+/// records once more from where the record ended, with the Lyapunov exponent to split the gray
+/// class. Returns the attractor and the outcome of the last simulation.
 pub fn attractor_at(
     bogie: &Bogie,
     x0: &[f64; DIM],
     sim: &SimSettings,
     cls: &ClassifySettings,
 ) -> Result<(Attractor, Outcome), ScanError> {
+    attractor_split(bogie, x0, sim, cls, true)
+}
+
+/// `attractor_at`, with the exponent of the second record only where `split_gray` (without
+/// it a gray attractor stays `unresolved`, and no exponent is computed unless `sim` asks).
+/// The second record is taken whatever `sim.lyapunov` says, so that the periodic and
+/// stationary classes do not depend on whether an exponent was asked for.
+pub fn attractor_split(
+    bogie: &Bogie,
+    x0: &[f64; DIM],
+    sim: &SimSettings,
+    cls: &ClassifySettings,
+    split_gray: bool,
+) -> Result<(Attractor, Outcome), ScanError> {
     let out = simulate(bogie, x0, sim)?;
     let a = classify(&out, cls);
-    if a.kind != Kind::Unresolved || sim.lyapunov {
+    if !matches!(
+        a.kind,
+        Kind::Unresolved | Kind::QuasiPeriodic | Kind::Chaotic
+    ) {
         return Ok((a, out));
     }
     let Outcome::Finished(rec) = &out else {
@@ -29,7 +46,7 @@ pub fn attractor_at(
     };
     let again = SimSettings {
         transient: 0.0,
-        lyapunov: true,
+        lyapunov: sim.lyapunov || split_gray,
         ..sim.clone()
     };
     let out2 = simulate(bogie, &rec.final_state, &again)?;
