@@ -85,9 +85,15 @@ pub fn decode_with<T: serde::de::DeserializeOwned>(
     let len = u64::from_le_bytes(bytes[8..16].try_into().unwrap_or_default()) as usize;
     let sum = u64::from_le_bytes(bytes[16..24].try_into().unwrap_or_default());
     let payload = &bytes[24..];
-    if payload.len() != len {
+    if payload.len() < len {
         return Err(format!(
             "truncated: {} payload bytes, expected {len}",
+            payload.len()
+        ));
+    }
+    if payload.len() > len {
+        return Err(format!(
+            "trailing bytes: {} payload bytes, longer than the {len} its header says",
             payload.len()
         ));
     }
@@ -330,6 +336,13 @@ mod tests {
         let b = encode(&m);
         assert_eq!(decode(&b).unwrap(), m);
         assert!(decode(&b[..b.len() - 1]).unwrap_err().contains("truncated"));
+        let mut longer = b.clone();
+        longer.extend_from_slice(b"garbage");
+        let e = decode(&longer).unwrap_err();
+        assert!(
+            e.starts_with("trailing bytes") && !e.contains("truncated"),
+            "{e}"
+        );
         let mut c = b.clone();
         let last = c.len() - 1;
         c[last] ^= 1;
