@@ -261,7 +261,7 @@ impl Table {
     }
 }
 
-fn axis(t: &mut Table, which: &str, allow_unphysical: bool) -> Result<Axis, SpecError> {
+fn axis(t: &mut Table, which: &str) -> Result<Axis, SpecError> {
     let mut a = t.table(which, true)?;
     let name = a.string("param", None)?;
     let param = Param::from_name(&name).map_err(|e| key_err(&a.key("param"), e.to_string()))?;
@@ -269,12 +269,9 @@ fn axis(t: &mut Table, which: &str, allow_unphysical: bool) -> Result<Axis, Spec
     let to = a.number("to", None)?;
     let points = a.count("points", None)?;
     for (k, v) in [("from", from), ("to", to)] {
-        if allow_unphysical {
-            param.check(v)
-        } else {
-            param.check_physical(v)
-        }
-        .map_err(|e| key_err(&a.key(k), e.to_string()))?;
+        param
+            .check(v)
+            .map_err(|e| key_err(&a.key(k), e.to_string()))?;
     }
     if from >= to {
         return Err(key_err(
@@ -392,13 +389,22 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
             ))
         }
     };
-    let x = axis(&mut t, "x", allow_unphysical)?;
-    let y = axis(&mut t, "y", allow_unphysical)?;
+    let x = axis(&mut t, "x")?;
+    let y = axis(&mut t, "y")?;
     if x.param == y.param {
         return Err(key_err(
             "y.param",
             format!("{} is the x axis too", y.param.name()),
         ));
+    }
+    if !allow_unphysical {
+        for (name, a) in [("x", &x), ("y", &y)] {
+            for (k, v) in [("from", a.from), ("to", a.to)] {
+                a.param
+                    .check_physical(v)
+                    .map_err(|e| key_err(&format!("{name}.{k}"), e.to_string()))?;
+            }
+        }
     }
     let mut sw = t.table("sweep", false)?;
     let ramp = match sw.string("axis", Some("x"))?.as_str() {

@@ -465,8 +465,21 @@ fn check_params(draws: &[(Param, f64)], raw: &Params) -> Result<bool, String> {
             names_a_bad_pair("parameter file", &e.to_string(), &bad)?;
         }
     }
-    // The same keys as a scan file's [params] (`huntmap scan`).
-    let spec = format!("{QUICK_SCAN}\n[params]\n{text}");
+    // The same keys as a scan file's [params] (`huntmap scan`): by default also inside the
+    // physical ranges (`Param::physical`), with `allow_unphysical = true` as above.
+    let physical = valid
+        && draws.iter().all(|&(p, v)| {
+            let (lo, hi) = p.physical();
+            (lo..=hi).contains(&v)
+        });
+    match huntmap_scan::scanfile::parse(&format!("{QUICK_SCAN}\n[params]\n{text}")) {
+        Ok(_) => ensure!(physical, "scan file accepted unphysical values:\n{text}"),
+        Err(e) => {
+            ensure!(!physical, "scan file refused physical values: {e}\n{text}");
+            ensure!(!e.to_string().contains('\n'), "scan file: two lines: {e}");
+        }
+    }
+    let spec = format!("allow_unphysical = true\n{QUICK_SCAN}\n[params]\n{text}");
     match huntmap_scan::scanfile::parse(&spec) {
         Ok(sp) => {
             ensure!(valid, "scan file accepted {bad:?}:\n{text}");
