@@ -15,7 +15,7 @@ run: build
 	$(BIN) critical --preset new --json > results/criterion-new/critical.json
 	$(BIN) critical --preset worn --json > results/criterion-worn-critical.json
 	$(BIN) diagram --preset new --axis v --from 30 --to 170 --step 0.1 --both --out results/criterion-new
-	$(BIN) scan scans/quick-vkpy.toml --out results/quick-vkpy
+	$(BIN) scan scans/quick-vkpy.toml --out results/quick-vkpy --fresh
 
 # Every figure scan (Figs. 12, 15, 17, 19, 21; about 10 minutes each on 2 cores). A stopped
 # scan resumes where it stopped when this is run again.
