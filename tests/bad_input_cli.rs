@@ -293,3 +293,616 @@ fn bad_scan_files_are_one_line_errors_and_lose_nothing() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let _ = std::fs::remove_dir_all(&root);
 }
+
+/// Runs huntmap and checks the one-line refusal, and that it came in well under 10 s (a
+/// refusal never computes).
+fn refused_fast(args: &[&str], want: &str, case: &str) {
+    let t = std::time::Instant::now();
+    let o = huntmap(args);
+    one_line_error(&o, want, case);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.len() < 400, "{case}: a {}-byte line", e.len());
+    assert!(
+        t.elapsed().as_secs_f64() < 10.0,
+        "{case}: {:?}",
+        t.elapsed()
+    );
+}
+
+/// Scan files that used to hang, run into the step limit, or pass nonsense: refused by key
+/// and value, in well under 10 s (the runs without the checks never ended).
+#[test]
+fn scan_files_that_cannot_be_computed_are_refused() {
+    let root = tmpdir("limits");
+    let text = std::fs::read_to_string(quick()).unwrap();
+    let params = |extra: &str| format!("{text}\n[params]\n{extra}\n");
+    let long = "9".repeat(100_000);
+    let cases: Vec<(&str, String, &str)> = vec![
+        // Bisection below the float spacing of the axis (every tiny tolerance).
+        (
+            "tolerance 1e-15",
+            text.replace("tolerance = 1.0", "tolerance = 1e-15"),
+            "refine.tolerance: 1e-15",
+        ),
+        (
+            "tolerance 1e-300",
+            text.replace("tolerance = 1.0", "tolerance = 1e-300"),
+            "refine.tolerance: 1e-300",
+        ),
+        (
+            "tolerance 5e-324",
+            text.replace("tolerance = 1.0", "tolerance = 5e-324"),
+            "refine.tolerance: 5e-324",
+        ),
+        // Durations past 1e5 s of simulated time.
+        (
+            "first_transient 1e308",
+            text.replace("first_transient = 20", "first_transient = 1e308"),
+            "simulation.first_transient: 1e308",
+        ),
+        (
+            "transient 1e308",
+            text.replace("transient = 5", "transient = 1e308"),
+            "simulation.transient: 1e308",
+        ),
+        (
+            "record 1e6",
+            text.replace("record = 5", "record = 1e6"),
+            "simulation.record: 1000000 ",
+        ),
+        // Parameters outside their physical ranges: masses, stiffnesses, geometry, mu, lambda.
+        ("m_w tiny", params("m_w = 5e-324"), "m_w = 5e-324"),
+        ("m_w huge", params("m_w = 1e308"), "m_w = 1e308"),
+        ("m_t tiny", params("m_t = 5e-324"), "m_t = 5e-324"),
+        ("K_r huge", params("K_r = 1e308"), "K_r = 1e308"),
+        ("C_sy huge", params("C_sy = 1e17"), "C_sy = 1e17"),
+        ("eta huge", params("eta = 3"), "eta = 3"),
+        ("mu above 1", params("mu = 5"), "mu = 5"),
+        ("lambda above 1", params("lambda = 7"), "lambda = 7"),
+        (
+            "axis end unphysical",
+            text.replace("to = 7e6", "to = 1e300"),
+            "y.to",
+        ),
+        // Ranges at the float spacing of their values.
+        (
+            "range at float spacing",
+            text.replace("from = 100", "from = 124.99999999999999"),
+            "x.to",
+        ),
+        (
+            "range 1e-14 wide",
+            text.replace("to = 125", "to = 100.00000000000001"),
+            "x.to",
+        ),
+        // Messages: the key that is wrong, a date called a date, long values cut.
+        (
+            "n_max 0",
+            format!("{text}\n[classify]\nn_max = 0\n"),
+            "classify.n_max: 0",
+        ),
+        (
+            "a date",
+            params("K_py = 1979-05-27"),
+            "is a date, not a number",
+        ),
+        (
+            "a 100000-digit number",
+            params(&format!("K_px = \"{long}\"")),
+            "K_px",
+        ),
+        (
+            "a 100000-character key",
+            params(&format!("{} = 1", "K".repeat(100_000))),
+            "unknown parameter",
+        ),
+    ];
+    for (case, body, want) in &cases {
+        let f = root.join("bad.toml");
+        std::fs::write(&f, body).unwrap();
+        let out = root.join("out");
+        refused_fast(
+            &["scan", f.to_str().unwrap(), "--out", out.to_str().unwrap()],
+            want,
+            case,
+        );
+        let e =
+            String::from_utf8_lossy(&huntmap(&["scan", f.to_str().unwrap()]).stderr).to_string();
+        assert!(
+            !e.contains("toml_private") && !e.contains("early_stop.n_max"),
+            "{case}: {e}"
+        );
+        assert!(!out.exists(), "{case}: a refused scan created its folder");
+    }
+    // The documented way outside the ranges.
+    let f = root.join("unphysical.toml");
+    std::fs::write(
+        &f,
+        format!("allow_unphysical = true\n{}", params("K_r = 1e12")),
+    )
+    .unwrap();
+    let o = huntmap(&[
+        "scan",
+        f.to_str().unwrap(),
+        "--out",
+        root.join("u").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// Flags of the other commands: bisection tolerances below the float spacing, durations,
+/// parameters outside the physical ranges, reversed and too-narrow ranges, thread counts,
+/// shard counts, huge scans, Slurm times.
+#[test]
+fn flags_that_cannot_be_computed_are_refused() {
+    let root = tmpdir("flags");
+    let d = root.join("d");
+    let ds = d.to_str().unwrap();
+    let q = quick();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["critical", "--tol", "1e-15"], "--tol = 1e-15"),
+        (vec!["critical", "--tol", "1e-300"], "--tol = 1e-300"),
+        (vec!["critical", "--v-max", "1e308"], "--v-max"),
+        (vec!["critical", "--set", "m_w=1e308"], "m_w = 1e308"),
+        (vec!["critical", "--set", "m_t=5e-324"], "m_t = 5e-324"),
+        (vec!["critical", "--set", "K_r=1e308"], "K_r = 1e308"),
+        (
+            vec!["critical", "--set", "I_wz=1e12"],
+            "I_wz = 1000000000000",
+        ),
+        (
+            vec!["simulate", "--v", "114", "--set", "m_w=1e308"],
+            "m_w = 1e308",
+        ),
+        (vec!["simulate", "--v", "1e308"], "--v"),
+        (
+            vec!["simulate", "--v", "114", "--record", "1e308"],
+            "--record",
+        ),
+        (
+            vec!["simulate", "--v", "114", "--transient", "1e308"],
+            "--transient",
+        ),
+        (
+            vec![
+                "diagram", "--from", "110", "--to", "120", "--step", "1", "--record", "1e308",
+                "--out", ds,
+            ],
+            "--record",
+        ),
+        (
+            vec![
+                "diagram",
+                "--from",
+                "110",
+                "--to",
+                "120",
+                "--step",
+                "1",
+                "--first-transient",
+                "1e308",
+                "--out",
+                ds,
+            ],
+            "--first-transient",
+        ),
+        (
+            vec![
+                "diagram", "--from", "120", "--to", "110", "--step", "1", "--out", ds,
+            ],
+            "--down",
+        ),
+        (
+            vec![
+                "diagram",
+                "--from",
+                "100",
+                "--to",
+                "100.00000000000001",
+                "--step",
+                "1",
+                "--out",
+                ds,
+            ],
+            "--to",
+        ),
+        (
+            vec![
+                "diagram", "--from", "100", "--to", "101", "--step", "1e-14", "--out", ds,
+            ],
+            "--step",
+        ),
+        (
+            vec![
+                "diagram", "--from", "100", "--to", "1e308", "--step", "1", "--out", ds,
+            ],
+            "--to",
+        ),
+        (
+            vec![
+                "diagram", "--axis", "m_w", "--from", "1e-300", "--to", "1", "--step", "0.1",
+                "--out", ds,
+            ],
+            "--from",
+        ),
+        (
+            vec!["continue", "--from", "114", "--to", "1e308", "--out", ds],
+            "--to",
+        ),
+        (
+            vec!["scan", &q, "--out", ds, "--threads", "100000"],
+            "--threads 100000",
+        ),
+        (
+            vec!["scan", &q, "--out", ds, "--threads", "1025"],
+            "--threads 1025",
+        ),
+        (
+            vec!["scan", &q, "--out", ds, "--shard", "7/1000000"],
+            "--shard 7/1000000",
+        ),
+        (
+            vec!["scan", &q, "--out", ds, "--shard", "2/3"],
+            "--shard 2/3",
+        ),
+        (vec!["slurm", &q, "--tasks", "3", "--out", ds], "--tasks 3"),
+        (
+            vec!["slurm", &q, "--tasks", "2", "--time", "abc", "--out", ds],
+            "--time",
+        ),
+        (
+            vec![
+                "slurm", &q, "--tasks", "2", "--time", "1:2:3:4", "--out", ds,
+            ],
+            "--time",
+        ),
+        (
+            vec!["slurm", &q, "--tasks", "2", "--time", "2h", "--out", ds],
+            "--time",
+        ),
+    ];
+    for (args, want) in &cases {
+        refused_fast(args, want, &args.join(" "));
+    }
+    assert!(!d.exists(), "a refused command created its folder");
+    // Numbers in short form, not 309 digits.
+    let o = huntmap(&["critical", "--set", "m_w=1e308"]);
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("000000000000"));
+    // A 100000 x 100000 scan: the estimate, and --yes asked for.
+    let big = std::fs::read_to_string(&q)
+        .unwrap()
+        .replace("points = 6", "points = 100000")
+        .replace("points = 2", "points = 100000")
+        .replace("tolerance = 1.0", "tolerance = 0");
+    let f = root.join("big.toml");
+    std::fs::write(&f, big).unwrap();
+    refused_fast(
+        &["scan", f.to_str().unwrap(), "--out", ds],
+        "--yes",
+        "100000 x 100000",
+    );
+    let e = String::from_utf8_lossy(&huntmap(&["scan", f.to_str().unwrap(), "--out", ds]).stderr)
+        .to_string();
+    assert!(
+        e.contains("CPU hours") && e.contains("1e10 cells") || e.contains("10000000000 cells"),
+        "{e}"
+    );
+    // The documented ways on: accepted.
+    for args in [
+        vec!["critical", "--set", "K_r=1e12", "--unchecked"],
+        vec![
+            "slurm", &q, "--tasks", "2", "--time", "1-12:30", "--out", ds,
+        ],
+        vec!["slurm", &q, "--tasks", "2", "--time", "30", "--out", ds],
+    ] {
+        let o = huntmap(&args);
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// Every output folder has one owner: another command's folder is refused (and left as it
+/// was) unless --force, merge keeps another scan's map unless --force, and a scan's shard
+/// cannot join another scan's shards.
+#[test]
+fn output_folders_belong_to_one_command() {
+    let root = tmpdir("owners");
+    let q = quick();
+    let scan_dir = root.join("scan");
+    let s = scan_dir.to_str().unwrap();
+    let o = huntmap(&["scan", &q, "--out", s, "--threads", "2"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let before = snapshot(&scan_dir);
+    let diag = [
+        "diagram",
+        "--from",
+        "110",
+        "--to",
+        "112",
+        "--step",
+        "1",
+        "--transient",
+        "1",
+        "--record",
+        "1",
+        "--first-transient",
+        "1",
+        "--out",
+    ];
+    let sim = [
+        "simulate",
+        "--v",
+        "114",
+        "--transient",
+        "1",
+        "--record",
+        "1",
+        "--out",
+    ];
+    refused_fast(
+        &[&diag[..], &[s]].concat(),
+        "holds the results of huntmap scan",
+        "diagram into a scan",
+    );
+    refused_fast(
+        &[&sim[..], &[s]].concat(),
+        "holds the results of huntmap scan",
+        "simulate into a scan",
+    );
+    refused_fast(
+        &["continue", "--from", "114", "--to", "115", "--out", s],
+        "holds the results of huntmap scan",
+        "continue into a scan",
+    );
+    assert!(
+        snapshot(&scan_dir) == before,
+        "a refused command changed the scan's folder"
+    );
+
+    // A diagram's folder: simulate --out and scan refused, --force lets simulate in.
+    let dd = root.join("diagram");
+    let dds = dd.to_str().unwrap();
+    let o = huntmap(&[&diag[..], &[dds]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let before_d = snapshot(&dd);
+    refused_fast(
+        &[&sim[..], &[dds]].concat(),
+        "holds the results of huntmap diagram",
+        "simulate into a diagram",
+    );
+    refused_fast(
+        &["scan", &q, "--out", dds],
+        "holds the results of huntmap diagram",
+        "scan into a diagram",
+    );
+    assert!(
+        snapshot(&dd) == before_d,
+        "a refused command changed the diagram's folder"
+    );
+    let o = huntmap(&[&sim[..], &[dds, "--force"]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    refused_fast(
+        &[&diag[..], &[dds]].concat(),
+        "holds the results of huntmap simulate",
+        "diagram after --force",
+    );
+
+    // Merge into a finished scan's folder holding another scan file's shards.
+    let other = std::fs::read_to_string(&q)
+        .unwrap()
+        .replace("to = 125", "to = 124");
+    let f = root.join("other.toml");
+    std::fs::write(&f, other).unwrap();
+    let shards = root.join("shards");
+    for i in ["0/2", "1/2"] {
+        let o = huntmap(&[
+            "scan",
+            f.to_str().unwrap(),
+            "--out",
+            shards.to_str().unwrap(),
+            "--shard",
+            i,
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let mixed = root.join("mixed");
+    std::fs::create_dir_all(&mixed).unwrap();
+    for (name, bytes) in &before {
+        std::fs::write(mixed.join(name), bytes).unwrap();
+    }
+    let mut before_m = snapshot(&mixed);
+    for n in ["shard-0-of-2.bin", "shard-1-of-2.bin"] {
+        std::fs::copy(shards.join(n), mixed.join(n)).unwrap();
+    }
+    before_m = {
+        let mut v = snapshot(&mixed);
+        v.retain(|(n, _)| before_m.iter().any(|(m, _)| m == n) || n.starts_with("shard-"));
+        v
+    };
+    refused_fast(
+        &["merge", mixed.to_str().unwrap()],
+        "another scan",
+        "merge over another scan's map",
+    );
+    assert!(
+        snapshot(&mixed) == before_m,
+        "a refused merge changed the folder"
+    );
+    // Nor does a shard of the folder's own scan join the other scan's shards.
+    refused_fast(
+        &[
+            "scan",
+            &q,
+            "--out",
+            mixed.to_str().unwrap(),
+            "--shard",
+            "0/2",
+        ],
+        "shards of another scan",
+        "a shard among another scan's shards",
+    );
+    let o = huntmap(&["merge", mixed.to_str().unwrap(), "--force"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// A folder another huntmap run holds is refused in one line (the lock is held here, by the
+/// test, the way a running scan holds it).
+#[test]
+fn a_folder_held_by_another_run_is_refused() {
+    let root = tmpdir("lock");
+    let d = root.join("d");
+    std::fs::create_dir_all(&d).unwrap();
+    let lock = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(d.join(".lock"))
+        .unwrap();
+    lock.try_lock().unwrap();
+    let ds = d.to_str().unwrap();
+    refused_fast(
+        &["scan", &quick(), "--out", ds],
+        "another huntmap run holds",
+        "scan",
+    );
+    refused_fast(
+        &[
+            "diagram", "--from", "110", "--to", "112", "--step", "1", "--out", ds,
+        ],
+        "another huntmap run holds",
+        "diagram",
+    );
+    refused_fast(
+        &[
+            "simulate",
+            "--v",
+            "114",
+            "--transient",
+            "1",
+            "--record",
+            "1",
+            "--out",
+            ds,
+        ],
+        "another huntmap run holds",
+        "simulate",
+    );
+    assert!(!d.join("meta.json").exists());
+    drop(lock);
+    let o = huntmap(&["scan", &quick(), "--out", ds, "--threads", "2"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// A diagram that fails while writing leaves the folder as the previous diagram left it (its
+/// files are staged and moved in at the end): here the staging folder cannot be made.
+#[test]
+fn a_failed_diagram_leaves_the_previous_one_whole() {
+    let root = tmpdir("staged");
+    let d = root.join("d");
+    let ds = d.to_str().unwrap();
+    let args = [
+        "diagram",
+        "--from",
+        "110",
+        "--to",
+        "112",
+        "--step",
+        "1",
+        "--transient",
+        "1",
+        "--record",
+        "1",
+        "--first-transient",
+        "1",
+        "--out",
+        ds,
+    ];
+    let o = huntmap(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let before = snapshot(&d);
+    std::fs::write(d.join(".pictures.tmp"), "in the way").unwrap();
+    let o = huntmap(&[&args[..12], &["3", "--out", ds]].concat());
+    one_line_error(&o, ".pictures.tmp", "staging folder blocked");
+    let mut after = snapshot(&d);
+    after.retain(|(n, _)| n != ".pictures.tmp");
+    assert!(after == before, "a failed diagram changed the folder");
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+/// The class of an attractor does not depend on --no-lyapunov, and a record too short to
+/// decide says so instead of calling a short exponent "chaotic".
+#[test]
+fn the_class_does_not_depend_on_the_exponent() {
+    let class = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec![
+            "simulate",
+            "--v",
+            "114",
+            "--transient",
+            "2",
+            "--record",
+            "2",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let o = huntmap(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let (with, without) = (class(&[]), class(&["--no-lyapunov"]));
+    for k in ["kind", "n", "symmetric"] {
+        assert_eq!(with[k], without[k], "{k}");
+    }
+    for w in 0..3 {
+        assert_eq!(
+            with["wheelsets"][w]["symbol"],
+            without["wheelsets"][w]["symbol"]
+        );
+    }
+    assert_eq!(with["kind"], "periodic");
+    assert!(with["lyapunov"].is_f64() && without["lyapunov"].is_null());
+    // Two sigma_t crossings: too few to decide.
+    let o = huntmap(&[
+        "simulate",
+        "--v",
+        "114",
+        "--transient",
+        "0",
+        "--record",
+        "1",
+        "--json",
+    ]);
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["kind"], "unresolved");
+    assert!(
+        j["note"].as_str().unwrap().contains("record too short"),
+        "{j}"
+    );
+}
+
+/// Bytes appended to a finished map.bin are called trailing bytes, not a truncation.
+#[test]
+fn garbage_after_a_map_is_called_trailing_bytes() {
+    let root = tmpdir("trailing");
+    let d = root.join("d");
+    let ds = d.to_str().unwrap();
+    let o = huntmap(&["scan", &quick(), "--out", ds, "--threads", "2"]);
+    assert!(o.status.success());
+    let mut bytes = std::fs::read(d.join("map.bin")).unwrap();
+    bytes.extend_from_slice(b"garbage");
+    std::fs::write(d.join("map.bin"), bytes).unwrap();
+    let o = huntmap(&["scan", &quick(), "--out", ds, "--threads", "2"]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("trailing bytes") && !e.contains("truncated"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&root);
+}
