@@ -256,7 +256,8 @@ fn full_tmpfs_keeps_results_and_resumes() {
     let msg = scan_ok(&d, &["--max-lines", "1"]);
     assert!(msg.contains("stopped with 1 of 2 lines"), "{msg}");
     let before = snapshot(&d);
-    assert_eq!(names(&before), ["map.bin"]);
+    // Beside the checkpoint: the folder's owner and lock files (empty or one word).
+    assert_eq!(names(&before), [".huntmap-owner", ".lock", "map.bin"]);
     let filler = tiny.fill(4096);
     let e = scan_fails_for_space(&d, &[], "map.bin");
     assert!(e.contains("keeps the lines saved before"), "{e}");

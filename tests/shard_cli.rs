@@ -79,8 +79,9 @@ fn merged_shards_equal_the_unsharded_scan() {
         "--threads",
         "2",
     ]));
-    // 5 lines in 1, 2, 3 and 7 shards (7: two shards own no line).
-    for n in [1usize, 2, 3, 7] {
+    // 5 lines in 1, 2, 3 and 5 shards (more shards than lines are refused: one would own no
+    // line).
+    for n in [1usize, 2, 3, 5] {
         let d = root.join(format!("n{n}"));
         // Shards in reverse order, one of them stopped after a line and resumed.
         for i in (0..n).rev() {
@@ -163,9 +164,12 @@ fn bad_shards_are_named() {
         "{msg}"
     );
     std::fs::write(d.join("shard-1-of-3.bin"), &good).unwrap();
-    // A shard of another scan file.
+    // A shard of another scan file (the same grid, another range of v).
     let e = root.join("other");
-    run_shard(&scanfile("quick-test.toml"), &e, "0/3");
+    let other = root.join("other.toml");
+    let text = std::fs::read_to_string(&file).unwrap();
+    std::fs::write(&other, text.replace("to = 125", "to = 124")).unwrap();
+    run_shard(other.to_str().unwrap(), &e, "0/3");
     std::fs::copy(e.join("shard-0-of-3.bin"), d.join("shard-0-of-3.bin")).unwrap();
     let msg = fails(&huntmap(&["merge", ds]));
     assert!(
