@@ -286,7 +286,8 @@ pub fn run(args: &DiagramArgs) -> Result<(), String> {
         "axis": axis.name(), "from": a.from, "to": a.to, "step": a.step,
         "directions": ramps.iter().map(|r| r.0).collect::<Vec<_>>(),
         "params": p, "simulation": sim, "first_transient": a.first_transient,
-        "huntmap_version": env!("CARGO_PKG_VERSION"), "wall_time_s": wall,
+        "huntmap_version": env!("CARGO_PKG_VERSION"), "git_commit": crate::scan::git_commit(),
+        "wall_time_s": wall,
         "rhs_evaluations": huntmap_ode::work().since(w0),
     });
     // Every file is written into a staging folder and moved in at the end: a failure (a full

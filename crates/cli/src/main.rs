@@ -101,7 +101,22 @@ fn main() {
         Command::Slurm(a) => slurm::run(&a),
     };
     if let Err(e) = result {
-        eprintln!("error: {e}");
+        eprintln!("error: {}", one_line(&e));
         std::process::exit(2);
+    }
+}
+
+/// The longest error line printed: the values in a message are cut where they are echoed;
+/// this guards the line as a whole.
+const ERROR_MAX: usize = 1000;
+
+/// An error message as one line of at most `ERROR_MAX` characters.
+fn one_line(e: &str) -> String {
+    let flat = e.replace(['\n', '\r'], " ");
+    if flat.chars().count() <= ERROR_MAX {
+        flat
+    } else {
+        let head: String = flat.chars().take(ERROR_MAX).collect();
+        format!("{head}... (cut)")
     }
 }

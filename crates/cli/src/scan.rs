@@ -460,7 +460,10 @@ fn write_results(
 pub fn merge(a: &MergeArgs) -> Result<(), String> {
     let started = Instant::now();
     if !a.dir.is_dir() {
-        return Err(format!("{}: no such directory", a.dir.display()));
+        return Err(format!(
+            "cannot read {}: no such directory",
+            a.dir.display()
+        ));
     }
     let _claim = claim(&a.dir, "scan", crate::output::LOCK_FILE, a.force)?;
     let (map, scan_file) = shard::merge(&a.dir)?;
@@ -496,7 +499,8 @@ pub fn merge(a: &MergeArgs) -> Result<(), String> {
     write_results(&a.dir, &spec, &map, &run)
 }
 
-fn git_commit() -> String {
+/// The commit of the working tree the command runs in (recorded in meta.json).
+pub fn git_commit() -> String {
     std::process::Command::new("git")
         .args(["rev-parse", "HEAD"])
         .output()
