@@ -3,7 +3,7 @@
 CARGO ?= cargo
 BIN := target/release/huntmap
 
-.PHONY: build run scans diagrams test test-long test-slurm bench bench-peer fmt clippy clean-results
+.PHONY: build run check-results scans diagrams test test-long test-slurm bench bench-peer fmt clippy clean-results
 
 build:
 	$(CARGO) build --release --bin huntmap
@@ -16,6 +16,13 @@ run: build
 	$(BIN) critical --preset worn --json > results/criterion-worn-critical.json
 	$(BIN) diagram --preset new --axis v --from 30 --to 170 --step 0.1 --both --out results/criterion-new
 	$(BIN) scan scans/quick-vkpy.toml --out results/quick-vkpy --fresh
+
+# The committed quick map against the same scan run now by this binary, byte for byte.
+check-results: build
+	rm -rf target/check-results
+	$(BIN) scan scans/quick-vkpy.toml --out target/check-results/quick-vkpy
+	cmp target/check-results/quick-vkpy/cells.csv results/quick-vkpy/cells.csv
+	cmp target/check-results/quick-vkpy/boundaries.csv results/quick-vkpy/boundaries.csv
 
 # Every figure scan (Figs. 12, 15, 17, 19, 21; about 10 minutes each on 2 cores). A stopped
 # scan resumes where it stopped when this is run again.
