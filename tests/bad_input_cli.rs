@@ -531,6 +531,28 @@ fn flags_that_cannot_be_computed_are_refused() {
             "--to",
         ),
         (
+            vec!["simulate", "--v", "114", "--rtol", "1e-300"],
+            "--rtol: setting rtol = 1e-300",
+        ),
+        (
+            vec!["instability", "--check", "--check-step", "1e-15"],
+            "--check-step = 1e-15",
+        ),
+        (
+            vec![
+                "instability",
+                "--axis",
+                "K_py",
+                "--from",
+                "4e6",
+                "--to",
+                "4.000000000000001e6",
+                "--out",
+                ds,
+            ],
+            "too close",
+        ),
+        (
             vec!["scan", &q, "--out", ds, "--threads", "100000"],
             "--threads 100000",
         ),

@@ -3,6 +3,7 @@
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::{instability, ramp_check, InstabilitySettings};
+use huntmap_model::error::short;
 
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
@@ -52,8 +53,15 @@ pub fn run(a: &InstabilityArgs) -> Result<(), String> {
         ("--check-step", a.check_step),
     ] {
         if !(v.is_finite() && v > 0.0) {
-            return Err(format!("{name} = {v}: must be a positive number"));
+            return Err(format!("{name} = {}: must be a positive number", short(v)));
         }
+    }
+    // Each check step is a simulation: below 1e-3 m/s the ramp would run for days.
+    if !(1e-3..=10.0).contains(&a.check_step) {
+        return Err(format!(
+            "--check-step = {}: must lie in [1e-3, 10] m/s",
+            short(a.check_step)
+        ));
     }
     if a.v_max <= a.v_min {
         return Err(format!(
@@ -168,6 +176,13 @@ fn curve(
         .check(axis, from)
         .map_err(|e| format!("--from: {e}"))?;
     a.params.check(axis, to).map_err(|e| format!("--to: {e}"))?;
+    if (to - from).abs() <= 1e-9 * from.abs().max(to.abs()) {
+        return Err(format!(
+            "--to = {} is too close to --from = {} (the range must exceed 1e-9 of the values)",
+            short(to),
+            short(from)
+        ));
+    }
     if a.points < 2 || a.points > 1000 {
         return Err(format!("--points = {}: must lie in [2, 1000]", a.points));
     }

@@ -125,6 +125,10 @@ impl SimSettings {
         if self.rtol >= 1e-2 {
             return Err(bad("rtol", self.rtol, "must be below 1e-2"));
         }
+        // The integrator's own floor, said here with the value in short form.
+        if self.rtol < 1e-15 {
+            return Err(bad("rtol", self.rtol, "must be at least 1e-15"));
+        }
         if self.sample_dt > 0.0 && self.record / self.sample_dt > 5e6 {
             return Err(bad(
                 "sample_dt",
