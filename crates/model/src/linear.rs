@@ -120,3 +120,20 @@ pub fn critical_speed(
         bracket,
     })
 }
+
+#[cfg(test)]
+mod bisection_tests {
+    use super::*;
+
+    /// A tolerance below the float spacing of v (1e-300) ends, at the float spacing, on the
+    /// same speed as the default 1e-4 m/s.
+    #[test]
+    fn critical_speed_ends_below_the_float_spacing() {
+        let p = Params::criterion();
+        let coarse = critical_speed(&p, 1.0, 500.0, 1.0, 1e-4).unwrap();
+        let fine = critical_speed(&p, 1.0, 500.0, 1.0, 1e-300).unwrap();
+        assert!((fine.v_linear - coarse.v_linear).abs() < 1e-4);
+        // A scan of v_max = 1e308 in 1 m/s steps is refused, not run.
+        assert!(critical_speed(&p, 1.0, 1e308, 1.0, 1e-4).is_err());
+    }
+}

@@ -111,3 +111,33 @@ pub fn refine_line(
     }
     Ok((out, evals))
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::scanfile::parse;
+
+    /// A tolerance below the float spacing of the axis (the scan file refuses it; here it is
+    /// forced past the check) ends after at most 64 halvings per boundary, with the final
+    /// interval at the float spacing of v.
+    #[test]
+    fn bisection_ends_below_the_float_spacing() {
+        let text = include_str!("../../../scans/quick-test.toml");
+        let mut spec = parse(text).unwrap();
+        spec.refine_tol = 1e-300;
+        let line = crate::grid::run_line(&spec, 0, &|| {}).unwrap();
+        assert!(!line.boundaries.is_empty());
+        for b in &line.boundaries {
+            let width = (b.to - b.from).abs();
+            assert!(
+                width > 0.0 && width <= 4.0 * f64::EPSILON * b.to.abs(),
+                "{b:?}"
+            );
+        }
+        let per_interval = 64 * spec.wheelsets.len();
+        assert!(
+            line.refine_evals <= per_interval * (spec.x.points - 1),
+            "{}",
+            line.refine_evals
+        );
+    }
+}
