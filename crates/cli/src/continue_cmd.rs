@@ -2,7 +2,7 @@
 //! simulation, in any parameter, with its special points; writes the branch, a table of special
 //! points and a plot.
 
-use crate::output::{ensure_dir, f, write_atomic, Csv};
+use crate::output::{claim, f, write_atomic, Csv, LOCK_FILE};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::branches::{section_point, Formulation};
@@ -55,13 +55,20 @@ pub struct ContinueArgs {
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace the results of another command (a scan, a diagram) in --out.
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn run(a: &ContinueArgs) -> Result<(), String> {
     let base = a.params.resolve()?;
     let axis = Param::from_name(&a.axis).map_err(|e| format!("--axis: {e}"))?;
-    axis.check(a.from).map_err(|e| format!("--from: {e}"))?;
-    axis.check(a.to).map_err(|e| format!("--to: {e}"))?;
+    a.params
+        .check(axis, a.from)
+        .map_err(|e| format!("--from: {e}"))?;
+    a.params
+        .check(axis, a.to)
+        .map_err(|e| format!("--to: {e}"))?;
     if a.from == a.to {
         return Err(format!(
             "--to = {} equals --from: nothing to continue",
@@ -80,7 +87,8 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
             a.start
         ));
     }
-    ensure_dir(&a.out)?;
+    // Held until the branch is written: another command's folder, or a second run, refused.
+    let _claim = claim(&a.out, "continue", LOCK_FILE, a.force)?;
     let range = (a.from.min(a.to), a.from.max(a.to));
     let dir = if a.to > a.from { 1.0 } else { -1.0 };
     let (begin, formulation, n_returns, origin) = start(a, &base, axis)?;

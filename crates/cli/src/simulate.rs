@@ -1,12 +1,12 @@
 //! `huntmap simulate`: one attractor at one speed, classified per wheelset.
 
-use crate::output::{ensure_dir, f, staged, write_atomic, Csv};
+use crate::output::{claim, ensure_dir, f, staged, write_atomic, Csv, LOCK_FILE};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_model::state::{self, DIM};
 use huntmap_model::{Bogie, Param};
 use huntmap_plot::{save_panels, Figure, Series};
-use huntmap_scan::diagram::attractor_at;
+use huntmap_scan::diagram::attractor_split;
 use huntmap_scan::{Attractor, ClassifySettings, Outcome, SimSettings};
 use std::path::PathBuf;
 
@@ -44,6 +44,9 @@ pub struct SimulateArgs {
     /// Write the time series (CSV) and phase portraits (PNG, SVG) here.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Replace the results of another command (a diagram, a scan) in --out.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Parses `--init`: comma-separated NAME=VALUE over the default y_w1 = 5 mm.
@@ -75,6 +78,16 @@ pub fn parse_init(s: Option<&str>) -> Result<[f64; DIM], String> {
     Ok(x)
 }
 
+/// A settings error as a flag's: `--record: setting record = 1e308: ...`.
+pub fn flag_error(e: huntmap_scan::ScanError) -> String {
+    match e {
+        huntmap_scan::ScanError::InvalidSetting { field, .. } => {
+            format!("--{}: {e}", field.replace('_', "-"))
+        }
+        other => other.to_string(),
+    }
+}
+
 /// The JSON object of an attractor.
 pub fn attractor_json(v: f64, a: &Attractor) -> serde_json::Value {
     let wheelsets: Vec<_> = a
@@ -97,6 +110,9 @@ pub fn attractor_json(v: f64, a: &Attractor) -> serde_json::Value {
 
 pub fn run(a: &SimulateArgs) -> Result<(), String> {
     let mut p = a.params.resolve()?;
+    a.params
+        .check(Param::v, a.v)
+        .map_err(|e| format!("--v: {e}"))?;
     p.set(Param::v, a.v).map_err(|e| e.to_string())?;
     let x0 = parse_init(a.init.as_deref())?;
     let sim = SimSettings {
@@ -108,15 +124,31 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         sample_dt: if a.out.is_some() { 0.002 } else { 0.0 },
         ..SimSettings::default()
     };
+    sim.validate().map_err(flag_error)?;
+    // Held until the outputs are written: another command's folder, or a second run, refused.
+    let _claim = match &a.out {
+        Some(dir) => Some(claim(dir, "simulate", LOCK_FILE, a.force)?),
+        None => None,
+    };
     let bogie = Bogie::new(p);
     let w0 = huntmap_ode::work();
-    let (att, outcome) =
-        attractor_at(&bogie, &x0, &sim, &ClassifySettings::default()).map_err(|e| e.to_string())?;
+    let (att, outcome) = attractor_split(
+        &bogie,
+        &x0,
+        &sim,
+        &ClassifySettings::default(),
+        !a.no_lyapunov,
+    )
+    .map_err(|e| e.to_string())?;
     if let Some(dir) = &a.out {
         write_outputs(dir, a.v, bogie.params.eta, &att, &outcome)?;
     }
+    let note = unresolved_note(&att, a.record, a.no_lyapunov);
     if a.json {
         let mut j = attractor_json(a.v, &att);
+        if let Some(n) = &note {
+            j["note"] = serde_json::Value::String(n.clone());
+        }
         // The work of the simulation and classification: right-hand-side evaluations.
         j["rhs_evaluations"] =
             serde_json::to_value(huntmap_ode::work().since(w0)).map_err(|e| e.to_string())?;
@@ -126,8 +158,30 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         );
     } else {
         print_human(a.v, &att);
+        if let Some(n) = &note {
+            crate::say!("  {n}");
+        }
     }
     Ok(())
+}
+
+/// Why an attractor is `unresolved`, where the record says: too few sigma_t crossings to
+/// decide, or no exponent to split quasi-periodic from chaotic (--no-lyapunov).
+fn unresolved_note(a: &Attractor, record: f64, no_lyapunov: bool) -> Option<String> {
+    if a.kind != huntmap_scan::Kind::Unresolved || a.diverged.is_some() {
+        return None;
+    }
+    if a.sigma_t.len() < huntmap_scan::classify::MIN_POINTS_TO_DECIDE {
+        Some(format!(
+            "record too short: {} sigma_t crossings in {record} s, {} needed to decide; give a longer --record",
+            a.sigma_t.len(),
+            huntmap_scan::classify::MIN_POINTS_TO_DECIDE
+        ))
+    } else if no_lyapunov {
+        Some("no period found; without the Lyapunov exponent (--no-lyapunov) quasi-periodic and chaotic are not told apart".into())
+    } else {
+        None
+    }
 }
 
 fn print_human(v: f64, a: &Attractor) {

@@ -37,6 +37,9 @@ impl Boundary {
     }
 }
 
+/// Bisection steps per interval at most (2^-64 of any interval is below the float spacing).
+const MAX_HALVINGS: usize = 64;
+
 /// Neither periodic nor stationary.
 fn gray(a: &crate::classify::Attractor) -> bool {
     !matches!(a.kind, Kind::Periodic | Kind::Stationary)
@@ -70,8 +73,17 @@ pub fn refine_line(
             }
             let (mut lo, mut hi) = (a.value, b.value);
             let mut l_hi = lb;
-            while spec.refine_tol > 0.0 && (hi - lo).abs() > spec.refine_tol {
+            // At most MAX_HALVINGS, none once the midpoint rounds onto an end: no tolerance
+            // (one below the float spacing of the axis) can keep the loop going.
+            for _ in 0..MAX_HALVINGS {
                 let m = 0.5 * (lo + hi);
+                if spec.refine_tol <= 0.0
+                    || (hi - lo).abs() <= spec.refine_tol
+                    || m == lo
+                    || m == hi
+                {
+                    break;
+                }
                 let c = match memo.iter().find(|c| c.value.to_bits() == m.to_bits()) {
                     Some(c) => c.clone(),
                     None => {
@@ -101,4 +113,34 @@ pub fn refine_line(
         }
     }
     Ok((out, evals))
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scanfile::parse;
+
+    /// A tolerance below the float spacing of the axis (the scan file refuses it; here it is
+    /// forced past the check) ends after at most 64 halvings per boundary, with the final
+    /// interval at the float spacing of v.
+    #[test]
+    fn bisection_ends_below_the_float_spacing() {
+        let text = include_str!("../../../scans/quick-test.toml");
+        let mut spec = parse(text).unwrap();
+        spec.refine_tol = 1e-300;
+        let line = crate::grid::run_line(&spec, 0, &|| {}).unwrap();
+        assert!(!line.boundaries.is_empty());
+        for b in &line.boundaries {
+            let width = (b.to - b.from).abs();
+            assert!(
+                width > 0.0 && width <= 4.0 * f64::EPSILON * b.to.abs(),
+                "{b:?}"
+            );
+        }
+        let per_interval = 64 * spec.wheelsets.len();
+        assert!(
+            line.refine_evals <= per_interval * (spec.x.points - 1),
+            "{}",
+            line.refine_evals
+        );
+    }
 }
