@@ -27,8 +27,11 @@ pub struct CriticalCurves {
     /// The scan's up-ramp boundary where the centred state gives way to motion [m/s] (the
     /// first mapped wheelset's labels).
     pub v_leave_scan: Vec<Option<f64>>,
-    /// The scan's down-ramp boundary where hunting gives way to the centred state [m/s].
+    /// The scan's down-ramp boundary where hunting gives way to the centred state [m/s]: the
+    /// refined boundary, or, where the refinement of the last interval stopped at an
+    /// intermediate class, the lowest hunting cell (then `fold_scan_refined` is false).
     pub v_fold_scan: Vec<Option<f64>>,
+    pub fold_scan_refined: Vec<bool>,
 }
 
 fn centred(k: Kind) -> bool {
@@ -67,7 +70,15 @@ pub fn critical_curves(spec: &ScanSpec, lines: &[LineResult]) -> Option<Critical
         return None;
     }
     let w = spec.wheelsets.first().copied().unwrap_or(0);
-    let per_line: Vec<(f64, Option<f64>, Option<f64>, Option<f64>, Option<f64>)> = lines
+    #[allow(clippy::type_complexity)]
+    let per_line: Vec<(
+        f64,
+        Option<f64>,
+        Option<f64>,
+        Option<f64>,
+        Option<f64>,
+        bool,
+    )> = lines
         .par_iter()
         .with_max_len(1)
         .map(|l| {
@@ -108,12 +119,15 @@ pub fn critical_curves(spec: &ScanSpec, lines: &[LineResult]) -> Option<Critical
             } else {
                 (&l.down_boundaries, &l.boundaries)
             };
+            let refined = scanned(down_b, w, false);
+            let fold_scan = refined.or_else(|| lowest_hunting(down).map(|i| down[i].value));
             (
                 l.value,
                 v_l,
                 fold,
                 scanned(up_b, w, true),
-                scanned(down_b, w, false),
+                fold_scan,
+                refined.is_some(),
             )
         })
         .collect();
@@ -123,6 +137,7 @@ pub fn critical_curves(spec: &ScanSpec, lines: &[LineResult]) -> Option<Critical
         v_fold: per_line.iter().map(|r| r.2).collect(),
         v_leave_scan: per_line.iter().map(|r| r.3).collect(),
         v_fold_scan: per_line.iter().map(|r| r.4).collect(),
+        fold_scan_refined: per_line.iter().map(|r| r.5).collect(),
     })
 }
 

@@ -636,7 +636,8 @@ fn write_cells(dir: &Path, spec: &ScanSpec, lines: &[Option<LineResult>]) -> Res
 /// `critical.csv`: per line, the linear critical speed v_L (Hopf of the centred equilibrium)
 /// and the fold of the period-1 family (nonlinear critical speed, by continuation), beside the
 /// scan's own boundaries where the centred state gives way (up ramp) and where hunting stops
-/// (down ramp), and the width of the bistable band (v_L - fold).
+/// (down ramp; the lowest hunting cell where the refinement stopped at an intermediate class,
+/// `fold_scan_refined` false), and the width of the bistable band (v_L - fold).
 fn write_critical(
     dir: &Path,
     spec: &ScanSpec,
@@ -649,6 +650,7 @@ fn write_critical(
         "v_fold",
         "v_leave_scan",
         "v_fold_scan",
+        "fold_scan_refined",
         "bistable_width",
     ]);
     for k in 0..c.line_values.len() {
@@ -662,6 +664,7 @@ fn write_critical(
             opt(c.v_fold[k].map(f7)),
             opt(c.v_leave_scan[k].map(f7)),
             opt(c.v_fold_scan[k].map(f7)),
+            c.fold_scan_refined[k].to_string(),
             opt(width),
         ]);
     }
