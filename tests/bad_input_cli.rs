@@ -681,6 +681,35 @@ fn output_folders_belong_to_one_command() {
         "holds the results of huntmap scan",
         "continue into a scan",
     );
+    refused_fast(
+        &[
+            "instability",
+            "--axis",
+            "K_py",
+            "--from",
+            "5e6",
+            "--to",
+            "6e6",
+            "--points",
+            "2",
+            "--out",
+            s,
+        ],
+        "holds the results of huntmap scan",
+        "instability --axis into a scan",
+    );
+    refused_fast(
+        &["match", "--grid", "2", "--rounds", "0", "--out", s],
+        "holds the results of huntmap scan",
+        "match into a scan",
+    );
+    refused_fast(
+        &[
+            "trace", "--kind", "hopf", "--axis", "K_py", "--from", "4e6", "--to", "5e6", "--out", s,
+        ],
+        "holds the results of huntmap scan",
+        "trace into a scan",
+    );
     assert!(
         snapshot(&scan_dir) == before,
         "a refused command changed the scan's folder"

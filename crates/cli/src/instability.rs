@@ -43,6 +43,9 @@ pub struct InstabilityArgs {
     /// Output directory of the --axis curve (CSV and plot).
     #[arg(long)]
     pub out: Option<std::path::PathBuf>,
+    /// Replace the results of another command (a scan, a diagram) in --out.
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn run(a: &InstabilityArgs) -> Result<(), String> {
@@ -160,7 +163,7 @@ fn curve(
     axis: &str,
     s: &InstabilitySettings,
 ) -> Result<(), String> {
-    use crate::output::{ensure_dir, f, opt, Csv};
+    use crate::output::{f, opt, Csv};
     use huntmap_plot::{save_figure, Figure, Series};
     let axis = huntmap_model::Param::from_name(axis).map_err(|e| format!("--axis: {e}"))?;
     if axis == huntmap_model::Param::v {
@@ -187,7 +190,7 @@ fn curve(
         return Err(format!("--points = {}: must lie in [2, 1000]", a.points));
     }
     let out = a.out.as_ref().ok_or("--axis needs --out DIR")?;
-    ensure_dir(out)?;
+    let _claim = crate::output::claim(out, "instability", crate::output::LOCK_FILE, a.force)?;
     let values: Vec<f64> = (0..a.points)
         .map(|i| from + (to - from) * i as f64 / (a.points - 1) as f64)
         .collect();

@@ -2,7 +2,7 @@
 //! of period-1 hunting over a box of (K_px, K_py), refined around its maximum, for new and/or
 //! worn wheels (the objective is the smallest over the wheel states).
 
-use crate::output::{ensure_dir, f, opt, write_atomic, Csv};
+use crate::output::{f, opt, write_atomic, Csv};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::sweep::suspension_match;
@@ -37,6 +37,9 @@ pub struct MatchArgs {
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace the results of another command (a scan, a diagram) in --out.
+    #[arg(long)]
+    pub force: bool,
 }
 
 fn range(name: &str, s: &str) -> Result<(f64, f64), String> {
@@ -77,7 +80,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         ),
         w => return Err(format!("--wheels {w:?}: expected new, worn or both")),
     };
-    ensure_dir(&a.out)?;
+    let _claim = crate::output::claim(&a.out, "match", crate::output::LOCK_FILE, a.force)?;
     let started = std::time::Instant::now();
     let m = suspension_match(
         &states,

@@ -5,7 +5,7 @@
 //! search. `--from results/<scan>` seeds the curves from a scan's boundaries instead
 //! (`trace_scan`).
 
-use crate::output::{ensure_dir, f, Csv};
+use crate::output::{f, Csv};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::curves::{
@@ -73,6 +73,10 @@ pub struct TraceArgs {
     /// scan's directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Replace the results of another command (a scan, a diagram) in --out (not needed for
+    /// --from, whose curves are drawn beside the scan's own maps).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// The traced range of --axis: --from's number and --to.
@@ -180,7 +184,7 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
         .out
         .clone()
         .ok_or("--out: required (the output directory)")?;
-    ensure_dir(&out)?;
+    let _claim = crate::output::claim(&out, "trace", crate::output::LOCK_FILE, a.force)?;
     let r = Range {
         axis,
         from,
