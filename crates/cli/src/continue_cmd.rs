@@ -112,6 +112,7 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
     )?;
     eprintln!();
     write_outputs(a, axis, &br)?;
+    crate::output::write_run_meta(&a.out, "continue")?;
     let specials: Vec<serde_json::Value> = br
         .special
         .iter()

@@ -218,6 +218,7 @@ fn curve(
         ]);
     }
     csv.write(&out.join("curve.csv"))?;
+    crate::output::write_run_meta(out, "instability")?;
     let (scale, unit) = axis.display();
     let mut fig = Figure::new(
         &format!("Speeds of period-1 hunting along {name}"),

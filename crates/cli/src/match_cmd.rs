@@ -109,6 +109,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
             .as_bytes(),
     )?;
     draw(a, &m, kpx, kpy)?;
+    crate::output::write_run_meta(&a.out, "match")?;
     if a.json {
         crate::say!(
             "{}",

@@ -188,3 +188,21 @@ pub fn f7(v: f64) -> String {
 pub fn opt<T: ToString>(v: Option<T>) -> String {
     v.map(|x| x.to_string()).unwrap_or_default()
 }
+
+/// `meta.json` of a command whose other outputs do not say how they were made: the command
+/// line, the huntmap version and the git commit of the working tree it ran in.
+pub fn write_run_meta(dir: &Path, command: &str) -> Result<(), String> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let meta = serde_json::json!({
+        "command": command,
+        "arguments": args,
+        "huntmap_version": env!("CARGO_PKG_VERSION"),
+        "git_commit": crate::scan::git_commit(),
+    });
+    write_atomic(
+        &dir.join("meta.json"),
+        serde_json::to_string_pretty(&meta)
+            .map_err(|e| e.to_string())?
+            .as_bytes(),
+    )
+}

@@ -210,6 +210,7 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
         csv.row([f(q.p1), f(q.p2), f(q.omega / (2.0 * std::f64::consts::PI))]);
     }
     csv.write(&r.out.join("curves.csv"))?;
+    crate::output::write_run_meta(&r.out, "trace")?;
     let (scale, unit) = axis.display();
     let mut fig = Figure::new(
         &format!("Hopf curve of the centred equilibrium in ({name}, v)"),
@@ -349,6 +350,7 @@ fn write_v_curve(
         csv.row([f(v), f(p)]);
     }
     csv.write(&r.out.join("curves.csv"))?;
+    crate::output::write_run_meta(&r.out, "trace")?;
     let (scale, unit) = axis.display();
     let mut fig = Figure::new(
         &format!("{what} on the period-1 family"),
