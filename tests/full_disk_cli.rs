@@ -305,7 +305,9 @@ fn full_tmpfs_keeps_results_and_resumes() {
     //    from the saved map and writes them.
     let f = fs_dir.join("b");
     fs::create_dir_all(&f).unwrap();
-    let filler = tiny.fill(24 << 10);
+    // Room for the checkpoints of both ramps (map.bin, its temporary and the journal) and the
+    // tables, not for the first picture.
+    let filler = tiny.fill(48 << 10);
     scan_fails_for_space(&f, &[], "regions_w");
     let partial = snapshot(&f);
     assert!(
