@@ -6,6 +6,7 @@
 
 pub mod branches;
 pub mod critical_curves;
+pub mod disturbance;
 pub mod curves;
 pub mod from_scan;
 pub mod instability;

@@ -4,11 +4,13 @@
 //! wheelset), `diagram` (brute-force bifurcation diagram by ramping a parameter), `scan` (a
 //! parameter plane into region maps, from a scan file), `plot` (redraw a scan's maps),
 //! `continue` (periodic-orbit continuation), `instability` (instability speed of period-1 hunting),
-//! `match` (suspension matching), `trace` (two-parameter curves).
+//! `match` (suspension matching), `trace` (two-parameter curves), `disturbance` (the smallest
+//! disturbance that starts hunting).
 
 mod continue_cmd;
 mod critical;
 mod diagram;
+mod disturbance;
 mod instability;
 mod match_cmd;
 mod output;
@@ -57,6 +59,8 @@ enum Command {
     Continue(continue_cmd::ContinueArgs),
     /// Instability speed of period-1 hunting, symmetry-breaking and nonlinear critical speeds.
     Instability(instability::InstabilityArgs),
+    /// Smallest disturbance that starts hunting (at one speed, or along v), beside the unstable orbit.
+    Disturbance(disturbance::DisturbanceArgs),
     /// Suspension matching: the (K_px, K_py) that maximises the instability speed of period 1.
     Match(match_cmd::MatchArgs),
     /// Trace a two-parameter curve of special points (the Hopf curve of the centred equilibrium).
@@ -93,6 +97,7 @@ fn main() {
         Command::Diagram(a) => diagram::run(&a),
         Command::Continue(a) => continue_cmd::run(&a),
         Command::Instability(a) => instability::run(&a),
+        Command::Disturbance(a) => disturbance::run(&a),
         Command::Match(a) => match_cmd::run(&a),
         Command::Trace(a) => trace::run(&a),
         Command::Scan(a) => scan::run(&a),

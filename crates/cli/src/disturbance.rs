@@ -1,0 +1,372 @@
+//! `huntmap disturbance`: the smallest disturbance that starts hunting, at one speed or along
+//! the speed axis, beside the unstable period-1 orbit that separates the two basins.
+
+use crate::output::{f, opt, Csv};
+use crate::params::ParamArgs;
+use clap::Args;
+use huntmap_analysis::disturbance::{
+    band, disturbance_at, Disturbance, DisturbanceSettings, Family,
+};
+use huntmap_model::error::short;
+use huntmap_model::Param;
+use rayon::prelude::*;
+
+#[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
+pub struct DisturbanceArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Forward speed [m/s] (one speed; or --axis v with --from and --to).
+    #[arg(long)]
+    pub v: Option<f64>,
+    /// The disturbance: `leading` (y_w1 = A), `wheelsets` (y_w1 = y_w2 = y_w3 = A), `bogie`
+    /// (y_w1..3 = y_t = A), `velocity` (ydot_w1 = A), `mode` (the least damped linear mode,
+    /// max |y_wi| = A) or `direction` (A times the state vector of --direction).
+    #[arg(long, default_value = "leading")]
+    pub family: String,
+    /// With --family direction: the state vector, e.g. y_w1=1,psi_w1=0.002 (names of Eq.(13)).
+    #[arg(long)]
+    pub direction: Option<String>,
+    /// Narrow the amplitude bracket to this relative width.
+    #[arg(long, default_value_t = 0.01)]
+    pub rel_tol: f64,
+    /// Ratio of the walk that brackets the first hunting amplitude.
+    #[arg(long, default_value_t = 1.25)]
+    pub ratio: f64,
+    /// Simulations allowed per speed.
+    #[arg(long, default_value_t = 16)]
+    pub max_simulations: usize,
+    /// Largest amplitude tried (default: 3 eta for a displacement, 4 times the unstable orbit's
+    /// extent otherwise).
+    #[arg(long)]
+    pub max_amplitude: Option<f64>,
+    /// Simulated time after which a motion that neither returns nor hunts is undecided [s].
+    #[arg(long, default_value_t = 300.0)]
+    pub cap: f64,
+    /// Skip the two simulations started on the unstable orbit (shrunk and grown by 5 %).
+    #[arg(long)]
+    pub no_orbit_check: bool,
+    /// Trace A_min along this axis (only `v`).
+    #[arg(long)]
+    pub axis: Option<String>,
+    /// First speed of --axis v [m/s].
+    #[arg(long)]
+    pub from: Option<f64>,
+    /// Last speed of --axis v [m/s].
+    #[arg(long)]
+    pub to: Option<f64>,
+    /// Speeds of --axis v, from --from to --to.
+    #[arg(long, default_value_t = 21)]
+    pub points: usize,
+    /// Output directory (JSON, CSV and plot; required with --axis).
+    #[arg(long)]
+    pub out: Option<std::path::PathBuf>,
+    /// Replace the results of another command in --out.
+    #[arg(long)]
+    pub force: bool,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn settings(a: &DisturbanceArgs) -> Result<DisturbanceSettings, String> {
+    let s = DisturbanceSettings {
+        rel_tol: a.rel_tol,
+        ratio: a.ratio,
+        max_simulations: a.max_simulations,
+        max_amplitude: a.max_amplitude,
+        cap: a.cap,
+        orbit_check: !a.no_orbit_check && a.axis.is_none(),
+        ..DisturbanceSettings::default()
+    };
+    s.validate().map_err(|e| format!("--{}", e.replace('_', "-")))?;
+    Ok(s)
+}
+
+/// The speed range of the model, checked as the other commands check v.
+fn check_speed(a: &DisturbanceArgs, name: &str, v: f64) -> Result<(), String> {
+    a.params
+        .check(Param::v, v)
+        .map_err(|e| format!("{name}: {e}"))
+}
+
+pub fn run(a: &DisturbanceArgs) -> Result<(), String> {
+    let p = a.params.resolve()?;
+    let family = Family::parse(&a.family, a.direction.as_deref())?;
+    let s = settings(a)?;
+    if let Some(axis) = &a.axis {
+        if axis != "v" {
+            return Err(format!(
+                "--axis {axis:?}: only v (map A_min over other planes with a scan file, objective = \"disturbance\")"
+            ));
+        }
+        if a.v.is_some() {
+            return Err("--v and --axis v exclude each other".into());
+        }
+        return curve(a, &p, &family, &s);
+    }
+    let v = a.v.ok_or("give --v (one speed) or --axis v --from --to")?;
+    check_speed(a, "--v", v)?;
+    let claim = match &a.out {
+        Some(out) => Some(crate::output::claim(
+            out,
+            "disturbance",
+            crate::output::LOCK_FILE,
+            a.force,
+        )?),
+        None => None,
+    };
+    let b = band(&p, v)?;
+    let r = disturbance_at(&p, &b, v, &family, &s)?;
+    if let Some(out) = &a.out {
+        let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
+        crate::output::write_atomic(&out.join("disturbance.json"), text.as_bytes())?;
+        crate::output::write_run_meta(out, "disturbance")?;
+    }
+    drop(claim);
+    if a.json {
+        crate::say!(
+            "{}",
+            serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?
+        );
+    } else {
+        print_one(&r);
+    }
+    Ok(())
+}
+
+fn print_one(r: &Disturbance) {
+    crate::say!("{}", r.summary());
+    crate::say!("disturbance: {}", r.family_description);
+    if let Some(sep) = &r.separatrix {
+        crate::say!(
+            "unstable period-1 orbit at {} m/s: period {:.5} s, max |y_wi| {:.3} mm, extent along the disturbance {:.4e}, multiplier {:.4}; A_min / extent = {}",
+            sep.v,
+            sep.period,
+            sep.amplitude * 1e3,
+            sep.extent,
+            sep.multiplier,
+            opt(r.ratio_to_separatrix.map(|x| format!("{x:.3}")))
+        );
+    }
+    if let Some(c) = &r.orbit_check {
+        crate::say!(
+            "started on the unstable orbit scaled by 1 -/+ {}: {} / {}",
+            c.delta,
+            c.inside.name(),
+            c.outside.name()
+        );
+    }
+    for t in &r.trials {
+        crate::say!(
+            "  A = {:.5e}: {} after {:.0} s",
+            t.amplitude,
+            t.fate.name(),
+            t.t
+        );
+    }
+    for n in &r.notes {
+        crate::say!("note: {n}");
+    }
+}
+
+/// `--axis v`: A_min over a speed range (one continuation, the speeds in parallel), CSV, JSON
+/// and a plot with the fold and v_L marked.
+fn curve(
+    a: &DisturbanceArgs,
+    p: &huntmap_model::Params,
+    family: &Family,
+    s: &DisturbanceSettings,
+) -> Result<(), String> {
+    let (from, to) = match (a.from, a.to) {
+        (Some(x), Some(y)) => (x, y),
+        _ => return Err("--axis v needs --from and --to".into()),
+    };
+    check_speed(a, "--from", from)?;
+    check_speed(a, "--to", to)?;
+    if to <= from {
+        return Err(format!(
+            "--to = {} must exceed --from = {}",
+            short(to),
+            short(from)
+        ));
+    }
+    if a.points < 2 || a.points > 1000 {
+        return Err(format!("--points = {}: must lie in [2, 1000]", a.points));
+    }
+    let out = a.out.as_ref().ok_or("--axis needs --out DIR")?;
+    let _claim = crate::output::claim(out, "disturbance", crate::output::LOCK_FILE, a.force)?;
+    let started = std::time::Instant::now();
+    let b = band(p, to)?;
+    let speeds: Vec<f64> = (0..a.points)
+        .map(|i| from + (to - from) * i as f64 / (a.points - 1) as f64)
+        .collect();
+    let results: Vec<Result<Disturbance, String>> = speeds
+        .par_iter()
+        .with_max_len(1)
+        .map(|&v| disturbance_at(p, &b, v, family, s))
+        .collect();
+    let mut csv = Csv::new(&[
+        "v",
+        "status",
+        "a_min",
+        "a_lo",
+        "a_hi",
+        "class_w1",
+        "class_w2",
+        "class_w3",
+        "separatrix_extent",
+        "separatrix_max_abs_y",
+        "separatrix_period",
+        "simulations",
+        "error",
+    ]);
+    let mut rows = vec![];
+    for (v, r) in speeds.iter().zip(&results) {
+        match r {
+            Ok(r) => {
+                let c = r.class_reached.clone().unwrap_or_default();
+                let sep = r.separatrix.as_ref();
+                csv.row([
+                    f(*v),
+                    r.status.clone(),
+                    opt(r.a_min.map(f)),
+                    opt(r.bracket.0.map(f)),
+                    opt(r.bracket.1.map(f)),
+                    c.first().cloned().unwrap_or_default(),
+                    c.get(1).cloned().unwrap_or_default(),
+                    c.get(2).cloned().unwrap_or_default(),
+                    opt(sep.map(|x| f(x.extent))),
+                    opt(sep.map(|x| f(x.amplitude))),
+                    opt(sep.map(|x| f(x.period))),
+                    r.simulations.to_string(),
+                    String::new(),
+                ]);
+                rows.push(serde_json::to_value(r).map_err(|e| e.to_string())?);
+            }
+            Err(e) => {
+                let mut cells = vec![f(*v), "error".into()];
+                cells.extend(std::iter::repeat_n(String::new(), 10));
+                cells.push(e.replace(',', ";"));
+                csv.row(cells);
+                rows.push(serde_json::json!({ "v": v, "error": e }));
+            }
+        }
+    }
+    csv.write(&out.join("disturbance.csv"))?;
+    let json = serde_json::json!({
+        "family": family.name(),
+        "family_description": family.describe(),
+        "unit": family.unit(),
+        "v_linear": b.v_linear,
+        "v_fold": b.v_fold,
+        "speeds": rows,
+    });
+    crate::output::write_atomic(
+        &out.join("disturbance.json"),
+        serde_json::to_string_pretty(&json)
+            .map_err(|e| e.to_string())?
+            .as_bytes(),
+    )?;
+    plot(out, family, &b, &speeds, &results)?;
+    crate::output::write_run_meta(out, "disturbance")?;
+    if a.json {
+        crate::say!(
+            "{}",
+            serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?
+        );
+    } else {
+        for r in &results {
+            match r {
+                Ok(r) => crate::say!("{}", r.summary()),
+                Err(e) => crate::say!("error: {e}"),
+            }
+        }
+        crate::say!(
+            "{} speeds in {:.1} s, written to {}",
+            speeds.len(),
+            started.elapsed().as_secs_f64(),
+            out.display()
+        );
+    }
+    Ok(())
+}
+
+fn plot(
+    out: &std::path::Path,
+    family: &Family,
+    b: &huntmap_analysis::disturbance::Band,
+    speeds: &[f64],
+    results: &[Result<Disturbance, String>],
+) -> Result<(), String> {
+    use huntmap_plot::{save_figure, Figure, Series};
+    // Displacements in mm, velocities in mm/s.
+    let (scale, unit) = match family.unit() {
+        "m" => (1e3, "mm"),
+        "m/s" => (1e3, "mm/s"),
+        _ => (1.0, "of the direction"),
+    };
+    let ok: Vec<&Disturbance> = results.iter().filter_map(|r| r.as_ref().ok()).collect();
+    let a_min: Vec<(f64, f64)> = ok
+        .iter()
+        .filter_map(|r| r.a_min.map(|a| (r.v, a * scale)))
+        .collect();
+    let extent: Vec<(f64, f64)> = ok
+        .iter()
+        .filter_map(|r| r.separatrix.as_ref().map(|s| (r.v, s.extent * scale)))
+        .collect();
+    let none: Vec<(f64, f64)> = ok
+        .iter()
+        .filter(|r| r.status == "not-reached")
+        .map(|r| (r.v, r.a_max * scale))
+        .collect();
+    let top = a_min
+        .iter()
+        .chain(&extent)
+        .chain(&none)
+        .map(|p| p.1)
+        .fold(0.0, f64::max)
+        .max(1e-9)
+        * 1.1;
+    let mut fig = Figure::new(
+        &format!("Smallest disturbance that starts hunting: {}", family.describe()),
+        "v [m/s]",
+        &format!("A [{unit}]"),
+    )
+    .with_x_range(speeds[0], speeds[speeds.len() - 1])
+    .with_y_range(0.0, top);
+    fig.series.push(
+        Series::line(a_min.clone())
+            .with_label("A_min (simulation, bisection)")
+            .with_color((200, 40, 40)),
+    );
+    fig.series.push(
+        Series::markers(a_min, 5).with_color((200, 40, 40)),
+    );
+    fig.series.push(
+        Series::dashed(extent)
+            .with_label("unstable period-1 orbit: extent along the disturbance")
+            .with_color((20, 60, 200)),
+    );
+    if !none.is_empty() {
+        fig.series.push(
+            Series::markers(none, 6)
+                .with_label("no hunting up to the largest amplitude tried")
+                .with_color((90, 90, 90)),
+        );
+    }
+    if let Some(fold) = b.v_fold {
+        fig.series.push(
+            Series::dashed(vec![(fold, 0.0), (fold, top)])
+                .with_label(format!("fold (nonlinear critical) {fold:.2} m/s"))
+                .with_color((20, 120, 40)),
+        );
+    }
+    fig.series.push(
+        Series::line(vec![(b.v_linear, 0.0), (b.v_linear, top)])
+            .with_label(format!("v_L {:.2} m/s", b.v_linear))
+            .with_color((0, 0, 0)),
+    );
+    save_figure(&fig, &out.join("disturbance")).map_err(|e| e.to_string())?;
+    Ok(())
+}
