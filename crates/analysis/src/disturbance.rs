@@ -892,3 +892,104 @@ pub fn disturbance(
     let b = band(base, v)?;
     disturbance_at(base, &b, v, family, s)
 }
+
+/// The settings and family of a scan's `[disturbance]` table.
+pub fn from_objective(
+    spec: &huntmap_scan::ScanSpec,
+    o: &huntmap_scan::objective::DisturbanceObjective,
+) -> Result<(Family, DisturbanceSettings), String> {
+    let family = Family::parse(&o.family, o.direction.as_deref())
+        .map_err(|e| format!("disturbance: {}", e.replace("--", "")))?;
+    let s = DisturbanceSettings {
+        rel_tol: o.rel_tol,
+        ratio: o.ratio,
+        max_simulations: o.max_simulations,
+        max_amplitude: o.max_amplitude,
+        cap: o.cap,
+        orbit_check: false,
+        rtol: spec.sim.rtol,
+        atol: spec.sim.atol,
+        ..DisturbanceSettings::default()
+    };
+    s.validate().map_err(|e| format!("disturbance.{e}"))?;
+    Ok((family, s))
+}
+
+fn scalar_cell(value: f64, r: Result<Disturbance, String>) -> huntmap_scan::objective::ScalarCell {
+    use huntmap_scan::objective::ScalarCell;
+    match r {
+        Ok(d) => ScalarCell {
+            value,
+            result: d.a_min,
+            status: d.status,
+            lo: d.bracket.0,
+            hi: d.bracket.1,
+            classes: d.class_reached.unwrap_or_default(),
+            reference: d.separatrix.map(|s| s.extent),
+            simulations: d.simulations,
+            error: None,
+        },
+        Err(e) => ScalarCell {
+            value,
+            result: None,
+            status: "error".into(),
+            lo: None,
+            hi: None,
+            classes: vec![],
+            reference: None,
+            simulations: 0,
+            error: Some(e),
+        },
+    }
+}
+
+/// One line of a scan with objective = "disturbance": A_min at every cell. Along v the
+/// period-1 family is continued once for the line (its v_L and fold are the line's); along
+/// another axis once per cell. A cell whose computation fails keeps the error as its status.
+pub fn scan_line(
+    spec: &huntmap_scan::ScanSpec,
+    line_value: f64,
+    values: &[f64],
+    cell_done: &(dyn Fn() + Sync),
+) -> Result<huntmap_scan::objective::ScalarLine, huntmap_scan::ScanError> {
+    use huntmap_scan::cell::params_at;
+    use huntmap_scan::objective::{Objective, ScalarLine};
+    let Objective::Disturbance(o) = &spec.objective else {
+        return Err(huntmap_scan::ScanError::Other(
+            "scan_line: the scan's objective is not disturbance".into(),
+        ));
+    };
+    let (family, s) = from_objective(spec, o).map_err(huntmap_scan::ScanError::Other)?;
+    let (ramp, _) = spec.axes();
+    let mut line = ScalarLine::default();
+    if ramp.param == Param::v {
+        let top = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let base = params_at(spec, line_value, top)?;
+        match band(&base, top) {
+            Ok(b) => {
+                line.v_linear = Some(b.v_linear);
+                line.v_fold = b.v_fold;
+                for &v in values {
+                    line.cells
+                        .push(scalar_cell(v, disturbance_at(&base, &b, v, &family, &s)));
+                    cell_done();
+                }
+            }
+            Err(e) => {
+                for &v in values {
+                    line.cells.push(scalar_cell(v, Err(format!("the period-1 family: {e}"))));
+                    cell_done();
+                }
+            }
+        }
+    } else {
+        for &value in values {
+            let p = params_at(spec, line_value, value)?;
+            let v = p.get(Param::v);
+            let r = band(&p, v).and_then(|b| disturbance_at(&p, &b, v, &family, &s));
+            line.cells.push(scalar_cell(value, r));
+            cell_done();
+        }
+    }
+    Ok(line)
+}

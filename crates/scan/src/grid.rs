@@ -11,6 +11,7 @@ pub use crate::cell::Cell;
 use crate::cell::{evaluate_warm, params_at};
 use crate::classify::Kind;
 use crate::error::ScanError;
+use crate::objective::{LineObjective, ScalarLine};
 use crate::refine::{refine_line, Boundary};
 use crate::scanfile::ScanSpec;
 use crate::starts::{distinct, Found, Start};
@@ -39,6 +40,9 @@ pub struct LineResult {
     pub down_boundaries: Vec<Boundary>,
     /// Per extra start of the scan file, its cell at every value.
     pub extra: Vec<Vec<Cell>>,
+    /// A scalar objective's line (objective other than `classes`; the fields above are then
+    /// empty).
+    pub scalar: Option<ScalarLine>,
 }
 
 impl LineResult {
@@ -144,9 +148,40 @@ pub fn run_line(
     j: usize,
     cell_done: &(dyn Fn() + Sync),
 ) -> Result<LineResult, ScanError> {
+    run_line_with(spec, j, None, cell_done)
+}
+
+/// [`run_line`] with the evaluator of a scalar objective (required unless the objective is
+/// `classes`).
+pub fn run_line_with(
+    spec: &ScanSpec,
+    j: usize,
+    objective: Option<&LineObjective>,
+    cell_done: &(dyn Fn() + Sync),
+) -> Result<LineResult, ScanError> {
     let (ramp, line) = spec.axes();
     let line_value = line.values()[j];
     let values = ramp.values();
+    if !spec.objective.is_classes() {
+        let f = objective.ok_or_else(|| {
+            ScanError::Other(format!(
+                "objective = {:?} needs its evaluator (run the scan with the huntmap command)",
+                spec.objective.name()
+            ))
+        })?;
+        let scalar = f(spec, line_value, &values, cell_done)?;
+        return Ok(LineResult {
+            index: j,
+            value: line_value,
+            cells: vec![],
+            boundaries: vec![],
+            refine_evals: 0,
+            down: vec![],
+            down_boundaries: vec![],
+            extra: vec![],
+            scalar: Some(scalar),
+        });
+    }
     let cells = sweep(spec, line_value, &values, spec.up, None, cell_done)?;
     let (boundaries, mut refine_evals) = refine_line(spec, line_value, &cells, spec.up)?;
     let (down, down_boundaries) = if spec.both {
@@ -184,6 +219,7 @@ pub fn run_line(
         down,
         down_boundaries,
         extra,
+        scalar: None,
     })
 }
 
@@ -204,8 +240,21 @@ pub fn run_scan(
 /// as they are in `done`.
 pub fn run_lines(
     spec: &ScanSpec,
+    done: Vec<Option<LineResult>>,
+    wanted: &(dyn Fn(usize) -> bool + Sync),
+    control: &Control,
+    cell_done: &(dyn Fn() + Sync),
+    line_done: &(dyn Fn(&LineResult) -> Result<(), ScanError> + Sync),
+) -> Result<Vec<Option<LineResult>>, ScanError> {
+    run_lines_with(spec, done, wanted, None, control, cell_done, line_done)
+}
+
+/// [`run_lines`] with the evaluator of a scalar objective.
+pub fn run_lines_with(
+    spec: &ScanSpec,
     mut done: Vec<Option<LineResult>>,
     wanted: &(dyn Fn(usize) -> bool + Sync),
+    objective: Option<&LineObjective>,
     control: &Control,
     cell_done: &(dyn Fn() + Sync),
     line_done: &(dyn Fn(&LineResult) -> Result<(), ScanError> + Sync),
@@ -222,7 +271,7 @@ pub fn run_lines(
             if !control.may_start() {
                 return Ok(None);
             }
-            let l = run_line(spec, j, cell_done)?;
+            let l = run_line_with(spec, j, objective, cell_done)?;
             line_done(&l)?;
             Ok(Some(l))
         })

@@ -10,6 +10,7 @@
 //! - `diagram`: the paper's ramp, the attractor at one parameter value starting the next;
 //! - `scanfile`: scan files (TOML): two axes, the sweep, tolerances, the initial state;
 //! - `grid`: a plane as warm-started lines swept in parallel;
+//! - `objective`: what a cell computes (classes, or a scalar such as the critical disturbance);
 //! - `refine`: bisection of class changes along the ramped axis;
 //! - `store`: the map and checkpoint file (bincode with a checksum);
 //! - `shard`: slices of a scan for clusters (`--shard I/N`) and their merge.
@@ -20,6 +21,7 @@ pub mod diagram;
 pub mod error;
 pub mod grid;
 pub mod label;
+pub mod objective;
 pub mod refine;
 pub mod scanfile;
 pub mod shard;

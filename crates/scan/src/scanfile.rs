@@ -48,6 +48,7 @@
 //! ```
 
 use crate::classify::ClassifySettings;
+use crate::objective::{DisturbanceObjective, Objective, FAMILIES};
 use crate::simulate::{EarlyStop, SimSettings, MAX_SIMULATED};
 use huntmap_model::error::{cut, short, toml_value};
 use huntmap_model::state::{self, DIM};
@@ -169,6 +170,10 @@ pub struct ScanSpec {
     /// fingerprint when false, so older checkpoints stay valid).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub allow_unphysical: bool,
+    /// What each cell computes (`objective`; not in the fingerprint for the default
+    /// `classes`, so older checkpoints stay valid).
+    #[serde(skip_serializing_if = "Objective::is_classes")]
+    pub objective: Objective,
 }
 
 impl ScanSpec {
@@ -451,6 +456,7 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
         ));
     }
     let allow_unphysical = t.boolean("allow_unphysical", false)?;
+    let objective_name = t.string("objective", Some("classes"))?;
     let description = t.string("description", Some(""))?;
     let preset_name = t.string("preset", Some("new"))?;
     let preset = Preset::from_name(&preset_name).map_err(|e| key_err("preset", e.to_string()))?;
@@ -665,6 +671,44 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
             ))
         }
     };
+    let objective = match objective_name.as_str() {
+        "classes" => {
+            if t.take("disturbance").is_some() {
+                return Err(key_err(
+                    "disturbance",
+                    "is for objective = \"disturbance\"",
+                ));
+            }
+            Objective::Classes
+        }
+        "disturbance" => {
+            if refine_tol > 0.0 {
+                return Err(key_err(
+                    "refine.tolerance",
+                    "refines class boundaries: not for objective = \"disturbance\" (give 0 or leave it out)",
+                ));
+            }
+            if !starts.is_empty() {
+                return Err(key_err(
+                    "starts",
+                    "are starts of the class objective: not for objective = \"disturbance\"",
+                ));
+            }
+            Objective::Disturbance(disturbance_table(&mut t)?)
+        }
+        other => {
+            return Err(key_err(
+                "objective",
+                format!("{:?} must be \"classes\" or \"disturbance\"", cut(other)),
+            ))
+        }
+    };
+    // A scalar objective has no ramps: each cell is computed on its own.
+    let (up, both) = if objective.is_classes() {
+        (up, both)
+    } else {
+        (true, false)
+    };
     t.done()?;
     Ok(ScanSpec {
         name,
@@ -686,6 +730,75 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
         wheelsets,
         refine_tol,
         allow_unphysical,
+        objective,
+    })
+}
+
+/// The `[disturbance]` table of objective = "disturbance".
+fn disturbance_table(t: &mut Table) -> Result<DisturbanceObjective, SpecError> {
+    let mut d = t.table("disturbance", false)?;
+    let family = d.string("family", Some("leading"))?;
+    if !FAMILIES.contains(&family.as_str()) {
+        return Err(key_err(
+            "disturbance.family",
+            format!("{:?} must be one of {}", cut(&family), FAMILIES.join(", ")),
+        ));
+    }
+    let direction = match d.take("direction") {
+        None => None,
+        Some(toml::Value::String(s)) => Some(s),
+        Some(v) => {
+            return Err(key_err(
+                "disturbance.direction",
+                format!("{} is not a string like \"y_w1=1,psi_w1=0.002\"", toml_value(&v)),
+            ))
+        }
+    };
+    if (family == "direction") != direction.is_some() {
+        return Err(key_err(
+            "disturbance.direction",
+            "is given exactly when family = \"direction\"",
+        ));
+    }
+    let rel_tol = d.positive("rel_tol", 0.01)?;
+    let ratio = d.positive("ratio", 1.25)?;
+    let max_simulations = d.count("max_simulations", Some(16))?;
+    let max_amplitude = match d.take("max_amplitude") {
+        None => None,
+        Some(v) => match v.as_float().or(v.as_integer().map(|i| i as f64)) {
+            Some(a) if a.is_finite() && a > 0.0 => Some(a),
+            _ => {
+                return Err(key_err(
+                    "disturbance.max_amplitude",
+                    format!("{} must be a positive number", toml_value(&v)),
+                ))
+            }
+        },
+    };
+    let cap = d.positive("cap", 300.0)?;
+    d.done()?;
+    let checks: [(&str, f64, f64, f64); 4] = [
+        ("rel_tol", rel_tol, 1e-6, 1.0),
+        ("ratio", ratio, 1.011, 10.0),
+        ("max_simulations", max_simulations as f64, 2.0, 100.0),
+        ("cap", cap, 10.0, 1e4),
+    ];
+    for (k, v, lo, hi) in checks {
+        if !(v >= lo && v <= hi) {
+            return Err(key_err(
+                &format!("disturbance.{k}"),
+                format!("{} must lie in [{}, {}]", short(v), short(lo), short(hi)),
+            ));
+        }
+    }
+    Ok(DisturbanceObjective {
+        family,
+        direction,
+        rel_tol,
+        ratio,
+        max_simulations,
+        max_amplitude,
+        cap,
     })
 }
 

@@ -1,7 +1,7 @@
 //! The stored map and checkpoint of a scan (`map.bin`): one file, written to a temporary name and
 //! renamed, so that a stopped scan never leaves half a file. Layout:
 //!
-//! `b"HUNTMAP\x01"` | payload length (u64 LE) | FNV-1a 64 of the payload (u64 LE) | payload,
+//! `b"HUNTMAP\x02"` | payload length (u64 LE) | FNV-1a 64 of the payload (u64 LE) | payload,
 //!
 //! where the payload is the bincode 2 (serde, standard configuration) encoding of [`StoredMap`].
 //! A truncated or corrupted file fails the length or checksum test and is reported, not trusted.
@@ -13,7 +13,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
-const MAGIC: &[u8; 8] = b"HUNTMAP\x01";
+/// Version 2: lines may hold a scalar objective's cells.
+const MAGIC: &[u8; 8] = b"HUNTMAP\x02";
 
 /// FNV-1a, 64 bits.
 pub fn fnv1a64(bytes: &[u8]) -> u64 {
@@ -165,7 +166,7 @@ pub fn save(path: &Path, map: &StoredMap) -> Result<(), StoreError> {
     write_bytes(path, &encode(map))
 }
 
-const JOURNAL_MAGIC: &[u8; 8] = b"HUNTJRN\x01";
+const JOURNAL_MAGIC: &[u8; 8] = b"HUNTJRN\x02";
 
 /// One finished line, as appended to a checkpoint's journal.
 #[derive(Deserialize)]
@@ -360,6 +361,7 @@ mod tests {
             down: Vec::new(),
             down_boundaries: Vec::new(),
             extra: Vec::new(),
+            scalar: None,
         }
     }
 

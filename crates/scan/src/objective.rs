@@ -1,0 +1,93 @@
+//! What a scan computes at each cell. The default objective, `classes`, is the paper's region
+//! map: attractors by simulation along ramps (grid.rs). A scalar objective computes one number
+//! per cell instead, through the same engine (lines in parallel, checkpointed, resumable,
+//! shardable): `disturbance`, the smallest disturbance amplitude that starts hunting
+//! (`[disturbance]` table, evaluated by the analysis layer, which the scan crate does not
+//! depend on: the caller hands the engine a [`LineObjective`]).
+
+use crate::error::ScanError;
+use crate::scanfile::ScanSpec;
+use serde::{Deserialize, Serialize};
+
+/// The objective of a scan file (`objective = "classes"` or `"disturbance"`).
+#[derive(Clone, Debug, PartialEq, Serialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Objective {
+    #[default]
+    Classes,
+    Disturbance(DisturbanceObjective),
+}
+
+impl Objective {
+    pub fn is_classes(&self) -> bool {
+        *self == Objective::Classes
+    }
+    /// The name in scan files and meta.json.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Objective::Classes => "classes",
+            Objective::Disturbance(_) => "disturbance",
+        }
+    }
+}
+
+/// The `[disturbance]` table: the family and the search's limits (the fields of `huntmap
+/// disturbance`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DisturbanceObjective {
+    /// leading, wheelsets, bogie, velocity, mode or direction.
+    pub family: String,
+    /// With family = "direction": the state vector ("y_w1=1,psi_w1=0.002").
+    pub direction: Option<String>,
+    pub rel_tol: f64,
+    pub ratio: f64,
+    pub max_simulations: usize,
+    pub max_amplitude: Option<f64>,
+    pub cap: f64,
+}
+
+/// The disturbance families a scan file may name.
+pub const FAMILIES: [&str; 6] = [
+    "leading",
+    "wheelsets",
+    "bogie",
+    "velocity",
+    "mode",
+    "direction",
+];
+
+/// One cell of a scalar objective.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScalarCell {
+    /// The ramped parameter's value.
+    pub value: f64,
+    /// The objective's value (None where it does not exist: the status says why).
+    pub result: Option<f64>,
+    /// Why the value is what it is ("found", "none-below-fold", ...).
+    pub status: String,
+    /// The bracket of the value, where it was bracketed.
+    pub lo: Option<f64>,
+    pub hi: Option<f64>,
+    /// Per wheelset, the class of the motion reached (hunting for a disturbance).
+    pub classes: Vec<String>,
+    /// The objective's reference value (for a disturbance, the unstable orbit's extent).
+    pub reference: Option<f64>,
+    /// Simulations spent.
+    pub simulations: usize,
+    /// Why the cell failed, if it did (a classified outcome, not a stop of the scan).
+    pub error: Option<String>,
+}
+
+/// A line of a scalar objective: its cells, and values of the line as a whole (for the
+/// disturbance along v: the linear critical speed and the fold).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ScalarLine {
+    pub cells: Vec<ScalarCell>,
+    pub v_linear: Option<f64>,
+    pub v_fold: Option<f64>,
+}
+
+/// Evaluates one line of a scalar objective: the scan, the line axis' value, the ramped axis'
+/// values, and a callback after each cell (the progress bar).
+pub type LineObjective =
+    dyn Fn(&ScanSpec, f64, &[f64], &(dyn Fn() + Sync)) -> Result<ScalarLine, ScanError> + Sync;
