@@ -49,6 +49,16 @@
 //! order. [`MapCurve::hopf`] and [`MapCurve::fold`] draw the critical-speed
 //! curves on a white halo.
 //!
+//! # Scalar maps
+//!
+//! [`save_scalar_map`] draws a [`ScalarMap`] (a continuous value per cell,
+//! e.g. the instability speed over two stiffnesses) at the same fixed size
+//! ([`SCALAR_MAP_WIDTH`] × [`SCALAR_MAP_HEIGHT`]): cells coloured by
+//! [`Colormap::Viridis`] or [`Colormap::Cividis`] ([`colormap_rgb`]), cells
+//! without a value hatched gray, labelled contour lines ([`contour_lines`],
+//! steps by [`nice_step`]), a colour bar and a legend for the overlays
+//! (boxes, outlines, points, markers, [`MapCurve`]s), see [`heatmap`].
+//!
 //! # Example
 //!
 //! ```no_run
@@ -70,6 +80,7 @@
 
 pub mod figure;
 pub mod font;
+pub mod heatmap;
 pub mod palette;
 pub mod panels;
 pub mod regions;
@@ -77,6 +88,11 @@ pub mod regions;
 use std::path::{Path, PathBuf};
 
 pub use figure::{save_figure, Annotation, Figure, Series, Style, DEFAULT_HEIGHT, DEFAULT_WIDTH};
+pub use heatmap::{
+    colormap_rgb, contour_lines, nice_step, save_scalar_map, save_scalar_map_sized, Colormap,
+    Marker, ScalarMap, MARKER_LABEL, MAX_CONTOUR_LEVELS, NO_VALUE_LABEL, SCALAR_MAP_HEIGHT,
+    SCALAR_MAP_WIDTH,
+};
 pub use palette::{class_color, class_fill, class_members, class_order, ClassFill, Rgb};
 pub use panels::save_panels;
 pub use regions::{

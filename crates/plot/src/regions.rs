@@ -668,17 +668,17 @@ fn bands(
 
 /// Sizes of the patterns drawn inside cells and swatches.
 #[derive(Debug, Clone, Copy)]
-struct Pattern {
+pub(crate) struct Pattern {
     /// Width of one stripe of a coexistence set.
-    stripe: i32,
+    pub(crate) stripe: i32,
     /// Spacing and width of hatch lines.
-    hatch_gap: i32,
-    hatch_w: i32,
+    pub(crate) hatch_gap: i32,
+    pub(crate) hatch_w: i32,
 }
 
 /// Fills the rectangle `a`–`b` (pixel edges, `a` top left) with `color` and
 /// the pattern of `fill`.
-fn paint_fill<DB: DrawingBackend>(
+pub(crate) fn paint_fill<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     a: (i32, i32),
     b: (i32, i32),
