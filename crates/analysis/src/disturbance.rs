@@ -220,8 +220,8 @@ impl Default for DisturbanceSettings {
     fn default() -> Self {
         DisturbanceSettings {
             rel_tol: 0.01,
-            ratio: 1.25,
-            max_simulations: 16,
+            ratio: 1.05,
+            max_simulations: 40,
             max_amplitude: None,
             chunk: 5.0,
             cap: 300.0,

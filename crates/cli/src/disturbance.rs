@@ -31,10 +31,10 @@ pub struct DisturbanceArgs {
     #[arg(long, default_value_t = 0.01)]
     pub rel_tol: f64,
     /// Ratio of the walk that brackets the first hunting amplitude.
-    #[arg(long, default_value_t = 1.25)]
+    #[arg(long, default_value_t = 1.05)]
     pub ratio: f64,
     /// Simulations allowed per speed.
-    #[arg(long, default_value_t = 16)]
+    #[arg(long, default_value_t = 40)]
     pub max_simulations: usize,
     /// Largest amplitude tried (default: 3 eta for a displacement, 4 times the unstable orbit's
     /// extent otherwise).

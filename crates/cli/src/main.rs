@@ -16,6 +16,7 @@ mod match_cmd;
 mod output;
 mod params;
 mod plot_cmd;
+mod scalar_out;
 mod scan;
 mod simulate;
 mod slurm;

@@ -21,9 +21,13 @@ pub fn run(a: &PlotArgs) -> Result<(), String> {
         .map_err(|e| e.to_string())?
         .ok_or_else(|| format!("{} not found (run huntmap scan first)", path.display()))?;
     let spec = parse(&map.spec_text).map_err(|e| format!("{}: scan file: {e}", path.display()))?;
-    let done: Vec<LineResult> = map.lines.iter().flatten().cloned().collect();
-    let curves = critical_curves(&spec, &done);
-    let files = draw(&a.dir, &spec, &map.lines, curves.as_ref())?;
+    let files = if spec.objective.is_classes() {
+        let done: Vec<LineResult> = map.lines.iter().flatten().cloned().collect();
+        let curves = critical_curves(&spec, &done);
+        draw(&a.dir, &spec, &map.lines, curves.as_ref())?
+    } else {
+        crate::scalar_out::draw(&a.dir, &spec, &map.lines)?
+    };
     let done = map.lines.iter().filter(|l| l.is_some()).count();
     crate::say!(
         "plot: {} pictures from {done} of {} lines, written to {}",

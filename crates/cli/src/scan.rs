@@ -4,7 +4,7 @@
 
 use crate::output::{claim, f, f7, opt, staged, write_atomic, Csv};
 use clap::Args;
-use huntmap_scan::grid::{evaluations, run_lines, Control};
+use huntmap_scan::grid::{evaluations, run_lines_with, Control};
 use huntmap_scan::scanfile::parse;
 use huntmap_scan::shard::{self, ShardFile, ShardId};
 use huntmap_scan::store::{self, Journal, StoreError, StoredMap};
@@ -303,7 +303,17 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
     let w0 = huntmap_ode::work();
     let x0 = huntmap_scan::cell::extension_cpu_s();
     let lines = pool
-        .install(|| run_lines(&spec, lines, &owned, &control, &|| bar.inc(1), &line_done))
+        .install(|| {
+            run_lines_with(
+                &spec,
+                lines,
+                &owned,
+                objective(&spec),
+                &control,
+                &|| bar.inc(1),
+                &line_done,
+            )
+        })
         .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
@@ -415,6 +425,79 @@ fn cell_checks(lines: &[Option<LineResult>]) -> serde_json::Value {
     })
 }
 
+/// The evaluator of the scan's scalar objective (None for the classes).
+fn objective(spec: &ScanSpec) -> Option<&'static huntmap_scan::objective::LineObjective> {
+    match spec.objective {
+        huntmap_scan::objective::Objective::Classes => None,
+        huntmap_scan::objective::Objective::Disturbance(_) => {
+            Some(&huntmap_analysis::disturbance::scan_line)
+        }
+    }
+}
+
+/// The outputs of a finished scan with a scalar objective: values.csv, lines.csv, the colour
+/// map and meta.json.
+fn write_scalar_results(
+    out: &Path,
+    spec: &ScanSpec,
+    map: &StoredMap,
+    run: &RunInfo,
+) -> Result<(), String> {
+    crate::scalar_out::write_tables(out, spec, &map.lines)?;
+    staged(out, |dir| crate::scalar_out::draw(dir, spec, &map.lines))?;
+    let cells: Vec<&huntmap_scan::objective::ScalarCell> = map
+        .lines
+        .iter()
+        .flatten()
+        .filter_map(|l| l.scalar.as_ref())
+        .flat_map(|s| &s.cells)
+        .collect();
+    let mut statuses = std::collections::BTreeMap::<String, usize>::new();
+    for c in &cells {
+        *statuses.entry(c.status.clone()).or_default() += 1;
+    }
+    let simulations: usize = cells.iter().map(|c| c.simulations).sum();
+    let meta = serde_json::json!({
+        "name": spec.name,
+        "description": spec.description,
+        "scan_file": run.scan_file,
+        "objective": spec.objective,
+        "preset": spec.preset,
+        "params": spec.params,
+        "x": spec.x, "y": spec.y,
+        "ramped_axis": spec.ramp,
+        "simulation": spec.sim,
+        "cells": cells.len(),
+        "statuses": statuses,
+        "simulations": simulations,
+        "simulations_per_cell": if cells.is_empty() { 0.0 } else { simulations as f64 / cells.len() as f64 },
+        "huntmap_version": env!("CARGO_PKG_VERSION"),
+        "git_commit": git_commit(),
+        "threads": run.threads,
+        "wall_time_s": run.wall,
+        "lines_resumed": run.resumed,
+        "lines_computed": run.computed,
+        "merged_shards": run.shards,
+        "rhs_evaluations": run.rhs_evaluations,
+        "fingerprint": format!("{:016x}", map.fingerprint),
+    });
+    write_atomic(
+        &out.join("meta.json"),
+        serde_json::to_string_pretty(&meta)
+            .map_err(|e| e.to_string())?
+            .as_bytes(),
+    )?;
+    eprintln!(
+        "scan {}: {} cells ({simulations} simulations) in {:.1} s on {} threads, written to {}",
+        spec.name,
+        cells.len(),
+        run.wall,
+        run.threads.unwrap_or(1),
+        out.display()
+    );
+    Ok(())
+}
+
 /// The outputs of a finished scan: cells.csv, boundaries.csv, the region maps and meta.json.
 fn write_results(
     out: &Path,
@@ -422,6 +505,9 @@ fn write_results(
     map: &StoredMap,
     run: &RunInfo,
 ) -> Result<(), String> {
+    if !spec.objective.is_classes() {
+        return write_scalar_results(out, spec, map, run);
+    }
     let fingerprint = map.fingerprint;
     let cells_per_line = spec.axes().0.points * (1 + usize::from(spec.both) + spec.starts.len());
     let wall = run.wall;

@@ -761,8 +761,8 @@ fn disturbance_table(t: &mut Table) -> Result<DisturbanceObjective, SpecError> {
         ));
     }
     let rel_tol = d.positive("rel_tol", 0.01)?;
-    let ratio = d.positive("ratio", 1.25)?;
-    let max_simulations = d.count("max_simulations", Some(16))?;
+    let ratio = d.positive("ratio", 1.05)?;
+    let max_simulations = d.count("max_simulations", Some(40))?;
     let max_amplitude = match d.take("max_amplitude") {
         None => None,
         Some(v) => match v.as_float().or(v.as_integer().map(|i| i as f64)) {
