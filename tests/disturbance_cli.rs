@@ -159,8 +159,8 @@ fn a_disturbance_map_is_the_same_however_it_is_run() {
     assert!(String::from_utf8_lossy(&msg.stderr).contains("resuming"));
     assert_eq!(read(&resumed.join("values.csv")), values);
     let sharded = root.join("sharded");
+    scan(&file, &sharded, &["--shard", "0/2"]);
     scan(&file, &sharded, &["--shard", "1/2"]);
-    scan(&file, &sharded, &["--shard", "2/2"]);
     let o = huntmap(&["merge", sharded.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(read(&sharded.join("values.csv")), values);
