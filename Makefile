@@ -3,7 +3,7 @@
 CARGO ?= cargo
 BIN := target/release/huntmap
 
-.PHONY: build run check-results scans diagrams test test-long test-slurm bench bench-peer fmt clippy clean-results
+.PHONY: build run check-results scans disturbance diagrams test test-long test-slurm bench bench-peer fmt clippy clean-results
 
 build:
 	$(CARGO) build --release --bin huntmap
@@ -26,9 +26,20 @@ check-results: build
 
 # Every figure scan (Figs. 12, 15, 17, 19, 21; about 10 minutes each on 2 cores). A stopped
 # scan resumes where it stopped when this is run again.
-FIGURE_SCANS := $(filter-out %-full.toml scans/quick-%,$(wildcard scans/*.toml))
+FIGURE_SCANS := $(filter-out %-full.toml scans/quick-% scans/disturbance-%,$(wildcard scans/*.toml))
 scans: build
 	for f in $(FIGURE_SCANS); do $(BIN) scan $$f || exit 1; done
+
+# The critical disturbance amplitude of the criterion bogie (about 2 minutes on 2 cores): A_min(v)
+# of the leading wheelset's lateral displacement (and of the linear mode) from below the fold to
+# above v_L, new and worn wheels, with the unstable orbit at 100 m/s checked; the (v, K_py) maps.
+disturbance: build
+	$(BIN) disturbance --preset new --axis v --from 86 --to 108 --points 45 --out results/disturbance-new --force
+	$(BIN) disturbance --preset new --axis v --from 86 --to 108 --points 45 --family mode --out results/disturbance-new-mode --force
+	$(BIN) disturbance --preset worn --axis v --from 50 --to 76 --points 53 --out results/disturbance-worn --force
+	$(BIN) disturbance --preset new --v 100 --json --out results/disturbance-new-v100 --force > /dev/null
+	$(BIN) scan scans/disturbance-vkpy.toml --fresh
+	$(BIN) scan scans/disturbance-vkpy-worn.toml --fresh
 
 # The paper's bifurcation diagrams (Figs. 3, 8, 10, 11, 13, 14, 16, 18, 20, 22), one spec per panel,
 # each into results/<name>/.

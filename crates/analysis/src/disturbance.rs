@@ -543,15 +543,19 @@ pub fn separatrix(base: &Params, band: &Band, v: f64, family: &Family) -> Result
     let lower = &band.points[..=band.fold_index];
     // The last descending crossing before the fold (the branch may first rise a little above
     // v_L through a small stable segment before it runs down).
-    let (a, b, s) = lower
+    let guess: Vec<f64> = match lower
         .windows(2)
         .enumerate()
         .filter(|(_, w)| w[0].p >= v && w[1].p <= v && w[0].p > w[1].p)
         .last()
         .map(|(i, _)| i)
         .and_then(|i| crossing(&lower[i..], v, true))
-        .ok_or_else(|| format!("the unstable branch does not pass v = {v} m/s"))?;
-    let guess: Vec<f64> = a.x.iter().zip(&b.x).map(|(p, q)| p + s * (q - p)).collect();
+    {
+        Some((a, b, s)) => a.x.iter().zip(&b.x).map(|(p, q)| p + s * (q - p)).collect(),
+        // Between the located fold and the branch's lowest point (within one step of the
+        // fold): the lowest point, checked to shoot onto the unstable orbit below.
+        None => band.points[band.fold_index].x.clone(),
+    };
     let params = at_speed(base, v)?;
     let bogie = Bogie::new(params.clone());
     let st = start_orbit(&bogie, &guess, v)?;
@@ -561,6 +565,12 @@ pub fn separatrix(base: &Params, band: &Band, v: f64, family: &Family) -> Result
         .iter()
         .map(|z| z.norm())
         .fold(0.0, f64::max);
+    if multiplier <= 1.0 {
+        return Err(format!(
+            "at v = {v} m/s, {:.2e} m/s above the fold, shooting found the stable orbit, not the unstable one",
+            v - fold
+        ));
+    }
     // The orbit sampled over one period: its extent along d and its largest |y_wi|.
     let d = family.vector(&params)?;
     let dd: f64 = d.iter().map(|v| v * v).sum();

@@ -329,7 +329,7 @@ fn plot(
         .max(1e-9)
         * 1.1;
     let mut fig = Figure::new(
-        &format!("Smallest disturbance that starts hunting: {}", family.describe()),
+        &format!("A_min: {}", family.describe()),
         "v [m/s]",
         &format!("A [{unit}]"),
     )
