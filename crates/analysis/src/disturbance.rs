@@ -1003,3 +1003,48 @@ pub fn scan_line(
     }
     Ok(line)
 }
+
+/// y_wi [m] against t over `t_end` seconds (samples every `dt`) from each state: the
+/// trajectories that show a bracket or the orbit check.
+pub fn trajectories(
+    base: &Params,
+    v: f64,
+    wheelset: usize,
+    starts: &[[f64; DIM]],
+    t_end: f64,
+    dt: f64,
+) -> Result<Vec<Vec<(f64, f64)>>, String> {
+    let bogie = Bogie::new(at_speed(base, v)?);
+    let sim = SimSettings {
+        transient: 0.0,
+        record: t_end,
+        lyapunov: false,
+        sample_dt: dt,
+        ..SimSettings::default()
+    };
+    starts
+        .iter()
+        .map(|x0| {
+            let rec = match simulate(&bogie, x0, &sim).map_err(|e| e.to_string())? {
+                Outcome::Finished(r) => r,
+                Outcome::Diverged { partial, .. } => partial,
+            };
+            Ok(rec
+                .samples
+                .iter()
+                .map(|(t, x)| (*t, x[y_w(wheelset)]))
+                .collect())
+        })
+        .collect()
+}
+
+impl Disturbance {
+    /// The states at the bracket's ends (largest centred, smallest hunting amplitude).
+    pub fn bracket_states(&self, base: &Params, family: &Family) -> Result<Option<[[f64; DIM]; 2]>, String> {
+        let (Some(lo), Some(hi)) = self.bracket else {
+            return Ok(None);
+        };
+        let d = family.vector(&at_speed(base, self.v)?)?;
+        Ok(Some([d.map(|c| c * lo), d.map(|c| c * hi)]))
+    }
+}

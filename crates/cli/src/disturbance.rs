@@ -121,6 +121,7 @@ pub fn run(a: &DisturbanceArgs) -> Result<(), String> {
     if let Some(out) = &a.out {
         let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
         crate::output::write_atomic(&out.join("disturbance.json"), text.as_bytes())?;
+        separatrix_picture(out, &p, &family, &r)?;
         crate::output::write_run_meta(out, "disturbance")?;
     }
     drop(claim);
@@ -132,6 +133,83 @@ pub fn run(a: &DisturbanceArgs) -> Result<(), String> {
     } else {
         print_one(&r);
     }
+    Ok(())
+}
+
+/// `separatrix.png`: y_w1(t) from the two ends of the bracket (a), and from the unstable orbit
+/// shrunk and grown by the orbit check's delta (b).
+fn separatrix_picture(
+    out: &std::path::Path,
+    p: &huntmap_model::Params,
+    family: &Family,
+    r: &Disturbance,
+) -> Result<(), String> {
+    use huntmap_analysis::disturbance::trajectories;
+    use huntmap_model::state::DIM;
+    use huntmap_plot::{save_panels, Figure, Series};
+    let (Some(sep), Some(ends)) = (&r.separatrix, r.bracket_states(p, family)?) else {
+        return Ok(());
+    };
+    let delta = r.orbit_check.as_ref().map_or(0.05, |c| c.delta);
+    // What the orbit check found (the pictures simulate the same starts).
+    let (inside, outside) = r
+        .orbit_check
+        .as_ref()
+        .map_or(("-", "-"), |c| (c.inside.name(), c.outside.name()));
+    let mut on = [[0.0; DIM]; 2];
+    for (k, f) in [(0, 1.0 - delta), (1, 1.0 + delta)] {
+        for (o, x) in on[k].iter_mut().zip(&sep.x0) {
+            *o = f * x;
+        }
+    }
+    let t_end = 30.0;
+    let ab = trajectories(p, r.v, 0, &ends, t_end, 0.01)?;
+    let cd = trajectories(p, r.v, 0, &on, t_end, 0.01)?;
+    let mm = |v: &[(f64, f64)]| v.iter().map(|(t, y)| (*t, y * 1e3)).collect::<Vec<_>>();
+    let (lo, hi) = (r.bracket.0.unwrap_or(0.0), r.bracket.1.unwrap_or(0.0));
+    let u = if r.unit == "m" { 1e3 } else { 1.0 };
+    let unit = if r.unit == "m" { " mm" } else { "" };
+    // The hunting trajectory first, the returning one over it.
+    let a = Figure::new(
+        &format!("{}: the bracket of A_min", family.name()),
+        "t [s]",
+        "y_w1 [mm]",
+    )
+    .with_series(
+        Series::line(mm(&ab[1]))
+            .with_label(format!("A = {:.3}{unit}: hunting", hi * u))
+            .with_color((200, 40, 40)),
+    )
+    .with_series(
+        Series::line(mm(&ab[0]))
+            .with_label(format!("A = {:.3}{unit}: centred", lo * u))
+            .with_color((20, 60, 200)),
+    );
+    let b = Figure::new(
+        &format!(
+            "the unstable orbit (extent {:.3}{unit}), scaled",
+            sep.extent * u
+        ),
+        "t [s]",
+        "y_w1 [mm]",
+    )
+    .with_series(
+        Series::line(mm(&cd[1]))
+            .with_label(format!("{:.2} x orbit: {outside}", 1.0 + delta))
+            .with_color((200, 40, 40)),
+    )
+    .with_series(
+        Series::line(mm(&cd[0]))
+            .with_label(format!("{:.2} x orbit: {inside}", 1.0 - delta))
+            .with_color((20, 60, 200)),
+    );
+    save_panels(
+        &[a, b],
+        1,
+        &format!("v = {} m/s: the two sides of the basin boundary", r.v),
+        &out.join("separatrix"),
+    )
+    .map_err(|e| e.to_string())?;
     Ok(())
 }
 
