@@ -75,7 +75,11 @@ fn zero_above_v_l_none_below_the_fold_and_a_bracket_between() {
     let below = json(&["--v", "86"]);
     assert_eq!(below["status"], "none-below-fold");
     assert!(below["a_min"].is_null());
-    let r = json(&["--v", "104"]);
+    let out = tmpdir("one");
+    let r = json(&["--v", "104", "--out", out.to_str().unwrap()]);
+    for f in ["disturbance.json", "meta.json", "separatrix.png", "separatrix.svg"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
     assert_eq!(r["status"], "found");
     let lo = r["bracket"][0].as_f64().unwrap();
     let hi = r["bracket"][1].as_f64().unwrap();
