@@ -21,8 +21,13 @@ pub struct InstabilitySettings {
     pub v_min: f64,
     /// Highest speed followed [m/s].
     pub v_max: f64,
-    /// Speed of the starting simulation (None: tried near v_L).
+    /// Speed of the starting simulation (None: the onset rule, just above v_L).
     pub v_start: Option<f64>,
+    /// Also look for the other period-1 families in the window (simulations from several
+    /// starts near v_L, each family followed both ways while stable).
+    pub families: bool,
+    /// Also follow the family used down to its fold (the nonlinear critical speed).
+    pub down: bool,
 }
 
 impl Default for InstabilitySettings {
@@ -31,6 +36,8 @@ impl Default for InstabilitySettings {
             v_min: 10.0,
             v_max: 400.0,
             v_start: None,
+            families: true,
+            down: true,
         }
     }
 }
@@ -38,11 +45,23 @@ impl Default for InstabilitySettings {
 /// The result (JSON fields of `huntmap instability`).
 #[derive(Clone, Debug, Serialize)]
 pub struct Instability {
-    /// Where no stable period-1 orbit remains [m/s].
+    /// Where period-1 hunting stops being what the bogie does on an up-ramp from its onset at
+    /// v_L (see [`instability`]); defined at every design whose centred state loses stability
+    /// below `v_max`, and `v_max` (kind `stable-to-v-max`) otherwise [m/s].
     pub v_instability: Option<f64>,
-    /// "period-doubling", "fold", "neimark-sacker" (or "pitchfork" when the asymmetric pair
-    /// born there is not stable).
+    /// "period-doubling", "fold", "neimark-sacker", "pitchfork" (the asymmetric pair born
+    /// there is not stable), "grazing" (stability lost at a grazing, without a smooth
+    /// bifurcation), "onset-not-period-1" (the motion at the onset is not period 1:
+    /// v_instability = v_L), "stable-to-v-max".
     pub instability_kind: Option<String>,
+    /// The onset of hunting on the up ramp (just above v_L) [m/s] and the class found there,
+    /// per wheelset.
+    pub v_onset: Option<f64>,
+    pub onset_class: Vec<String>,
+    /// The family v_instability was read on ("the period-1 orbit reached at the onset ...").
+    pub family_used: Option<String>,
+    /// The other stable period-1 families found in the window.
+    pub other_families: Vec<OtherFamily>,
     /// The symmetry-breaking pitchfork on the way [m/s], null if none.
     pub v_symmetry_breaking: Option<f64>,
     /// The fold where the period-1 family turns back [m/s].
@@ -59,6 +78,22 @@ pub struct Instability {
     /// The branches followed: (name, branch).
     #[serde(skip)]
     pub branches: Vec<(String, OrbitBranch)>,
+}
+
+/// A stable period-1 family other than the one used.
+#[derive(Clone, Debug, Serialize)]
+pub struct OtherFamily {
+    /// Where it was found (speed, start) and whether its orbit is symmetric.
+    pub found_at: f64,
+    pub found_from: String,
+    pub symmetric: bool,
+    /// The orbit's period where it was found [s].
+    pub period: f64,
+    /// Its stable interval [m/s] and how it ends at each side (a kind, or "range").
+    pub stable_from: f64,
+    pub from_kind: String,
+    pub stable_to: f64,
+    pub to_kind: String,
 }
 
 fn bogie_at(base: &Params, v: f64) -> Result<Bogie, String> {
@@ -236,48 +271,121 @@ fn kind_name(k: Kind) -> String {
 
 /// The instability speed of period-1 hunting, the symmetry-breaking speed and the nonlinear
 /// critical speed.
+///
+/// The definition (the up-ramp rule), total at every design:
+/// - the onset of hunting on an up ramp is v_L, where the centred state loses stability; the
+///   motion reached just above it (0.5 % above, from 1 mm along the unstable mode) is the
+///   onset attractor;
+/// - if it is stable period-1 hunting, its family is followed up in v; where it loses
+///   stability the motion a simulation just beyond settles on (or the asymmetric branch of a
+///   pitchfork) is followed on, while it is period 1; v_instability is where no stable
+///   period-1 orbit is left, with the kind of that last loss (`stable-to-v-max` if none
+///   before `v_max`);
+/// - if it is not period 1, v_instability = v_L with kind `onset-not-period-1` and the
+///   onset's class;
+/// - if the centred state is stable up to `v_max`, v_instability = `v_max`, kind
+///   `stable-to-v-max`.
+///
+/// With `v_start` the family is instead the stable period-1 orbit found by simulation at that
+/// speed (the former rule, kept for comparison). With `families`, the other stable period-1
+/// families of the window are looked for from several starts and listed with their stable
+/// intervals; with `down`, the family used is followed down to its fold.
 pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability, String> {
     base.validate().map_err(|e| e.to_string())?;
-    let v_linear = critical_speed(base, 1.0, 500.0, 1.0, 1e-6)
-        .map_err(|e| e.to_string())?
-        .v_linear;
-    let candidates: Vec<f64> = match s.v_start {
-        Some(v) => vec![v],
-        None => [1.04, 1.08, 1.15, 1.01, 0.97, 1.25, 0.9, 1.4]
-            .iter()
-            .map(|f| f * v_linear)
-            .filter(|v| *v >= s.v_min && *v <= s.v_max)
-            .collect(),
-    };
-    let start = find_start(base, &candidates)?;
     let mut out = Instability {
         v_instability: None,
         instability_kind: None,
+        v_onset: None,
+        onset_class: vec![],
+        family_used: None,
+        other_families: vec![],
         v_symmetry_breaking: None,
         v_nonlinear_critical: None,
-        v_linear,
-        v_start: start.p,
-        start_symmetric: start.symmetric,
+        v_linear: f64::NAN,
+        v_start: f64::NAN,
+        start_symmetric: false,
         precision: 0.0,
         notes: vec![],
         branches: vec![],
     };
+    let v_linear = match critical_speed(base, 1.0, s.v_max, 1.0, 1e-6) {
+        Ok(c) => c.v_linear,
+        Err(e) => {
+            let stable_at_top = huntmap_model::linear::spectral_abscissa(&at(base, s.v_max)?)
+                .map_err(|e| e.to_string())?
+                .0
+                < 0.0;
+            if !stable_at_top {
+                return Err(e.to_string());
+            }
+            out.v_instability = Some(s.v_max);
+            out.instability_kind = Some("stable-to-v-max".into());
+            out.notes.push(format!("{e}: no hunting in the range"));
+            return Ok(out);
+        }
+    };
+    out.v_linear = v_linear;
+    let start = match s.v_start {
+        Some(v) => {
+            out.family_used = Some(format!(
+                "the stable period-1 orbit found by simulation at {v} m/s (--v-start)"
+            ));
+            find_start(base, &[v])?
+        }
+        None => {
+            let o = onset(base, v_linear, s)?;
+            out.v_onset = Some(o.v);
+            out.onset_class = o.classes.clone();
+            match o.start {
+                Some(st) => {
+                    out.family_used = Some(format!(
+                        "the {} period-1 orbit reached at the onset ({:.4} m/s, {})",
+                        if st.symmetric { "symmetric" } else { "asymmetric" },
+                        o.v,
+                        o.classes.join(" / ")
+                    ));
+                    st
+                }
+                None => {
+                    out.v_instability = Some(v_linear);
+                    out.instability_kind = Some("onset-not-period-1".into());
+                    out.notes.push(format!(
+                        "the motion reached at the onset ({:.4} m/s) is {}, not period 1: v_instability = v_L",
+                        o.v,
+                        o.classes.join(" / ")
+                    ));
+                    if s.families {
+                        other_families(base, v_linear, s, &mut out)?;
+                    }
+                    return Ok(out);
+                }
+            }
+        }
+    };
+    out.v_start = start.p;
+    out.start_symmetric = start.symmetric;
     let form = if start.symmetric {
         Formulation::Symmetric
     } else {
         Formulation::Full
     };
-    // Up to the instability speed, down to the nonlinear critical speed.
     // Up to the instability speed (chase). Down to the nonlinear critical speed: the lowest
     // speed at which period-1 hunting exists, the fold where the family turns back, if the
     // orbit is stable just above it (the family may be unstable on stretches above: a ramp
     // then shows other hunting there, and period 1 again below). Where it is not (or the
     // family has no fold), the stable period-1 motion is chased down as on the way up.
     let mut precision: f64 = 0.0;
+    let n0 = out.notes.len();
     let mut out_down = out.clone();
     let (up, down) = rayon::join(
         || chase(base, &start, form, 1.0, s, &mut out),
-        || down_to_fold(base, &start, form, s, &mut out_down),
+        || {
+            if s.down {
+                down_to_fold(base, &start, form, s, &mut out_down).map(Some)
+            } else {
+                Ok(None)
+            }
+        },
     );
     match up? {
         Some((kind, v, prec)) => {
@@ -285,31 +393,220 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
             out.instability_kind = Some(kind_name(kind));
             precision = precision.max(prec);
         }
-        None => out.notes.push(format!(
-            "period-1 hunting stays stable up to {} m/s",
-            s.v_max
-        )),
-    }
-    match down? {
-        Some((kind, v, prec)) => {
-            if kind != Kind::Fold {
-                out_down.notes.push(format!(
-                    "going down, period-1 hunting ends at a {} ({v:.6} m/s), not at a fold",
-                    kind.name()
-                ));
-            }
-            out.v_nonlinear_critical = Some(v);
-            precision = precision.max(prec);
+        None => {
+            out.v_instability = Some(s.v_max);
+            out.instability_kind = Some("stable-to-v-max".into());
+            out.notes.push(format!(
+                "period-1 hunting stays stable up to {} m/s",
+                s.v_max
+            ));
         }
-        None => out_down.notes.push(format!(
-            "period-1 hunting stays stable down to {} m/s",
-            s.v_min
-        )),
     }
-    out.notes.extend(out_down.notes);
-    out.branches.extend(out_down.branches);
+    if let Some(down) = down? {
+        match down {
+            Some((kind, v, prec)) => {
+                if kind != Kind::Fold {
+                    out_down.notes.push(format!(
+                        "going down, period-1 hunting ends at a {} ({v:.6} m/s), not at a fold",
+                        kind.name()
+                    ));
+                }
+                out.v_nonlinear_critical = Some(v);
+                precision = precision.max(prec);
+            }
+            None => out_down.notes.push(format!(
+                "period-1 hunting stays stable down to {} m/s",
+                s.v_min
+            )),
+        }
+        // The down chase's notes, marked as such (they describe the way down, not the loss).
+        out.notes.extend(
+            out_down
+                .notes
+                .into_iter()
+                .skip(n0)
+                .map(|n| format!("down: {n}")),
+        );
+        out.branches.extend(out_down.branches);
+    }
+    if s.families {
+        other_families(base, v_linear, s, &mut out)?;
+    }
     out.precision = precision;
     Ok(out)
+}
+
+fn at(base: &Params, v: f64) -> Result<Params, String> {
+    let mut p = base.clone();
+    p.set(Param::v, v).map_err(|e| e.to_string())?;
+    Ok(p)
+}
+
+/// The onset attractor: the motion 0.5 % (at least 0.3 m/s) above v_L from 1 mm along the
+/// unstable mode.
+struct Onset {
+    v: f64,
+    classes: Vec<String>,
+    start: Option<Start>,
+}
+
+fn onset(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Result<Onset, String> {
+    use huntmap_scan::diagram::attractor_at;
+    use huntmap_scan::{ClassifySettings, EarlyStop, Kind as AKind, Outcome, SimSettings};
+    let v = (v_linear + (0.005 * v_linear).max(0.3)).min(s.v_max);
+    let p = at(base, v)?;
+    let mode = huntmap_model::linear::least_stable_mode(&p).map_err(|e| e.to_string())?;
+    let b = Bogie::new(p);
+    let x0 = mode.direction.map(|d| d * 1e-3);
+    let cls = ClassifySettings::default();
+    let sim = SimSettings {
+        transient: 60.0,
+        record: 20.0,
+        lyapunov: false,
+        early_stop: Some(EarlyStop {
+            tol: 1e-6,
+            n_max: cls.n_max,
+        }),
+        ..SimSettings::default()
+    };
+    let (mut a, mut o) = attractor_at(&b, &x0, &sim, &cls).map_err(|e| e.to_string())?;
+    // Growth just above v_L is slow: a motion still near the centre line is given longer.
+    for _ in 0..3 {
+        let near = matches!(a.kind, AKind::Stationary)
+            || (a.kind == AKind::Unresolved && a.amplitude() < 1e-3);
+        let Outcome::Finished(rec) = &o else { break };
+        if !near {
+            break;
+        }
+        let x = rec.final_state;
+        (a, o) = attractor_at(&b, &x, &sim, &cls).map_err(|e| e.to_string())?;
+    }
+    let classes: Vec<String> = (0..3).map(|i| huntmap_scan::region_label(&a, i)).collect();
+    let mut start = None;
+    if a.kind == AKind::Periodic && a.n == Some(1) {
+        if let Outcome::Finished(rec) = &o {
+            if let Ok(g) = section_point(&b, &rec.final_state, 0.1) {
+                if let Ok(st) = start_orbit(&b, &g, v) {
+                    if st.orbit.multipliers.iter().all(|z| z.norm() <= 1.0 + 1e-6) {
+                        start = Some(st);
+                    }
+                }
+            }
+        }
+    }
+    Ok(Onset {
+        v,
+        classes,
+        start,
+    })
+}
+
+/// Distance of `x` at speed `p` from a followed branch (interpolated at p), scaled by the
+/// orbit's size; infinite if the branch does not pass p.
+fn off_branch(br: &OrbitBranch, p: f64, x: &[f64]) -> f64 {
+    let size = x.iter().fold(1e-6_f64, |m, v| m.max(v.abs()));
+    br.points
+        .windows(2)
+        .filter(|w| (w[0].p - p) * (w[1].p - p) <= 0.0 && w[0].p != w[1].p)
+        .map(|w| {
+            let t = (p - w[0].p) / (w[1].p - w[0].p);
+            w[0].x
+                .iter()
+                .zip(&w[1].x)
+                .zip(x)
+                .fold(0.0_f64, |m, ((a, b), c)| m.max((a + t * (b - a) - c).abs()))
+                / size
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Other stable period-1 families of the window: simulations from y_w1 = 5 and 9 mm at
+/// 0.97-1.4 v_L; each stable period-1 orbit not on a branch already followed is followed up
+/// and down while stable, and listed (at most 4).
+fn other_families(
+    base: &Params,
+    v_linear: f64,
+    s: &InstabilitySettings,
+    out: &mut Instability,
+) -> Result<(), String> {
+    let mut found: Vec<OrbitBranch> = vec![];
+    for f in [1.04, 1.15, 1.25, 1.4, 0.97] {
+        let v = f * v_linear;
+        if v < s.v_min || v > s.v_max {
+            continue;
+        }
+        for y0 in [0.005, 0.009] {
+            if out.other_families.len() >= 4 {
+                return Ok(());
+            }
+            let b = bogie_at(base, v)?;
+            let mut x0 = [0.0; DIM];
+            x0[y_w(0)] = y0;
+            let Ok(g) = section_point(&b, &x0, 60.0) else { continue };
+            let Ok(st) = start_orbit(&b, &g, v) else { continue };
+            if st.orbit.multipliers.iter().any(|z| z.norm() > 1.0 + 1e-6) {
+                continue;
+            }
+            let known = out
+                .branches
+                .iter()
+                .map(|(_, br)| br)
+                .chain(&found)
+                .any(|br| off_branch(br, v, &st.orbit.x0) < 1e-3);
+            // An asymmetric orbit's mirror image has the same period at the same speed.
+            let mirror = out.other_families.iter().any(|o| {
+                !o.symmetric
+                    && !st.symmetric
+                    && o.found_at == v
+                    && (o.period - st.orbit.period).abs() < 1e-6 * o.period
+            });
+            if known || mirror {
+                continue;
+            }
+            let form = if st.symmetric {
+                Formulation::Symmetric
+            } else {
+                Formulation::Full
+            };
+            let begin = Begin::At(st.clone());
+            let (up, end_up) = until_unstable(base, &begin, form, 1.0, s)?;
+            let (down, end_down) = until_unstable(base, &begin, form, -1.0, s)?;
+            let edge = |br: &OrbitBranch, end: &Followed, dir: f64| -> (f64, String) {
+                match end {
+                    Followed::Lost(sp, a, _) => {
+                        let k = sp
+                            .iter()
+                            .find(|p| p.kind != Kind::Grazing)
+                            .map_or("grazing".to_string(), |p| kind_name(p.kind));
+                        (a.p, k)
+                    }
+                    _ => {
+                        let p = br
+                            .points
+                            .iter()
+                            .map(|o| o.p)
+                            .fold(v, |m, q| if dir > 0.0 { m.max(q) } else { m.min(q) });
+                        (p, "range".into())
+                    }
+                }
+            };
+            let (hi, hi_kind) = edge(&up, &end_up, 1.0);
+            let (lo, lo_kind) = edge(&down, &end_down, -1.0);
+            out.other_families.push(OtherFamily {
+                found_at: v,
+                found_from: format!("y_w1 = {} mm", y0 * 1e3),
+                symmetric: st.symmetric,
+                period: st.orbit.period,
+                stable_from: lo,
+                from_kind: lo_kind,
+                stable_to: hi,
+                to_kind: hi_kind,
+            });
+            found.push(up);
+            found.push(down);
+        }
+    }
+    Ok(())
 }
 
 /// The family from `start` down to its fold, locating folds only: (fold, speed, precision)
@@ -655,4 +952,59 @@ pub fn ramp_check(base: &Params, r: &Instability, step: f64) -> Result<RampCheck
     out.agree = close(out.ramp_instability, r.v_instability)
         && close(out.ramp_nonlinear_critical, r.v_nonlinear_critical);
     Ok(out)
+}
+
+/// One line of a scan with objective = "instability": v_instability by the up-ramp rule at
+/// every cell (status: its kind; classes: the onset's; reference: v_L; lo: the onset speed).
+/// A cell whose computation fails keeps the error as its status.
+pub fn scan_line(
+    spec: &huntmap_scan::ScanSpec,
+    line_value: f64,
+    values: &[f64],
+    cell_done: &(dyn Fn() + Sync),
+) -> Result<huntmap_scan::objective::ScalarLine, huntmap_scan::ScanError> {
+    use huntmap_scan::objective::{Objective, ScalarCell, ScalarLine};
+    let Objective::Instability(o) = &spec.objective else {
+        return Err(huntmap_scan::ScanError::Other(
+            "scan_line: the scan's objective is not instability".into(),
+        ));
+    };
+    let s = InstabilitySettings {
+        v_min: o.v_min,
+        v_max: o.v_max,
+        v_start: None,
+        families: false,
+        down: false,
+    };
+    let mut line = ScalarLine::default();
+    for &value in values {
+        let p = huntmap_scan::cell::params_at(spec, line_value, value)?;
+        let cell = match instability(&p, &s) {
+            Ok(r) => ScalarCell {
+                value,
+                result: r.v_instability,
+                status: r.instability_kind.unwrap_or_default(),
+                lo: r.v_onset,
+                hi: None,
+                classes: r.onset_class,
+                reference: r.v_linear.is_finite().then_some(r.v_linear),
+                simulations: 0,
+                error: None,
+            },
+            Err(e) => ScalarCell {
+                value,
+                result: None,
+                status: "error".into(),
+                lo: None,
+                hi: None,
+                classes: vec![],
+                reference: None,
+                simulations: 0,
+                error: Some(e),
+            },
+        };
+        line.cells.push(cell);
+        cell_done();
+    }
+    Ok(line)
 }

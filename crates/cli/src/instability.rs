@@ -19,6 +19,9 @@ pub struct InstabilityArgs {
     /// Highest speed followed [m/s].
     #[arg(long, default_value_t = 400.0)]
     pub v_max: f64,
+    /// Skip the search for other period-1 families in the window.
+    #[arg(long)]
+    pub no_families: bool,
     /// Also ramp the simulation up and down across both speeds and compare.
     #[arg(long)]
     pub check: bool,
@@ -81,6 +84,8 @@ pub fn run(a: &InstabilityArgs) -> Result<(), String> {
         v_min: a.v_min,
         v_max: a.v_max,
         v_start: a.v_start,
+        families: !a.no_families,
+        ..InstabilitySettings::default()
     };
     if let Some(axis) = &a.axis {
         return curve(a, &p, axis, &s);
@@ -111,15 +116,15 @@ pub fn run(a: &InstabilityArgs) -> Result<(), String> {
             .unwrap_or_else(|| "none".into())
     };
     crate::say!("linear critical speed v_L            {:.4} m/s", r.v_linear);
-    crate::say!(
-        "period-1 start (simulation)          {:.4} m/s, {}",
-        r.v_start,
-        if r.start_symmetric {
-            "symmetric"
-        } else {
-            "asymmetric"
-        }
-    );
+    if let Some(v) = r.v_onset {
+        crate::say!(
+            "onset of hunting (up ramp)           {v:.4} m/s: {}",
+            r.onset_class.join(" / ")
+        );
+    }
+    if let Some(fam) = &r.family_used {
+        crate::say!("family used                          {fam}");
+    }
     crate::say!(
         "nonlinear critical speed (fold)      {}",
         f(r.v_nonlinear_critical)
@@ -137,6 +142,18 @@ pub fn run(a: &InstabilityArgs) -> Result<(), String> {
         "located to                           {:.1e} m/s",
         r.precision
     );
+    for o in &r.other_families {
+        crate::say!(
+            "other period-1 family ({}, found at {:.4} m/s from {}): stable from {:.4} ({}) to {:.4} m/s ({})",
+            if o.symmetric { "symmetric" } else { "asymmetric" },
+            o.found_at,
+            o.found_from,
+            o.stable_from,
+            o.from_kind,
+            o.stable_to,
+            o.to_kind
+        );
+    }
     for n in &r.notes {
         crate::say!("note: {n}");
     }

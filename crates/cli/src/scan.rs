@@ -432,6 +432,9 @@ fn objective(spec: &ScanSpec) -> Option<&'static huntmap_scan::objective::LineOb
         huntmap_scan::objective::Objective::Disturbance(_) => {
             Some(&huntmap_analysis::disturbance::scan_line)
         }
+        huntmap_scan::objective::Objective::Instability(_) => {
+            Some(&huntmap_analysis::instability::scan_line)
+        }
     }
 }
 

@@ -2,8 +2,9 @@
 //! map: attractors by simulation along ramps (grid.rs). A scalar objective computes one number
 //! per cell instead, through the same engine (lines in parallel, checkpointed, resumable,
 //! shardable): `disturbance`, the smallest disturbance amplitude that starts hunting
-//! (`[disturbance]` table, evaluated by the analysis layer, which the scan crate does not
-//! depend on: the caller hands the engine a [`LineObjective`]).
+//! (`[disturbance]` table), and `instability`, the instability speed of period-1 hunting by
+//! the up-ramp rule (`[instability]` table); both are evaluated by the analysis layer, which
+//! the scan crate does not depend on: the caller hands the engine a [`LineObjective`].
 
 use crate::error::ScanError;
 use crate::scanfile::ScanSpec;
@@ -16,6 +17,7 @@ pub enum Objective {
     #[default]
     Classes,
     Disturbance(DisturbanceObjective),
+    Instability(InstabilityObjective),
 }
 
 impl Objective {
@@ -27,6 +29,7 @@ impl Objective {
         match self {
             Objective::Classes => "classes",
             Objective::Disturbance(_) => "disturbance",
+            Objective::Instability(_) => "instability",
         }
     }
 }
@@ -44,6 +47,14 @@ pub struct DisturbanceObjective {
     pub max_simulations: usize,
     pub max_amplitude: Option<f64>,
     pub cap: f64,
+}
+
+/// The `[instability]` table: the speed window of `huntmap instability` (the up-ramp rule;
+/// no family listing and no way down, which the objective does not need).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct InstabilityObjective {
+    pub v_min: f64,
+    pub v_max: f64,
 }
 
 /// The disturbance families a scan file may name.

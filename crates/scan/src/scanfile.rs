@@ -48,7 +48,7 @@
 //! ```
 
 use crate::classify::ClassifySettings;
-use crate::objective::{DisturbanceObjective, Objective, FAMILIES};
+use crate::objective::{DisturbanceObjective, InstabilityObjective, Objective, FAMILIES};
 use crate::simulate::{EarlyStop, SimSettings, MAX_SIMULATED};
 use huntmap_model::error::{cut, short, toml_value};
 use huntmap_model::state::{self, DIM};
@@ -673,33 +673,45 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
     };
     let objective = match objective_name.as_str() {
         "classes" => {
-            if t.take("disturbance").is_some() {
-                return Err(key_err(
-                    "disturbance",
-                    "is for objective = \"disturbance\"",
-                ));
+            for k in ["disturbance", "instability"] {
+                if t.take(k).is_some() {
+                    return Err(key_err(k, format!("is for objective = {k:?}")));
+                }
             }
             Objective::Classes
         }
-        "disturbance" => {
+        "disturbance" | "instability" => {
             if refine_tol > 0.0 {
                 return Err(key_err(
                     "refine.tolerance",
-                    "refines class boundaries: not for objective = \"disturbance\" (give 0 or leave it out)",
+                    format!("refines class boundaries: not for objective = {objective_name:?} (give 0 or leave it out)"),
                 ));
             }
             if !starts.is_empty() {
                 return Err(key_err(
                     "starts",
-                    "are starts of the class objective: not for objective = \"disturbance\"",
+                    format!("are starts of the class objective: not for objective = {objective_name:?}"),
                 ));
             }
-            Objective::Disturbance(disturbance_table(&mut t)?)
+            if objective_name == "disturbance" {
+                if t.take("instability").is_some() {
+                    return Err(key_err("instability", "is for objective = \"instability\""));
+                }
+                Objective::Disturbance(disturbance_table(&mut t)?)
+            } else {
+                if t.take("disturbance").is_some() {
+                    return Err(key_err("disturbance", "is for objective = \"disturbance\""));
+                }
+                Objective::Instability(instability_table(&mut t)?)
+            }
         }
         other => {
             return Err(key_err(
                 "objective",
-                format!("{:?} must be \"classes\" or \"disturbance\"", cut(other)),
+                format!(
+                    "{:?} must be \"classes\", \"disturbance\" or \"instability\"",
+                    cut(other)
+                ),
             ))
         }
     };
@@ -732,6 +744,26 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
         allow_unphysical,
         objective,
     })
+}
+
+/// The `[instability]` table of objective = "instability".
+fn instability_table(t: &mut Table) -> Result<InstabilityObjective, SpecError> {
+    let mut d = t.table("instability", false)?;
+    let v_min = d.positive("v_min", 10.0)?;
+    let v_max = d.positive("v_max", 400.0)?;
+    d.done()?;
+    for (k, v) in [("v_min", v_min), ("v_max", v_max)] {
+        Param::v
+            .check_physical(v)
+            .map_err(|e| key_err(&format!("instability.{k}"), e.to_string()))?;
+    }
+    if v_max <= v_min {
+        return Err(key_err(
+            "instability.v_max",
+            format!("{} must exceed v_min = {}", short(v_max), short(v_min)),
+        ));
+    }
+    Ok(InstabilityObjective { v_min, v_max })
 }
 
 /// The `[disturbance]` table of objective = "disturbance".
