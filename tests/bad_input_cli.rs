@@ -699,7 +699,7 @@ fn output_folders_belong_to_one_command() {
         "instability --axis into a scan",
     );
     refused_fast(
-        &["match", "--grid", "2", "--rounds", "0", "--out", s],
+        &["match", "--grid", "2", "--refine", "0", "--out", s],
         "holds the results of huntmap scan",
         "match into a scan",
     );

@@ -10,6 +10,7 @@ pub mod disturbance;
 pub mod curves;
 pub mod from_scan;
 pub mod instability;
+pub mod matching;
 pub mod sweep;
 pub mod switching;
 
