@@ -1,0 +1,89 @@
+//! `huntmap match` as scans: over a small box it gives the same surface on 1 and 2 threads and
+//! after a stop and a resume; bad input is refused in one line.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn huntmap(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_huntmap"))
+        .args(args)
+        .output()
+        .expect("run huntmap")
+}
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("huntmap-match-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn run_match(out: &Path, extra: &[&str]) -> Output {
+    let mut a = vec![
+        "match", "--wheels", "new", "--kpx", "18e6,22e6", "--kpy", "6e6,6.5e6", "--grid", "2",
+        "--refine", "0", "--out",
+    ];
+    a.push(out.to_str().unwrap());
+    a.extend(extra);
+    let o = huntmap(&a);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+#[test]
+fn a_match_is_the_same_on_one_and_two_threads_and_after_a_resume() {
+    let one = tmpdir("one");
+    let o = run_match(&one, &["--threads", "1"]);
+    let surface = read(&one.join("surface.csv"));
+    // Four designs, each with a speed and a kind (the up-ramp rule is total).
+    let rows: Vec<Vec<&str>> = surface.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4, "{surface}");
+    for r in &rows {
+        let v: f64 = r[3].parse().unwrap_or_else(|_| panic!("no speed: {surface}"));
+        assert!(v > 50.0 && v <= 400.0, "{surface}");
+        assert!(!r[4].is_empty() && !r[4].starts_with("error"), "{surface}");
+    }
+    let json: serde_json::Value = serde_json::from_str(&read(&one.join("match.json"))).unwrap();
+    assert!(json["optimum"]["objective"].as_f64().is_some());
+    assert_eq!(json["paper_box"]["centre_and_corners"].as_array().unwrap().len(), 5);
+    for f in ["surface_new.png", "surface_min.png", "new/scan.toml", "new/values.csv"] {
+        assert!(one.join(f).is_file(), "{f}");
+    }
+    assert!(String::from_utf8_lossy(&o.stdout).contains("optimum: K_px ="));
+    let two = tmpdir("two");
+    run_match(&two, &["--threads", "2"]);
+    assert_eq!(read(&two.join("surface.csv")), surface);
+    // Stopped after one grid line, then resumed from the checkpoint.
+    let resumed = tmpdir("resumed");
+    let o = run_match(&resumed, &["--max-lines", "1"]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("resume"));
+    assert!(!resumed.join("surface.csv").exists());
+    let o = run_match(&resumed, &[]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("resuming"));
+    assert_eq!(read(&resumed.join("surface.csv")), surface);
+}
+
+#[test]
+fn bad_match_input_is_one_line_naming_it() {
+    let out = tmpdir("bad");
+    let o = out.to_str().unwrap();
+    for (args, want) in [
+        (vec!["--grid", "1"], "--grid"),
+        (vec!["--grid", "1000"], "--grid"),
+        (vec!["--refine", "1000"], "--refine"),
+        (vec!["--wheels", "old"], "--wheels"),
+        (vec!["--kpx", "5e6"], "--kpx"),
+        (vec!["--kpy", "6e6,2e6"], "--kpy"),
+    ] {
+        let mut a = vec!["match", "--out", o];
+        a.extend(&args);
+        let r = huntmap(&a);
+        let e = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{args:?}: {e}");
+        assert_eq!(e.trim().lines().count(), 1, "{args:?}: {e}");
+        assert!(e.contains(want), "{args:?}: want {want} in {e}");
+    }
+}
