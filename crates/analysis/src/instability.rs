@@ -24,7 +24,8 @@ pub struct InstabilitySettings {
     /// Speed of the starting simulation (None: the onset rule, just above v_L).
     pub v_start: Option<f64>,
     /// Also look for the other period-1 families in the window (simulations from several
-    /// starts near v_L, each family followed both ways while stable).
+    /// starts near v_L, each family followed both ways while stable; `huntmap instability`
+    /// does unless --no-families, the library default does not).
     pub families: bool,
     /// Also follow the family used down to its fold (the nonlinear critical speed).
     pub down: bool,
@@ -36,7 +37,7 @@ impl Default for InstabilitySettings {
             v_min: 10.0,
             v_max: 400.0,
             v_start: None,
-            families: true,
+            families: false,
             down: true,
         }
     }

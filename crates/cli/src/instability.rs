@@ -88,6 +88,11 @@ pub fn run(a: &InstabilityArgs) -> Result<(), String> {
         ..InstabilitySettings::default()
     };
     if let Some(axis) = &a.axis {
+        // A curve's points list no other families (seconds each).
+        let s = InstabilitySettings {
+            families: false,
+            ..s
+        };
         return curve(a, &p, axis, &s);
     }
     let w0 = huntmap_ode::work();
