@@ -40,15 +40,34 @@ fn bad_disturbance_input_is_one_line_naming_it() {
         (vec!["--v", "100", "--family", "sideways"], "\"sideways\""),
         (vec!["--v", "100", "--family", "direction"], "--direction"),
         (
-            vec!["--v", "100", "--family", "direction", "--direction", "y_q=1"],
+            vec![
+                "--v",
+                "100",
+                "--family",
+                "direction",
+                "--direction",
+                "y_q=1",
+            ],
             "\"y_q\"",
         ),
         (vec!["--v", "100", "--ratio", "1"], "--ratio"),
-        (vec!["--v", "100", "--max-simulations", "0"], "--max-simulations"),
-        (vec!["--v", "100", "--max-amplitude", "-1"], "--max-amplitude"),
+        (
+            vec!["--v", "100", "--max-simulations", "0"],
+            "--max-simulations",
+        ),
+        (
+            vec!["--v", "100", "--max-amplitude", "-1"],
+            "--max-amplitude",
+        ),
         (vec!["--v", "100", "--cap", "1e9"], "--cap"),
-        (vec!["--axis", "K_py", "--from", "1", "--to", "2", "--out", o], "--axis"),
-        (vec!["--axis", "v", "--from", "100", "--to", "90", "--out", o], "--to"),
+        (
+            vec!["--axis", "K_py", "--from", "1", "--to", "2", "--out", o],
+            "--axis",
+        ),
+        (
+            vec!["--axis", "v", "--from", "100", "--to", "90", "--out", o],
+            "--to",
+        ),
         (vec!["--axis", "v", "--from", "90", "--to", "100"], "--out"),
         (vec![], "--v"),
     ] {
@@ -77,7 +96,12 @@ fn zero_above_v_l_none_below_the_fold_and_a_bracket_between() {
     assert!(below["a_min"].is_null());
     let out = tmpdir("one");
     let r = json(&["--v", "104", "--out", out.to_str().unwrap()]);
-    for f in ["disturbance.json", "meta.json", "separatrix.png", "separatrix.svg"] {
+    for f in [
+        "disturbance.json",
+        "meta.json",
+        "separatrix.png",
+        "separatrix.svg",
+    ] {
         assert!(out.join(f).is_file(), "{f}");
     }
     assert_eq!(r["status"], "found");
@@ -90,7 +114,12 @@ fn zero_above_v_l_none_below_the_fold_and_a_bracket_between() {
         .as_array()
         .unwrap()
         .iter()
-        .map(|t| (t["amplitude"].as_f64().unwrap(), t["fate"].as_str().unwrap().to_string()))
+        .map(|t| {
+            (
+                t["amplitude"].as_f64().unwrap(),
+                t["fate"].as_str().unwrap().to_string(),
+            )
+        })
         .collect();
     assert!(fates.contains(&(lo, "centred".into())), "{fates:?}");
     assert!(fates.contains(&(hi, "hunting".into())), "{fates:?}");
@@ -140,7 +169,11 @@ fn a_disturbance_map_is_the_same_however_it_is_run() {
     let one = root.join("one");
     scan(&file, &one, &["--threads", "1"]);
     let values = read(&one.join("values.csv"));
-    let rows: Vec<Vec<&str>> = values.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let rows: Vec<Vec<&str>> = values
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
     assert_eq!(rows.len(), 6, "{values}");
     // Per line: below the fold, found, above v_L (v_L 107.38 and 104.22 m/s).
     for line in rows.chunks(3) {
@@ -174,16 +207,45 @@ fn a_disturbance_map_is_the_same_however_it_is_run() {
 fn a_disturbance_scan_file_is_checked_by_key() {
     let root = tmpdir("keys");
     for (from, to, want) in [
-        ("family = \"leading\"", "family = \"sideways\"", "disturbance.family"),
-        ("family = \"leading\"", "family = \"leading\"\nratio = 0.5", "disturbance.ratio"),
-        ("family = \"leading\"", "family = \"leading\"\nspeed = 3", "disturbance.speed"),
-        ("family = \"leading\"", "family = \"direction\"", "disturbance.direction"),
-        ("objective = \"disturbance\"", "objective = \"speed\"", "objective"),
-        ("[disturbance]", "[refine]\ntolerance = 1\n[disturbance]", "refine.tolerance"),
+        (
+            "family = \"leading\"",
+            "family = \"sideways\"",
+            "disturbance.family",
+        ),
+        (
+            "family = \"leading\"",
+            "family = \"leading\"\nratio = 0.5",
+            "disturbance.ratio",
+        ),
+        (
+            "family = \"leading\"",
+            "family = \"leading\"\nspeed = 3",
+            "disturbance.speed",
+        ),
+        (
+            "family = \"leading\"",
+            "family = \"direction\"",
+            "disturbance.direction",
+        ),
+        (
+            "objective = \"disturbance\"",
+            "objective = \"speed\"",
+            "objective",
+        ),
+        (
+            "[disturbance]",
+            "[refine]\ntolerance = 1\n[disturbance]",
+            "refine.tolerance",
+        ),
     ] {
         let f = root.join("bad.toml");
         std::fs::write(&f, MAP.replace(from, to)).unwrap();
-        let o = huntmap(&["scan", f.to_str().unwrap(), "--out", root.join("o").to_str().unwrap()]);
+        let o = huntmap(&[
+            "scan",
+            f.to_str().unwrap(),
+            "--out",
+            root.join("o").to_str().unwrap(),
+        ]);
         one_line_error(&o, want, to);
     }
 }

@@ -19,8 +19,18 @@ fn tmpdir(name: &str) -> PathBuf {
 
 fn run_match(out: &Path, extra: &[&str]) -> Output {
     let mut a = vec![
-        "match", "--wheels", "new", "--kpx", "18e6,22e6", "--kpy", "6e6,6.5e6", "--grid", "2",
-        "--refine", "0", "--out",
+        "match",
+        "--wheels",
+        "new",
+        "--kpx",
+        "18e6,22e6",
+        "--kpy",
+        "6e6,6.5e6",
+        "--grid",
+        "2",
+        "--refine",
+        "0",
+        "--out",
     ];
     a.push(out.to_str().unwrap());
     a.extend(extra);
@@ -39,17 +49,34 @@ fn a_match_is_the_same_on_one_and_two_threads_and_after_a_resume() {
     let o = run_match(&one, &["--threads", "1"]);
     let surface = read(&one.join("surface.csv"));
     // Four designs, each with a speed and a kind (the up-ramp rule is total).
-    let rows: Vec<Vec<&str>> = surface.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let rows: Vec<Vec<&str>> = surface
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
     assert_eq!(rows.len(), 4, "{surface}");
     for r in &rows {
-        let v: f64 = r[3].parse().unwrap_or_else(|_| panic!("no speed: {surface}"));
+        let v: f64 = r[3]
+            .parse()
+            .unwrap_or_else(|_| panic!("no speed: {surface}"));
         assert!(v > 50.0 && v <= 400.0, "{surface}");
         assert!(!r[4].is_empty() && !r[4].starts_with("error"), "{surface}");
     }
     let json: serde_json::Value = serde_json::from_str(&read(&one.join("match.json"))).unwrap();
     assert!(json["optimum"]["objective"].as_f64().is_some());
-    assert_eq!(json["paper_box"]["centre_and_corners"].as_array().unwrap().len(), 5);
-    for f in ["surface_new.png", "surface_min.png", "new/scan.toml", "new/values.csv"] {
+    assert_eq!(
+        json["paper_box"]["centre_and_corners"]
+            .as_array()
+            .unwrap()
+            .len(),
+        5
+    );
+    for f in [
+        "surface_new.png",
+        "surface_min.png",
+        "new/scan.toml",
+        "new/values.csv",
+    ] {
         assert!(one.join(f).is_file(), "{f}");
     }
     assert!(String::from_utf8_lossy(&o.stdout).contains("optimum: K_px ="));

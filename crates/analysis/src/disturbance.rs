@@ -513,7 +513,11 @@ pub fn band(base: &Params, v_top: f64) -> Result<Band, String> {
 }
 
 /// Linear interpolation between the two points of `pts` (consecutive) whose speeds bracket v.
-fn crossing<'a>(pts: &'a [OrbitPoint], v: f64, descending: bool) -> Option<(&'a OrbitPoint, &'a OrbitPoint, f64)> {
+fn crossing<'a>(
+    pts: &'a [OrbitPoint],
+    v: f64,
+    descending: bool,
+) -> Option<(&'a OrbitPoint, &'a OrbitPoint, f64)> {
     let w = pts.windows(2).find(|w| {
         let (a, b) = (w[0].p, w[1].p);
         if descending {
@@ -532,8 +536,15 @@ fn crossing<'a>(pts: &'a [OrbitPoint], v: f64, descending: bool) -> Option<(&'a 
 
 /// The unstable orbit at v (between the fold and v_L), shot from the branch, with its extent
 /// along `family`.
-pub fn separatrix(base: &Params, band: &Band, v: f64, family: &Family) -> Result<Separatrix, String> {
-    let fold = band.v_fold.ok_or("the branch from the Hopf point has no fold in range")?;
+pub fn separatrix(
+    base: &Params,
+    band: &Band,
+    v: f64,
+    family: &Family,
+) -> Result<Separatrix, String> {
+    let fold = band
+        .v_fold
+        .ok_or("the branch from the Hopf point has no fold in range")?;
     if !(v > fold && v < band.v_linear) {
         return Err(format!(
             "v = {v} m/s lies outside the band ({fold:.4}, {:.4}) m/s",
@@ -863,7 +874,11 @@ pub fn disturbance_at(
     }
     .into();
     if let Some(h) = hi {
-        if let Some(t) = r.trials.iter().find(|t| t.amplitude == h && t.fate == Fate::Hunting) {
+        if let Some(t) = r
+            .trials
+            .iter()
+            .find(|t| t.amplitude == h && t.fate == Fate::Hunting)
+        {
             r.class_reached = Some(class_of(&bogie, &t.end, s)?);
         } else {
             r.class_reached = Some(vec!["derailed".into(); 3]);
@@ -987,7 +1002,8 @@ pub fn scan_line(
             }
             Err(e) => {
                 for &v in values {
-                    line.cells.push(scalar_cell(v, Err(format!("the period-1 family: {e}"))));
+                    line.cells
+                        .push(scalar_cell(v, Err(format!("the period-1 family: {e}"))));
                     cell_done();
                 }
             }
@@ -1040,7 +1056,11 @@ pub fn trajectories(
 
 impl Disturbance {
     /// The states at the bracket's ends (largest centred, smallest hunting amplitude).
-    pub fn bracket_states(&self, base: &Params, family: &Family) -> Result<Option<[[f64; DIM]; 2]>, String> {
+    pub fn bracket_states(
+        &self,
+        base: &Params,
+        family: &Family,
+    ) -> Result<Option<[[f64; DIM]; 2]>, String> {
         let (Some(lo), Some(hi)) = self.bracket else {
             return Ok(None);
         };

@@ -341,7 +341,11 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
                 Some(st) => {
                     out.family_used = Some(format!(
                         "the {} period-1 orbit reached at the onset ({:.4} m/s, {})",
-                        if st.symmetric { "symmetric" } else { "asymmetric" },
+                        if st.symmetric {
+                            "symmetric"
+                        } else {
+                            "asymmetric"
+                        },
                         o.v,
                         o.classes.join(" / ")
                     ));
@@ -495,11 +499,7 @@ fn onset(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Result<Onset,
             }
         }
     }
-    Ok(Onset {
-        v,
-        classes,
-        start,
-    })
+    Ok(Onset { v, classes, start })
 }
 
 /// Distance of `x` at speed `p` from a followed branch (interpolated at p), scaled by the
@@ -543,8 +543,12 @@ fn other_families(
             let b = bogie_at(base, v)?;
             let mut x0 = [0.0; DIM];
             x0[y_w(0)] = y0;
-            let Ok(g) = section_point(&b, &x0, 60.0) else { continue };
-            let Ok(st) = start_orbit(&b, &g, v) else { continue };
+            let Ok(g) = section_point(&b, &x0, 60.0) else {
+                continue;
+            };
+            let Ok(st) = start_orbit(&b, &g, v) else {
+                continue;
+            };
             if st.orbit.multipliers.iter().any(|z| z.norm() > 1.0 + 1e-6) {
                 continue;
             }
@@ -582,11 +586,13 @@ fn other_families(
                         (a.p, k)
                     }
                     _ => {
-                        let p = br
-                            .points
-                            .iter()
-                            .map(|o| o.p)
-                            .fold(v, |m, q| if dir > 0.0 { m.max(q) } else { m.min(q) });
+                        let p = br.points.iter().map(|o| o.p).fold(v, |m, q| {
+                            if dir > 0.0 {
+                                m.max(q)
+                            } else {
+                                m.min(q)
+                            }
+                        });
                         (p, "range".into())
                     }
                 }

@@ -6,8 +6,8 @@
 
 pub mod branches;
 pub mod critical_curves;
-pub mod disturbance;
 pub mod curves;
+pub mod disturbance;
 pub mod from_scan;
 pub mod instability;
 pub mod matching;

@@ -37,7 +37,10 @@ pub fn evaluate(states: &[Params], k_px: f64, k_py: f64) -> Design {
         .par_iter()
         .map(|base| {
             let mut p = base.clone();
-            if let Err(e) = p.set(Param::K_px, k_px).and_then(|_| p.set(Param::K_py, k_py)) {
+            if let Err(e) = p
+                .set(Param::K_px, k_px)
+                .and_then(|_| p.set(Param::K_py, k_py))
+            {
                 return (None, format!("error: {e}"));
             }
             match instability(&p, &s) {
@@ -173,12 +176,22 @@ mod tests {
             let v = 150.0 - ((x - 30.0) / 10.0).powi(2) - ((y - 7.0) / 0.5).powi(2);
             design(x, y, Some(v))
         };
-        let e = nelder_mead(&f, [(20.0, 6.0), (25.0, 6.0), (20.0, 6.5)], (2.0, 100.0), (2.0, 10.0), 200, 1e-6);
+        let e = nelder_mead(
+            &f,
+            [(20.0, 6.0), (25.0, 6.0), (20.0, 6.5)],
+            (2.0, 100.0),
+            (2.0, 10.0),
+            200,
+            1e-6,
+        );
         let best = e
             .iter()
             .max_by(|a, b| a.objective.unwrap().total_cmp(&b.objective.unwrap()))
             .unwrap();
-        assert!((best.k_px - 30.0).abs() < 0.05 && (best.k_py - 7.0).abs() < 0.005, "{best:?}");
+        assert!(
+            (best.k_px - 30.0).abs() < 0.05 && (best.k_py - 7.0).abs() < 0.005,
+            "{best:?}"
+        );
         assert!(e.len() <= 200);
     }
 
@@ -186,14 +199,30 @@ mod tests {
     fn nelder_mead_stays_in_the_box_and_within_its_budget() {
         // The top lies outside the box: the search ends on its edge, never beyond.
         let f = |x: f64, y: f64| design(x, y, Some(x + y));
-        let e = nelder_mead(&f, [(5.0, 5.0), (6.0, 5.0), (5.0, 6.0)], (2.0, 10.0), (2.0, 10.0), 25, 1e-9);
+        let e = nelder_mead(
+            &f,
+            [(5.0, 5.0), (6.0, 5.0), (5.0, 6.0)],
+            (2.0, 10.0),
+            (2.0, 10.0),
+            25,
+            1e-9,
+        );
         assert_eq!(e.len(), 25);
-        assert!(e.iter().all(|d| (2.0..=10.0).contains(&d.k_px) && (2.0..=10.0).contains(&d.k_py)));
+        assert!(e
+            .iter()
+            .all(|d| (2.0..=10.0).contains(&d.k_px) && (2.0..=10.0).contains(&d.k_py)));
         let best = e.iter().map(|d| d.objective.unwrap()).fold(0.0, f64::max);
         assert!(best > 19.0, "{best}");
         // Points without a value are never chosen over points with one.
         let g = |x: f64, y: f64| design(x, y, (x < 5.0).then_some(1.0 + y));
-        let e = nelder_mead(&g, [(4.0, 4.0), (6.0, 4.0), (4.0, 6.0)], (2.0, 10.0), (2.0, 10.0), 40, 1e-9);
+        let e = nelder_mead(
+            &g,
+            [(4.0, 4.0), (6.0, 4.0), (4.0, 6.0)],
+            (2.0, 10.0),
+            (2.0, 10.0),
+            40,
+            1e-9,
+        );
         let top = e
             .iter()
             .filter_map(|d| d.objective.map(|o| (o, d.k_px)))

@@ -99,7 +99,11 @@ fn the_bracket_straddles_the_basin_boundary_at_100_m_s() {
     // order of the unstable orbit's 5.4 mm.
     let a = r.a_min.unwrap();
     let sep = r.separatrix.as_ref().unwrap();
-    assert!((sep.amplitude - 5.43e-3).abs() < 0.05e-3, "U {}", sep.amplitude);
+    assert!(
+        (sep.amplitude - 5.43e-3).abs() < 0.05e-3,
+        "U {}",
+        sep.amplitude
+    );
     assert!(a > 0.8 * sep.extent && a < 1.3 * sep.extent, "A_min {a}");
     // An independent check, 100 s from each end of the bracket widened by 1 %.
     assert_eq!(long_run(100.0, 0.99 * lo), Kind::Stationary);
@@ -118,7 +122,10 @@ fn a_min_falls_as_the_speed_rises_towards_v_l() {
         assert_eq!(r.status, "found", "{}", r.summary());
         r.a_min.unwrap()
     };
-    let a: Vec<f64> = [100.0, 103.0, 106.0, 107.0].iter().map(|&v| at(v)).collect();
+    let a: Vec<f64> = [100.0, 103.0, 106.0, 107.0]
+        .iter()
+        .map(|&v| at(v))
+        .collect();
     for w in a.windows(2) {
         assert!(w[1] < w[0], "A_min {a:?} does not fall with v");
     }
@@ -135,8 +142,7 @@ fn families_and_settings_are_checked_by_name() {
     assert!(Family::parse("leading", Some("y_w1=1"))
         .unwrap_err()
         .contains("--direction"));
-    let Family::Direction(d) = Family::parse("direction", Some("y_w1=2,psi_w1=-4")).unwrap()
-    else {
+    let Family::Direction(d) = Family::parse("direction", Some("y_w1=2,psi_w1=-4")).unwrap() else {
         panic!("a direction")
     };
     // Scaled to a largest |component| of 1.

@@ -79,7 +79,8 @@ fn settings(a: &DisturbanceArgs) -> Result<DisturbanceSettings, String> {
         orbit_check: !a.no_orbit_check && a.axis.is_none(),
         ..DisturbanceSettings::default()
     };
-    s.validate().map_err(|e| format!("--{}", e.replace('_', "-")))?;
+    s.validate()
+        .map_err(|e| format!("--{}", e.replace('_', "-")))?;
     Ok(s)
 }
 
@@ -418,9 +419,8 @@ fn plot(
             .with_label("A_min (simulation, bisection)")
             .with_color((200, 40, 40)),
     );
-    fig.series.push(
-        Series::markers(a_min, 5).with_color((200, 40, 40)),
-    );
+    fig.series
+        .push(Series::markers(a_min, 5).with_color((200, 40, 40)));
     fig.series.push(
         Series::dashed(extent)
             .with_label("unstable period-1 orbit: extent along the disturbance")

@@ -204,9 +204,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
             let k = j * nx + i;
             let per: Vec<(Option<f64>, String)> = grids
                 .iter()
-                .map(|g| {
-                    cell(g, k).map_or((None, "missing".into()), |c| (c.result, c.status))
-                })
+                .map(|g| cell(g, k).map_or((None, "missing".into()), |c| (c.result, c.status)))
                 .collect();
             let objective = if per.iter().all(|p| p.0.is_some()) {
                 per.iter().filter_map(|p| p.0).reduce(f64::min)
@@ -284,7 +282,10 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
     let (r5, c5) = region(5.0);
     // The paper's matched box: its centre and corners.
     let corners = [
-        (0.5 * (PAPER_KPX.0 + PAPER_KPX.1), 0.5 * (PAPER_KPY.0 + PAPER_KPY.1)),
+        (
+            0.5 * (PAPER_KPX.0 + PAPER_KPX.1),
+            0.5 * (PAPER_KPY.0 + PAPER_KPY.1),
+        ),
         (PAPER_KPX.0, PAPER_KPY.0),
         (PAPER_KPX.1, PAPER_KPY.0),
         (PAPER_KPX.0, PAPER_KPY.1),
@@ -376,7 +377,12 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         if cells.is_empty() {
             return "no grid cell".into();
         }
-        let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        let (mut x0, mut x1, mut y0, mut y1) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
         for (x, y) in cells {
             x0 = x0.min(*x);
             x1 = x1.max(*x);
@@ -425,10 +431,7 @@ fn draw(
         let mut m = m
             .with_contour_step(5.0)
             .with_point(
-                format!(
-                    "optimum {:.1} m/s",
-                    optimum.objective.unwrap_or(f64::NAN)
-                ),
+                format!("optimum {:.1} m/s", optimum.objective.unwrap_or(f64::NAN)),
                 (optimum.k_px * sx, optimum.k_py * sy),
             )
             .with_box(
@@ -460,7 +463,10 @@ fn draw(
         .map(|d| Marker::new(d.k_px * sx, d.k_py * sy))
         .collect();
     let m = ScalarMap::new(
-        format!("Instability speed, the smaller of {} wheels", names.join(" and ")),
+        format!(
+            "Instability speed, the smaller of {} wheels",
+            names.join(" and ")
+        ),
         "K_px [MN/m]",
         "K_py [MN/m]",
         f0.x.clone(),

@@ -126,7 +126,11 @@ pub fn field(spec: &ScanSpec, lines: &[Option<LineResult>], scale: f64) -> Field
     for l in lines.iter().flatten() {
         let Some(s) = &l.scalar else { continue };
         for (i, c) in s.cells.iter().enumerate() {
-            let (ix, iy) = if ramp_is_x { (i, l.index) } else { (l.index, i) };
+            let (ix, iy) = if ramp_is_x {
+                (i, l.index)
+            } else {
+                (l.index, i)
+            };
             if ix < nx && iy < ny {
                 values[iy * nx + ix] = c.result.map(|a| a * scale);
                 cs[iy * nx + ix] = Some(c.clone());
@@ -164,10 +168,7 @@ pub fn scalar_map(spec: &ScanSpec, lines: &[Option<LineResult>]) -> Result<Scala
             )
             .with_contour_step(5.0);
             for (k, c) in fl.cells.iter().enumerate() {
-                if c
-                    .as_ref()
-                    .is_some_and(|c| c.status == "onset-not-period-1")
-                {
+                if c.as_ref().is_some_and(|c| c.status == "onset-not-period-1") {
                     map.markers
                         .push(Marker::new(fl.x[k % fl.x.len()], fl.y[k / fl.x.len()]));
                 }
@@ -185,10 +186,8 @@ pub fn scalar_map(spec: &ScanSpec, lines: &[Option<LineResult>]) -> Result<Scala
                 (1e3, "A_min [mm]", " mm")
             };
             let fl = field(spec, lines, scale);
-            let family = huntmap_analysis::disturbance::Family::parse(
-                &o.family,
-                o.direction.as_deref(),
-            )?;
+            let family =
+                huntmap_analysis::disturbance::Family::parse(&o.family, o.direction.as_deref())?;
             let mut map = ScalarMap::new(
                 &format!(
                     "{}: smallest {} that starts hunting",

@@ -690,7 +690,9 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
             if !starts.is_empty() {
                 return Err(key_err(
                     "starts",
-                    format!("are starts of the class objective: not for objective = {objective_name:?}"),
+                    format!(
+                        "are starts of the class objective: not for objective = {objective_name:?}"
+                    ),
                 ));
             }
             if objective_name == "disturbance" {
@@ -782,7 +784,10 @@ fn disturbance_table(t: &mut Table) -> Result<DisturbanceObjective, SpecError> {
         Some(v) => {
             return Err(key_err(
                 "disturbance.direction",
-                format!("{} is not a string like \"y_w1=1,psi_w1=0.002\"", toml_value(&v)),
+                format!(
+                    "{} is not a string like \"y_w1=1,psi_w1=0.002\"",
+                    toml_value(&v)
+                ),
             ))
         }
     };
