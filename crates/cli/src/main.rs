@@ -64,7 +64,7 @@ enum Command {
     Disturbance(disturbance::DisturbanceArgs),
     /// Suspension matching: the (K_px, K_py) that maximises the instability speed of period 1.
     Match(match_cmd::MatchArgs),
-    /// Trace a two-parameter curve of special points (the Hopf curve of the centred equilibrium).
+    /// Trace two-parameter curves of special points (Hopf, grazing, fold, pitchfork, period doubling, Neimark-Sacker), seeded by hand or from a scan's boundaries.
     Trace(trace::TraceArgs),
     /// Scan a parameter plane from a scan file into region maps (resumable).
     Scan(scan::ScanArgs),
