@@ -173,6 +173,9 @@ enum Followed {
     /// An asymmetric branch (on the full map) met the symmetric family again and goes on
     /// along it: this point, symmetric, to go on from on the half-period map.
     Rejoined(OrbitPoint),
+    /// The continuation failed (Newton diverged, the step underflowed) after this stable
+    /// point: a classified end, not an error.
+    Failed(OrbitPoint, String),
 }
 
 /// First step of a branch switched at a pitchfork (scaled arclength: relative to the orbit).
@@ -197,7 +200,7 @@ fn until_unstable(
     let switched = matches!(begin, Begin::Switch { .. });
     let mut unstable_start = 0;
     let mut was_asymmetric = false;
-    let br = follow_from(
+    let r = follow_from(
         base,
         Param::v,
         begin,
@@ -230,8 +233,21 @@ fn until_unstable(
                 false
             }
         },
-    )?;
-    Ok((br, end))
+    );
+    match (r, last_stable) {
+        (Ok(br), _) => Ok((br, end)),
+        // A failure after stable points ends the branch there (classified), before any it
+        // is an error of the start.
+        (Err(e), Some(o)) => Ok((
+            OrbitBranch {
+                points: vec![o.clone()],
+                special: vec![],
+                end: e.clone(),
+            },
+            Followed::Failed(o, e),
+        )),
+        (Err(e), None) => Err(e),
+    }
 }
 
 /// The special point that explains a loss of stability (kind, speed, precision, state on
@@ -395,7 +411,7 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
     match up? {
         Some((kind, v, prec)) => {
             out.v_instability = Some(v);
-            out.instability_kind = Some(kind_name(kind));
+            out.instability_kind = Some(kind);
             precision = precision.max(prec);
         }
         None => {
@@ -410,10 +426,9 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
     if let Some(down) = down? {
         match down {
             Some((kind, v, prec)) => {
-                if kind != Kind::Fold {
+                if kind != kind_name(Kind::Fold) {
                     out_down.notes.push(format!(
-                        "going down, period-1 hunting ends at a {} ({v:.6} m/s), not at a fold",
-                        kind.name()
+                        "going down, period-1 hunting ends at a {kind} ({v:.6} m/s), not at a fold"
                     ));
                 }
                 out.v_nonlinear_critical = Some(v);
@@ -624,7 +639,7 @@ fn down_to_fold(
     form: Formulation,
     s: &InstabilitySettings,
     out: &mut Instability,
-) -> Result<Option<(Kind, f64, f64)>, String> {
+) -> Result<Option<(String, f64, f64)>, String> {
     let mut fold: Option<(f64, f64, bool)> = None;
     let mut prev_stable = true;
     let br = follow_from(
@@ -655,7 +670,7 @@ fn down_to_fold(
     )?;
     out.branches.push(("down".into(), br));
     match fold {
-        Some((v, prec, true)) => Ok(Some((Kind::Fold, v, prec))),
+        Some((v, prec, true)) => Ok(Some((kind_name(Kind::Fold), v, prec))),
         Some((v, _, false)) => {
             out.notes.push(format!("the period-1 family is unstable just above its fold at {v:.6} m/s: the stable period-1 motion is chased down instead"));
             chase(base, start, form, -1.0, s, out)
@@ -677,13 +692,29 @@ fn chase(
     dir: f64,
     s: &InstabilitySettings,
     out: &mut Instability,
-) -> Result<Option<(Kind, f64, f64)>, String> {
+) -> Result<Option<(String, f64, f64)>, String> {
     let mut current = Begin::At(start.clone());
     let mut form = form;
     let way = if dir > 0.0 { "up" } else { "down" };
-    let mut last_loss: Option<(Kind, f64, f64)> = None;
+    let mut last_loss: Option<(String, f64, f64)> = None;
     for jump in 0..8 {
-        let (br, end) = until_unstable(base, &current, form, dir, s)?;
+        let (br, end) = match until_unstable(base, &current, form, dir, s) {
+            Ok(r) => r,
+            Err(e) => {
+                // The family followed on from the last loss cannot be continued: that loss
+                // stands (a classified end); on the start family, the start's speed.
+                out.notes.push(format!(
+                    "the continuation ({way}) of the family followed after {} failed ({e}): followed no farther",
+                    last_loss
+                        .as_ref()
+                        .map_or(format!("the start at {:.6} m/s", start.p), |l| format!(
+                            "the {} at {:.6} m/s",
+                            l.0, l.1
+                        ))
+                ));
+                return Ok(last_loss.or(Some(("continuation-failed".into(), start.p, 0.0))));
+            }
+        };
         let name = if form == Formulation::Symmetric {
             "symmetric"
         } else {
@@ -717,11 +748,19 @@ fn chase(
                 return Ok(last_loss);
             }
             Followed::Lost(sp, a, b) => (sp, a, b),
+            Followed::Failed(o, e) => {
+                out.notes.push(format!(
+                    "the continuation ({way}) failed after the stable orbit at {:.6} m/s ({e}): the family is followed no farther, and its last stable speed stands",
+                    o.p
+                ));
+                return Ok(Some(("continuation-failed".into(), o.p, 0.0)));
+            }
         };
         let (kind, v, prec, x_at, point) = explain(&sp, &a, &b, &mut out.notes);
         // A family that ends no farther than the one before it (the motion found just beyond
         // a loss leads back to it): no progress, the earlier loss stands.
-        if let Some((_, v_prev, _)) = last_loss {
+        if let Some((_, v_prev, _)) = &last_loss {
+            let v_prev = *v_prev;
             if (v - v_prev) * dir <= 1e-6 * v.abs().max(1.0) {
                 out.notes.push(format!(
                     "the family followed from {v_prev:.6} m/s ends at {v:.6} m/s, no farther {way}: stopped"
@@ -732,7 +771,7 @@ fn chase(
         if kind == Kind::Pitchfork && dir > 0.0 && out.v_symmetry_breaking.is_none() {
             out.v_symmetry_breaking = Some(v);
         }
-        last_loss = Some((kind, v, prec));
+        last_loss = Some((kind_name(kind), v, prec));
         // A simulation just beyond first (cheap); at a pitchfork where it finds nothing (a
         // weakly unstable symmetric orbit holds the motion for long), branch switching onto
         // the asymmetric branch.
