@@ -490,8 +490,13 @@ fn write_scalar_results(
             .map_err(|e| e.to_string())?
             .as_bytes(),
     )?;
+    let sims = if matches!(spec.objective, huntmap_scan::objective::Objective::Disturbance(_)) {
+        format!(" ({simulations} simulations)")
+    } else {
+        String::new()
+    };
     eprintln!(
-        "scan {}: {} cells ({simulations} simulations) in {:.1} s on {} threads, written to {}",
+        "scan {}: {} cells{sims} in {:.1} s on {} threads, written to {}",
         spec.name,
         cells.len(),
         run.wall,
