@@ -331,7 +331,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         "k_py_box": kpy,
         "grid": a.grid,
         "optimum": optimum,
-        "optimum_from": if refined.iter().any(|d| d.k_px == optimum.k_px && d.k_py == optimum.k_py) { "refinement" } else { "grid" },
+        "optimum_from": if designs.iter().any(|d| d.k_px == optimum.k_px && d.k_py == optimum.k_py) { "grid" } else { "refinement" },
         "within_1_ms": { "contours_N_per_m": polys(&r1), "grid_cells": c1 },
         "within_5_ms": { "contours_N_per_m": polys(&r5), "grid_cells": c5 },
         "paper_box": { "k_px": PAPER_KPX, "k_py": PAPER_KPY, "centre_and_corners": paper, "worst": paper_worst },
