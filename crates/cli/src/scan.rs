@@ -490,7 +490,10 @@ fn write_scalar_results(
             .map_err(|e| e.to_string())?
             .as_bytes(),
     )?;
-    let sims = if matches!(spec.objective, huntmap_scan::objective::Objective::Disturbance(_)) {
+    let sims = if matches!(
+        spec.objective,
+        huntmap_scan::objective::Objective::Disturbance(_)
+    ) {
         format!(" ({simulations} simulations)")
     } else {
         String::new()
