@@ -286,7 +286,7 @@ fn check_wheelset(w: usize) -> Result<(), String> {
 }
 
 /// `base` at speed v.
-fn at_speed(base: &Params, v: f64) -> Result<Params, String> {
+pub(crate) fn at_speed(base: &Params, v: f64) -> Result<Params, String> {
     let mut p = base.clone();
     p.set(Param::v, v).map_err(|e| e.to_string())?;
     Ok(p)

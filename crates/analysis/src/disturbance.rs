@@ -36,6 +36,7 @@
 //! `ratio` step below it can be missed (a smaller `ratio` finds it).
 
 use crate::branches::{bogie_surfaces, follow_from, start_orbit, Formulation};
+use crate::curves::at_speed;
 use crate::switching::{hopf_begin, hopf_point};
 use huntmap_detect::orbits::OrbitPoint;
 use huntmap_detect::Kind as SpecialKind;
@@ -441,12 +442,6 @@ impl Disturbance {
             }
         }
     }
-}
-
-fn at_speed(base: &Params, v: f64) -> Result<Params, String> {
-    let mut p = base.clone();
-    p.set(Param::v, v).map_err(|e| e.to_string())?;
-    Ok(p)
 }
 
 /// Largest |y_wi| of a point on the branch.
@@ -954,17 +949,7 @@ fn scalar_cell(value: f64, r: Result<Disturbance, String>) -> huntmap_scan::obje
             simulations: d.simulations,
             error: None,
         },
-        Err(e) => ScalarCell {
-            value,
-            result: None,
-            status: "error".into(),
-            lo: None,
-            hi: None,
-            classes: vec![],
-            reference: None,
-            simulations: 0,
-            error: Some(e),
-        },
+        Err(e) => ScalarCell::failed(value, e),
     }
 }
 

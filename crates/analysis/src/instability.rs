@@ -6,6 +6,7 @@
 //! turns back, the lowest speed of period-1 hunting (the nonlinear critical speed).
 
 use crate::branches::{follow_from, section_point, start_orbit, Begin, Formulation, Start};
+use crate::curves::at_speed;
 use crate::switching::pitchfork_begin;
 use huntmap_detect::orbits::{OrbitBranch, OrbitPoint};
 use huntmap_detect::{Kind, SpecialPoint};
@@ -328,7 +329,7 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
     let v_linear = match critical_speed(base, 1.0, s.v_max, 1.0, 1e-6) {
         Ok(c) => c.v_linear,
         Err(e) => {
-            let stable_at_top = huntmap_model::linear::spectral_abscissa(&at(base, s.v_max)?)
+            let stable_at_top = huntmap_model::linear::spectral_abscissa(&at_speed(base, s.v_max)?)
                 .map_err(|e| e.to_string())?
                 .0
                 < 0.0;
@@ -456,12 +457,6 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
     Ok(out)
 }
 
-fn at(base: &Params, v: f64) -> Result<Params, String> {
-    let mut p = base.clone();
-    p.set(Param::v, v).map_err(|e| e.to_string())?;
-    Ok(p)
-}
-
 /// The onset attractor: the motion 0.5 % (at least 0.3 m/s) above v_L from 1 mm along the
 /// unstable mode.
 struct Onset {
@@ -474,7 +469,7 @@ fn onset(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Result<Onset,
     use huntmap_scan::diagram::attractor_at;
     use huntmap_scan::{ClassifySettings, EarlyStop, Kind as AKind, Outcome, SimSettings};
     let v = (v_linear + (0.005 * v_linear).max(0.3)).min(s.v_max);
-    let p = at(base, v)?;
+    let p = at_speed(base, v)?;
     let mode = huntmap_model::linear::least_stable_mode(&p).map_err(|e| e.to_string())?;
     let b = Bogie::new(p);
     let x0 = mode.direction.map(|d| d * 1e-3);
@@ -1037,17 +1032,7 @@ pub fn scan_line(
                 simulations: 0,
                 error: None,
             },
-            Err(e) => ScalarCell {
-                value,
-                result: None,
-                status: "error".into(),
-                lo: None,
-                hi: None,
-                classes: vec![],
-                reference: None,
-                simulations: 0,
-                error: Some(e),
-            },
+            Err(e) => ScalarCell::failed(value, e),
         };
         line.cells.push(cell);
         cell_done();

@@ -89,6 +89,23 @@ pub struct ScalarCell {
     pub error: Option<String>,
 }
 
+impl ScalarCell {
+    /// The cell at `value` whose computation failed with `error` (status "error").
+    pub fn failed(value: f64, error: String) -> ScalarCell {
+        ScalarCell {
+            value,
+            result: None,
+            status: "error".into(),
+            lo: None,
+            hi: None,
+            classes: vec![],
+            reference: None,
+            simulations: 0,
+            error: Some(error),
+        }
+    }
+}
+
 /// A line of a scalar objective: its cells, and values of the line as a whole (for the
 /// disturbance along v: the linear critical speed and the fold).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
