@@ -15,7 +15,8 @@
 //!   without it the printed +d_e F_yt yaw term would make the stiffness matrix unsymmetric.
 
 use crate::contact::{
-    flange_force, wheel_forces, wheelset_angles, wheelset_roll, FlangePiece, WheelsetMotion,
+    flange_force, wheel_forces, wheelset_angles, wheelset_roll, FlangePiece, WheelForces,
+    WheelsetMotion,
 };
 use crate::params::Params;
 use crate::scalar::sin_cos_f64;
@@ -60,6 +61,21 @@ pub struct SecondaryForces<T> {
     pub fx: T,
     pub fy: T,
     pub fz: T,
+}
+
+/// The contact forces on one wheelset, in track axes, as the wheelset rows of Eq.(10) sum
+/// them: creep and normal forces of the left and right wheels, the flange force of Eq.(9) and
+/// the yaw moment of the contact forces.
+#[derive(Clone, Copy, Debug)]
+struct WheelsetContact<T> {
+    fy_l: T,
+    fy_r: T,
+    ny_l: T,
+    ny_r: T,
+    flange: T,
+    moment: T,
+    mz_l: T,
+    mz_r: T,
 }
 
 /// Frame displacements and velocities.
@@ -169,6 +185,63 @@ impl Bogie {
     #[inline(always)]
     pub fn eval_into<T: Scalar>(&self, x: &[T; DIM], mode: Mode, out: &mut [T; DIM]) {
         let p = &self.params;
+        let delta0_sc = sin_cos_f64(p.delta0);
+        self.assemble(x, out, |i, w, phi_w| {
+            self.wheelset_contact(i, w, phi_w, mode, delta0_sc)
+        });
+    }
+
+    /// The contact forces on wheelset i (Eqs.(1)-(9)) as Eq.(10) sums them.
+    #[inline(always)]
+    fn wheelset_contact<T: Scalar>(
+        &self,
+        i: usize,
+        w: &WheelsetMotion<T>,
+        phi_w: T,
+        mode: Mode,
+        delta0_sc: (f64, f64),
+    ) -> WheelsetContact<T> {
+        let p = &self.params;
+        let a = wheelset_angles(p, w, phi_w, delta0_sc);
+        let l = wheel_forces(p, 1.0, w, &a);
+        let r = wheel_forces(p, -1.0, w, &a);
+        WheelsetContact {
+            fy_l: l.fy,
+            fy_r: r.fy,
+            ny_l: l.ny,
+            ny_r: r.ny,
+            flange: flange_force(p, w.y, flange_piece(mode, i)),
+            moment: self.contact_yaw_moment(w.psi, &l, &r),
+            mz_l: l.mz,
+            mz_r: r.mz,
+        }
+    }
+
+    /// Eq.(10), wheelset yaw: the moment of the contact forces about the wheelset centre;
+    /// N_x = 0 on a straight track (PARAMETERS.md). Derived:
+    /// -b(F_lx - F_rx) - b psi (F_ly + N_ly - F_ry - N_ry); printed with + (slip 1).
+    #[inline(always)]
+    fn contact_yaw_moment<T: Scalar>(&self, psi: T, l: &WheelForces<T>, r: &WheelForces<T>) -> T {
+        let b = self.params.b;
+        let contact = (l.fx - r.fx) * b + psi * (l.fy + l.ny - r.fy - r.ny) * b;
+        if self.equations == Equations::PrintedYaw {
+            contact
+        } else {
+            -contact
+        }
+    }
+
+    /// Eq.(10) with the suspension forces of Eqs.(11)-(12), given the contact forces of each
+    /// wheelset from `contact(i, motion, phi_w)`: everything of the right-hand side but the
+    /// contact is linear in the state.
+    #[inline(always)]
+    fn assemble<T: Scalar>(
+        &self,
+        x: &[T; DIM],
+        out: &mut [T; DIM],
+        mut contact: impl FnMut(usize, &WheelsetMotion<T>, T) -> WheelsetContact<T>,
+    ) {
+        let p = &self.params;
         let frame = Frame {
             y: x[Y_T],
             psi: x[PSI_T],
@@ -179,7 +252,6 @@ impl Bogie {
         };
         let zero = T::cst(0.0);
         let (mut sum_fx, mut sum_fy, mut sum_fz, mut yaw_fy) = (zero, zero, zero, zero);
-        let delta0_sc = sin_cos_f64(p.delta0);
         for i in 0..3 {
             let (y, ydot) = (x[y_w(i)], x[vy_w(i)]);
             let (phi_w, phidot_w) = wheelset_roll(p, y, ydot);
@@ -190,22 +262,12 @@ impl Bogie {
                 psidot: x[vpsi_w(i)],
                 phidot: phidot_w,
             };
-            let a = wheelset_angles(p, &w, phi_w, delta0_sc);
-            let l = wheel_forces(p, 1.0, &w, &a);
-            let r = wheel_forces(p, -1.0, &w, &a);
+            let c = contact(i, &w, phi_w);
             let pf = primary_forces(p, i, &w, phi_w, &frame);
-            let ft = flange_force(p, y, flange_piece(mode, i));
             // Eq.(10), wheelset lateral.
-            let lat = -pf.fy + l.fy + r.fy + l.ny + r.ny - ft;
-            // Eq.(10), wheelset yaw; N_x = 0 on a straight track (PARAMETERS.md).
-            // Derived: -b(F_lx - F_rx) - b psi (F_ly + N_ly - F_ry - N_ry); printed with + (slip 1).
-            let contact = (l.fx - r.fx) * p.b + w.psi * (l.fy + l.ny - r.fy - r.ny) * p.b;
-            let contact = if self.equations == Equations::PrintedYaw {
-                contact
-            } else {
-                -contact
-            };
-            let yaw = -pf.fx * p.b1 + contact + l.mz + r.mz - phidot_w * (p.I_wy * p.omega());
+            let lat = -pf.fy + c.fy_l + c.fy_r + c.ny_l + c.ny_r - c.flange;
+            // Eq.(10), wheelset yaw.
+            let yaw = -pf.fx * p.b1 + c.moment + c.mz_l + c.mz_r - phidot_w * (p.I_wy * p.omega());
             out[vy_w(i)] = lat * (1.0 / p.m_w);
             out[vpsi_w(i)] = yaw * (1.0 / p.I_wz);
             out[y_w(i)] = ydot;
@@ -281,6 +343,81 @@ impl Bogie {
     }
 }
 
+impl Bogie {
+    /// J·V for columns col0..col0+N of the n×m block `v`, using the structure of Eq.(10):
+    /// the contact forces on wheelset i depend on its own (y, ydot, psi, psidot) alone, so
+    /// they are differentiated with four infinitesimals and their derivative applied to the
+    /// four rows of V; the rest (suspension, inertia, gyroscopic term) is linear and carried
+    /// through with N. The same numbers as [`Bogie::jv_dual`] to rounding, at a fraction of
+    /// the cost for large N (`model/benches/rhs.rs`).
+    #[allow(clippy::too_many_arguments)]
+    fn jv_split<const N: usize>(
+        &self,
+        x: &[f64],
+        mode: Mode,
+        v: &[f64],
+        col0: usize,
+        m: usize,
+        f_out: &mut [f64],
+        jv_out: &mut [f64],
+    ) {
+        let p = &self.params;
+        let delta0_sc = sin_cos_f64(p.delta0);
+        let cols = N.min(m - col0);
+        let mut xd = [Dual::<N>::cst(0.0); DIM];
+        for i in 0..DIM {
+            xd[i].re = x[i];
+            xd[i].du[..cols].copy_from_slice(&v[i * m + col0..i * m + col0 + cols]);
+        }
+        let mut fd = [Dual::<N>::cst(0.0); DIM];
+        self.assemble(&xd, &mut fd, |i, w, _| {
+            let local = |re: f64, k: usize| {
+                let mut du = [0.0; 4];
+                du[k] = 1.0;
+                Dual::<4>::new(re, du)
+            };
+            let (y, ydot) = (local(w.y.re, 0), local(w.ydot.re, 1));
+            let (phi4, phidot4) = wheelset_roll(p, y, ydot);
+            let w4 = WheelsetMotion {
+                y,
+                ydot,
+                psi: local(w.psi.re, 2),
+                psidot: local(w.psidot.re, 3),
+                phidot: phidot4,
+            };
+            let c = self.wheelset_contact(i, &w4, phi4, mode, delta0_sc);
+            // The chain rule: d(contact)/d(local) times the local coordinates' rows of V.
+            let rows = [&w.y.du, &w.ydot.du, &w.psi.du, &w.psidot.du];
+            let apply = |d: Dual<4>| {
+                let mut du = [0.0; N];
+                for (dj, row) in d.du.iter().zip(rows) {
+                    for (o, r) in du.iter_mut().zip(row.iter()) {
+                        *o += dj * r;
+                    }
+                }
+                du
+            };
+            let lat = c.fy_l + c.fy_r + c.ny_l + c.ny_r - c.flange;
+            let yaw = c.moment + c.mz_l + c.mz_r;
+            let cst = |d: Dual<4>| Dual::<N>::cst(d.re);
+            WheelsetContact {
+                fy_l: Dual::new(c.fy_l.re, apply(lat)),
+                fy_r: cst(c.fy_r),
+                ny_l: cst(c.ny_l),
+                ny_r: cst(c.ny_r),
+                flange: cst(c.flange),
+                moment: Dual::new(c.moment.re, apply(yaw)),
+                mz_l: cst(c.mz_l),
+                mz_r: cst(c.mz_r),
+            }
+        });
+        for i in 0..DIM {
+            f_out[i] = fd[i].re;
+            jv_out[i * m + col0..i * m + col0 + cols].copy_from_slice(&fd[i].du[..cols]);
+        }
+    }
+}
+
 impl VectorField for Bogie {
     fn dim(&self) -> usize {
         DIM
@@ -326,7 +463,7 @@ impl Linearize for Bogie {
     ) {
         match m {
             1 => self.jv_dual::<1>(x, mode, v, 0, 1, f_out, jv_out),
-            DIM => self.jv_dual::<DIM>(x, mode, v, 0, DIM, f_out, jv_out),
+            DIM => self.jv_split::<DIM>(x, mode, v, 0, DIM, f_out, jv_out),
             _ => {
                 let mut col = 0;
                 while col < m {
@@ -335,6 +472,25 @@ impl Linearize for Bogie {
                 }
             }
         }
+    }
+
+    fn jacobian(&self, _t: f64, x: &[f64], mode: Mode, jac: &mut [f64]) {
+        self.full_jacobian(x, mode, jac);
+    }
+}
+
+impl Bogie {
+    /// The full Jacobian (DIM×DIM row-major) on piece `mode` by the direct dual evaluation of
+    /// the whole field (J·I with DIM infinitesimals): what the linear analysis and the
+    /// equilibria use, once per evaluation, and the reference [`Bogie::jv_split`] (the
+    /// variational equations' J·V) is tested against.
+    pub fn full_jacobian(&self, x: &[f64], mode: Mode, jac: &mut [f64]) {
+        let mut eye = [0.0; DIM * DIM];
+        for i in 0..DIM {
+            eye[i * DIM + i] = 1.0;
+        }
+        let mut f = [0.0; DIM];
+        self.jv_dual::<DIM>(x, mode, &eye, 0, DIM, &mut f, jac);
     }
 }
 

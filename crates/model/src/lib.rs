@@ -6,7 +6,12 @@
 //! - `params`: the parameters (serde/TOML), presets `new` and `worn`;
 //! - `contact`: Eqs.(1)-(9), one function per equation;
 //! - `bogie`: Eqs.(10)-(12), the vector field, its exact Jacobian (dual numbers), the symmetry S,
-//!   and the flange-contact surfaces y_wi = ±eta the grazing detectors watch (`flange_surfaces`);
+//!   and the flange-contact surfaces y_wi = ±eta the grazing detectors watch (`flange_surfaces`).
+//!   Eq.(10) is assembled once (`assemble`) from the contact forces of each wheelset; the
+//!   variational equations' J·V differentiates those contact forces with four infinitesimals
+//!   per wheelset (they depend on its y, ydot, psi, psidot alone) and carries only the linear
+//!   rest with all columns, 2.3 times cheaper than the whole field over 18 infinitesimals,
+//!   which the full Jacobian of the linear analysis still uses;
 //! - `linear`: the linearisation about the centred equilibrium and the linear critical speed.
 //!
 //! Sign conventions: left/right follow Eq.(1) (the left wheel at +y); the impact classification

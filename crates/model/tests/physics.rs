@@ -105,6 +105,66 @@ fn jacobian_times_block_is_consistent() {
     }
 }
 
+/// The variational path's J·V (n = 18 columns: the contact forces differentiated per wheelset
+/// with four infinitesimals, the linear rest carried with 18) equals the full dual Jacobian
+/// times V to rounding, at 200 random states in and out of flange contact and saturation, for
+/// both printed-sign variants too (the assembly is shared).
+#[test]
+fn split_jacobian_product_equals_the_full_dual_jacobian() {
+    let mut rng = Rng(19);
+    let mut in_contact = 0;
+    for (k, equations) in [
+        Equations::Derived,
+        Equations::PrintedYaw,
+        Equations::PrintedRoll,
+    ]
+    .into_iter()
+    .cycle()
+    .take(200)
+    .enumerate()
+    {
+        let mut p = Params::preset(if k % 2 == 0 {
+            Preset::New
+        } else {
+            Preset::Worn
+        });
+        p.v = 60.0 + k as f64;
+        let mut b = Bogie::new(p);
+        b.equations = equations;
+        let x = random_state(&mut rng, [1.0, 2.0, 0.05][k % 3]);
+        let mode = mode_of(&b, &x);
+        in_contact += usize::from(mode != 0b101010);
+        let mut jac = [0.0; DIM * DIM];
+        b.full_jacobian(&x, mode, &mut jac);
+        let v: Vec<f64> = (0..DIM * DIM).map(|_| rng.sym()).collect();
+        let (mut f, mut jv) = ([0.0; DIM], vec![0.0; DIM * DIM]);
+        b.rhs_and_jv(0.0, &x, mode, &v, DIM, &mut f, &mut jv);
+        let f0 = rhs(&b, &x, mode);
+        for i in 0..DIM {
+            assert!(
+                (f[i] - f0[i]).abs() <= 1e-13 * (1.0 + f0[i].abs()),
+                "f{i}, state {k}"
+            );
+            // The size of the products' terms sets the rounding.
+            let size: f64 = (0..DIM)
+                .map(|c| (jac[i * DIM + c] * v[c * DIM]).abs())
+                .sum();
+            for c in 0..DIM {
+                let want: f64 = (0..DIM).map(|r| jac[i * DIM + r] * v[r * DIM + c]).sum();
+                assert!(
+                    (jv[i * DIM + c] - want).abs() <= 1e-12 * (1.0 + size + want.abs()),
+                    "state {k}, row {i}, column {c}: {} vs {want}",
+                    jv[i * DIM + c]
+                );
+            }
+        }
+    }
+    assert!(
+        in_contact > 40,
+        "only {in_contact} states in flange contact"
+    );
+}
+
 /// PARAMETERS.md check 4: f(Sx) = S f(x) with S = -I, at random states in and out of contact.
 #[test]
 fn field_is_odd_under_reflection() {
