@@ -300,6 +300,18 @@ impl<P: Problem> Palc<P> {
     /// variational integration, per iteration); only if that stalls does it fall back to full
     /// Newton, re-evaluating the Jacobian at every iterate.
     pub fn correct_from(&mut self, from: &Point, ds: f64) -> Result<Point, ContError> {
+        self.correct(from, ds, true)
+    }
+
+    /// [`Palc::correct_from`] without the tangent at the corrected point: its `tangent` is
+    /// `from`'s and its `jac` is empty, which saves the Jacobian there (a variational
+    /// integration and the parameter derivative). For test-function evaluations that need the
+    /// point alone; a point from here must not be stepped from.
+    pub fn correct_point_from(&mut self, from: &Point, ds: f64) -> Result<Point, ContError> {
+        self.correct(from, ds, false)
+    }
+
+    fn correct(&mut self, from: &Point, ds: f64, with_tangent: bool) -> Result<Point, ContError> {
         let n = self.problem.dim();
         let sp = self.settings.p_scale;
         let tau = from.tangent.clone();
@@ -313,7 +325,7 @@ impl<P: Problem> Palc<P> {
         if from.jac.len() == n * (n + 1) {
             let mut a = from.jac.clone();
             a.extend_from_slice(&tau);
-            match self.newton(&w_pred, &tau, ds, Some(&a)) {
+            match self.newton(&w_pred, &tau, ds, Some(&a), with_tangent) {
                 Ok(Some(pt)) => return Ok(pt),
                 Ok(None) if self.chord_only => {
                     let (u, p) = self.unscale(&w_pred);
@@ -330,7 +342,7 @@ impl<P: Problem> Palc<P> {
                 _ => {}
             }
         }
-        match self.newton(&w_pred, &tau, ds, None)? {
+        match self.newton(&w_pred, &tau, ds, None, with_tangent)? {
             Some(pt) => Ok(pt),
             None => {
                 let (u, p) = self.unscale(&w_pred);
@@ -420,6 +432,7 @@ impl<P: Problem> Palc<P> {
         tau: &[f64],
         ds: f64,
         chord: Option<&[f64]>,
+        with_tangent: bool,
     ) -> Result<Option<Point>, ContError> {
         let n = self.problem.dim();
         let sp = self.settings.p_scale;
@@ -481,7 +494,11 @@ impl<P: Problem> Palc<P> {
             // converged as well: further iterations only chase noise.
             let at_noise_floor = fnorm <= 10.0 * tol && last_step <= NEGLIGIBLE_STEP;
             if (fnorm <= tol || at_noise_floor) && constraint.abs() <= tol {
-                let (tangent, jac) = tangent(&mut self.problem, &u, p, &self.u_scale, sp, tau)?;
+                let (tangent, jac) = if with_tangent {
+                    tangent(&mut self.problem, &u, p, &self.u_scale, sp, tau)?
+                } else {
+                    (tau.to_vec(), vec![])
+                };
                 return Ok(Some(Point {
                     p,
                     u,

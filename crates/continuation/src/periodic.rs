@@ -92,8 +92,9 @@ impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Core<F, 
     /// Variational return from x0 at p (cached for the last (x0, p)).
     fn variational(&mut self, x0: &[f64], p: f64) -> Result<&Return, ContError> {
         let hit = matches!(&self.cache, Some((cx, cp, _)) if cx.as_slice() == x0 && *cp == p);
+        // The field is set to p on a hit too: callers read `field()` after this.
+        self.at(p)?;
         if !hit {
-            self.at(p)?;
             let r = self
                 .map
                 .eval(x0, self.n_returns)
@@ -108,12 +109,12 @@ impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Core<F, 
 
     /// Plain return from x0 at p: (state, time).
     fn plain(&mut self, x0: &[f64], p: f64) -> Result<(Vec<f64>, f64), ContError> {
+        self.at(p)?;
         if let Some((cx, cp, r)) = &self.cache {
             if cx.as_slice() == x0 && *cp == p {
                 return Ok((r.x.clone(), r.time));
             }
         }
-        self.at(p)?;
         let field = self.map.flow().field().clone();
         let section = *self.map.section();
         plain_return(
@@ -180,6 +181,13 @@ impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Periodic
     /// besides p has changed (a second parameter of a two-parameter problem).
     pub fn forget(&mut self) {
         self.core.cache = None;
+    }
+
+    /// The period (of `n_returns` returns) of the orbit through u at p by the plain flow
+    /// (the cached variational return where it has one for (u, p)).
+    pub fn plain_period(&mut self, u: &[f64], p: f64) -> Result<f64, ContError> {
+        let x0 = self.embed(u);
+        Ok(self.core.plain(&x0, p)?.1)
     }
 
     fn image(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError> {
@@ -347,6 +355,18 @@ impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), Strin
     /// Forgets the cached variational return (see [`PeriodicProblem::forget`]).
     pub fn forget(&mut self) {
         self.core.cache = None;
+    }
+
+    /// The full section point of u.
+    pub fn embed(&self, u: &[f64]) -> Vec<f64> {
+        self.section.embed(u)
+    }
+
+    /// The period of the symmetric orbit through u at p, twice the half-period map's time by
+    /// the plain flow (the cached variational return where it has one for (u, p)).
+    pub fn plain_period(&mut self, u: &[f64], p: f64) -> Result<f64, ContError> {
+        let x0 = self.section.embed(u);
+        Ok(2.0 * self.core.plain(&x0, p)?.1)
     }
 
     fn image(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError> {

@@ -54,7 +54,7 @@ pub fn continue_equilibrium<F: Linearize, S: FnMut(&mut F, f64) -> Result<(), St
         let t = hopf_test(&eig);
         if t.is_finite() && t_prev.is_finite() && t.signum() != t_prev.signum() {
             let from = branch.points.last().expect("branch has a point").clone();
-            let (at, precision) = locate(&mut palc, &from, pt.ds, t_prev, t, &mut test, tol)?;
+            let (at, precision) = locate(&mut palc, &from, &pt, t_prev, t, &mut test, tol, false)?;
             let spectrum = spectrum_at(&mut palc.problem, &at)?;
             branch.special.push(SpecialPoint {
                 kind: Kind::Hopf,

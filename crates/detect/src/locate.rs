@@ -8,21 +8,26 @@ use huntmap_continuation::{ContError, Palc, Point, Problem};
 /// A test function evaluated at a converged point.
 pub type TestFn<'a, P> = dyn FnMut(&mut P, &Point) -> Result<f64, ContError> + 'a;
 
-/// Locates the zero of `test` between `from` (value `t_from`) and the point reached from it by
-/// a step of `ds` (value `t_to`, of the other sign). Returns the point and the bracket width in p.
+#[allow(clippy::too_many_arguments)]
+/// Locates the zero of `test` between `from` (value `t_from`) and `to`, the point reached from
+/// it by a step of `to.ds` (value `t_to`, of the other sign). Returns the point and the bracket
+/// width in p. The points tried are corrected without their tangent unless `needs_tangent`
+/// (a test that reads it, such as a fold's), which saves a Jacobian per trial.
 pub fn locate<P: Problem>(
     palc: &mut Palc<P>,
     from: &Point,
-    ds: f64,
+    to: &Point,
     t_from: f64,
     t_to: f64,
     test: &mut TestFn<'_, P>,
     tol: f64,
+    needs_tangent: bool,
 ) -> Result<(Point, f64), ContError> {
+    let ds = to.ds;
     let (mut a, mut b) = (0.0_f64, ds);
     let (mut fa, mut fb) = (t_from, t_to);
     let mut pa = from.p;
-    let mut best = palc.correct_from(from, ds)?;
+    let mut best = to.clone();
     let mut pb = best.p;
     let mut side = 0i8;
     // The bracket must be narrow in the arclength too, not only in p: near a fold p hardly
@@ -41,7 +46,11 @@ pub fn locate<P: Problem>(
         if !(s > a.min(b) && s < a.max(b)) {
             s = 0.5 * (a + b);
         }
-        let pt = palc.correct_from(from, s)?;
+        let pt = if needs_tangent {
+            palc.correct_from(from, s)?
+        } else {
+            palc.correct_point_from(from, s)?
+        };
         let fs = test(&mut palc.problem, &pt)?;
         if fs == 0.0 {
             return Ok((pt, 0.0));

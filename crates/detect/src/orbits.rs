@@ -183,7 +183,10 @@ pub struct OrbitInfo {
 pub trait OrbitProblem: huntmap_continuation::Problem {
     type Field: Linearize + Clone;
     fn info(&mut self, u: &[f64], p: f64, symmetry_tol: f64) -> Result<OrbitInfo, ContError>;
-    /// The field at the parameter of the last `info` call.
+    /// The orbit's full section point and period by the plain flow (no multipliers): what a
+    /// grazing test needs.
+    fn section_orbit(&mut self, u: &[f64], p: f64) -> Result<(Vec<f64>, f64), ContError>;
+    /// The field at the parameter of the last `info` or `section_orbit` call.
     fn field(&self) -> &Self::Field;
 }
 
@@ -262,6 +265,11 @@ impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), Strin
         })
     }
 
+    fn section_orbit(&mut self, u: &[f64], p: f64) -> Result<(Vec<f64>, f64), ContError> {
+        let period = self.plain_period(u, p)?;
+        Ok((self.embed(u), period))
+    }
+
     fn field(&self) -> &F {
         PeriodicProblem::field(self)
     }
@@ -302,6 +310,11 @@ impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), Strin
         })
     }
 
+    fn section_orbit(&mut self, u: &[f64], p: f64) -> Result<(Vec<f64>, f64), ContError> {
+        let period = self.plain_period(u, p)?;
+        Ok((self.embed(u), period))
+    }
+
     fn field(&self) -> &F {
         HalfPeriodProblem::field(self)
     }
@@ -328,19 +341,29 @@ fn orbit_point<P: OrbitProblem>(
             .iter()
             .map(|e| e.iter().filter(|d| **d > 0.0).count())
             .collect(),
-        nearest: extrema
-            .iter()
-            .map(|e| {
-                e.iter()
-                    .copied()
-                    .min_by(|a, b| a.abs().total_cmp(&b.abs()))
-                    .unwrap_or(f64::NAN)
-            })
-            .collect(),
+        nearest: extrema.iter().map(|e| nearest_extremum(e)).collect(),
         extrema,
         max_abs,
         trivial_multiplier_error: info.trivial_multiplier_error,
     })
+}
+
+/// The signed distance of the extremum nearest the level (NaN without extrema).
+fn nearest_extremum(extrema: &[f64]) -> f64 {
+    extrema
+        .iter()
+        .copied()
+        .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+        .unwrap_or(f64::NAN)
+}
+
+/// A grazing test's value: the distance of extremum `track` (by its place in time order) of
+/// one surface, or of the extremum nearest the level where it is not tracked.
+fn grazing_value(extrema: &[f64], track: Option<usize>) -> f64 {
+    match track {
+        Some(j) if extrema.len() > j => extrema[j],
+        _ => nearest_extremum(extrema),
+    }
 }
 
 /// H's multipliers without the trivial one (the one nearest +1).
@@ -587,15 +610,19 @@ fn detect_between<P: OrbitProblem>(
             } else if which < 5 {
                 tests(o)[which]
             } else {
-                match track {
-                    Some(j) if o.extrema[which - 5].len() > j => o.extrema[which - 5][j],
-                    _ => o.nearest[which - 5],
-                }
+                grazing_value(&o.extrema[which - 5], track)
             }
         };
         let mut test = |pr: &mut P, pt: &Point| -> Result<f64, ContError> {
             if which == TURN {
                 return Ok(tangent_p(pt));
+            }
+            if let Some(g) = grazing_of(which) {
+                // Only the extrema: the plain flow, no multipliers.
+                let (x0, period) = pr.section_orbit(&pt.u, pt.p)?;
+                let (extrema, _) = observe(pr.field(), &x0, period, &s.surfaces, s.rtol)
+                    .map_err(|reason| ContError::Evaluation { p: pt.p, reason })?;
+                return Ok(grazing_value(&extrema[g], track));
             }
             Ok(value(&orbit_point(pr, pt, s)?))
         };
@@ -605,7 +632,7 @@ fn detect_between<P: OrbitProblem>(
             (value(a), value(b))
         };
         let test: &mut TestFn<'_, P> = &mut test;
-        let (at, precision) = match locate(palc, from, to.ds, t_a, t_b, test, s.tol) {
+        let (at, precision) = match locate(palc, from, to, t_a, t_b, test, s.tol, which == TURN) {
             Ok(r) => r,
             // The location failed (Newton near a barely smooth map): the special point is
             // reported at the step's end with the whole step as its precision.

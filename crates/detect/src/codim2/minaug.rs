@@ -368,7 +368,7 @@ fn locate_resonance<P: Problem, S2: FnMut(&mut P, f64)>(
     let ends = test(&mut palc.problem, from).and_then(|a| Ok((a, test(&mut palc.problem, to)?)));
     let tol = 1e-8 * palc.settings().p_scale;
     let located = ends.and_then(|(a, b)| {
-        crate::locate::locate(palc, from, to.ds, a, b, &mut test, tol).map(|(x, _)| x)
+        crate::locate::locate(palc, from, to, a, b, &mut test, tol, false).map(|(x, _)| x)
     });
     let saddle = "past it the curve is a neutral saddle (real multipliers lambda, 1/lambda), \
                   not a Neimark-Sacker bifurcation";
