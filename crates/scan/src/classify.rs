@@ -239,7 +239,14 @@ fn decaying(points: &[SectionPoint]) -> bool {
     a.len() >= 4 && a.windows(2).all(|w| w[1] < w[0]) && a[a.len() - 1] < 0.9 * a[0]
 }
 
-/// True when the leading wheelset's extrema grow over the record (by more than 5 %).
+/// Extrema of y_w1 below this [m] are the integrator's round-off, not motion: a decayed
+/// record sits there (sigma_t values of 1e-13) with the default atol of 1e-10, and their
+/// growth over the record says nothing (a scan tells an unstable centred state by its
+/// eigenvalues instead).
+pub const NOISE_FLOOR: f64 = 1e-9;
+
+/// True when the leading wheelset's extrema grow over the record (by more than 5 %) and end
+/// above the round-off level [`NOISE_FLOOR`].
 fn growing(rec: &Recording) -> bool {
     let e: Vec<f64> = rec
         .extrema
@@ -253,7 +260,7 @@ fn growing(rec: &Recording) -> bool {
     let k = e.len() / 4;
     let first = e[..k].iter().sum::<f64>() / k as f64;
     let last = e[e.len() - k..].iter().sum::<f64>() / k as f64;
-    last > 1.05 * first
+    last > 1.05 * first && last > NOISE_FLOOR
 }
 
 /// Fewer sigma_t points than this in a record that shows no period cannot tell an aperiodic

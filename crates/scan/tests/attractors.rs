@@ -320,3 +320,35 @@ fn first_steps_after_flange_switches_are_seldom_rejected() {
         "{first_rejected} of {switches}"
     );
 }
+
+/// A record whose leading-wheelset extrema grow by half: at 1e-8 m that is an unstable centred
+/// state being left (unresolved), at 1e-13 m (a decayed motion at the integrator's round-off,
+/// where the extrema wander at random) it is SHM.
+#[test]
+fn growth_of_round_off_is_not_an_unstable_centred_state() {
+    use huntmap_scan::classify::{classify_recording, NOISE_FLOOR};
+    use huntmap_scan::Recording;
+    let record = |size: f64| Recording {
+        t0: 0.0,
+        t1: 10.0,
+        sigma_t: vec![],
+        sigma_t_falling: vec![],
+        impacts: vec![],
+        extrema: (0..40)
+            .map(|k| (0.25 * k as f64, 0, size * (1.0 + k as f64 / 80.0)))
+            .collect(),
+        max_abs_y: [1.5 * size; 3],
+        lyapunov: None,
+        samples: vec![],
+        final_state: [0.0; DIM],
+        steps: 0,
+        rhs_evals: 0,
+    };
+    let c = ClassifySettings::default();
+    assert_eq!(classify_recording(&record(1e-8), &c).kind, Kind::Unresolved);
+    assert_eq!(
+        classify_recording(&record(1e-13), &c).kind,
+        Kind::Stationary
+    );
+    assert!(1.5e-13 < NOISE_FLOOR && 1e-8 > NOISE_FLOOR);
+}
