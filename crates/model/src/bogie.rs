@@ -343,13 +343,89 @@ impl Bogie {
     }
 }
 
+/// Eq.(10) without the contact forces (suspension, inertia, the gyroscopic term) is linear in
+/// the state, with a Jacobian that depends on the parameters alone; with the map from each
+/// wheelset's contact forces (lateral sum, yaw moment) to the accelerations, as the nonzero
+/// entries of one DIM × (DIM + 6) matrix: columns 0..DIM the state, DIM + 2i and DIM + 2i + 1
+/// the contact of wheelset i.
+#[derive(Clone, Copy)]
+struct LinearPart {
+    len: usize,
+    at: [(u8, u8); LINEAR_MAX],
+    value: [f64; LINEAR_MAX],
+}
+
+/// Columns of [`LinearPart`]: the state and the six contact inputs.
+const EXT: usize = DIM + 6;
+const LINEAR_MAX: usize = DIM * EXT;
+
+thread_local! {
+    /// The [`LinearPart`] of the parameters (and sign variant) used last on this thread: a
+    /// variational integration evaluates thousands of J·V at one parameter set.
+    static LINEAR: std::cell::RefCell<Option<(Params, Equations, LinearPart)>> =
+        const { std::cell::RefCell::new(None) };
+}
+
 impl Bogie {
+    /// The [`LinearPart`], by the assembly of Eq.(10) over EXT infinitesimals with the
+    /// contact forces as inputs (exact: the assembly is linear in both).
+    fn linear_part(&self) -> LinearPart {
+        let mut xd = [Dual::<EXT>::cst(0.0); DIM];
+        for (i, xi) in xd.iter_mut().enumerate() {
+            xi.du[i] = 1.0;
+        }
+        let input = |k: usize| {
+            let mut d = Dual::<EXT>::cst(0.0);
+            d.du[k] = 1.0;
+            d
+        };
+        let zero = Dual::<EXT>::cst(0.0);
+        let mut fd = [zero; DIM];
+        self.assemble(&xd, &mut fd, |i, _, _| WheelsetContact {
+            fy_l: input(DIM + 2 * i),
+            fy_r: zero,
+            ny_l: zero,
+            ny_r: zero,
+            flange: zero,
+            moment: input(DIM + 2 * i + 1),
+            mz_l: zero,
+            mz_r: zero,
+        });
+        let mut lp = LinearPart {
+            len: 0,
+            at: [(0, 0); LINEAR_MAX],
+            value: [0.0; LINEAR_MAX],
+        };
+        for (r, f) in fd.iter().enumerate() {
+            for (c, &d) in f.du.iter().enumerate() {
+                if d != 0.0 {
+                    lp.at[lp.len] = (r as u8, c as u8);
+                    lp.value[lp.len] = d;
+                    lp.len += 1;
+                }
+            }
+        }
+        lp
+    }
+
+    /// Runs `f` on this bogie's [`LinearPart`] (cached per thread for the last parameters).
+    fn with_linear_part<R>(&self, f: impl FnOnce(&LinearPart) -> R) -> R {
+        LINEAR.with(|cell| {
+            let mut c = cell.borrow_mut();
+            let hit = matches!(&*c, Some((p, e, _)) if *p == self.params && *e == self.equations);
+            if !hit {
+                *c = Some((self.params.clone(), self.equations, self.linear_part()));
+            }
+            f(&c.as_ref().expect("just set").2)
+        })
+    }
+
     /// J·V for columns col0..col0+N of the n×m block `v`, using the structure of Eq.(10):
     /// the contact forces on wheelset i depend on its own (y, ydot, psi, psidot) alone, so
-    /// they are differentiated with four infinitesimals and their derivative applied to the
-    /// four rows of V; the rest (suspension, inertia, gyroscopic term) is linear and carried
-    /// through with N. The same numbers as [`Bogie::jv_dual`] to rounding, at a fraction of
-    /// the cost for large N (`model/benches/rhs.rs`).
+    /// they are differentiated with four infinitesimals; the rest is linear, with the
+    /// constant [`LinearPart`]. J·V = A·V + B·(C_i applied to wheelset i's four rows of V).
+    /// The same numbers as [`Bogie::jv_dual`] to rounding, at a fraction of the cost
+    /// (`model/benches/rhs.rs`).
     #[allow(clippy::too_many_arguments)]
     fn jv_split<const N: usize>(
         &self,
@@ -364,57 +440,75 @@ impl Bogie {
         let p = &self.params;
         let delta0_sc = sin_cos_f64(p.delta0);
         let cols = N.min(m - col0);
-        let mut xd = [Dual::<N>::cst(0.0); DIM];
-        for i in 0..DIM {
-            xd[i].re = x[i];
-            xd[i].du[..cols].copy_from_slice(&v[i * m + col0..i * m + col0 + cols]);
-        }
-        let mut fd = [Dual::<N>::cst(0.0); DIM];
-        self.assemble(&xd, &mut fd, |i, w, _| {
-            let local = |re: f64, k: usize| {
+        let xs: &[f64; DIM] = x[..DIM].try_into().expect("state of dimension DIM");
+        // The contact of each wheelset with its derivatives in (y, ydot, psi, psidot); the
+        // field from them.
+        let mut local = [[Dual::<4>::cst(0.0); 2]; 3];
+        let mut f = [0.0; DIM];
+        self.assemble(xs, &mut f, |i, w, _| {
+            let at = |re: f64, k: usize| {
                 let mut du = [0.0; 4];
                 du[k] = 1.0;
                 Dual::<4>::new(re, du)
             };
-            let (y, ydot) = (local(w.y.re, 0), local(w.ydot.re, 1));
+            let (y, ydot) = (at(w.y, 0), at(w.ydot, 1));
             let (phi4, phidot4) = wheelset_roll(p, y, ydot);
             let w4 = WheelsetMotion {
                 y,
                 ydot,
-                psi: local(w.psi.re, 2),
-                psidot: local(w.psidot.re, 3),
+                psi: at(w.psi, 2),
+                psidot: at(w.psidot, 3),
                 phidot: phidot4,
             };
             let c = self.wheelset_contact(i, &w4, phi4, mode, delta0_sc);
-            // The chain rule: d(contact)/d(local) times the local coordinates' rows of V.
-            let rows = [&w.y.du, &w.ydot.du, &w.psi.du, &w.psidot.du];
-            let apply = |d: Dual<4>| {
-                let mut du = [0.0; N];
-                for (dj, row) in d.du.iter().zip(rows) {
-                    for (o, r) in du.iter_mut().zip(row.iter()) {
-                        *o += dj * r;
-                    }
-                }
-                du
-            };
-            let lat = c.fy_l + c.fy_r + c.ny_l + c.ny_r - c.flange;
-            let yaw = c.moment + c.mz_l + c.mz_r;
-            let cst = |d: Dual<4>| Dual::<N>::cst(d.re);
+            local[i] = [
+                c.fy_l + c.fy_r + c.ny_l + c.ny_r - c.flange,
+                c.moment + c.mz_l + c.mz_r,
+            ];
             WheelsetContact {
-                fy_l: Dual::new(c.fy_l.re, apply(lat)),
-                fy_r: cst(c.fy_r),
-                ny_l: cst(c.ny_l),
-                ny_r: cst(c.ny_r),
-                flange: cst(c.flange),
-                moment: Dual::new(c.moment.re, apply(yaw)),
-                mz_l: cst(c.mz_l),
-                mz_r: cst(c.mz_r),
+                fy_l: c.fy_l.re,
+                fy_r: c.fy_r.re,
+                ny_l: c.ny_l.re,
+                ny_r: c.ny_r.re,
+                flange: c.flange.re,
+                moment: c.moment.re,
+                mz_l: c.mz_l.re,
+                mz_r: c.mz_r.re,
             }
         });
-        for i in 0..DIM {
-            f_out[i] = fd[i].re;
-            jv_out[i * m + col0..i * m + col0 + cols].copy_from_slice(&fd[i].du[..cols]);
+        f_out[..DIM].copy_from_slice(&f);
+        // The contact inputs' tangents: C_i times wheelset i's rows of V.
+        let mut ext = [[0.0; N]; 6];
+        for (i, l) in local.iter().enumerate() {
+            let rows = [y_w(i), vy_w(i), psi_w(i), vpsi_w(i)];
+            for (q, &r) in rows.iter().enumerate() {
+                let vr = &v[r * m + col0..r * m + col0 + cols];
+                for (e, d) in ext[2 * i..2 * i + 2].iter_mut().zip(l) {
+                    let dq = d.du[q];
+                    for (o, vv) in e.iter_mut().zip(vr) {
+                        *o += dq * vv;
+                    }
+                }
+            }
         }
+        for r in 0..DIM {
+            jv_out[r * m + col0..r * m + col0 + cols].fill(0.0);
+        }
+        self.with_linear_part(|lp| {
+            for k in 0..lp.len {
+                let (r, c) = (lp.at[k].0 as usize, lp.at[k].1 as usize);
+                let a = lp.value[k];
+                let src: &[f64] = if c < DIM {
+                    &v[c * m + col0..c * m + col0 + cols]
+                } else {
+                    &ext[c - DIM][..cols]
+                };
+                let dst = &mut jv_out[r * m + col0..r * m + col0 + cols];
+                for (o, s) in dst.iter_mut().zip(src) {
+                    *o += a * s;
+                }
+            }
+        });
     }
 }
 
