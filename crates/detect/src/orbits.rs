@@ -114,6 +114,10 @@ fn observe<F: Linearize + Clone>(
     surfaces: &[GrazingSurface],
     rtol: f64,
 ) -> Result<(Vec<Vec<f64>>, Vec<f64>), String> {
+    // Nothing to watch: no integration.
+    if surfaces.is_empty() {
+        return Ok((vec![], vec![]));
+    }
     let mut rates: Vec<usize> = surfaces.iter().map(|s| s.rate).collect();
     rates.sort_unstable();
     rates.dedup();
