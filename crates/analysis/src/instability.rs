@@ -343,6 +343,35 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
         }
     };
     out.v_linear = v_linear;
+    // The other families' start candidates (simulations from several starts) are independent
+    // of the family used: found on the other core meanwhile.
+    let (main, candidates) = rayon::join(
+        || {
+            let mut o = out.clone();
+            up_ramp_family(base, v_linear, s, &mut o).map(|_| o)
+        },
+        || {
+            if s.families {
+                family_candidates(base, v_linear, s)
+            } else {
+                vec![]
+            }
+        },
+    );
+    let mut out = main?;
+    if s.families {
+        other_families(base, &candidates, s, &mut out)?;
+    }
+    Ok(out)
+}
+
+/// The family used and its instability speed (see [`instability`]), into `out`.
+fn up_ramp_family(
+    base: &Params,
+    v_linear: f64,
+    s: &InstabilitySettings,
+    out: &mut Instability,
+) -> Result<(), String> {
     let start = match s.v_start {
         Some(v) => {
             out.family_used = Some(format!(
@@ -376,10 +405,7 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
                         o.v,
                         o.classes.join(" / ")
                     ));
-                    if s.families {
-                        other_families(base, v_linear, s, &mut out)?;
-                    }
-                    return Ok(out);
+                    return Ok(());
                 }
             }
         }
@@ -400,7 +426,7 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
     let n0 = out.notes.len();
     let mut out_down = out.clone();
     let (up, down) = rayon::join(
-        || chase(base, &start, form, 1.0, s, &mut out),
+        || chase(base, &start, form, 1.0, s, out),
         || {
             if s.down {
                 down_to_fold(base, &start, form, s, &mut out_down).map(Some)
@@ -450,11 +476,8 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
         );
         out.branches.extend(out_down.branches);
     }
-    if s.families {
-        other_families(base, v_linear, s, &mut out)?;
-    }
     out.precision = precision;
-    Ok(out)
+    Ok(())
 }
 
 /// The onset attractor: the motion 0.5 % (at least 0.3 m/s) above v_L from 1 mm along the
@@ -531,97 +554,116 @@ fn off_branch(br: &OrbitBranch, p: f64, x: &[f64]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// Other stable period-1 families of the window: simulations from y_w1 = 5 and 9 mm at
-/// 0.97-1.4 v_L; each stable period-1 orbit not on a branch already followed is followed up
-/// and down while stable, and listed (at most 4).
+/// A stable period-1 orbit found by simulation: the speed, the start's y_w1 and the orbit.
+type Candidate = (f64, f64, Start);
+
+/// The starts of the other families: simulations from y_w1 = 5 and 9 mm at 0.97-1.4 v_L
+/// (within the window), in parallel, each shot; the stable period-1 orbits in that order.
+fn family_candidates(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Vec<Candidate> {
+    use rayon::prelude::*;
+    let tries: Vec<(f64, f64)> = [1.04, 1.15, 1.25, 1.4, 0.97]
+        .iter()
+        .map(|f| f * v_linear)
+        .filter(|v| *v >= s.v_min && *v <= s.v_max)
+        .flat_map(|v| [(v, 0.005), (v, 0.009)])
+        .collect();
+    tries
+        .par_iter()
+        .map(|&(v, y0)| {
+            let b = bogie_at(base, v).ok()?;
+            let mut x0 = [0.0; DIM];
+            x0[y_w(0)] = y0;
+            let g = section_point(&b, &x0, 60.0).ok()?;
+            let st = start_orbit(&b, &g, v).ok()?;
+            st.orbit
+                .multipliers
+                .iter()
+                .all(|z| z.norm() <= 1.0 + 1e-6)
+                .then_some((v, y0, st))
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .flatten()
+        .collect()
+}
+
+/// Other stable period-1 families of the window, from the [`family_candidates`]: each stable
+/// period-1 orbit not on a branch already followed is followed up and down while stable (the
+/// two ways in parallel), and listed (at most 4).
 fn other_families(
     base: &Params,
-    v_linear: f64,
+    candidates: &[Candidate],
     s: &InstabilitySettings,
     out: &mut Instability,
 ) -> Result<(), String> {
     let mut found: Vec<OrbitBranch> = vec![];
-    for f in [1.04, 1.15, 1.25, 1.4, 0.97] {
-        let v = f * v_linear;
-        if v < s.v_min || v > s.v_max {
+    for (v, y0, st) in candidates {
+        let (v, y0) = (*v, *y0);
+        if out.other_families.len() >= 4 {
+            return Ok(());
+        }
+        let known = out
+            .branches
+            .iter()
+            .map(|(_, br)| br)
+            .chain(&found)
+            .any(|br| off_branch(br, v, &st.orbit.x0) < 1e-3);
+        // An asymmetric orbit's mirror image has the same period at the same speed.
+        let mirror = out.other_families.iter().any(|o| {
+            !o.symmetric
+                && !st.symmetric
+                && o.found_at == v
+                && (o.period - st.orbit.period).abs() < 1e-6 * o.period
+        });
+        if known || mirror {
             continue;
         }
-        for y0 in [0.005, 0.009] {
-            if out.other_families.len() >= 4 {
-                return Ok(());
-            }
-            let b = bogie_at(base, v)?;
-            let mut x0 = [0.0; DIM];
-            x0[y_w(0)] = y0;
-            let Ok(g) = section_point(&b, &x0, 60.0) else {
-                continue;
-            };
-            let Ok(st) = start_orbit(&b, &g, v) else {
-                continue;
-            };
-            if st.orbit.multipliers.iter().any(|z| z.norm() > 1.0 + 1e-6) {
-                continue;
-            }
-            let known = out
-                .branches
-                .iter()
-                .map(|(_, br)| br)
-                .chain(&found)
-                .any(|br| off_branch(br, v, &st.orbit.x0) < 1e-3);
-            // An asymmetric orbit's mirror image has the same period at the same speed.
-            let mirror = out.other_families.iter().any(|o| {
-                !o.symmetric
-                    && !st.symmetric
-                    && o.found_at == v
-                    && (o.period - st.orbit.period).abs() < 1e-6 * o.period
-            });
-            if known || mirror {
-                continue;
-            }
-            let form = if st.symmetric {
-                Formulation::Symmetric
-            } else {
-                Formulation::Full
-            };
-            let begin = Begin::At(st.clone());
-            let (up, end_up) = until_unstable(base, &begin, form, 1.0, s)?;
-            let (down, end_down) = until_unstable(base, &begin, form, -1.0, s)?;
-            let edge = |br: &OrbitBranch, end: &Followed, dir: f64| -> (f64, String) {
-                match end {
-                    Followed::Lost(sp, a, _) => {
-                        let k = sp
-                            .iter()
-                            .find(|p| p.kind != Kind::Grazing)
-                            .map_or("grazing".to_string(), |p| kind_name(p.kind));
-                        (a.p, k)
-                    }
-                    _ => {
-                        let p = br.points.iter().map(|o| o.p).fold(v, |m, q| {
-                            if dir > 0.0 {
-                                m.max(q)
-                            } else {
-                                m.min(q)
-                            }
-                        });
-                        (p, "range".into())
-                    }
+        let form = if st.symmetric {
+            Formulation::Symmetric
+        } else {
+            Formulation::Full
+        };
+        let begin = Begin::At(st.clone());
+        let (up, down) = rayon::join(
+            || until_unstable(base, &begin, form, 1.0, s),
+            || until_unstable(base, &begin, form, -1.0, s),
+        );
+        let ((up, end_up), (down, end_down)) = (up?, down?);
+        let edge = |br: &OrbitBranch, end: &Followed, dir: f64| -> (f64, String) {
+            match end {
+                Followed::Lost(sp, a, _) => {
+                    let k = sp
+                        .iter()
+                        .find(|p| p.kind != Kind::Grazing)
+                        .map_or("grazing".to_string(), |p| kind_name(p.kind));
+                    (a.p, k)
                 }
-            };
-            let (hi, hi_kind) = edge(&up, &end_up, 1.0);
-            let (lo, lo_kind) = edge(&down, &end_down, -1.0);
-            out.other_families.push(OtherFamily {
-                found_at: v,
-                found_from: format!("y_w1 = {} mm", y0 * 1e3),
-                symmetric: st.symmetric,
-                period: st.orbit.period,
-                stable_from: lo,
-                from_kind: lo_kind,
-                stable_to: hi,
-                to_kind: hi_kind,
-            });
-            found.push(up);
-            found.push(down);
-        }
+                _ => {
+                    let p = br.points.iter().map(|o| o.p).fold(v, |m, q| {
+                        if dir > 0.0 {
+                            m.max(q)
+                        } else {
+                            m.min(q)
+                        }
+                    });
+                    (p, "range".into())
+                }
+            }
+        };
+        let (hi, hi_kind) = edge(&up, &end_up, 1.0);
+        let (lo, lo_kind) = edge(&down, &end_down, -1.0);
+        out.other_families.push(OtherFamily {
+            found_at: v,
+            found_from: format!("y_w1 = {} mm", y0 * 1e3),
+            symmetric: st.symmetric,
+            period: st.orbit.period,
+            stable_from: lo,
+            from_kind: lo_kind,
+            stable_to: hi,
+            to_kind: hi_kind,
+        });
+        found.push(up);
+        found.push(down);
     }
     Ok(())
 }
@@ -870,7 +912,7 @@ fn ramp_to_loss(
     (from, to, step): (f64, f64, f64),
     sim: &huntmap_scan::SimSettings,
     settle: f64,
-    lost: &dyn Fn(&huntmap_scan::Attractor) -> bool,
+    lost: &(dyn Fn(&huntmap_scan::Attractor) -> bool + Sync),
 ) -> Result<(Option<f64>, Option<f64>), String> {
     use huntmap_scan::diagram::attractor_at;
     use huntmap_scan::{ClassifySettings, Kind as AKind, Outcome};
@@ -938,10 +980,17 @@ const BISECTIONS: usize = 6;
 /// Ramps the simulation in v and compares with `r` (see [`RampCheck`]).
 pub fn ramp_check(base: &Params, r: &Instability, step: f64) -> Result<RampCheck, String> {
     use huntmap_scan::Kind as AKind;
+    // Each step ends as soon as its sigma_t points repeat to 1e-6 (a periodic attractor is
+    // then recognised as the full 10 + 10 s would recognise it; near a change of attractor
+    // they do not repeat, and the step runs in full).
     let sim = huntmap_scan::SimSettings {
         transient: 10.0,
         record: 10.0,
         lyapunov: false,
+        early_stop: Some(huntmap_scan::EarlyStop {
+            tol: 1e-6,
+            n_max: huntmap_scan::ClassifySettings::default().n_max,
+        }),
         ..huntmap_scan::SimSettings::default()
     };
     let settle = 120.0;
@@ -957,33 +1006,45 @@ pub fn ramp_check(base: &Params, r: &Instability, step: f64) -> Result<RampCheck
         ramp_nonlinear_critical: None,
         agree: false,
     };
-    if let Some(vi) = r.v_instability {
-        let not_period1 =
-            |a: &huntmap_scan::Attractor| !(a.kind == AKind::Periodic && a.n == Some(1));
-        out.ramp_instability = ramp_to_loss(
-            base,
-            &x0,
-            (r.v_start, vi + 2.0, step),
-            &sim,
-            settle,
-            &not_period1,
-        )?
-        .0;
-    }
-    if let Some(vn) = r.v_nonlinear_critical {
-        // The lowest speed of period-1 hunting: the last step before hunting stops, if it is
-        // period 1 (other hunting on the way does not end the ramp).
-        let stationary = |a: &huntmap_scan::Attractor| a.kind == AKind::Stationary;
-        out.ramp_nonlinear_critical = ramp_to_loss(
-            base,
-            &x0,
-            (r.v_start, (vn - 2.0).max(1.0), step),
-            &sim,
-            settle,
-            &stationary,
-        )?
-        .1;
-    }
+    // The two ramps, up across the instability speed and down across the nonlinear critical
+    // speed, are independent: one per core.
+    let not_period1 =
+        |a: &huntmap_scan::Attractor| !(a.kind == AKind::Periodic && a.n == Some(1));
+    // The lowest speed of period-1 hunting: the last step before hunting stops, if it is
+    // period 1 (other hunting on the way does not end the ramp).
+    let stationary = |a: &huntmap_scan::Attractor| a.kind == AKind::Stationary;
+    let (up, down) = rayon::join(
+        || {
+            r.v_instability
+                .map(|vi| {
+                    ramp_to_loss(
+                        base,
+                        &x0,
+                        (r.v_start, vi + 2.0, step),
+                        &sim,
+                        settle,
+                        &not_period1,
+                    )
+                })
+                .transpose()
+        },
+        || {
+            r.v_nonlinear_critical
+                .map(|vn| {
+                    ramp_to_loss(
+                        base,
+                        &x0,
+                        (r.v_start, (vn - 2.0).max(1.0), step),
+                        &sim,
+                        settle,
+                        &stationary,
+                    )
+                })
+                .transpose()
+        },
+    );
+    out.ramp_instability = up?.and_then(|u| u.0);
+    out.ramp_nonlinear_critical = down?.and_then(|d| d.1);
     let close = |a: Option<f64>, b: Option<f64>| match (a, b) {
         (Some(a), Some(b)) => (a - b).abs() <= step * 1.0001,
         (None, None) => true,
