@@ -1,21 +1,14 @@
 //! The `huntmap` command as a user runs it: outputs, JSON fields, and bad input refused with a
 //! one-line error that names the field and the value (exit status 2), destroying nothing.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
+use common::huntmap;
 
-fn huntmap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_huntmap"))
-        .args(args)
-        .output()
-        .expect("run huntmap")
-}
+use std::path::PathBuf;
+use std::process::Output;
 
 fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("huntmap-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("cli", name, true)
 }
 
 fn json(o: &Output) -> serde_json::Value {

@@ -3,21 +3,14 @@
 //! between; a disturbance map is the same on 1 and 2 threads, resumed after a stop, and
 //! merged from shards.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::huntmap;
 
-fn huntmap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_huntmap"))
-        .args(args)
-        .output()
-        .expect("run huntmap")
-}
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("huntmap-dist-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("dist", name, true)
 }
 
 fn one_line_error(o: &Output, want: &str, case: &str) {

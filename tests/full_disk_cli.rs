@@ -8,18 +8,14 @@
 //! `mount` is refused). Everywhere, the same checks also run with the temporary file of the
 //! write redirected to /dev/full (a symbolic link at its name), whose writes fail with ENOSPC.
 
+mod common;
+use common::huntmap;
+
 use huntmap_scan::store;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-fn huntmap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_huntmap"))
-        .args(args)
-        .output()
-        .expect("run huntmap")
-}
 
 fn quick() -> String {
     format!("{}/../../scans/quick-test.toml", env!("CARGO_MANIFEST_DIR"))
@@ -76,10 +72,7 @@ fn scan_fails_for_space(out: &Path, extra: &[&str], names: &str) -> String {
 }
 
 fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("huntmap-full-{}-{name}", std::process::id()));
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("full", name, true)
 }
 
 /// Every file of a results directory with its bytes (sorted by name), but the checkpoint's
@@ -140,15 +133,7 @@ const RESULTS: [&str; 7] = [
 ];
 
 fn same_results(a: &Path, b: &Path) {
-    for f in RESULTS {
-        let (x, y) = (fs::read(a.join(f)).unwrap(), fs::read(b.join(f)).unwrap());
-        assert!(
-            x == y,
-            "{f} differs between {} and {}",
-            a.display(),
-            b.display()
-        );
-    }
+    common::same_files(a, b, &RESULTS);
 }
 
 /// The reference: the same scan on a disk with room.

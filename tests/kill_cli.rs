@@ -2,16 +2,15 @@
 //! checkpoint on disk is either absent or intact (never half a file), and the rerun ends with
 //! the bytes of an uninterrupted scan.
 
+mod common;
+
 use huntmap_scan::{shard, store};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::Instant;
 
 fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("huntmap-kill-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("kill", name, true)
 }
 
 fn scanfile() -> String {
@@ -36,21 +35,6 @@ fn cmd(out: &Path, extra: &[&str]) -> Command {
     .stdout(Stdio::null())
     .stderr(Stdio::null());
     c
-}
-
-fn same(a: &Path, b: &Path, files: &[&str]) {
-    for f in files {
-        let (x, y) = (
-            std::fs::read(a.join(f)).unwrap(),
-            std::fs::read(b.join(f)).unwrap(),
-        );
-        assert!(
-            x == y,
-            "{f} differs between {} and {}",
-            a.display(),
-            b.display()
-        );
-    }
 }
 
 #[test]
@@ -99,9 +83,9 @@ fn killed_at_ten_moments_scans_rerun_to_identical_bytes() {
             "rerun after kill {k}"
         );
         if as_shard {
-            same(&sharded, &d, &["shard-1-of-2.bin"]);
+            common::same_files(&sharded, &d, &["shard-1-of-2.bin"]);
         } else {
-            same(&full, &d, &["map.bin", "cells.csv", "boundaries.csv"]);
+            common::same_files(&full, &d, &["map.bin", "cells.csv", "boundaries.csv"]);
         }
     }
     let _ = std::fs::remove_dir_all(&root);

@@ -1,20 +1,14 @@
 //! `huntmap match` as scans: over a small box it gives the same surface on 1 and 2 threads and
 //! after a stop and a resume; bad input is refused in one line.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::huntmap;
 
-fn huntmap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_huntmap"))
-        .args(args)
-        .output()
-        .expect("run huntmap")
-}
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("huntmap-match-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::scratch("match", name, false)
 }
 
 fn run_match(out: &Path, extra: &[&str]) -> Output {

@@ -3,21 +3,14 @@
 //! count; a damaged checkpoint is reported and recomputed; a bad scan file is refused with one
 //! line naming the key.
 
+mod common;
+use common::huntmap;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-fn huntmap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_huntmap"))
-        .args(args)
-        .output()
-        .expect("run huntmap")
-}
-
 fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("huntmap-scan-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("scan", name, true)
 }
 
 fn quick() -> String {
@@ -38,18 +31,7 @@ fn scan(out: &Path, extra: &[&str]) -> String {
 }
 
 fn same_results(a: &Path, b: &Path) {
-    for f in ["map.bin", "cells.csv", "boundaries.csv"] {
-        let (x, y) = (
-            std::fs::read(a.join(f)).unwrap(),
-            std::fs::read(b.join(f)).unwrap(),
-        );
-        assert!(
-            x == y,
-            "{f} differs between {} and {}",
-            a.display(),
-            b.display()
-        );
-    }
+    common::same_files(a, b, &["map.bin", "cells.csv", "boundaries.csv"]);
 }
 
 #[test]

@@ -2,22 +2,15 @@
 //! bytes of an unsharded scan; a missing, incomplete, foreign, damaged or other-version shard is a
 //! one-line error naming it; the Slurm scripts run the shards as an array with a dependent merge.
 
+mod common;
+use common::huntmap;
+
 use huntmap_scan::shard;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn huntmap(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_huntmap"))
-        .args(args)
-        .output()
-        .expect("run huntmap")
-}
-
 fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("huntmap-shard-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("shard", name, true)
 }
 
 fn scanfile(name: &str) -> String {
@@ -52,18 +45,11 @@ fn run_shard(file: &str, out: &Path, id: &str) -> String {
 }
 
 fn same_results(a: &Path, b: &Path) {
-    for f in ["map.bin", "cells.csv", "boundaries.csv", "regions_w1.svg"] {
-        let (x, y) = (
-            std::fs::read(a.join(f)).unwrap(),
-            std::fs::read(b.join(f)).unwrap(),
-        );
-        assert!(
-            x == y,
-            "{f} differs between {} and {}",
-            a.display(),
-            b.display()
-        );
-    }
+    common::same_files(
+        a,
+        b,
+        &["map.bin", "cells.csv", "boundaries.csv", "regions_w1.svg"],
+    );
 }
 
 #[test]
