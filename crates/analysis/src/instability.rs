@@ -1008,8 +1008,7 @@ pub fn ramp_check(base: &Params, r: &Instability, step: f64) -> Result<RampCheck
     };
     // The two ramps, up across the instability speed and down across the nonlinear critical
     // speed, are independent: one per core.
-    let not_period1 =
-        |a: &huntmap_scan::Attractor| !(a.kind == AKind::Periodic && a.n == Some(1));
+    let not_period1 = |a: &huntmap_scan::Attractor| !(a.kind == AKind::Periodic && a.n == Some(1));
     // The lowest speed of period-1 hunting: the last step before hunting stops, if it is
     // period 1 (other hunting on the way does not end the ramp).
     let stationary = |a: &huntmap_scan::Attractor| a.kind == AKind::Stationary;
