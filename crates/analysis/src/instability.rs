@@ -354,13 +354,13 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
             if s.families {
                 family_candidates(base, v_linear, s)
             } else {
-                vec![]
+                Ok(vec![])
             }
         },
     );
     let mut out = main?;
     if s.families {
-        other_families(base, &candidates, s, &mut out)?;
+        other_families(base, &candidates?, s, &mut out)?;
     }
     Ok(out)
 }
@@ -559,7 +559,11 @@ type Candidate = (f64, f64, Start);
 
 /// The starts of the other families: simulations from y_w1 = 5 and 9 mm at 0.97-1.4 v_L
 /// (within the window), in parallel, each shot; the stable period-1 orbits in that order.
-fn family_candidates(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Vec<Candidate> {
+fn family_candidates(
+    base: &Params,
+    v_linear: f64,
+    s: &InstabilitySettings,
+) -> Result<Vec<Candidate>, String> {
     use rayon::prelude::*;
     let tries: Vec<(f64, f64)> = [1.04, 1.15, 1.25, 1.4, 0.97]
         .iter()
@@ -570,21 +574,26 @@ fn family_candidates(base: &Params, v_linear: f64, s: &InstabilitySettings) -> V
     tries
         .par_iter()
         .map(|&(v, y0)| {
-            let b = bogie_at(base, v).ok()?;
+            // A speed the parameters refuse is an error; a start that finds no period-1
+            // orbit is not.
+            let b = bogie_at(base, v)?;
             let mut x0 = [0.0; DIM];
             x0[y_w(0)] = y0;
-            let g = section_point(&b, &x0, 60.0).ok()?;
-            let st = start_orbit(&b, &g, v).ok()?;
-            st.orbit
+            let Ok(g) = section_point(&b, &x0, 60.0) else {
+                return Ok(None);
+            };
+            let Ok(st) = start_orbit(&b, &g, v) else {
+                return Ok(None);
+            };
+            Ok(st
+                .orbit
                 .multipliers
                 .iter()
                 .all(|z| z.norm() <= 1.0 + 1e-6)
-                .then_some((v, y0, st))
+                .then_some((v, y0, st)))
         })
-        .collect::<Vec<_>>()
-        .into_iter()
-        .flatten()
-        .collect()
+        .collect::<Result<Vec<_>, String>>()
+        .map(|c| c.into_iter().flatten().collect())
 }
 
 /// Other stable period-1 families of the window, from the [`family_candidates`]: each stable

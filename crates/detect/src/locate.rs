@@ -8,11 +8,11 @@ use huntmap_continuation::{ContError, Palc, Point, Problem};
 /// A test function evaluated at a converged point.
 pub type TestFn<'a, P> = dyn FnMut(&mut P, &Point) -> Result<f64, ContError> + 'a;
 
-#[allow(clippy::too_many_arguments)]
 /// Locates the zero of `test` between `from` (value `t_from`) and `to`, the point reached from
 /// it by a step of `to.ds` (value `t_to`, of the other sign). Returns the point and the bracket
 /// width in p. The points tried are corrected without their tangent unless `needs_tangent`
 /// (a test that reads it, such as a fold's), which saves a Jacobian per trial.
+#[allow(clippy::too_many_arguments)]
 pub fn locate<P: Problem>(
     palc: &mut Palc<P>,
     from: &Point,
