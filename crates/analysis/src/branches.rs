@@ -1,6 +1,7 @@
 //! Period-1 branches of the bogie: a start orbit found by simulation and shooting, and its
 //! continuation in one parameter with the bogie's grazing surfaces |y_wi| = eta watched.
 
+use crate::error::AnalysisError;
 use huntmap_continuation::{ContSettings, HalfPeriodProblem, PeriodicProblem};
 use huntmap_detect::orbits::{
     continue_orbit, continue_switched, GrazingSurface, OrbitBranch, OrbitPoint, OrbitSettings,
@@ -35,7 +36,7 @@ pub struct Start {
 }
 
 /// Integrates `t` seconds from x0 and returns the state at the next sigma_t crossing.
-pub fn section_point(b: &Bogie, x0: &[f64], t: f64) -> Result<Vec<f64>, String> {
+pub fn section_point(b: &Bogie, x0: &[f64], t: f64) -> Result<Vec<f64>, AnalysisError> {
     section_point_with(b, x0, t, Settings::default())
 }
 
@@ -45,24 +46,22 @@ pub fn section_point_with(
     x0: &[f64],
     t: f64,
     settings: Settings,
-) -> Result<Vec<f64>, String> {
+) -> Result<Vec<f64>, AnalysisError> {
     // The transient without the section: at a motion decaying onto the centred equilibrium
     // the state ends at the noise level, where y_t changes sign on almost every step, and a
     // section would cut every step into pieces (a million steps in 30 s).
-    let mut st = Dop853::new(b.clone(), 0.0, x0, t, settings).map_err(|e| e.to_string())?;
-    st.run_to_end().map_err(|e| e.to_string())?;
+    let mut st = Dop853::new(b.clone(), 0.0, x0, t, settings)?;
+    st.run_to_end()?;
     let x_end = st.state().to_vec();
     let amplitude = x_end.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     if amplitude < DECAYED {
         return Err(format!(
             "the motion decays onto the centred equilibrium (max |x| = {amplitude:.1e} after {t} s): stationary"
-        ));
+        ).into());
     }
-    let mut st = Dop853::new(b.clone(), 0.0, &x_end, 100.0, settings)
-        .map_err(|e| e.to_string())?
-        .with_sections(vec![Section::terminal(Y_T, 0.0, Direction::Rising)])
-        .map_err(|e| e.to_string())?;
-    match st.step_to_event(0).map_err(|e| e.to_string())? {
+    let mut st = Dop853::new(b.clone(), 0.0, &x_end, 100.0, settings)?
+        .with_sections(vec![Section::terminal(Y_T, 0.0, Direction::Rising)])?;
+    match st.step_to_event(0)? {
         Some(_) => Ok(st.state().to_vec()),
         None => Err("no sigma_t crossing: the motion is stationary".into()),
     }
@@ -73,11 +72,11 @@ pub fn section_point_with(
 const DECAYED: f64 = 1e-8;
 
 /// Shoots the period-1 orbit through sigma_t near `guess` and tells whether it is symmetric.
-pub fn start_orbit(b: &Bogie, guess: &[f64], p: f64) -> Result<Start, String> {
+pub fn start_orbit(b: &Bogie, guess: &[f64], p: f64) -> Result<Start, AnalysisError> {
     let ss = ShootingSettings::default();
-    let orbit = shoot(b.clone(), sigma_t(), guess, 1, &ss).map_err(|e| e.to_string())?;
-    let mut flow = Flow::new(b.clone(), &ss).map_err(|e| e.to_string())?;
-    let symmetric = symmetry_error(&mut flow, &orbit).map_err(|e| e.to_string())? < 1e-7;
+    let orbit = shoot(b.clone(), sigma_t(), guess, 1, &ss)?;
+    let mut flow = Flow::new(b.clone(), &ss)?;
+    let symmetric = symmetry_error(&mut flow, &orbit)? < 1e-7;
     Ok(Start {
         orbit,
         symmetric,
@@ -124,7 +123,7 @@ pub fn follow(
     surfaces: Vec<GrazingSurface>,
     only: Option<Vec<huntmap_detect::Kind>>,
     on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
-) -> Result<OrbitBranch, String> {
+) -> Result<OrbitBranch, AnalysisError> {
     follow_from(
         base,
         axis,
@@ -154,13 +153,13 @@ pub fn follow_from(
     surfaces: Vec<GrazingSurface>,
     only: Option<Vec<huntmap_detect::Kind>>,
     on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
-) -> Result<OrbitBranch, String> {
+) -> Result<OrbitBranch, AnalysisError> {
     let p0 = match begin {
         Begin::At(st) => st.p,
         Begin::Switch { p, .. } => *p,
     };
     let mut params = base.clone();
-    params.set(axis, p0).map_err(|e| e.to_string())?;
+    params.set(axis, p0)?;
     let b = Bogie::new(params);
     let sec = sigma_t();
     let ss = ShootingSettings::default();
@@ -190,7 +189,7 @@ pub fn follow_from(
         only,
         ..OrbitSettings::default()
     };
-    let set = move |b: &mut Bogie, v: f64| b.params.set(axis, v).map_err(|e| e.to_string());
+    let set = axis;
     fn go<P: huntmap_detect::orbits::OrbitProblem>(
         problem: P,
         begin: &Begin,
@@ -211,10 +210,10 @@ pub fn follow_from(
             if n_returns != 1 {
                 return Err(format!(
                     "the symmetric formulation is for period-1 orbits, not {n_returns} returns"
-                ));
+                )
+                .into());
             }
-            let map = ReturnMap::new(b, PoincareSection::falling(Y_T, 0.0), &ss)
-                .map_err(|e| e.to_string())?;
+            let map = ReturnMap::new(b, PoincareSection::falling(Y_T, 0.0), &ss)?;
             go(
                 HalfPeriodProblem::new(map, set, sec),
                 begin,
@@ -225,7 +224,7 @@ pub fn follow_from(
             )
         }
         Formulation::Full => {
-            let map = ReturnMap::new(b, sec, &ss).map_err(|e| e.to_string())?;
+            let map = ReturnMap::new(b, sec, &ss)?;
             go(
                 PeriodicProblem::new(map, set, n_returns),
                 begin,
@@ -236,5 +235,17 @@ pub fn follow_from(
             )
         }
     };
-    r.map_err(|e| e.to_string())
+    r.map_err(AnalysisError::from)
+}
+
+/// `base` with `axis` at `value`.
+pub(crate) fn with_param(base: &Params, axis: Param, value: f64) -> Result<Params, AnalysisError> {
+    let mut p = base.clone();
+    p.set(axis, value)?;
+    Ok(p)
+}
+
+/// `base` at speed v.
+pub(crate) fn at_speed(base: &Params, v: f64) -> Result<Params, AnalysisError> {
+    with_param(base, Param::v, v)
 }

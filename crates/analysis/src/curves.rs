@@ -4,7 +4,8 @@
 //! contact count changes), and its curves of folds, pitchforks, period doublings and
 //! Neimark-Sacker points (minimally augmented systems on the map the point was found on).
 
-use crate::branches::{bogie_surfaces, sigma_t};
+use crate::branches::{at_speed, bogie_surfaces, sigma_t};
+use crate::error::AnalysisError;
 use crate::from_scan::locate_on_family;
 use crate::switching::hopf_point;
 use huntmap_continuation::ContSettings;
@@ -14,7 +15,7 @@ use huntmap_detect::codim2::{
 };
 use huntmap_detect::orbits::GrazingSurface;
 use huntmap_detect::{Kind, SpecialPoint};
-use huntmap_model::state::{vy_w, y_w, DIM};
+use huntmap_model::state::{hunting_start, vy_w, y_w, DIM};
 use huntmap_model::{Bogie, Param, Params};
 use huntmap_shooting::{ReturnMap, ShootingSettings};
 
@@ -25,19 +26,15 @@ pub fn bogie_hopf_curve(
     axis: Param,
     (from, to): (f64, f64),
     v_range: (f64, f64),
-) -> Result<HopfCurve, String> {
+) -> Result<HopfCurve, AnalysisError> {
     if axis == Param::v {
         return Err(
             "--axis: the Hopf curve is traced in (axis, v); choose an axis other than v".into(),
         );
     }
     let mut seed = base.clone();
-    seed.set(axis, from).map_err(|e| e.to_string())?;
+    seed.set(axis, from)?;
     let v0 = hopf_point(&seed, Param::v, v_range.0, v_range.1, 1e-6)?;
-    let set = move |b: &mut Bogie, a: f64, v: f64| -> Result<(), String> {
-        b.params.set(axis, a).map_err(|e| e.to_string())?;
-        b.params.set(Param::v, v).map_err(|e| e.to_string())
-    };
     let s = ContSettings {
         ds0: 0.01,
         ds_min: 1e-9,
@@ -52,14 +49,14 @@ pub fn bogie_hopf_curve(
     };
     hopf_curve(
         Bogie::new(seed),
-        set,
+        (axis, Param::v),
         &[0.0; DIM],
         (from, v0),
         v_range,
         v0.abs().max(1.0),
         s,
     )
-    .map_err(|e| e.to_string())
+    .map_err(AnalysisError::from)
 }
 
 /// Continuation settings of an orbit curve traced in the second parameter from `a0` to `to`.
@@ -90,7 +87,7 @@ pub fn bogie_grazing_curve(
     wheelset: usize,
     (v_start, v_dir): (f64, f64),
     v_range: (f64, f64),
-) -> Result<(f64, GrazingCurve), String> {
+) -> Result<(f64, GrazingCurve), AnalysisError> {
     if axis == Param::v {
         return Err(
             "--axis: the grazing curve is traced in (v, axis); choose an axis other than v".into(),
@@ -120,7 +117,7 @@ pub fn grazing_curve_through(
     wheelset: usize,
     sp: &SpecialPoint,
     v_range: (f64, f64),
-) -> Result<GrazingCurve, String> {
+) -> Result<GrazingCurve, AnalysisError> {
     orbit_axis(axis)?;
     check_wheelset(wheelset)?;
     // Which side grazes: the surface of the wheelset whose extremum on the orbit comes nearest
@@ -131,24 +128,22 @@ pub fn grazing_curve_through(
     let surface = side_of_seed(&at_sp, &x_sp, wheelset)
         .ok_or("no extremum of the wheelset near its flange at the seed")?;
     let ss = ShootingSettings::default();
-    let map = ReturnMap::new(Bogie::new(at_sp), sec, &ss).map_err(|e| e.to_string())?;
-    let set_v = |b: &mut Bogie, v: f64| b.params.set(Param::v, v).map_err(|e| e.to_string());
-    let set_a = move |b: &mut Bogie, a: f64| b.params.set(axis, a).map_err(|e| e.to_string());
+    let map = ReturnMap::new(Bogie::new(at_sp), sec, &ss)?;
     let a0 = base.get(axis);
     let u_scale: Vec<f64> = sp.u.iter().map(|v| v.abs().max(1e-3)).collect();
     let s = orbit_curve_settings(a0, to, 2000);
     grazing_curve(
         map,
         1,
-        set_v,
-        set_a,
+        Param::v,
+        axis,
         surface,
         (&sp.u, sp.param, a0),
         v_range,
         (&u_scale, sp.param.abs().max(1.0)),
         s,
     )
-    .map_err(|e| e.to_string())
+    .map_err(AnalysisError::from)
 }
 
 /// The surface (side) of wheelset `w` whose extremum on the orbit from x comes nearest its
@@ -209,7 +204,7 @@ pub fn bogie_singular_curve(
     to: f64,
     kind: Singular,
     v_range: (f64, f64),
-) -> Result<(f64, SingularCurve), String> {
+) -> Result<(f64, SingularCurve), AnalysisError> {
     orbit_axis(axis)?;
     let r = crate::instability(base, &crate::InstabilitySettings::default())?;
     let (want, v) = match kind {
@@ -254,7 +249,7 @@ pub fn bogie_ns_curve(
     seed: &SpecialPoint,
     symmetric: bool,
     v_range: (f64, f64),
-) -> Result<SingularCurve, String> {
+) -> Result<SingularCurve, AnalysisError> {
     let kind = Kind::NeimarkSacker;
     singular_curve_through(base, axis, to, (seed, symmetric), kind, v_range)
 }
@@ -266,7 +261,7 @@ pub fn bogie_ns_seed(
     base: &Params,
     (v_start, v_dir): (f64, f64),
     v_range: (f64, f64),
-) -> Result<(SpecialPoint, bool), String> {
+) -> Result<(SpecialPoint, bool), AnalysisError> {
     locate_on_family(
         &at_speed(base, v_start)?,
         &hunting_start(),
@@ -278,29 +273,15 @@ pub fn bogie_ns_seed(
 }
 
 /// A wheelset index (0-based) is 0, 1 or 2.
-fn check_wheelset(w: usize) -> Result<(), String> {
+fn check_wheelset(w: usize) -> Result<(), AnalysisError> {
     if w > 2 {
-        return Err(format!("--wheelset {}: expected 1, 2 or 3", w + 1));
+        return Err(format!("--wheelset {}: expected 1, 2 or 3", w + 1).into());
     }
     Ok(())
 }
 
-/// `base` at speed v.
-pub(crate) fn at_speed(base: &Params, v: f64) -> Result<Params, String> {
-    let mut p = base.clone();
-    p.set(Param::v, v).map_err(|e| e.to_string())?;
-    Ok(p)
-}
-
-/// The state the hunting attractors are simulated from: y_w1 = 5 mm.
-fn hunting_start() -> [f64; DIM] {
-    let mut x0 = [0.0; DIM];
-    x0[y_w(0)] = 0.005;
-    x0
-}
-
 /// An orbit curve is traced in (v, axis): the axis must not be v.
-fn orbit_axis(axis: Param) -> Result<(), String> {
+fn orbit_axis(axis: Param) -> Result<(), AnalysisError> {
     if axis == Param::v {
         return Err("--axis: the curve is traced in (v, axis); choose an axis other than v".into());
     }
@@ -319,34 +300,34 @@ pub fn singular_curve_through(
     (sp, symmetric): (&SpecialPoint, bool),
     kind: Kind,
     v_range: (f64, f64),
-) -> Result<SingularCurve, String> {
+) -> Result<SingularCurve, AnalysisError> {
     let singularity = match kind {
         Kind::Fold => Singularity::Multiplier(0.0),
         Kind::PeriodDoubling | Kind::Pitchfork => Singularity::Multiplier(2.0),
         Kind::NeimarkSacker => Singularity::NeimarkSacker,
-        other => return Err(format!("no curve of {} points", other.name())),
+        other => return Err(format!("no curve of {} points", other.name()).into()),
     };
     if sp.kind != kind {
         return Err(format!(
             "the seed is a {} point, not a {} point",
             sp.kind.name(),
             kind.name()
-        ));
+        )
+        .into());
     }
-    use huntmap_continuation::{HalfPeriodProblem, PeriodicProblem};
+    use huntmap_continuation::{HalfPeriodProblem, PeriodicProblem, Plane};
     use huntmap_model::state::Y_T;
     use huntmap_shooting::PoincareSection;
-    use std::cell::Cell;
-    use std::rc::Rc;
     orbit_axis(axis)?;
     let mut at = base.clone();
-    at.set(Param::v, sp.param).map_err(|e| e.to_string())?;
+    at.set(Param::v, sp.param)?;
     let a0 = base.get(axis);
-    let cell = Rc::new(Cell::new(a0));
-    let c2 = cell.clone();
-    let set = move |b: &mut Bogie, v: f64| -> Result<(), String> {
-        b.params.set(Param::v, v).map_err(|e| e.to_string())?;
-        b.params.set(axis, c2.get()).map_err(|e| e.to_string())
+    // v is the inner problem's parameter, the axis the plane's second (the orbit problem's
+    // cache is keyed on both).
+    let set = Plane {
+        first: Param::v,
+        second: axis,
+        p2: a0,
     };
     let u_scale: Vec<f64> = sp.u.iter().map(|x| x.abs().max(1e-3)).collect();
     let s = orbit_curve_settings(a0, to, 500);
@@ -354,12 +335,9 @@ pub fn singular_curve_through(
     let seed = (sp.u.as_slice(), sp.param, a0);
     let scales = (u_scale.as_slice(), sp.param.abs().max(1.0));
     if symmetric {
-        let map = ReturnMap::new(Bogie::new(at), PoincareSection::falling(Y_T, 0.0), &ss)
-            .map_err(|e| e.to_string())?;
-        let set2 = move |pr: &mut HalfPeriodProblem<Bogie, _>, a: f64| {
-            cell.set(a);
-            pr.forget();
-        };
+        let map = ReturnMap::new(Bogie::new(at), PoincareSection::falling(Y_T, 0.0), &ss)?;
+        let set2 =
+            |pr: &mut HalfPeriodProblem<Bogie, Plane<Param, Param>>, a: f64| pr.lens_mut().p2 = a;
         singular_curve_of(
             HalfPeriodProblem::new(map, set, sigma_t()),
             set2,
@@ -370,11 +348,9 @@ pub fn singular_curve_through(
             s,
         )
     } else {
-        let map = ReturnMap::new(Bogie::new(at), sigma_t(), &ss).map_err(|e| e.to_string())?;
-        let set2 = move |pr: &mut PeriodicProblem<Bogie, _>, a: f64| {
-            cell.set(a);
-            pr.forget();
-        };
+        let map = ReturnMap::new(Bogie::new(at), sigma_t(), &ss)?;
+        let set2 =
+            |pr: &mut PeriodicProblem<Bogie, Plane<Param, Param>>, a: f64| pr.lens_mut().p2 = a;
         singular_curve_of(
             PeriodicProblem::new(map, set, 1),
             set2,
@@ -385,5 +361,5 @@ pub fn singular_curve_through(
             s,
         )
     }
-    .map_err(|e| e.to_string())
+    .map_err(AnalysisError::from)
 }

@@ -35,8 +35,9 @@
 //! A_min is the smallest hunting amplitude the walk meets; a hunting window narrower than one
 //! `ratio` step below it can be missed (a smaller `ratio` finds it).
 
+use crate::branches::at_speed;
 use crate::branches::{bogie_surfaces, follow_from, start_orbit, Formulation};
-use crate::curves::at_speed;
+use crate::error::AnalysisError;
 use crate::switching::{hopf_begin, hopf_point};
 use huntmap_detect::orbits::OrbitPoint;
 use huntmap_detect::Kind as SpecialKind;
@@ -69,7 +70,7 @@ pub enum Family {
 impl Family {
     /// Parses a family name (`leading`, `wheelsets`, `velocity`, or `direction` with the vector
     /// in `direction`, e.g. "y_w1=1,psi_w1=0.002").
-    pub fn parse(name: &str, direction: Option<&str>) -> Result<Family, String> {
+    pub fn parse(name: &str, direction: Option<&str>) -> Result<Family, AnalysisError> {
         let f = match name {
             "leading" => Family::Leading,
             "wheelsets" => Family::Wheelsets,
@@ -85,13 +86,13 @@ impl Family {
             other => {
                 return Err(format!(
                     "--family {other:?}: expected leading, wheelsets, bogie, velocity, mode or direction"
-                ))
+                ).into())
             }
         };
         if direction.is_some() && !matches!(f, Family::Direction(_)) {
-            return Err(format!(
-                "--direction is for --family direction, not --family {name}"
-            ));
+            return Err(
+                format!("--direction is for --family direction, not --family {name}").into(),
+            );
         }
         Ok(f)
     }
@@ -127,7 +128,7 @@ impl Family {
     }
 
     /// The direction d at the design `params` (the mode depends on it): x0 = A·d.
-    pub fn vector(&self, params: &Params) -> Result<[f64; DIM], String> {
+    pub fn vector(&self, params: &Params) -> Result<[f64; DIM], AnalysisError> {
         let mut d = [0.0; DIM];
         match self {
             Family::Leading => d[y_w(0)] = 1.0,
@@ -137,11 +138,7 @@ impl Family {
                 d[Y_T] = 1.0;
             }
             Family::Velocity => d[vy_w(0)] = 1.0,
-            Family::Mode => {
-                d = huntmap_model::linear::least_stable_mode(params)
-                    .map_err(|e| e.to_string())?
-                    .direction
-            }
+            Family::Mode => d = huntmap_model::linear::least_stable_mode(params)?.direction,
             Family::Direction(v) => d.copy_from_slice(v),
         }
         Ok(d)
@@ -169,7 +166,7 @@ impl Family {
 }
 
 /// "y_w1=1,psi_w1=0.002" as a state vector scaled to a largest |component| of 1.
-fn parse_vector(text: &str) -> Result<Vec<f64>, String> {
+fn parse_vector(text: &str) -> Result<Vec<f64>, AnalysisError> {
     let mut d = vec![0.0; DIM];
     for part in text.split(',').filter(|p| !p.trim().is_empty()) {
         let (name, value) = part
@@ -182,13 +179,13 @@ fn parse_vector(text: &str) -> Result<Vec<f64>, String> {
             .parse()
             .map_err(|_| format!("--direction {name}={value:?}: not a number"))?;
         if !v.is_finite() {
-            return Err(format!("--direction {name}={value}: must be finite"));
+            return Err(format!("--direction {name}={value}: must be finite").into());
         }
         d[k] = v;
     }
     let top = d.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     if top == 0.0 {
-        return Err(format!("--direction {text:?}: the vector is zero"));
+        return Err(format!("--direction {text:?}: the vector is zero").into());
     }
     Ok(d.iter().map(|v| v / top).collect())
 }
@@ -240,8 +237,8 @@ const MAX_CAP: f64 = 1e4;
 
 impl DisturbanceSettings {
     /// Checks every field; the message names it and its value.
-    pub fn validate(&self) -> Result<(), String> {
-        let bad = |f: &str, v: f64, why: &str| Err(format!("{f} = {v}: {why}"));
+    pub fn validate(&self) -> Result<(), AnalysisError> {
+        let bad = |f: &str, v: f64, why: &str| Err(format!("{f} = {v}: {why}").into());
         if !(self.rel_tol.is_finite() && self.rel_tol >= 1e-6 && self.rel_tol <= 1.0) {
             return bad("rel_tol", self.rel_tol, "must lie in [1e-6, 1]");
         }
@@ -451,8 +448,8 @@ fn point_amplitude(o: &OrbitPoint) -> f64 {
 
 /// The period-1 family of the design: v_L, and the branch born there followed down to the
 /// fold and back up to `v_top` (at least v_L + 5 m/s).
-pub fn band(base: &Params, v_top: f64) -> Result<Band, String> {
-    base.validate().map_err(|e| e.to_string())?;
+pub fn band(base: &Params, v_top: f64) -> Result<Band, AnalysisError> {
+    base.validate()?;
     let v_linear = hopf_point(base, Param::v, 5.0, 500.0, 1e-9)?;
     let begin = hopf_begin(base, Param::v, v_linear, 2e-4)?;
     let top = v_top.max(v_linear + 5.0);
@@ -536,7 +533,7 @@ pub fn separatrix(
     band: &Band,
     v: f64,
     family: &Family,
-) -> Result<Separatrix, String> {
+) -> Result<Separatrix, AnalysisError> {
     let fold = band
         .v_fold
         .ok_or("the branch from the Hopf point has no fold in range")?;
@@ -544,7 +541,8 @@ pub fn separatrix(
         return Err(format!(
             "v = {v} m/s lies outside the band ({fold:.4}, {:.4}) m/s",
             band.v_linear
-        ));
+        )
+        .into());
     }
     let lower = &band.points[..=band.fold_index];
     // The last descending crossing before the fold (the branch may first rise a little above
@@ -575,7 +573,7 @@ pub fn separatrix(
         return Err(format!(
             "at v = {v} m/s, {:.2e} m/s above the fold, shooting found the stable orbit, not the unstable one",
             v - fold
-        ));
+        ).into());
     }
     // The orbit sampled over one period: its extent along d and its largest |y_wi|.
     let d = family.vector(&params)?;
@@ -589,10 +587,10 @@ pub fn separatrix(
     };
     let mut x0 = [0.0; DIM];
     x0.copy_from_slice(&st.orbit.x0[..DIM]);
-    let rec = match simulate(&bogie, &x0, &sim).map_err(|e| e.to_string())? {
+    let rec = match simulate(&bogie, &x0, &sim)? {
         Outcome::Finished(r) => r,
         Outcome::Diverged { reason, .. } => {
-            return Err(format!("the unstable orbit at {v} m/s diverged: {reason}"))
+            return Err(format!("the unstable orbit at {v} m/s diverged: {reason}").into())
         }
     };
     let extent = rec
@@ -628,7 +626,7 @@ pub fn fate(
     u: f64,
     h: f64,
     s: &DisturbanceSettings,
-) -> Result<(Fate, f64, [f64; DIM]), String> {
+) -> Result<(Fate, f64, [f64; DIM]), AnalysisError> {
     let sim = SimSettings {
         transient: 0.0,
         record: s.chunk,
@@ -643,7 +641,7 @@ pub fn fate(
     let mut prev: Option<f64> = None;
     let chunks = (s.cap / s.chunk).ceil() as usize;
     for _ in 0..chunks.min(20_000) {
-        let out = simulate(bogie, &x, &sim).map_err(|e| e.to_string())?;
+        let out = simulate(bogie, &x, &sim)?;
         let rec = match out {
             Outcome::Finished(r) => r,
             Outcome::Diverged { t: td, .. } => return Ok((Fate::Derailed, t + td, x)),
@@ -665,7 +663,11 @@ pub fn fate(
 }
 
 /// The class per wheelset of the hunting at the end state `x` (20 s transient, 20 s record).
-fn class_of(bogie: &Bogie, x: &[f64; DIM], s: &DisturbanceSettings) -> Result<Vec<String>, String> {
+fn class_of(
+    bogie: &Bogie,
+    x: &[f64; DIM],
+    s: &DisturbanceSettings,
+) -> Result<Vec<String>, AnalysisError> {
     let sim = SimSettings {
         transient: 20.0,
         record: 20.0,
@@ -674,7 +676,7 @@ fn class_of(bogie: &Bogie, x: &[f64; DIM], s: &DisturbanceSettings) -> Result<Ve
         atol: s.atol,
         ..SimSettings::default()
     };
-    let out = simulate(bogie, x, &sim).map_err(|e| e.to_string())?;
+    let out = simulate(bogie, x, &sim)?;
     let a = classify(&out, &ClassifySettings::default());
     Ok((0..3).map(|i| region_label(&a, i)).collect())
 }
@@ -708,10 +710,10 @@ pub fn disturbance_at(
     v: f64,
     family: &Family,
     s: &DisturbanceSettings,
-) -> Result<Disturbance, String> {
+) -> Result<Disturbance, AnalysisError> {
     s.validate()?;
     let params = at_speed(base, v)?;
-    params.validate().map_err(|e| e.to_string())?;
+    params.validate()?;
     let mut r = Disturbance {
         v,
         family: family.name().into(),
@@ -732,9 +734,7 @@ pub fn disturbance_at(
         notes: vec![],
     };
     if v >= band.v_linear {
-        let growth = huntmap_model::linear::least_stable_mode(&params)
-            .map_err(|e| e.to_string())?
-            .growth;
+        let growth = huntmap_model::linear::least_stable_mode(&params)?.growth;
         r.status = "zero-above-linear-critical".into();
         r.a_min = Some(0.0);
         r.notes.push(format!(
@@ -758,7 +758,7 @@ pub fn disturbance_at(
         // Below the fold: decide against the flange clearance (no unstable orbit to compare).
         None => (base.eta, 2.0 * base.eta),
     };
-    let try_at = |a: f64, r: &mut Disturbance| -> Result<Fate, String> {
+    let try_at = |a: f64, r: &mut Disturbance| -> Result<Fate, AnalysisError> {
         let x0 = d.map(|c| c * a);
         let (f, t, end) = fate(&bogie, &x0, u, h_amp, s)?;
         r.simulations += 1;
@@ -882,7 +882,7 @@ pub fn disturbance_at(
     r.ratio_to_separatrix = r.a_min.map(|a| a / sep.extent);
     if s.orbit_check {
         let x: Vec<f64> = sep.x0.clone();
-        let scaled = |k: f64| -> Result<Fate, String> {
+        let scaled = |k: f64| -> Result<Fate, AnalysisError> {
             let mut x0 = [0.0; DIM];
             for (o, v) in x0.iter_mut().zip(&x) {
                 *o = k * v;
@@ -907,7 +907,7 @@ pub fn disturbance(
     v: f64,
     family: &Family,
     s: &DisturbanceSettings,
-) -> Result<Disturbance, String> {
+) -> Result<Disturbance, AnalysisError> {
     s.validate()?;
     let b = band(base, v)?;
     disturbance_at(base, &b, v, family, s)
@@ -917,9 +917,9 @@ pub fn disturbance(
 pub fn from_objective(
     spec: &huntmap_scan::ScanSpec,
     o: &huntmap_scan::objective::DisturbanceObjective,
-) -> Result<(Family, DisturbanceSettings), String> {
+) -> Result<(Family, DisturbanceSettings), AnalysisError> {
     let family = Family::parse(&o.family, o.direction.as_deref())
-        .map_err(|e| format!("disturbance: {}", e.replace("--", "")))?;
+        .map_err(|e| format!("disturbance: {}", e.to_string().replace("--", "")))?;
     let s = DisturbanceSettings {
         rel_tol: o.rel_tol,
         ratio: o.ratio,
@@ -935,7 +935,10 @@ pub fn from_objective(
     Ok((family, s))
 }
 
-fn scalar_cell(value: f64, r: Result<Disturbance, String>) -> huntmap_scan::objective::ScalarCell {
+fn scalar_cell(
+    value: f64,
+    r: Result<Disturbance, AnalysisError>,
+) -> huntmap_scan::objective::ScalarCell {
     use huntmap_scan::objective::ScalarCell;
     match r {
         Ok(d) => ScalarCell {
@@ -949,7 +952,7 @@ fn scalar_cell(value: f64, r: Result<Disturbance, String>) -> huntmap_scan::obje
             simulations: d.simulations,
             error: None,
         },
-        Err(e) => ScalarCell::failed(value, e),
+        Err(e) => ScalarCell::failed(value, e.to_string()),
     }
 }
 
@@ -969,7 +972,8 @@ pub fn scan_line(
             "scan_line: the scan's objective is not disturbance".into(),
         ));
     };
-    let (family, s) = from_objective(spec, o).map_err(huntmap_scan::ScanError::Other)?;
+    let (family, s) =
+        from_objective(spec, o).map_err(|e| huntmap_scan::ScanError::Other(e.to_string()))?;
     let (ramp, _) = spec.axes();
     let mut line = ScalarLine::default();
     if ramp.param == Param::v {
@@ -987,8 +991,10 @@ pub fn scan_line(
             }
             Err(e) => {
                 for &v in values {
-                    line.cells
-                        .push(scalar_cell(v, Err(format!("the period-1 family: {e}"))));
+                    line.cells.push(scalar_cell(
+                        v,
+                        Err(format!("the period-1 family: {e}").into()),
+                    ));
                     cell_done();
                 }
             }
@@ -1014,7 +1020,7 @@ pub fn trajectories(
     starts: &[[f64; DIM]],
     t_end: f64,
     dt: f64,
-) -> Result<Vec<Vec<(f64, f64)>>, String> {
+) -> Result<Vec<Vec<(f64, f64)>>, AnalysisError> {
     let bogie = Bogie::new(at_speed(base, v)?);
     let sim = SimSettings {
         transient: 0.0,
@@ -1026,7 +1032,7 @@ pub fn trajectories(
     starts
         .iter()
         .map(|x0| {
-            let rec = match simulate(&bogie, x0, &sim).map_err(|e| e.to_string())? {
+            let rec = match simulate(&bogie, x0, &sim)? {
                 Outcome::Finished(r) => r,
                 Outcome::Diverged { partial, .. } => partial,
             };
@@ -1045,7 +1051,7 @@ impl Disturbance {
         &self,
         base: &Params,
         family: &Family,
-    ) -> Result<Option<[[f64; DIM]; 2]>, String> {
+    ) -> Result<Option<[[f64; DIM]; 2]>, AnalysisError> {
         let (Some(lo), Some(hi)) = self.bracket else {
             return Ok(None);
         };

@@ -4,9 +4,11 @@
 //! v; and, once a curve is traced, its distance from the scan's boundaries of the same kind.
 
 use crate::branches::{bogie_surfaces, follow, section_point, start_orbit, Formulation};
+use crate::error::AnalysisError;
 use huntmap_detect::{Kind, SpecialPoint};
 use huntmap_model::state::DIM;
 use huntmap_model::{Bogie, Param, Params};
+use huntmap_scan::label::RegionLabel;
 use huntmap_scan::{Boundary, LineResult, ScanSpec};
 
 /// A class change of a scan read as a bifurcation.
@@ -70,29 +72,18 @@ enum Label {
     Other,
 }
 
+/// The tracing view of a label's text (read by the scan's own [`RegionLabel::parse`]).
 fn parse_label(l: &str) -> Label {
-    if l.starts_with("SHM") {
-        return Label::Centred;
-    }
-    if l == "quasi-periodic" {
-        return Label::QuasiPeriodic;
-    }
-    let (symbol, asym) = match l.strip_suffix(" AS") {
-        Some(s) => (s, true),
-        None => (l, false),
-    };
-    let nums: Vec<u64> = symbol
-        .split('-')
-        .map_while(|s| s.trim().parse().ok())
-        .collect();
-    match nums[..] {
-        [n, p, q] if symbol.split('-').count() == 3 => Label::Periodic {
+    match RegionLabel::parse(l) {
+        Some(RegionLabel::NoContact) => Label::Centred,
+        Some(r @ RegionLabel::Periodic { n, p, q, .. }) => Label::Periodic {
             n,
             p,
             q,
             // A one-sided contact count (p != q) is asymmetric by itself.
-            symmetric: !asym && p == q,
+            symmetric: r.is_symmetric(),
         },
+        Some(RegionLabel::QuasiPeriodic) => Label::QuasiPeriodic,
         _ => Label::Other,
     }
 }
@@ -216,14 +207,19 @@ pub struct ScanSeed {
 
 /// The seed of boundary `b` on line `line` of a scan ramped in v: the last grid cell before
 /// the boundary in ramp order, its end state and its parameters.
-pub fn seed_of(spec: &ScanSpec, line: &LineResult, b: &Boundary) -> Result<ScanSeed, String> {
+pub fn seed_of(
+    spec: &ScanSpec,
+    line: &LineResult,
+    b: &Boundary,
+) -> Result<ScanSeed, AnalysisError> {
     let (ramp, _) = spec.axes();
     if ramp.param != Param::v {
         return Err(format!(
             "the scan {} is ramped in {}, not v: seeds are located by continuation in v",
             spec.name,
             ramp.param.name()
-        ));
+        )
+        .into());
     }
     let dir = if spec.up { 1.0 } else { -1.0 };
     let cell = line
@@ -232,8 +228,7 @@ pub fn seed_of(spec: &ScanSpec, line: &LineResult, b: &Boundary) -> Result<ScanS
         .filter(|c| dir * (b.from - c.value) >= -1e-9 * c.value.abs().max(1.0))
         .min_by(|a, c| (dir * (b.from - a.value)).total_cmp(&(dir * (b.from - c.value))))
         .ok_or_else(|| format!("no cell of line {} lies before v = {}", line.index, b.from))?;
-    let params =
-        huntmap_scan::cell::params_at(spec, line.value, cell.value).map_err(|e| e.to_string())?;
+    let params = huntmap_scan::cell::params_at(spec, line.value, cell.value)?;
     Ok(ScanSeed {
         params,
         state: cell.end_state,
@@ -253,7 +248,7 @@ pub fn locate_on_family(
     v_range: (f64, f64),
     pick: &dyn Fn(&SpecialPoint) -> bool,
     none: &str,
-) -> Result<(SpecialPoint, bool), String> {
+) -> Result<(SpecialPoint, bool), AnalysisError> {
     let v_start = base.v;
     let b = Bogie::new(base.clone());
     let guess =

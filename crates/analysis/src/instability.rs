@@ -5,9 +5,12 @@
 //! On the way: the symmetry-breaking speed; down from the start: the fold where the family
 //! turns back, the lowest speed of period-1 hunting (the nonlinear critical speed).
 
-use crate::branches::{follow_from, section_point, start_orbit, Begin, Formulation, Start};
-use crate::curves::at_speed;
+use crate::branches::{
+    at_speed, follow_from, section_point, start_orbit, Begin, Formulation, Start,
+};
+use crate::error::AnalysisError;
 use crate::switching::pitchfork_begin;
+use huntmap_continuation::End;
 use huntmap_detect::orbits::{OrbitBranch, OrbitPoint};
 use huntmap_detect::{Kind, SpecialPoint};
 use huntmap_model::linear::critical_speed;
@@ -98,20 +101,18 @@ pub struct OtherFamily {
     pub to_kind: String,
 }
 
-fn bogie_at(base: &Params, v: f64) -> Result<Bogie, String> {
+fn bogie_at(base: &Params, v: f64) -> Result<Bogie, AnalysisError> {
     let mut p = base.clone();
-    p.set(Param::v, v).map_err(|e| e.to_string())?;
+    p.set(Param::v, v)?;
     Ok(Bogie::new(p))
 }
 
 fn initial_state() -> [f64; DIM] {
-    let mut x = [0.0; DIM];
-    x[y_w(0)] = 0.005;
-    x
+    huntmap_model::state::hunting_start()
 }
 
 /// A stable period-1 orbit by simulation at one of the candidate speeds.
-fn find_start(base: &Params, candidates: &[f64]) -> Result<Start, String> {
+fn find_start(base: &Params, candidates: &[f64]) -> Result<Start, AnalysisError> {
     let mut why = vec![];
     for &v in candidates {
         let b = bogie_at(base, v)?;
@@ -142,7 +143,8 @@ fn find_start(base: &Params, candidates: &[f64]) -> Result<Start, String> {
     Err(format!(
         "no stable period-1 hunting found by simulation ({})",
         why.join("; ")
-    ))
+    )
+    .into())
 }
 
 /// The kind of a loss of stability read off the multiplier that left the unit circle.
@@ -195,7 +197,7 @@ fn until_unstable(
     f: Formulation,
     dir: f64,
     s: &InstabilitySettings,
-) -> Result<(OrbitBranch, Followed), String> {
+) -> Result<(OrbitBranch, Followed), AnalysisError> {
     let mut last_stable: Option<OrbitPoint> = None;
     let mut end = Followed::Stable;
     let switched = matches!(begin, Begin::Switch { .. });
@@ -243,9 +245,11 @@ fn until_unstable(
             OrbitBranch {
                 points: vec![o.clone()],
                 special: vec![],
-                end: e.clone(),
+                end: End::Failed {
+                    error: e.to_string(),
+                },
             },
-            Followed::Failed(o, e),
+            Followed::Failed(o, e.to_string()),
         )),
         (Err(e), None) => Err(e),
     }
@@ -308,8 +312,8 @@ fn kind_name(k: Kind) -> String {
 /// speed (the former rule, kept for comparison). With `families`, the other stable period-1
 /// families of the window are looked for from several starts and listed with their stable
 /// intervals; with `down`, the family used is followed down to its fold.
-pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability, String> {
-    base.validate().map_err(|e| e.to_string())?;
+pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability, AnalysisError> {
+    base.validate()?;
     let mut out = Instability {
         v_instability: None,
         instability_kind: None,
@@ -329,12 +333,10 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
     let v_linear = match critical_speed(base, 1.0, s.v_max, 1.0, 1e-6) {
         Ok(c) => c.v_linear,
         Err(e) => {
-            let stable_at_top = huntmap_model::linear::spectral_abscissa(&at_speed(base, s.v_max)?)
-                .map_err(|e| e.to_string())?
-                .0
-                < 0.0;
+            let stable_at_top =
+                huntmap_model::linear::spectral_abscissa(&at_speed(base, s.v_max)?)?.0 < 0.0;
             if !stable_at_top {
-                return Err(e.to_string());
+                return Err(e.into());
             }
             out.v_instability = Some(s.v_max);
             out.instability_kind = Some("stable-to-v-max".into());
@@ -371,7 +373,7 @@ fn up_ramp_family(
     v_linear: f64,
     s: &InstabilitySettings,
     out: &mut Instability,
-) -> Result<(), String> {
+) -> Result<(), AnalysisError> {
     let start = match s.v_start {
         Some(v) => {
             out.family_used = Some(format!(
@@ -488,12 +490,12 @@ struct Onset {
     start: Option<Start>,
 }
 
-fn onset(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Result<Onset, String> {
+fn onset(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Result<Onset, AnalysisError> {
     use huntmap_scan::diagram::attractor_at;
     use huntmap_scan::{ClassifySettings, EarlyStop, Kind as AKind, Outcome, SimSettings};
     let v = (v_linear + (0.005 * v_linear).max(0.3)).min(s.v_max);
     let p = at_speed(base, v)?;
-    let mode = huntmap_model::linear::least_stable_mode(&p).map_err(|e| e.to_string())?;
+    let mode = huntmap_model::linear::least_stable_mode(&p)?;
     let b = Bogie::new(p);
     let x0 = mode.direction.map(|d| d * 1e-3);
     let cls = ClassifySettings::default();
@@ -507,7 +509,7 @@ fn onset(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Result<Onset,
         }),
         ..SimSettings::default()
     };
-    let (mut a, mut o) = attractor_at(&b, &x0, &sim, &cls).map_err(|e| e.to_string())?;
+    let (mut a, mut o) = attractor_at(&b, &x0, &sim, &cls)?;
     // Growth just above v_L is slow: a motion still near the centre line is given longer.
     for _ in 0..3 {
         let near = matches!(a.kind, AKind::Stationary)
@@ -517,7 +519,7 @@ fn onset(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Result<Onset,
             break;
         }
         let x = rec.final_state;
-        (a, o) = attractor_at(&b, &x, &sim, &cls).map_err(|e| e.to_string())?;
+        (a, o) = attractor_at(&b, &x, &sim, &cls)?;
     }
     let classes: Vec<String> = (0..3).map(|i| huntmap_scan::region_label(&a, i)).collect();
     let mut start = None;
@@ -563,13 +565,13 @@ fn family_candidates(
     base: &Params,
     v_linear: f64,
     s: &InstabilitySettings,
-) -> Result<Vec<Candidate>, String> {
+) -> Result<Vec<Candidate>, AnalysisError> {
     use rayon::prelude::*;
     let tries: Vec<(f64, f64)> = [1.04, 1.15, 1.25, 1.4, 0.97]
         .iter()
         .map(|f| f * v_linear)
         .filter(|v| *v >= s.v_min && *v <= s.v_max)
-        .flat_map(|v| [(v, 0.005), (v, 0.009)])
+        .flat_map(|v| [(v, HUNTING_START_Y_W1), (v, 0.009)])
         .collect();
     tries
         .par_iter()
@@ -592,7 +594,7 @@ fn family_candidates(
                 .all(|z| z.norm() <= 1.0 + 1e-6)
                 .then_some((v, y0, st)))
         })
-        .collect::<Result<Vec<_>, String>>()
+        .collect::<Result<Vec<_>, AnalysisError>>()
         .map(|c| c.into_iter().flatten().collect())
 }
 
@@ -604,7 +606,7 @@ fn other_families(
     candidates: &[Candidate],
     s: &InstabilitySettings,
     out: &mut Instability,
-) -> Result<(), String> {
+) -> Result<(), AnalysisError> {
     let mut found: Vec<OrbitBranch> = vec![];
     for (v, y0, st) in candidates {
         let (v, y0) = (*v, *y0);
@@ -685,7 +687,7 @@ fn down_to_fold(
     form: Formulation,
     s: &InstabilitySettings,
     out: &mut Instability,
-) -> Result<Option<(String, f64, f64)>, String> {
+) -> Result<Option<(String, f64, f64)>, AnalysisError> {
     let mut fold: Option<(f64, f64, bool)> = None;
     let mut prev_stable = true;
     let br = follow_from(
@@ -738,7 +740,7 @@ fn chase(
     dir: f64,
     s: &InstabilitySettings,
     out: &mut Instability,
-) -> Result<Option<(String, f64, f64)>, String> {
+) -> Result<Option<(String, f64, f64)>, AnalysisError> {
     let mut current = Begin::At(start.clone());
     let mut form = form;
     let way = if dir > 0.0 { "up" } else { "down" };
@@ -872,7 +874,7 @@ fn jump_beyond(
     v_loss: f64,
     precision: f64,
     dir: f64,
-) -> Result<Start, String> {
+) -> Result<Start, AnalysisError> {
     let delta = (2.0 * precision).max(5e-4 * v_loss.abs().max(1.0));
     let v = v_loss + dir * delta;
     let b = bogie_at(base, v)?;
@@ -890,7 +892,8 @@ fn jump_beyond(
     if st.orbit.multipliers.iter().any(|z| z.norm() > 1.0 + 1e-6) {
         return Err(format!(
             "the orbit near the attractor at {v:.4} m/s is unstable (not period 1)"
-        ));
+        )
+        .into());
     }
     Ok(st)
 }
@@ -922,7 +925,7 @@ fn ramp_to_loss(
     sim: &huntmap_scan::SimSettings,
     settle: f64,
     lost: &(dyn Fn(&huntmap_scan::Attractor) -> bool + Sync),
-) -> Result<(Option<f64>, Option<f64>), String> {
+) -> Result<(Option<f64>, Option<f64>), AnalysisError> {
     use huntmap_scan::diagram::attractor_at;
     use huntmap_scan::{ClassifySettings, Kind as AKind, Outcome};
     let cls = ClassifySettings::default();
@@ -935,7 +938,7 @@ fn ramp_to_loss(
     for k in 0..=n {
         let v = from + dir * step * k as f64;
         let b = bogie_at(base, v)?;
-        let (mut a, out) = attractor_at(&b, &x, sim, &cls).map_err(|e| e.to_string())?;
+        let (mut a, out) = attractor_at(&b, &x, sim, &cls)?;
         if let Outcome::Finished(rec) = &out {
             x = rec.final_state;
         }
@@ -944,7 +947,7 @@ fn ramp_to_loss(
                 transient: settle,
                 ..sim.clone()
             };
-            let (a2, out2) = attractor_at(&b, &x, &longer, &cls).map_err(|e| e.to_string())?;
+            let (a2, out2) = attractor_at(&b, &x, &longer, &cls)?;
             if let Outcome::Finished(rec) = &out2 {
                 x = rec.final_state;
             }
@@ -962,8 +965,7 @@ fn ramp_to_loss(
                         transient: sim.transient + settle,
                         ..sim.clone()
                     };
-                    let (am, om) =
-                        attractor_at(&b, &x_before, &longer, &cls).map_err(|e| e.to_string())?;
+                    let (am, om) = attractor_at(&b, &x_before, &longer, &cls)?;
                     if lost(&am) {
                         hi = mid;
                     } else {
@@ -987,7 +989,7 @@ fn ramp_to_loss(
 const BISECTIONS: usize = 6;
 
 /// Ramps the simulation in v and compares with `r` (see [`RampCheck`]).
-pub fn ramp_check(base: &Params, r: &Instability, step: f64) -> Result<RampCheck, String> {
+pub fn ramp_check(base: &Params, r: &Instability, step: f64) -> Result<RampCheck, AnalysisError> {
     use huntmap_scan::Kind as AKind;
     // Each step ends as soon as its sigma_t points repeat to 1e-6 (a periodic attractor is
     // then recognised as the full 10 + 10 s would recognise it; near a change of attractor
@@ -1101,7 +1103,7 @@ pub fn scan_line(
                 simulations: 0,
                 error: None,
             },
-            Err(e) => ScalarCell::failed(value, e),
+            Err(e) => ScalarCell::failed(value, e.to_string()),
         };
         line.cells.push(cell);
         cell_done();

@@ -58,7 +58,7 @@ pub fn along(
                     v_symmetry_breaking: None,
                     v_nonlinear_critical: None,
                     v_linear: None,
-                    error: Some(e),
+                    error: Some(e.to_string()),
                 },
             }
         })

@@ -3,6 +3,7 @@
 //! symmetry-breaking pitchfork; each as a [`Begin::Switch`] for [`follow_from`].
 
 use crate::branches::{sigma_t, Begin};
+use crate::error::AnalysisError;
 use huntmap_continuation::{HalfPeriodProblem, PeriodicProblem};
 use huntmap_detect::switching::{branch_direction, hopf_direction};
 use huntmap_detect::SpecialPoint;
@@ -11,19 +12,25 @@ use huntmap_model::state::{y_w, DIM, Y_T};
 use huntmap_model::{Bogie, Param, Params};
 use huntmap_shooting::{PoincareSection, ReturnMap, ShootingSettings};
 
-fn bogie_at(base: &Params, axis: Param, p: f64) -> Result<Bogie, String> {
+fn bogie_at(base: &Params, axis: Param, p: f64) -> Result<Bogie, AnalysisError> {
     let mut q = base.clone();
-    q.set(axis, p).map_err(|e| e.to_string())?;
+    q.set(axis, p)?;
     Ok(Bogie::new(q))
 }
 
 /// The first Hopf point of the centred equilibrium in `axis` going from `a` to `b`: the
 /// spectral abscissa changes sign (scanned in 200 steps, then bisected to `tol`).
-pub fn hopf_point(base: &Params, axis: Param, a: f64, b: f64, tol: f64) -> Result<f64, String> {
-    let abscissa = |p: f64| -> Result<f64, String> {
+pub fn hopf_point(
+    base: &Params,
+    axis: Param,
+    a: f64,
+    b: f64,
+    tol: f64,
+) -> Result<f64, AnalysisError> {
+    let abscissa = |p: f64| -> Result<f64, AnalysisError> {
         let mut q = base.clone();
-        q.set(axis, p).map_err(|e| e.to_string())?;
-        Ok(spectral_abscissa(&q).map_err(|e| e.to_string())?.0)
+        q.set(axis, p)?;
+        Ok(spectral_abscissa(&q)?.0)
     };
     let steps = 200;
     let (mut lo, mut f_lo) = (a, abscissa(a)?);
@@ -53,7 +60,8 @@ pub fn hopf_point(base: &Params, axis: Param, a: f64, b: f64, tol: f64) -> Resul
         "the centred equilibrium has no Hopf point for {} between {a} and {b} (it stays {})",
         axis.name(),
         if f_lo < 0.0 { "stable" } else { "unstable" }
-    ))
+    )
+    .into())
 }
 
 /// Scale of the unknowns on a branch born at small amplitude.
@@ -61,7 +69,12 @@ const SMALL: f64 = 1e-3;
 
 /// The start of the branch born at the Hopf point `p_h` of the centred equilibrium: its first
 /// orbit crosses sigma_t with max |x| = `amplitude` (to first order).
-pub fn hopf_begin(base: &Params, axis: Param, p_h: f64, amplitude: f64) -> Result<Begin, String> {
+pub fn hopf_begin(
+    base: &Params,
+    axis: Param,
+    p_h: f64,
+    amplitude: f64,
+) -> Result<Begin, AnalysisError> {
     let b = bogie_at(base, axis, p_h)?;
     let sec = sigma_t();
     let seed = hopf_direction(&b, &[0.0; DIM], &sec)?;
@@ -88,10 +101,6 @@ pub fn hopf_begin(base: &Params, axis: Param, p_h: f64, amplitude: f64) -> Resul
     })
 }
 
-fn set_axis(axis: Param) -> impl FnMut(&mut Bogie, f64) -> Result<(), String> {
-    move |b: &mut Bogie, v: f64| b.params.set(axis, v).map_err(|e| e.to_string())
-}
-
 /// The start of the doubled branch at a period doubling `sp` of a period-1 branch (continued
 /// with two returns on the full map); `eps` is the first step relative to the orbit's size.
 pub fn doubling_begin(
@@ -99,12 +108,12 @@ pub fn doubling_begin(
     axis: Param,
     sp: &SpecialPoint,
     eps: f64,
-) -> Result<(Begin, f64), String> {
+) -> Result<(Begin, f64), AnalysisError> {
     let b = bogie_at(base, axis, sp.param)?;
     let ss = ShootingSettings::default();
-    let map = ReturnMap::new(b, sigma_t(), &ss).map_err(|e| e.to_string())?;
-    let mut pr = PeriodicProblem::new(map, set_axis(axis), 1);
-    let (mu, w) = branch_direction(&mut pr, &sp.u, sp.param, -1.0).map_err(|e| e.to_string())?;
+    let map = ReturnMap::new(b, sigma_t(), &ss)?;
+    let mut pr = PeriodicProblem::new(map, axis, 1);
+    let (mu, w) = branch_direction(&mut pr, &sp.u, sp.param, -1.0)?;
     Ok((switch_at(sp, w, eps), mu))
 }
 
@@ -115,13 +124,12 @@ pub fn pitchfork_begin(
     axis: Param,
     sp: &SpecialPoint,
     eps: f64,
-) -> Result<(Begin, f64), String> {
+) -> Result<(Begin, f64), AnalysisError> {
     let b = bogie_at(base, axis, sp.param)?;
     let ss = ShootingSettings::default();
-    let map =
-        ReturnMap::new(b, PoincareSection::falling(Y_T, 0.0), &ss).map_err(|e| e.to_string())?;
-    let mut pr = HalfPeriodProblem::new(map, set_axis(axis), sigma_t());
-    let (mu, w) = branch_direction(&mut pr, &sp.u, sp.param, -1.0).map_err(|e| e.to_string())?;
+    let map = ReturnMap::new(b, PoincareSection::falling(Y_T, 0.0), &ss)?;
+    let mut pr = HalfPeriodProblem::new(map, axis, sigma_t());
+    let (mu, w) = branch_direction(&mut pr, &sp.u, sp.param, -1.0)?;
     Ok((switch_at(sp, w, eps), mu))
 }
 

@@ -135,12 +135,15 @@ fn a_min_falls_as_the_speed_rises_towards_v_l() {
 fn families_and_settings_are_checked_by_name() {
     assert!(Family::parse("sideways", None)
         .unwrap_err()
+        .to_string()
         .contains("\"sideways\""));
     assert!(Family::parse("direction", None)
         .unwrap_err()
+        .to_string()
         .contains("--direction"));
     assert!(Family::parse("leading", Some("y_w1=1"))
         .unwrap_err()
+        .to_string()
         .contains("--direction"));
     let Family::Direction(d) = Family::parse("direction", Some("y_w1=2,psi_w1=-4")).unwrap() else {
         panic!("a direction")
@@ -149,6 +152,7 @@ fn families_and_settings_are_checked_by_name() {
     assert_eq!((d[y_w(0)], d[12]), (0.5, -1.0));
     assert!(Family::parse("direction", Some("q=1"))
         .unwrap_err()
+        .to_string()
         .contains("\"q\""));
     for (s, field) in [
         (
@@ -180,7 +184,7 @@ fn families_and_settings_are_checked_by_name() {
             "cap = inf",
         ),
     ] {
-        let e = s.validate().unwrap_err();
+        let e = s.validate().unwrap_err().to_string();
         assert!(e.starts_with(field), "{e}");
     }
 }

@@ -141,6 +141,7 @@ fn run_case(c: &Case, sim_time: f64) -> Ending {
             None,
             &mut all,
         )
+        .map_err(String::from)
     };
     match go() {
         Ok(br) => Ending::Branch(br),
@@ -157,8 +158,8 @@ fn check(c: &Case, end: &Ending) -> Result<(), String> {
             }
         }
         Ending::Branch(br) => {
-            if br.end.trim().is_empty() {
-                return Err("branch with an empty `end`".into());
+            if br.end == huntmap_continuation::End::Open || br.end.to_string().trim().is_empty() {
+                return Err(format!("branch without an end: {:?}", br.end));
             }
             let (lo, hi) = c.range;
             for (i, pt) in br.points.iter().enumerate() {

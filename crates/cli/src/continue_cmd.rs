@@ -5,13 +5,12 @@
 use crate::output::{claim, f, write_atomic, Csv, LOCK_FILE};
 use crate::params::ParamArgs;
 use clap::Args;
-use huntmap_analysis::branches::{section_point, Formulation};
-use huntmap_analysis::switching::{doubling_begin, hopf_begin, hopf_point, pitchfork_begin};
-use huntmap_analysis::{bogie_surfaces, follow_from, start_orbit, Begin};
+use huntmap_analysis::branch_start::{branch_start, BranchStart, FormulationChoice, StartRequest};
+use huntmap_analysis::branches::Formulation;
+use huntmap_analysis::{bogie_surfaces, follow_from};
 use huntmap_detect::orbits::{OrbitBranch, OrbitPoint};
 use huntmap_detect::Kind;
-use huntmap_model::state::{self, DIM};
-use huntmap_model::{Bogie, Param};
+use huntmap_model::Param;
 use huntmap_plot::{save_figure, Annotation, Figure, Series, Style};
 use std::path::PathBuf;
 
@@ -43,7 +42,7 @@ pub struct ContinueArgs {
     pub switch: Option<String>,
     /// Size of the first orbit of a switched branch: max |x| on sigma_t at a Hopf point [m, rad,
     /// m/s]; the step relative to the orbit at a period doubling or pitchfork.
-    #[arg(long, default_value_t = 2e-4)]
+    #[arg(long, default_value_t = huntmap_analysis::branch_start::SWITCH_SIZE)]
     pub switch_size: f64,
     /// Continue symmetric orbits on the half-period map (through their pitchfork) or on the
     /// full return map: auto (symmetric when the start orbit is), symmetric, full.
@@ -91,7 +90,19 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
     let _claim = claim(&a.out, "continue", LOCK_FILE, a.force)?;
     let range = (a.from.min(a.to), a.from.max(a.to));
     let dir = if a.to > a.from { 1.0 } else { -1.0 };
-    let (begin, formulation, n_returns, origin) = start(a, &base, axis)?;
+    let formulation = FormulationChoice::parse(&a.formulation)?;
+    let req = request(a)?;
+    let BranchStart {
+        begin,
+        formulation,
+        returns: n_returns,
+        origin,
+    } = branch_start(&base, axis, &req, formulation).map_err(|e| match &req {
+        StartRequest::Point { .. } | StartRequest::Switch { .. } => {
+            format!("--start {}: {e}", a.start)
+        }
+        _ => e.to_string(),
+    })?;
     let started = std::time::Instant::now();
     let mut count = 0usize;
     let br = follow_from(
@@ -158,111 +169,44 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// The branch's beginning, its formulation, the number of returns, and a line saying where it
-/// starts.
-fn start(
-    a: &ContinueArgs,
-    base: &huntmap_model::Params,
-    axis: Param,
-) -> Result<(Begin, Formulation, usize, String), String> {
-    let name = axis.name();
-    if a.start == "hopf" {
-        let p_h = hopf_point(base, axis, a.from, a.to, 1e-9 * a.from.abs().max(1.0))?;
-        let begin = hopf_begin(base, axis, p_h, a.switch_size)?;
-        // The orbit born at the Hopf point of the centred (symmetric) equilibrium is symmetric.
-        let f = match a.formulation.as_str() {
-            "auto" | "symmetric" => Formulation::Symmetric,
-            "full" => Formulation::Full,
-            other => {
-                return Err(format!(
-                    "--formulation {other:?}: expected auto, symmetric or full"
-                ))
-            }
-        };
-        return Ok((begin, f, 1, format!("the Hopf point {name} = {p_h:.6}")));
+/// The start request of the flags (`--start`, `--switch`, `--switch-size`, `--from`, `--to`).
+fn request(a: &ContinueArgs) -> Result<StartRequest, String> {
+    match a.start.as_str() {
+        "simulate" => return Ok(StartRequest::Simulate { from: a.from }),
+        "hopf" => {
+            return Ok(StartRequest::Hopf {
+                from: a.from,
+                to: a.to,
+                size: a.switch_size,
+            })
+        }
+        _ => {}
     }
-    let (from, guess) = if a.start == "simulate" {
-        let mut p0 = base.clone();
-        p0.set(axis, a.from).map_err(|e| e.to_string())?;
-        let mut x0 = [0.0; DIM];
-        x0[state::y_w(0)] = 0.005;
-        let g = section_point(&Bogie::new(p0), &x0, 60.0)
-            .map_err(|e| format!("no hunting at {name} = {}: {e}", a.from))?;
-        (a.from, g)
-    } else {
-        let text =
-            std::fs::read_to_string(&a.start).map_err(|e| format!("--start {}: {e}", a.start))?;
-        let old: OrbitBranch = serde_json::from_str(&text)
-            .map_err(|e| format!("--start {}: not a branch file ({e})", a.start))?;
-        if let Some(kind) = &a.switch {
-            let wanted = match kind.as_str() {
-                "period-doubling" | "pd" => Kind::PeriodDoubling,
-                "pitchfork" | "pf" => Kind::Pitchfork,
-                other => {
-                    return Err(format!(
-                        "--switch {other:?}: expected period-doubling or pitchfork"
-                    ))
-                }
-            };
-            let sp = old
-                .special
-                .iter()
-                .filter(|s| s.kind == wanted)
-                .min_by(|x, y| {
-                    (x.param - a.from)
-                        .abs()
-                        .total_cmp(&(y.param - a.from).abs())
-                })
-                .ok_or_else(|| {
-                    format!(
-                        "--start {}: the branch has no {} point",
-                        a.start,
-                        wanted.name()
-                    )
-                })?;
-            let (begin, mu, n) = if wanted == Kind::PeriodDoubling {
-                let (b, mu) = doubling_begin(base, axis, sp, a.switch_size)?;
-                (b, mu, 2)
-            } else {
-                let (b, mu) = pitchfork_begin(base, axis, sp, a.switch_size)?;
-                (b, mu, 1)
-            };
-            return Ok((
-                begin,
-                Formulation::Full,
-                n,
-                format!(
-                    "the {} at {name} = {:.6} (multiplier {mu:.6})",
-                    wanted.name(),
-                    sp.param
-                ),
-            ));
-        }
-        let pt = old
-            .points
-            .iter()
-            .min_by(|x, y| (x.p - a.from).abs().total_cmp(&(y.p - a.from).abs()))
-            .ok_or_else(|| format!("--start {}: the branch has no points", a.start))?;
-        (pt.p, pt.x.clone())
+    let text =
+        std::fs::read_to_string(&a.start).map_err(|e| format!("--start {}: {e}", a.start))?;
+    let branch: OrbitBranch = serde_json::from_str(&text)
+        .map_err(|e| format!("--start {}: not a branch file ({e})", a.start))?;
+    let Some(kind) = &a.switch else {
+        return Ok(StartRequest::Point {
+            branch,
+            from: a.from,
+        });
     };
-    let mut p0 = base.clone();
-    p0.set(axis, from).map_err(|e| e.to_string())?;
-    let b = Bogie::new(p0.clone());
-    let start = start_orbit(&b, &guess, from)?;
-    let formulation = match a.formulation.as_str() {
-        "auto" if start.symmetric => Formulation::Symmetric,
-        "auto" | "full" => Formulation::Full,
-        "symmetric" if start.symmetric => Formulation::Symmetric,
-        "symmetric" => {
-            return Err("--formulation symmetric: the start orbit is not symmetric".into())
-        }
+    let kind = match kind.as_str() {
+        "period-doubling" | "pd" => Kind::PeriodDoubling,
+        "pitchfork" | "pf" => Kind::Pitchfork,
         other => {
             return Err(format!(
-                "--formulation {other:?}: expected auto, symmetric or full"
+                "--switch {other:?}: expected period-doubling or pitchfork"
             ))
         }
     };
-    Ok((Begin::At(start), formulation, 1, format!("{name} = {from}")))
+    Ok(StartRequest::Switch {
+        branch,
+        kind,
+        from: a.from,
+        size: a.switch_size,
+    })
 }
 
 fn max_mult(o: &OrbitPoint) -> f64 {

@@ -9,6 +9,7 @@ use huntmap_model::error::short;
 use huntmap_model::Param;
 use huntmap_plot::{save_panels, Figure, Series};
 use huntmap_scan::diagram::{ramp, RampPoint, RampSpec};
+use huntmap_scan::diagram_spec::{parse_diagram_spec, Directions};
 use huntmap_scan::{ClassifySettings, Side, SimSettings};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -68,28 +69,6 @@ pub struct DiagramArgs {
     pub force: bool,
 }
 
-/// A diagram spec file: the ramp of one of the paper's bifurcation diagrams.
-#[derive(serde::Deserialize, Debug)]
-#[serde(deny_unknown_fields)]
-struct DiagramSpec {
-    name: String,
-    #[allow(dead_code)]
-    description: Option<String>,
-    preset: Option<String>,
-    params: Option<toml::Table>,
-    axis: String,
-    from: f64,
-    to: f64,
-    step: f64,
-    /// "up", "down" or "both".
-    directions: Option<String>,
-    first_transient: Option<f64>,
-    transient: Option<f64>,
-    record: Option<f64>,
-    rtol: Option<f64>,
-    keep: Option<usize>,
-}
-
 /// What one diagram run needs, from the flags or from a spec file.
 struct Job {
     params: huntmap_model::Params,
@@ -127,12 +106,7 @@ fn job(a: &DiagramArgs) -> Result<Job, String> {
     };
     let where_ = path.display();
     let text = std::fs::read_to_string(path).map_err(|e| format!("--spec {where_}: {e}"))?;
-    let spec: DiagramSpec = toml::from_str(&text).map_err(|e| {
-        format!(
-            "--spec {where_}: {}",
-            e.message().lines().next().unwrap_or("invalid TOML")
-        )
-    })?;
+    let spec = parse_diagram_spec(&text).map_err(|e| format!("--spec {where_}: {e}"))?;
     let mut args = a.params.clone();
     if args.preset.is_none() {
         args.preset = spec.preset.clone();
@@ -146,26 +120,10 @@ fn job(a: &DiagramArgs) -> Result<Job, String> {
             params.apply_assignment(s).map_err(|e| e.to_string())?;
         }
     }
-    if spec.name.is_empty()
-        || !spec
-            .name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
-    {
-        return Err(format!(
-            "--spec {where_}: name = {:?}: letters, digits, - and _ only",
-            spec.name
-        ));
-    }
-    let (down, both) = match spec.directions.as_deref().unwrap_or("both") {
-        "up" => (false, false),
-        "down" => (true, false),
-        "both" => (false, true),
-        d => {
-            return Err(format!(
-                "--spec {where_}: directions = {d:?}: expected up, down or both"
-            ))
-        }
+    let (down, both) = match spec.directions {
+        Directions::Up => (false, false),
+        Directions::Down => (true, false),
+        Directions::Both => (false, true),
     };
     Ok(Job {
         params,
@@ -286,7 +244,7 @@ pub fn run(args: &DiagramArgs) -> Result<(), String> {
         "axis": axis.name(), "from": a.from, "to": a.to, "step": a.step,
         "directions": ramps.iter().map(|r| r.0).collect::<Vec<_>>(),
         "params": p, "simulation": sim, "first_transient": a.first_transient,
-        "huntmap_version": env!("CARGO_PKG_VERSION"), "git_commit": crate::scan::git_commit(),
+        "huntmap_version": env!("CARGO_PKG_VERSION"), "git_commit": crate::output::git_commit(),
         "wall_time_s": wall,
         "rhs_evaluations": huntmap_ode::work().since(w0),
     });

@@ -80,7 +80,7 @@ fn settings(a: &DisturbanceArgs) -> Result<DisturbanceSettings, String> {
         ..DisturbanceSettings::default()
     };
     s.validate()
-        .map_err(|e| format!("--{}", e.replace('_', "-")))?;
+        .map_err(|e| format!("--{}", e.to_string().replace('_', "-")))?;
     Ok(s)
 }
 
@@ -283,7 +283,7 @@ fn curve(
     let results: Vec<Result<Disturbance, String>> = speeds
         .par_iter()
         .with_max_len(1)
-        .map(|&v| disturbance_at(p, &b, v, family, s))
+        .map(|&v| disturbance_at(p, &b, v, family, s).map_err(String::from))
         .collect();
     let mut csv = Csv::new(&[
         "v",

@@ -197,7 +197,7 @@ pub fn write_run_meta(dir: &Path, command: &str) -> Result<(), String> {
         "command": command,
         "arguments": args,
         "huntmap_version": env!("CARGO_PKG_VERSION"),
-        "git_commit": crate::scan::git_commit(),
+        "git_commit": git_commit(),
     });
     write_atomic(
         &dir.join("meta.json"),
@@ -205,4 +205,16 @@ pub fn write_run_meta(dir: &Path, command: &str) -> Result<(), String> {
             .map_err(|e| e.to_string())?
             .as_bytes(),
     )
+}
+
+/// The commit of the working tree the command runs in (recorded in meta.json).
+pub fn git_commit() -> String {
+    std::process::Command::new("git")
+        .args(["rev-parse", "HEAD"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .and_then(|o| String::from_utf8(o.stdout).ok())
+        .map(|s| s.trim().to_string())
+        .unwrap_or_else(|| "unknown".into())
 }

@@ -2,7 +2,7 @@
 //! in parallel, each finished line is checkpointed in `map.bin`; a stopped scan rerun with the
 //! same command resumes and ends with the same bytes as an uninterrupted one.
 
-use crate::output::{claim, f, f7, opt, staged, write_atomic, Csv};
+use crate::output::{claim, f, f7, git_commit, opt, staged, write_atomic, Csv};
 use clap::Args;
 use huntmap_scan::grid::{evaluations, run_lines_with, Control};
 use huntmap_scan::scanfile::parse;
@@ -426,7 +426,7 @@ fn cell_checks(lines: &[Option<LineResult>]) -> serde_json::Value {
 }
 
 /// The evaluator of the scan's scalar objective (None for the classes).
-fn objective(spec: &ScanSpec) -> Option<&'static huntmap_scan::objective::LineObjective> {
+fn objective(spec: &ScanSpec) -> Option<&'static huntmap_scan::grid::LineObjective> {
     match spec.objective {
         huntmap_scan::objective::Objective::Classes => None,
         huntmap_scan::objective::Objective::Disturbance(_) => {
@@ -636,18 +636,6 @@ pub fn merge(a: &MergeArgs) -> Result<(), String> {
         extension_cpu_s: None,
     };
     write_results(&a.dir, &spec, &map, &run)
-}
-
-/// The commit of the working tree the command runs in (recorded in meta.json).
-pub fn git_commit() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .and_then(|o| String::from_utf8(o.stdout).ok())
-        .map(|s| s.trim().to_string())
-        .unwrap_or_else(|| "unknown".into())
 }
 
 fn joined(v: &[f64]) -> String {

@@ -51,8 +51,7 @@ pub struct SimulateArgs {
 
 /// Parses `--init`: comma-separated NAME=VALUE over the default y_w1 = 5 mm.
 pub fn parse_init(s: Option<&str>) -> Result<[f64; DIM], String> {
-    let mut x = [0.0; DIM];
-    x[state::y_w(0)] = 0.005;
+    let mut x = state::hunting_start();
     if let Some(s) = s {
         x = [0.0; DIM];
         for item in s.split(',').map(str::trim).filter(|t| !t.is_empty()) {

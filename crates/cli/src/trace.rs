@@ -146,7 +146,17 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
                     "--to: with --from a scan the scan's range is traced; leave --to out".into(),
                 );
             }
-            return crate::trace_scan::run(a, dir, (vr[0], vr[1]));
+            return crate::trace_scan::run(
+                &crate::trace_scan::FromScan {
+                    axis: a.axis.as_deref(),
+                    kind: a.kind.as_deref(),
+                    wheelset: a.wheelset,
+                    out: a.out.as_deref(),
+                    max_curves: a.max_curves,
+                },
+                dir,
+                (vr[0], vr[1]),
+            );
         }
     };
     let base = a.params.resolve()?;
@@ -304,8 +314,7 @@ fn singular_curve(
                 Singular::PeriodDoubling => huntmap_detect::Kind::PeriodDoubling,
             };
             base.set(Param::v, v).map_err(|e| format!("--seed: {e}"))?;
-            let mut x0 = [0.0; huntmap_model::state::DIM];
-            x0[huntmap_model::state::y_w(0)] = 0.005;
+            let x0 = huntmap_model::state::hunting_start();
             let (sp, sym) = locate_on_family(
                 &base,
                 &x0,
@@ -340,7 +349,7 @@ fn write_v_curve(
     what: &str,
     v_seed: f64,
     pts: &[(f64, f64)],
-    end: &str,
+    end: &(impl std::fmt::Display + serde::Serialize),
     started: std::time::Instant,
 ) -> Result<(), String> {
     let axis = r.axis;

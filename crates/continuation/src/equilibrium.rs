@@ -3,9 +3,9 @@
 
 use crate::error::ContError;
 use crate::problem::{central_difference, Problem};
-use huntmap_system::{mode_of, Linearize};
+use huntmap_system::{mode_of, Lens, Linearize};
 
-/// The equilibrium problem of the field `field`, whose parameter is set by `set(field, p)`.
+/// The equilibrium problem of the field `field`, whose parameter is set by the lens `set`.
 pub struct Equilibrium<F, S> {
     pub field: F,
     set: S,
@@ -13,7 +13,7 @@ pub struct Equilibrium<F, S> {
     pub dp_rel: f64,
 }
 
-impl<F: Linearize, S: FnMut(&mut F, f64) -> Result<(), String>> Equilibrium<F, S> {
+impl<F: Linearize, S: Lens<F>> Equilibrium<F, S> {
     pub fn new(field: F, set: S) -> Self {
         Equilibrium {
             field,
@@ -23,7 +23,9 @@ impl<F: Linearize, S: FnMut(&mut F, f64) -> Result<(), String>> Equilibrium<F, S
     }
 
     fn at(&mut self, p: f64) -> Result<(), ContError> {
-        (self.set)(&mut self.field, p).map_err(|reason| ContError::Evaluation { p, reason })
+        self.set
+            .set(&mut self.field, p)
+            .map_err(|reason| ContError::Evaluation { p, reason })
     }
 
     /// The Jacobian of the field at (x, p), n×n row-major.
@@ -36,7 +38,7 @@ impl<F: Linearize, S: FnMut(&mut F, f64) -> Result<(), String>> Equilibrium<F, S
     }
 }
 
-impl<F: Linearize, S: FnMut(&mut F, f64) -> Result<(), String>> Problem for Equilibrium<F, S> {
+impl<F: Linearize, S: Lens<F>> Problem for Equilibrium<F, S> {
     fn dim(&self) -> usize {
         self.field.dim()
     }

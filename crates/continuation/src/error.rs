@@ -1,4 +1,5 @@
-//! Errors of the continuation crate; numerical failures are values, not panics.
+//! Errors of the continuation crate; numerical failures are values, not panics, and the
+//! integrator's and shooting's errors are kept as their source.
 
 use thiserror::Error;
 
@@ -22,4 +23,19 @@ pub enum ContError {
     Singular { p: f64 },
     #[error("the problem could not be evaluated at p = {p}: {reason}")]
     Evaluation { p: f64, reason: String },
+    /// The integrator failed while the problem was evaluated at p (its error kept as the
+    /// source: a blow-up, a step-size underflow, the step limit).
+    #[error("the problem could not be evaluated at p = {p}: {source}")]
+    Integration {
+        p: f64,
+        #[source]
+        source: huntmap_ode::OdeError,
+    },
+    /// Shooting failed while the problem was evaluated at p (its error kept as the source).
+    #[error("the problem could not be evaluated at p = {p}: {source}")]
+    Shooting {
+        p: f64,
+        #[source]
+        source: huntmap_shooting::ShootingError,
+    },
 }

@@ -1,8 +1,9 @@
 //! Pseudo-arclength continuation of solutions of F(u, p) = 0 in any parameter: the stepper
 //! (`palc`), the problems it follows (`problem`, with the one default F_p, the central
 //! difference [`central_difference`]; equilibria of a vector field in `equilibrium`, periodic
-//! orbits on a Poincaré section in `periodic`), branch storage (`branch`).
+//! orbits on a Poincaré section in `periodic`), why a branch or curve ended (`end`).
 
+pub mod end;
 pub mod equilibrium;
 pub mod error;
 pub mod linalg;
@@ -11,8 +12,11 @@ pub mod periodic;
 pub mod problem;
 pub mod settings;
 
+pub use end::End;
 pub use equilibrium::Equilibrium;
 pub use error::ContError;
+/// The parameter lenses of the problems (defined in huntmap-system, below the model).
+pub use huntmap_system::{Lens, Plane};
 pub use palc::{EndReason, Palc, Point, Step};
 pub use periodic::{HalfPeriodProblem, PeriodicProblem};
 pub use problem::{central_difference, Problem};

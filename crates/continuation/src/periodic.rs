@@ -15,7 +15,7 @@ use crate::error::ContError;
 use crate::problem::{central_difference, Problem};
 use huntmap_ode::{Dop853, Section, Settings, StopReason};
 use huntmap_shooting::{PoincareSection, Return, ReturnMap};
-use huntmap_system::{Linearize, Symmetric};
+use huntmap_system::{Lens, Linearize, Symmetric};
 
 /// The n-th crossing of `section` from x0 with the plain flow: (state, time).
 fn plain_return<F: Linearize + Clone>(
@@ -28,6 +28,7 @@ fn plain_return<F: Linearize + Clone>(
     p: f64,
 ) -> Result<(Vec<f64>, f64), ContError> {
     let err = |reason: String| ContError::Evaluation { p, reason };
+    let ode = |source| ContError::Integration { p, source };
     let mut st = Dop853::new(field.clone(), 0.0, x0, t_max, *s)
         .and_then(|st| {
             st.with_sections(vec![Section::terminal(
@@ -36,10 +37,10 @@ fn plain_return<F: Linearize + Clone>(
                 section.direction,
             )])
         })
-        .map_err(|e| err(e.to_string()))?;
+        .map_err(ode)?;
     let mut hits = 0;
     loop {
-        match st.step().map_err(|e| err(e.to_string()))? {
+        match st.step().map_err(ode)? {
             StopReason::Event { section: 0, .. } => {
                 hits += 1;
                 if hits == n_returns {
@@ -54,8 +55,9 @@ fn plain_return<F: Linearize + Clone>(
     }
 }
 
-/// What both problems share: the variational return map of one section, the parameter setter,
-/// the plain-flow settings and a cache of the last variational evaluation.
+/// What both problems share: the variational return map of one section, the parameter lens,
+/// the plain-flow settings and a cache of the last variational evaluation, keyed on the state,
+/// the parameter and the lens' context (a codim-2 problem's second parameter).
 struct Core<F: Linearize, S> {
     map: ReturnMap<F>,
     set: S,
@@ -63,10 +65,10 @@ struct Core<F: Linearize, S> {
     dp_rel: f64,
     plain: Settings,
     t_max: f64,
-    cache: Option<(Vec<f64>, f64, Return)>,
+    cache: Option<(Vec<f64>, f64, f64, Return)>,
 }
 
-impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Core<F, S> {
+impl<F: Linearize + Clone, S: Lens<F>> Core<F, S> {
     fn new(map: ReturnMap<F>, set: S, n_returns: usize) -> Self {
         Core {
             map,
@@ -85,35 +87,41 @@ impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Core<F, 
     }
 
     fn at(&mut self, p: f64) -> Result<(), ContError> {
-        (self.set)(self.map.flow_mut().field_mut(), p)
+        self.set
+            .set(self.map.flow_mut().field_mut(), p)
             .map_err(|reason| ContError::Evaluation { p, reason })
     }
 
-    /// Variational return from x0 at p (cached for the last (x0, p)).
+    /// The cached variational return when it was taken from x0 at p in the lens' present
+    /// context.
+    fn cached(&self, x0: &[f64], p: f64) -> Option<&Return> {
+        let context = self.set.context();
+        match &self.cache {
+            Some((cx, cp, cc, r)) if cx.as_slice() == x0 && *cp == p && *cc == context => Some(r),
+            _ => None,
+        }
+    }
+
+    /// Variational return from x0 at p (cached for the last (x0, p, context)).
     fn variational(&mut self, x0: &[f64], p: f64) -> Result<&Return, ContError> {
-        let hit = matches!(&self.cache, Some((cx, cp, _)) if cx.as_slice() == x0 && *cp == p);
+        let hit = self.cached(x0, p).is_some();
         // The field is set to p on a hit too: callers read `field()` after this.
         self.at(p)?;
         if !hit {
             let r = self
                 .map
                 .eval(x0, self.n_returns)
-                .map_err(|e| ContError::Evaluation {
-                    p,
-                    reason: e.to_string(),
-                })?;
-            self.cache = Some((x0.to_vec(), p, r));
+                .map_err(|source| ContError::Shooting { p, source })?;
+            self.cache = Some((x0.to_vec(), p, self.set.context(), r));
         }
-        Ok(&self.cache.as_ref().expect("cached").2)
+        Ok(&self.cache.as_ref().expect("cached").3)
     }
 
     /// Plain return from x0 at p: (state, time).
     fn plain(&mut self, x0: &[f64], p: f64) -> Result<(Vec<f64>, f64), ContError> {
         self.at(p)?;
-        if let Some((cx, cp, r)) = &self.cache {
-            if cx.as_slice() == x0 && *cp == p {
-                return Ok((r.x.clone(), r.time));
-            }
+        if let Some(r) = self.cached(x0, p) {
+            return Ok((r.x.clone(), r.time));
         }
         let field = self.map.flow().field().clone();
         let section = *self.map.section();
@@ -138,7 +146,7 @@ pub struct PeriodicProblem<F: Linearize, S> {
     core: Core<F, S>,
 }
 
-impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> PeriodicProblem<F, S> {
+impl<F: Linearize + Clone, S: Lens<F>> PeriodicProblem<F, S> {
     pub fn new(map: ReturnMap<F>, set: S, n_returns: usize) -> Self {
         PeriodicProblem {
             core: Core::new(map, set, n_returns),
@@ -177,10 +185,9 @@ impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Periodic
         self.core.field()
     }
 
-    /// Forgets the cached variational return: to be called when something the setter reads
-    /// besides p has changed (a second parameter of a two-parameter problem).
-    pub fn forget(&mut self) {
-        self.core.cache = None;
+    /// The parameter lens (a codim-2 problem moves its second parameter through it).
+    pub fn lens_mut(&mut self) -> &mut S {
+        &mut self.core.set
     }
 
     /// The period (of `n_returns` returns) of the orbit through u at p by the plain flow
@@ -246,9 +253,7 @@ fn fixed_point_jacobian<T: SectionMap>(
     Ok(())
 }
 
-impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> SectionMap
-    for PeriodicProblem<F, S>
-{
+impl<F: Linearize + Clone, S: Lens<F>> SectionMap for PeriodicProblem<F, S> {
     fn image(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError> {
         PeriodicProblem::image(self, u, p)
     }
@@ -262,9 +267,7 @@ impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> SectionM
     }
 }
 
-impl<F: Linearize + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Problem
-    for PeriodicProblem<F, S>
-{
+impl<F: Linearize + Clone, S: Lens<F>> Problem for PeriodicProblem<F, S> {
     fn dim(&self) -> usize {
         self.core.map.dim() - 1
     }
@@ -300,9 +303,7 @@ pub struct HalfPeriodProblem<F: Linearize, S> {
     pub section: PoincareSection,
 }
 
-impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), String>>
-    HalfPeriodProblem<F, S>
-{
+impl<F: Linearize + Symmetric + Clone, S: Lens<F>> HalfPeriodProblem<F, S> {
     /// `map` must be the return map of the opposite-direction section; `section` the one u lives on.
     pub fn new(map: ReturnMap<F>, set: S, section: PoincareSection) -> Self {
         HalfPeriodProblem {
@@ -352,9 +353,9 @@ impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), Strin
         self.core.field()
     }
 
-    /// Forgets the cached variational return (see [`PeriodicProblem::forget`]).
-    pub fn forget(&mut self) {
-        self.core.cache = None;
+    /// The parameter lens (see [`PeriodicProblem::lens_mut`]).
+    pub fn lens_mut(&mut self) -> &mut S {
+        &mut self.core.set
     }
 
     /// The full section point of u.
@@ -376,9 +377,7 @@ impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), Strin
     }
 }
 
-impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> SectionMap
-    for HalfPeriodProblem<F, S>
-{
+impl<F: Linearize + Symmetric + Clone, S: Lens<F>> SectionMap for HalfPeriodProblem<F, S> {
     fn image(&mut self, u: &[f64], p: f64) -> Result<Vec<f64>, ContError> {
         HalfPeriodProblem::image(self, u, p)
     }
@@ -392,9 +391,7 @@ impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), Strin
     }
 }
 
-impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> Problem
-    for HalfPeriodProblem<F, S>
-{
+impl<F: Linearize + Symmetric + Clone, S: Lens<F>> Problem for HalfPeriodProblem<F, S> {
     fn dim(&self) -> usize {
         self.core.map.dim() - 1
     }

@@ -5,7 +5,7 @@ use crate::locate::locate;
 use crate::special::{Kind, SpecialPoint};
 use crate::spectrum::{eigenvalues, hopf_test};
 use huntmap_continuation::{ContError, ContSettings, Equilibrium, Palc, Point, Step};
-use huntmap_system::Linearize;
+use huntmap_system::{Lens, Linearize};
 
 /// A computed equilibrium branch.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -16,7 +16,7 @@ pub struct EquilibriumBranch {
     pub special: Vec<SpecialPoint>,
 }
 
-fn spectrum_at<F: Linearize, S: FnMut(&mut F, f64) -> Result<(), String>>(
+fn spectrum_at<F: Linearize, S: Lens<F>>(
     pr: &mut Equilibrium<F, S>,
     pt: &Point,
 ) -> Result<Vec<(f64, f64)>, ContError> {
@@ -29,7 +29,7 @@ fn spectrum_at<F: Linearize, S: FnMut(&mut F, f64) -> Result<(), String>>(
 }
 
 /// Continues the equilibrium from (x0, p0) and locates its Hopf points to `tol` in p.
-pub fn continue_equilibrium<F: Linearize, S: FnMut(&mut F, f64) -> Result<(), String>>(
+pub fn continue_equilibrium<F: Linearize, S: Lens<F>>(
     field: F,
     set: S,
     x0: &[f64],

@@ -10,12 +10,12 @@ use crate::locate::{locate, TestFn};
 use crate::special::{Kind, SpecialPoint};
 use crate::spectrum::{eigenvalues, map_tests, unstable_count};
 use huntmap_continuation::{
-    ContError, ContSettings, HalfPeriodProblem, Palc, PeriodicProblem, Point, Step,
+    ContError, ContSettings, End, HalfPeriodProblem, Palc, PeriodicProblem, Point, Step,
 };
 use huntmap_ode::{Direction, Dop853, Section, Settings, StopReason};
 use huntmap_shooting::floquet::half_period;
 use huntmap_shooting::PeriodicOrbit;
-use huntmap_system::{Linearize, Symmetric};
+use huntmap_system::{Lens, Linearize, Symmetric};
 use serde::{Deserialize, Serialize};
 
 /// A switching coordinate watched for grazing: g = x[coord] - level, with dg/dt = x[rate].
@@ -102,8 +102,9 @@ pub struct OrbitPoint {
 pub struct OrbitBranch {
     pub points: Vec<OrbitPoint>,
     pub special: Vec<SpecialPoint>,
-    /// Why it ended (a parameter bound, the step limit, or a numerical failure).
-    pub end: String,
+    /// Why it ended (a parameter bound, the step limit, a stop, the orbit shrinking onto the
+    /// equilibrium, or a numerical failure).
+    pub end: End,
 }
 
 /// Extrema of each surface's coordinate on one period from x0.
@@ -202,10 +203,10 @@ fn plain_symmetry_defect<F: Linearize + Symmetric + Clone>(
     t: f64,
     p: f64,
 ) -> Result<f64, ContError> {
-    let err = |reason: String| ContError::Evaluation { p, reason };
-    let mut st = Dop853::new(field.clone(), 0.0, x0, t, Settings::with_tol(1e-10, 1e-12))
-        .map_err(|e| err(e.to_string()))?;
-    st.run_to_end().map_err(|e| err(e.to_string()))?;
+    let ode = |source| ContError::Integration { p, source };
+    let mut st =
+        Dop853::new(field.clone(), 0.0, x0, t, Settings::with_tol(1e-10, 1e-12)).map_err(ode)?;
+    st.run_to_end().map_err(ode)?;
     let mut sx0 = vec![0.0; x0.len()];
     field.apply_symmetry(x0, &mut sx0);
     Ok(st
@@ -218,15 +219,10 @@ fn plain_symmetry_defect<F: Linearize + Symmetric + Clone>(
 }
 
 fn eval_err(p: f64) -> impl Fn(huntmap_shooting::ShootingError) -> ContError {
-    move |e| ContError::Evaluation {
-        p,
-        reason: e.to_string(),
-    }
+    move |source| ContError::Shooting { p, source }
 }
 
-impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> OrbitProblem
-    for PeriodicProblem<F, S>
-{
+impl<F: Linearize + Symmetric + Clone, S: Lens<F>> OrbitProblem for PeriodicProblem<F, S> {
     type Field = F;
 
     fn info(&mut self, u: &[f64], p: f64, symmetry_tol: f64) -> Result<OrbitInfo, ContError> {
@@ -279,9 +275,7 @@ impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), Strin
     }
 }
 
-impl<F: Linearize + Symmetric + Clone, S: FnMut(&mut F, f64) -> Result<(), String>> OrbitProblem
-    for HalfPeriodProblem<F, S>
-{
+impl<F: Linearize + Symmetric + Clone, S: Lens<F>> OrbitProblem for HalfPeriodProblem<F, S> {
     type Field = F;
 
     fn info(&mut self, u: &[f64], p: f64, _symmetry_tol: f64) -> Result<OrbitInfo, ContError> {
@@ -443,29 +437,29 @@ fn walk<P: OrbitProblem>(
     let mut branch = OrbitBranch {
         points: vec![o],
         special: vec![],
-        end: String::new(),
+        end: End::Open,
     };
     let mut prev_pt = first;
     if !go_on {
-        branch.end = "stopped".into();
+        branch.end = End::Stopped;
         return Ok(branch);
     }
     loop {
         let pt = match palc.step() {
             Ok(Step::Point(pt)) => pt,
             Ok(Step::Done(r)) => {
-                branch.end = format!("{r:?}");
+                branch.end = r.into();
                 break;
             }
             Err(e) => {
-                branch.end = e.to_string();
+                branch.end = e.into();
                 break;
             }
         };
         let o = match orbit_point(&mut palc.problem, &pt, s) {
             Ok(o) => o,
             Err(e) => {
-                branch.end = e.to_string();
+                branch.end = e.into();
                 break;
             }
         };
@@ -474,10 +468,12 @@ fn walk<P: OrbitProblem>(
         let amplitude = |o: &OrbitPoint| o.x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let largest = branch.points.iter().map(amplitude).fold(0.0, f64::max);
         if amplitude(&o) < SHRUNK * largest {
-            branch.end = format!(
-                "the orbit shrank onto the equilibrium near p = {:.6} (a Hopf point)",
-                branch.points.last().map_or(o.p, |q| q.p)
-            );
+            branch.end = End::Degenerate {
+                why: format!(
+                    "the orbit shrank onto the equilibrium near p = {:.6} (a Hopf point)",
+                    branch.points.last().map_or(o.p, |q| q.p)
+                ),
+            };
             break;
         }
         let a = branch.points.last().expect("a point").clone();
@@ -500,7 +496,7 @@ fn walk<P: OrbitProblem>(
         branch.points.push(o);
         prev_pt = pt;
         if !go_on {
-            branch.end = "stopped".into();
+            branch.end = End::Stopped;
             break;
         }
     }

@@ -44,7 +44,7 @@ fn branch(half: bool) -> OrbitBranch {
     let sec = PoincareSection::rising(Y_T, 0.0);
     let ss = ShootingSettings::default();
     let orbit = shoot(b.clone(), sec, &attractor_point(&b), 1, &ss).unwrap();
-    let set = |b: &mut Bogie, v| b.params.set(Param::v, v).map_err(|e| e.to_string());
+    let set = Param::v;
     let u0 = sec.reduce(&orbit.x0);
     let scale: Vec<f64> = u0.iter().map(|v| v.abs().max(1e-3)).collect();
     let s = OrbitSettings {

@@ -113,15 +113,8 @@ fn bogie_hopf_by_continuation_equals_eigenvalue_bisection() {
         p_scale: 100.0,
         ..ContSettings::default()
     };
-    let branch = continue_equilibrium(
-        Bogie::new(p0),
-        |b: &mut Bogie, v| b.params.set(Param::v, v).map_err(|e| e.to_string()),
-        &[0.0; DIM],
-        60.0,
-        s,
-        1e-6,
-    )
-    .unwrap();
+    let branch =
+        continue_equilibrium(Bogie::new(p0), Param::v, &[0.0; DIM], 60.0, s, 1e-6).unwrap();
     let h = branch
         .special
         .iter()

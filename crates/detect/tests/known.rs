@@ -401,7 +401,11 @@ fn bautin_fold_of_cycles_is_where_the_branch_turns_and_the_branch_ends_at_the_ho
     );
     assert!((fold.spectrum[0].0 - 1.0).abs() < 1e-3 && !fold.jump);
     // Past the fold the small cycle shrinks onto the origin at mu = 0 and the branch ends there.
-    assert!(br.end.contains("shrank onto the equilibrium"), "{}", br.end);
+    assert!(
+        br.end.to_string().contains("shrank onto the equilibrium"),
+        "{}",
+        br.end
+    );
     let last = br.points.last().unwrap();
     assert!(
         last.p < 0.0 && last.p > -2e-3,
@@ -574,11 +578,11 @@ fn dead_band_grazing_curve_is_the_closed_form_line() {
         level: 0.6,
         label: 0,
     };
-    let set_a = |f: &mut Circle, a: f64| {
+    let set_a = |f: &mut Circle, a: f64| -> Result<(), String> {
         f.a = a;
         Ok(())
     };
-    let set_k = |f: &mut Circle, k: f64| {
+    let set_k = |f: &mut Circle, k: f64| -> Result<(), String> {
         f.k = k;
         Ok(())
     };
@@ -621,10 +625,6 @@ fn dead_band_grazing_curve_is_the_closed_form_line() {
 
 #[test]
 fn bautin_fold_curve_is_mu_equals_minus_beta_squared_over_four() {
-    use std::cell::Cell;
-    use std::rc::Rc;
-    let beta = Rc::new(Cell::new(1.0));
-    let b2 = beta.clone();
     let sec = PoincareSection::rising(1, 0.0);
     let ss = ShootingSettings::default();
     let map = ReturnMap::new(
@@ -636,14 +636,20 @@ fn bautin_fold_curve_is_mu_equals_minus_beta_squared_over_four() {
         &ss,
     )
     .unwrap();
-    let set = move |f: &mut Bautin, mu: f64| {
-        f.mu = mu;
-        f.beta = b2.get();
-        Ok(())
+    type L = fn(&mut Bautin, f64) -> Result<(), String>;
+    let set = huntmap_continuation::Plane {
+        first: (|f: &mut Bautin, mu: f64| {
+            f.mu = mu;
+            Ok(())
+        }) as L,
+        second: (|f: &mut Bautin, beta: f64| {
+            f.beta = beta;
+            Ok(())
+        }) as L,
+        p2: 1.0,
     };
-    let set2 = move |pr: &mut PeriodicProblem<Bautin, _>, b: f64| {
-        beta.set(b);
-        pr.forget();
+    let set2 = |pr: &mut PeriodicProblem<Bautin, huntmap_continuation::Plane<L, L>>, b: f64| {
+        pr.lens_mut().p2 = b
     };
     let s = ContSettings {
         ds0: 0.01,

@@ -12,15 +12,13 @@
 //!
 //! With a = p1 - p2^2 the Neimark-Sacker curve is the parabola p1 = p2^2.
 
-use huntmap_continuation::{ContSettings, PeriodicProblem};
+use huntmap_continuation::{ContSettings, PeriodicProblem, Plane};
 use huntmap_detect::codim2::{singular_curve_of, SingularCurve, Singularity};
 use huntmap_detect::orbits::{continue_orbit, OrbitPoint, OrbitSettings};
 use huntmap_detect::{Kind, SpecialPoint};
 use huntmap_shooting::{PoincareSection, ReturnMap, ShootingSettings};
 use huntmap_system::{Linearize, Mode, Symmetric, VectorField};
-use std::cell::Cell;
 use std::f64::consts::PI;
-use std::rc::Rc;
 
 /// The transverse matrix's non-scalar part.
 #[derive(Clone, Copy, Debug)]
@@ -157,36 +155,38 @@ fn torus_jacobian_is_the_derivative_of_its_field() {
     }
 }
 
-/// The setter of p1 (reading p2 from the cell) and the section y = 0, y' > 0, where the cycle
-/// passes through (x, z) = (1, 0).
+type TorusLens = fn(&mut Torus, f64) -> Result<(), String>;
+
+/// The orbit problem in the plane (p1, p2) (a [`Plane`] of lenses, p2 its context) on the
+/// section y = 0, y' > 0, where the cycle passes through (x, z) = (1, 0).
 fn torus_problem(
     twist: Twist,
     p1: f64,
-    p2: &Rc<Cell<f64>>,
-) -> PeriodicProblem<Torus, impl FnMut(&mut Torus, f64) -> Result<(), String>> {
-    let sys = Torus {
-        p1,
-        p2: p2.get(),
-        twist,
-    };
+    p2: f64,
+) -> PeriodicProblem<Torus, Plane<TorusLens, TorusLens>> {
+    let sys = Torus { p1, p2, twist };
     let map = ReturnMap::new(
         sys,
         PoincareSection::rising(1, 0.0),
         &ShootingSettings::default(),
     )
     .unwrap();
-    let cell = p2.clone();
-    let set = move |f: &mut Torus, p1: f64| {
-        f.p1 = p1;
-        f.p2 = cell.get();
-        Ok(())
+    let plane = Plane {
+        first: (|f: &mut Torus, v: f64| {
+            f.p1 = v;
+            Ok(())
+        }) as TorusLens,
+        second: (|f: &mut Torus, v: f64| {
+            f.p2 = v;
+            Ok(())
+        }) as TorusLens,
+        p2,
     };
-    PeriodicProblem::new(map, set, 1)
+    PeriodicProblem::new(map, plane, 1)
 }
 
 /// The Neimark-Sacker point of the cycle followed in p1 upwards from p2^2 - 0.05 at p2.
 fn seed(twist: Twist, p2: f64) -> SpecialPoint {
-    let cell = Rc::new(Cell::new(p2));
     let p1 = p2 * p2 - 0.05;
     let s = OrbitSettings {
         cont: ContSettings {
@@ -202,7 +202,7 @@ fn seed(twist: Twist, p2: f64) -> SpecialPoint {
     };
     let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
     let br = continue_orbit(
-        torus_problem(twist, p1, &cell),
+        torus_problem(twist, p1, p2),
         &[1.0, 0.0],
         p1,
         &[],
@@ -227,11 +227,8 @@ fn trace(twist: Twist, p2_0: f64, p2_end: f64) -> SingularCurve {
         "seed at p1 = {}",
         sp.param
     );
-    let cell = Rc::new(Cell::new(p2_0));
-    let c2 = cell.clone();
-    let set2 = move |pr: &mut PeriodicProblem<Torus, _>, p2: f64| {
-        c2.set(p2);
-        pr.forget();
+    let set2 = |pr: &mut PeriodicProblem<Torus, Plane<TorusLens, TorusLens>>, p2: f64| {
+        pr.lens_mut().p2 = p2
     };
     let s = ContSettings {
         ds0: 0.01,
@@ -244,7 +241,7 @@ fn trace(twist: Twist, p2_0: f64, p2_end: f64) -> SingularCurve {
         ..ContSettings::default()
     };
     singular_curve_of(
-        torus_problem(twist, sp.param, &cell),
+        torus_problem(twist, sp.param, p2_0),
         set2,
         Singularity::NeimarkSacker,
         (&sp.u, sp.param, p2_0),
@@ -284,7 +281,7 @@ fn torus_neimark_sacker_curve_is_the_parabola_with_the_rotation_angle() {
     assert!(e_curve < 1e-9 && e_theta < 1e-9 && e_u < 1e-9);
     let last = c.points.last().unwrap();
     assert!((last.p2 - 0.8).abs() < 1e-9, "{} at {last:?}", c.end);
-    assert!(!c.end.contains("neutral saddle"), "{}", c.end);
+    assert!(!c.end.to_string().contains("neutral saddle"), "{}", c.end);
 }
 
 #[test]
@@ -303,7 +300,7 @@ fn torus_neimark_sacker_curve_ends_where_its_pair_turns_real() {
         c.end
     );
     assert!(
-        c.end.contains("neutral saddle") && c.end.contains("1:1"),
+        c.end.to_string().contains("neutral saddle") && c.end.to_string().contains("1:1"),
         "{}",
         c.end
     );

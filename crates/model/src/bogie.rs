@@ -18,11 +18,11 @@ use crate::contact::{
     flange_force, wheel_forces, wheelset_angles, wheelset_roll, FlangePiece, WheelForces,
     WheelsetMotion,
 };
-use crate::params::Params;
+use crate::params::{Param, Params};
 use crate::scalar::sin_cos_f64;
 use crate::scalar::{Dual, Scalar};
 use crate::state::*;
-use huntmap_system::{Linearize, Mode, Symmetric, VectorField};
+use huntmap_system::{Lens, Linearize, Mode, Symmetric, VectorField};
 
 /// Which signs to use for the two terms PARAMETERS.md calls sign slips.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -163,6 +163,14 @@ pub fn flange_surfaces(eta: f64) -> [FlangeSurface; 6] {
         level: [eta, -eta][k % 2],
         wheelset: k / 2,
     })
+}
+
+/// A parameter is a lens on the bogie: continuation sets it through [`Lens::set`], and a
+/// value outside its physical range is refused with the parameter's one-line error.
+impl Lens<Bogie> for Param {
+    fn set(&mut self, bogie: &mut Bogie, value: f64) -> Result<(), String> {
+        bogie.params.set(*self, value).map_err(|e| e.to_string())
+    }
 }
 
 impl Bogie {

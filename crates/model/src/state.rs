@@ -58,6 +58,18 @@ pub const NAMES: [&str; DIM] = [
     "phi_t",
 ];
 
+/// The lateral displacement of the leading wheelset [m] that hunting is started from when no
+/// other start is asked for: 5 mm, inside the flange clearance (eta = 9.1 mm), as in the
+/// paper's simulations.
+pub const HUNTING_START_Y_W1: f64 = 0.005;
+
+/// The default start of a hunting simulation: y_w1 = [`HUNTING_START_Y_W1`], all else zero.
+pub fn hunting_start() -> [f64; DIM] {
+    let mut x = [0.0; DIM];
+    x[y_w(0)] = HUNTING_START_Y_W1;
+    x
+}
+
 /// Looks a state component up by name: `y_w1`, or without underscores (`yw1`, `ydotw1`), or
 /// with a `v` prefix for a velocity (`vyw1` = `ydot_w1`, `vpsit` = `psidot_t`).
 pub fn index_of(name: &str) -> Option<usize> {

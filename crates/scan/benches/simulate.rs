@@ -8,8 +8,7 @@ use huntmap_scan::diagram::attractor_at;
 use huntmap_scan::{simulate, ClassifySettings, Outcome, SimSettings};
 
 fn on_attractor(b: &Bogie) -> [f64; DIM] {
-    let mut x0 = [0.0; DIM];
-    x0[y_w(0)] = 0.005;
+    let x0 = hunting_start();
     let s = SimSettings {
         transient: 60.0,
         record: 1.0,
@@ -37,8 +36,7 @@ fn bench(c: &mut Criterion) {
             st.stats().accepted
         })
     });
-    let mut x0 = [0.0; DIM];
-    x0[y_w(0)] = 0.005;
+    let x0 = hunting_start();
     let sim = SimSettings::default();
     let cls = ClassifySettings::default();
     g.sample_size(10);

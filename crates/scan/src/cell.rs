@@ -16,8 +16,9 @@
 //! Every loop here is bounded by a cap in seconds of simulated time and a count of chunks that
 //! no input can raise above [`MAX_CHUNKS`].
 
-use crate::classify::{classify, settling, Attractor, Kind};
+use crate::classify::{classify, Attractor, Kind};
 use crate::error::ScanError;
+use crate::period::settling;
 use crate::scanfile::ScanSpec;
 use crate::simulate::{simulate, Outcome, SimSettings};
 use huntmap_model::linear::least_stable_mode;

@@ -10,7 +10,8 @@
 //! the classification follows Eq.(14).
 
 use crate::error::ScanError;
-use crate::simulate::{Outcome, Recording, SectionPoint, Side};
+use crate::period::{detect_period, distance, scales};
+use crate::recording::{Impact, Outcome, Recording, SectionPoint, Side, STEP_LIMIT};
 use huntmap_model::state::*;
 use serde::{Deserialize, Serialize};
 
@@ -161,73 +162,6 @@ impl Attractor {
     }
 }
 
-/// Scales for comparing section points: per component the largest magnitude seen, but no less
-/// than 1e-3 of the largest of its group (velocities, displacements), so that a component that
-/// is zero on the section (y_t on sigma_t) does not turn round-off into a distance.
-fn scales(points: &[SectionPoint]) -> [f64; DIM] {
-    let mut s = [0.0_f64; DIM];
-    for p in points {
-        for i in 0..DIM {
-            s[i] = s[i].max(p.x[i].abs());
-        }
-    }
-    for group in [0..DOF, DOF..DIM] {
-        let floor = s[group.clone()].iter().fold(1e-12_f64, |m, v| m.max(*v)) * 1e-3;
-        for v in &mut s[group] {
-            *v = v.max(floor);
-        }
-    }
-    s
-}
-
-fn distance(a: &[f64; DIM], b: &[f64; DIM], s: &[f64; DIM], sign: f64) -> f64 {
-    (0..DIM).fold(0.0, |m: f64, i| m.max((a[i] - sign * b[i]).abs() / s[i]))
-}
-
-/// The smallest n <= n_max with x_{k+n} = x_k (to `tol`) over the last max(n, 3) pairs; a
-/// divisor m of that n is taken instead when the record is still converging to period m (near
-/// a period doubling the transient alternates, so x_{k+2} = x_k long before x_{k+1} = x_k).
-pub fn detect_period(points: &[SectionPoint], n_max: usize, tol: f64) -> Option<usize> {
-    let s = scales(points);
-    let k = points.len();
-    let n = (1..=n_max).find(|&n| {
-        let pairs = n.max(3);
-        if k < n + pairs {
-            return false;
-        }
-        (k - n - pairs..k - n).all(|j| distance(&points[j + n].x, &points[j].x, &s, 1.0) < tol)
-    })?;
-    Some(
-        (1..n)
-            .find(|&m| n % m == 0 && converging(points, m, &s))
-            .unwrap_or(n),
-    )
-}
-
-/// True when the period-m mismatch d_j = |x_{j+m} - x_j| shrinks steadily over the record:
-/// its mean over the last quarter is below 0.8 of that over the first quarter, and each quarter
-/// is below the one before.
-fn converging(points: &[SectionPoint], m: usize, s: &[f64; DIM]) -> bool {
-    if points.len() < m + 8 {
-        return false;
-    }
-    let d: Vec<f64> = (0..points.len() - m)
-        .map(|j| distance(&points[j + m].x, &points[j].x, s, 1.0))
-        .collect();
-    let q = d.len() / 4;
-    let mean = |r: &[f64]| r.iter().sum::<f64>() / r.len() as f64;
-    let quarters: Vec<f64> = (0..4).map(|i| mean(&d[i * q..(i + 1) * q])).collect();
-    quarters.windows(2).all(|w| w[1] < w[0]) && quarters[3] < 0.8 * quarters[0]
-}
-
-/// True when the sigma_t points of a record without a detected period are still settling: for
-/// some m <= n_max the period-m mismatch shrinks steadily over the record (see `converging`),
-/// as on a transient towards a periodic orbit and not on chaos or a torus.
-pub fn settling(points: &[SectionPoint], n_max: usize) -> bool {
-    let s = scales(points);
-    (1..=n_max).any(|m| converging(points, m, &s))
-}
-
 fn sorted_by_magnitude(mut v: Vec<f64>) -> Vec<f64> {
     v.sort_by(|a, b| b.abs().total_cmp(&a.abs()));
     v
@@ -274,9 +208,7 @@ pub fn classify(outcome: &Outcome, c: &ClassifySettings) -> Attractor {
     match outcome {
         Outcome::Diverged {
             reason, partial, ..
-        } if reason.starts_with(crate::simulate::STEP_LIMIT) => {
-            uniform(Kind::Unresolved, "unresolved", partial)
-        }
+        } if reason.starts_with(STEP_LIMIT) => uniform(Kind::Unresolved, "unresolved", partial),
         Outcome::Diverged {
             reason, partial, ..
         } => {
@@ -365,8 +297,7 @@ pub fn classify_recording(rec: &Recording, c: &ClassifySettings) -> Attractor {
                 .impacts
                 .iter()
                 .filter(|m| m.wheelset == i && m.t >= ta && m.t < tb);
-            let (left, right): (Vec<&crate::simulate::Impact>, Vec<_>) =
-                hits.partition(|m| m.side == Side::Left);
+            let (left, right): (Vec<&Impact>, Vec<_>) = hits.partition(|m| m.side == Side::Left);
             let (p, q) = (left.len(), right.len());
             WheelsetClass {
                 symbol: format!("{n}-{p}-{q}"),

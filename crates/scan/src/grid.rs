@@ -11,7 +11,7 @@ pub use crate::cell::Cell;
 use crate::cell::{evaluate_warm, params_at};
 use crate::classify::Kind;
 use crate::error::ScanError;
-use crate::objective::{LineObjective, ScalarLine};
+use crate::objective::ScalarLine;
 use crate::refine::{refine_line, Boundary};
 use crate::scanfile::ScanSpec;
 use crate::starts::{distinct, Found, Start};
@@ -21,6 +21,11 @@ use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 pub use crate::label::region_label;
+
+/// Evaluates one line of a scalar objective: the scan, the line axis' value, the ramped axis'
+/// values, and a callback after each cell (the progress bar).
+pub type LineObjective =
+    dyn Fn(&ScanSpec, f64, &[f64], &(dyn Fn() + Sync)) -> Result<ScalarLine, ScanError> + Sync;
 
 /// A finished line: its cells in the order of the ramped axis' values (ascending index, whatever
 /// the sweep direction) and its refined boundaries, for the primary ramp, the down ramp (with

@@ -4,32 +4,127 @@
 use crate::classify::{Attractor, Kind};
 use crate::starts::Found;
 
-/// The label a cell gets in a region map, per wheelset, as the paper draws them: "SHM and
-/// 1-0-0" for motion without flange contact, "n-p-q" (with " AS" for an asymmetric orbit whose
-/// p = q), "quasi-periodic", "chaotic", "unresolved", "diverged", "unstable equilibrium".
-pub fn region_label(a: &Attractor, wheelset: usize) -> String {
-    match a.kind {
-        Kind::Stationary => "SHM and 1-0-0".into(),
-        Kind::Periodic => {
-            let w = &a.wheelsets[wheelset];
-            match (a.n, w.p, w.q) {
-                (Some(1), Some(0), Some(0)) => "SHM and 1-0-0".into(),
-                (_, Some(p), Some(q)) if p == q && a.symmetric == Some(false) => {
-                    format!("{} AS", w.symbol)
+/// The class a cell gets in a region map, per wheelset, as the paper draws it. Its text
+/// ([`std::fmt::Display`]) is what maps, legends and `boundaries.csv` show, and
+/// [`RegionLabel::parse`] reads that text back: the one place where labels are written and
+/// read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum RegionLabel {
+    /// "SHM and 1-0-0": the centred state, or motion without flange contact.
+    NoContact,
+    /// "n-p-q" (n sigma_t points a period, p left and q right impacts), with " AS" when the
+    /// orbit is asymmetric although p = q (for p != q the asymmetry is in the counts).
+    Periodic {
+        n: u64,
+        p: u64,
+        q: u64,
+        asymmetric: bool,
+    },
+    QuasiPeriodic,
+    Chaotic,
+    UnstableEquilibrium,
+    Unresolved,
+    Diverged,
+}
+
+impl RegionLabel {
+    /// The label of attractor `a` for `wheelset`.
+    pub fn of(a: &Attractor, wheelset: usize) -> Self {
+        match a.kind {
+            Kind::Stationary => RegionLabel::NoContact,
+            Kind::Periodic => {
+                let w = &a.wheelsets[wheelset];
+                match (a.n, w.p, w.q) {
+                    (Some(1), Some(0), Some(0)) => RegionLabel::NoContact,
+                    (Some(n), Some(p), Some(q)) => RegionLabel::Periodic {
+                        n: n as u64,
+                        p: p as u64,
+                        q: q as u64,
+                        asymmetric: p == q && a.symmetric == Some(false),
+                    },
+                    _ => RegionLabel::Unresolved,
                 }
-                _ => w.symbol.clone(),
             }
+            Kind::QuasiPeriodic => RegionLabel::QuasiPeriodic,
+            Kind::Chaotic => RegionLabel::Chaotic,
+            Kind::Unresolved => RegionLabel::Unresolved,
+            Kind::Diverged => RegionLabel::Diverged,
+            Kind::UnstableEquilibrium => RegionLabel::UnstableEquilibrium,
         }
-        Kind::QuasiPeriodic => "quasi-periodic".into(),
-        Kind::Chaotic => "chaotic".into(),
-        Kind::Unresolved => "unresolved".into(),
-        Kind::Diverged => "diverged".into(),
-        Kind::UnstableEquilibrium => "unstable equilibrium".into(),
+    }
+
+    /// Reads a label's text back ("SHM and 1-0-0", "1-2-2 AS", "chaotic", ...); None for text
+    /// that is no label.
+    pub fn parse(text: &str) -> Option<Self> {
+        if text.starts_with("SHM") {
+            return Some(RegionLabel::NoContact);
+        }
+        let named = [
+            ("quasi-periodic", RegionLabel::QuasiPeriodic),
+            ("chaotic", RegionLabel::Chaotic),
+            ("unstable equilibrium", RegionLabel::UnstableEquilibrium),
+            ("unresolved", RegionLabel::Unresolved),
+            ("diverged", RegionLabel::Diverged),
+        ];
+        if let Some((_, l)) = named.iter().find(|(t, _)| *t == text) {
+            return Some(*l);
+        }
+        let (symbol, asymmetric) = match text.strip_suffix(" AS") {
+            Some(s) => (s, true),
+            None => (text, false),
+        };
+        let parts: Vec<&str> = symbol.split('-').collect();
+        let nums: Vec<u64> = parts.iter().filter_map(|s| s.parse().ok()).collect();
+        match (parts.len(), nums.as_slice()) {
+            (3, &[n, p, q]) => Some(RegionLabel::Periodic {
+                n,
+                p,
+                q,
+                asymmetric,
+            }),
+            _ => None,
+        }
+    }
+
+    /// Symmetric motion: no contact, or period-n with p = q and not marked AS.
+    pub fn is_symmetric(&self) -> bool {
+        match *self {
+            RegionLabel::NoContact => true,
+            RegionLabel::Periodic {
+                p, q, asymmetric, ..
+            } => p == q && !asymmetric,
+            _ => false,
+        }
     }
 }
 
-/// Sort key of a label: no contact first, then periodic classes by (n, p, q, S before AS),
-/// then quasi-periodic, chaotic, unstable equilibrium, unresolved, diverged.
+impl std::fmt::Display for RegionLabel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RegionLabel::NoContact => write!(f, "SHM and 1-0-0"),
+            RegionLabel::Periodic {
+                n,
+                p,
+                q,
+                asymmetric,
+            } => write!(f, "{n}-{p}-{q}{}", if *asymmetric { " AS" } else { "" }),
+            RegionLabel::QuasiPeriodic => write!(f, "quasi-periodic"),
+            RegionLabel::Chaotic => write!(f, "chaotic"),
+            RegionLabel::UnstableEquilibrium => write!(f, "unstable equilibrium"),
+            RegionLabel::Unresolved => write!(f, "unresolved"),
+            RegionLabel::Diverged => write!(f, "diverged"),
+        }
+    }
+}
+
+/// The label a cell gets in a region map, per wheelset ([`RegionLabel::of`] as text).
+pub fn region_label(a: &Attractor, wheelset: usize) -> String {
+    RegionLabel::of(a, wheelset).to_string()
+}
+
+/// Sort key of a label (or of a set label, by its first member): no contact first, then
+/// periodic classes by (n, p, q, S before AS), then quasi-periodic, chaotic, unstable
+/// equilibrium, unresolved, diverged.
 pub fn label_key(l: &str) -> (u8, Vec<u64>, String) {
     if l.starts_with("SHM") {
         return (0, vec![], l.into());
@@ -69,6 +164,32 @@ pub fn set_label(found: &[Found], wheelset: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn labels_read_back_as_written() {
+        for text in [
+            "SHM and 1-0-0",
+            "1-2-2",
+            "1-2-2 AS",
+            "1-0-2",
+            "10-16-16",
+            "quasi-periodic",
+            "chaotic",
+            "unstable equilibrium",
+            "unresolved",
+            "diverged",
+        ] {
+            let l = RegionLabel::parse(text).unwrap_or_else(|| panic!("{text}"));
+            assert_eq!(l.to_string(), text);
+        }
+        for text in ["1-2", "1-2-x", "SHM", "1-2-2 + 1-1-1", "hunting"] {
+            assert_eq!(RegionLabel::parse(text).is_some(), text == "SHM", "{text}");
+        }
+        // Symmetry: p = q without AS; a one-sided count is asymmetric by itself.
+        let sym = |t: &str| RegionLabel::parse(t).unwrap().is_symmetric();
+        assert!(sym("1-2-2") && sym("SHM and 1-0-0"));
+        assert!(!sym("1-2-2 AS") && !sym("1-0-2") && !sym("chaotic"));
+    }
 
     #[test]
     fn order_is_n_then_p_then_q() {

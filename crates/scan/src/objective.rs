@@ -4,10 +4,8 @@
 //! shardable): `disturbance`, the smallest disturbance amplitude that starts hunting
 //! (`[disturbance]` table), and `instability`, the instability speed of period-1 hunting by
 //! the up-ramp rule (`[instability]` table); both are evaluated by the analysis layer, which
-//! the scan crate does not depend on: the caller hands the engine a [`LineObjective`].
+//! the scan crate does not depend on: the caller hands the engine a `grid::LineObjective`.
 
-use crate::error::ScanError;
-use crate::scanfile::ScanSpec;
 use serde::{Deserialize, Serialize};
 
 /// The objective of a scan file (`objective = "classes"` or `"disturbance"`).
@@ -114,8 +112,3 @@ pub struct ScalarLine {
     pub v_linear: Option<f64>,
     pub v_fold: Option<f64>,
 }
-
-/// Evaluates one line of a scalar objective: the scan, the line axis' value, the ramped axis'
-/// values, and a callback after each cell (the progress bar).
-pub type LineObjective =
-    dyn Fn(&ScanSpec, f64, &[f64], &(dyn Fn() + Sync)) -> Result<ScalarLine, ScanError> + Sync;

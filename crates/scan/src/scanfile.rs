@@ -192,7 +192,7 @@ impl ScanSpec {
         s.name.clear();
         s.description.clear();
         let text = serde_json::to_string(&s).unwrap_or_default();
-        crate::store::fnv1a64(text.as_bytes())
+        crate::checksum::fnv1a64(text.as_bytes())
     }
 }
 
@@ -648,8 +648,7 @@ pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {
         ));
     }
 
-    let mut init = [0.0; DIM];
-    init[state::y_w(0)] = 0.005;
+    let mut init = state::hunting_start();
     if let Some(v) = t.take("init") {
         init = state_table(v, "init")?;
     }

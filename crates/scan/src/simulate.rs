@@ -13,6 +13,7 @@
 //! cancels instead of biasing a finite-time estimate.
 
 use crate::error::ScanError;
+pub use crate::recording::{Impact, Outcome, Recording, SectionPoint, Side, STEP_LIMIT};
 use huntmap_model::state::*;
 use huntmap_model::Bogie;
 use huntmap_ode::{Direction, Dop853, OdeError, Section, Settings, StopReason, Tangent};
@@ -153,73 +154,6 @@ impl SimSettings {
     }
 }
 
-/// Side of a flange impact, in the sense of Eq.(14).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Side {
-    /// y_wi = -eta crossed with ydot_wi < 0.
-    Left,
-    /// y_wi = +eta crossed with ydot_wi > 0.
-    Right,
-}
-
-/// One crossing of sigma_wi.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Impact {
-    pub t: f64,
-    pub wheelset: usize,
-    pub side: Side,
-    /// ydot_wi at the crossing [m/s].
-    pub velocity: f64,
-}
-
-/// A state on a section, with its time.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SectionPoint {
-    pub t: f64,
-    pub x: [f64; DIM],
-}
-
-/// What was recorded after the transient.
-#[derive(Clone, Debug, Default)]
-pub struct Recording {
-    /// Start and end of the record [s].
-    pub t0: f64,
-    pub t1: f64,
-    /// sigma_t: y_t = 0, ydot_t > 0.
-    pub sigma_t: Vec<SectionPoint>,
-    /// y_t = 0, ydot_t < 0.
-    pub sigma_t_falling: Vec<SectionPoint>,
-    /// sigma_wi crossings, in time order.
-    pub impacts: Vec<Impact>,
-    /// Local extrema of y_wi: (t, wheelset, y_wi).
-    pub extrema: Vec<(f64, usize, f64)>,
-    /// max |y_wi| over the record [m].
-    pub max_abs_y: [f64; 3],
-    /// Largest Lyapunov exponent [1/s], when computed.
-    pub lyapunov: Option<f64>,
-    /// Trajectory samples (t, x) every `sample_dt`.
-    pub samples: Vec<(f64, [f64; DIM])>,
-    /// The state at the end.
-    pub final_state: [f64; DIM],
-    /// Steps taken and right-hand side evaluations, transient included.
-    pub steps: u64,
-    pub rhs_evals: u64,
-}
-
-/// How a simulation ended.
-#[derive(Clone, Debug)]
-pub enum Outcome {
-    /// It ran to the end.
-    Finished(Recording),
-    /// The bogie left the track or the integration blew up: a classified outcome.
-    Diverged {
-        t: f64,
-        reason: String,
-        partial: Recording,
-    },
-}
-
 const SEC_YT: usize = 0;
 const SEC_EXTREMUM: usize = 1; // 1..=3: ydot_wi = 0
 
@@ -236,9 +170,6 @@ fn to_array(x: &[f64]) -> [f64; DIM] {
     a.copy_from_slice(&x[..DIM]);
     a
 }
-
-/// The reason of an outcome stopped by the step limit (classified `unresolved`).
-pub const STEP_LIMIT: &str = "step limit";
 
 fn divergence(e: OdeError) -> Option<(f64, String)> {
     match e {
@@ -354,7 +285,7 @@ pub fn simulate(bogie: &Bogie, x0: &[f64; DIM], s: &SimSettings) -> Result<Outco
 fn repeating(points: &[SectionPoint], e: &EarlyStop) -> Option<usize> {
     let window = 2 * e.n_max + 4;
     let recent = &points[points.len().saturating_sub(window)..];
-    crate::classify::detect_period(recent, e.n_max, e.tol)
+    crate::period::detect_period(recent, e.n_max, e.tol)
 }
 
 fn derailed(x: &[f64], limit: f64) -> Option<usize> {

@@ -7,6 +7,7 @@
 //! A truncated or corrupted file fails the length or checksum test and is reported, not trusted.
 //! bincode is used only here.
 
+use crate::checksum::fnv1a64;
 use crate::grid::LineResult;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
@@ -15,16 +16,6 @@ use thiserror::Error;
 
 /// Version 2: lines may hold a scalar objective's cells.
 const MAGIC: &[u8; 8] = b"HUNTMAP\x02";
-
-/// FNV-1a, 64 bits.
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    h
-}
 
 /// A scan's results so far: the scan file, its fingerprint and the finished lines.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -395,11 +386,5 @@ mod tests {
         let r = replay(&map_path, 7, &mut lines).unwrap();
         assert_eq!(r, Replayed::default());
         std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn fnv_known_value() {
-        // FNV-1a 64 of "a" (reference value of the algorithm).
-        assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
     }
 }

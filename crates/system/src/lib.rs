@@ -94,3 +94,47 @@ pub trait Symmetric: VectorField {
     /// Writes S x into `out`.
     fn apply_symmetry(&self, x: &[f64], out: &mut [f64]);
 }
+
+/// A parameter lens: how a continuation sets its parameter on a field `F`. A closure
+/// `FnMut(&mut F, f64) -> Result<(), String>` is a lens; so is the bogie's `Param`
+/// (huntmap-model).
+///
+/// [`Lens::context`] is the rest of the parameter point the lens holds fixed: a problem that
+/// caches an evaluation at (x, p) reuses it only while the context is unchanged too, so a
+/// codim-2 problem that moves its second parameter ([`Plane::p2`]) never reads a stale cache.
+pub trait Lens<F> {
+    /// Sets the parameter on `field`; an error says why `value` is refused.
+    fn set(&mut self, field: &mut F, value: f64) -> Result<(), String>;
+
+    /// The value of the parameters the lens fixes besides the one it sets (none: 0).
+    fn context(&self) -> f64 {
+        0.0
+    }
+}
+
+impl<F, T: FnMut(&mut F, f64) -> Result<(), String>> Lens<F> for T {
+    fn set(&mut self, field: &mut F, value: f64) -> Result<(), String> {
+        self(field, value)
+    }
+}
+
+/// Two lenses as one, for curves in a parameter plane (p1, p2): [`Lens::set`] sets `first` to
+/// the value it is given (p1, the continued parameter of the inner problem) and then `second`
+/// to `p2`, which the codim-2 problems move between evaluations; `p2` is the lens' context.
+#[derive(Clone, Debug)]
+pub struct Plane<L1, L2> {
+    pub first: L1,
+    pub second: L2,
+    pub p2: f64,
+}
+
+impl<F, L1: Lens<F>, L2: Lens<F>> Lens<F> for Plane<L1, L2> {
+    fn set(&mut self, field: &mut F, value: f64) -> Result<(), String> {
+        self.first.set(field, value)?;
+        self.second.set(field, self.p2)
+    }
+
+    fn context(&self) -> f64 {
+        self.p2
+    }
+}

@@ -5,11 +5,11 @@
 use super::{in_box, walk_curve};
 use crate::orbits::GrazingSurface;
 use huntmap_continuation::{
-    central_difference, ContError, ContSettings, Palc, PeriodicProblem, Problem,
+    central_difference, ContError, ContSettings, End, Palc, PeriodicProblem, Problem,
 };
 use huntmap_ode::{Direction, Dop853, Section, Settings, StopReason};
 use huntmap_shooting::ReturnMap;
-use huntmap_system::Linearize;
+use huntmap_system::{Lens, Linearize, Plane};
 use serde::Serialize;
 
 /// A point of a grazing curve: the parameters and the orbit's section point there.
@@ -24,7 +24,7 @@ pub struct GrazingCurvePoint {
 #[derive(Clone, Debug, Serialize)]
 pub struct GrazingCurve {
     pub points: Vec<GrazingCurvePoint>,
-    pub end: String,
+    pub end: End,
 }
 
 /// Signed distances beyond the level of the extrema of `surface`'s coordinate on the orbit
@@ -38,6 +38,7 @@ fn extrema_on_orbit<F: Linearize + Clone>(
     p: f64,
 ) -> Result<Vec<f64>, ContError> {
     let err = |reason: String| ContError::Evaluation { p, reason };
+    let ode = |source| ContError::Integration { p, source };
     let mut st = Dop853::new(
         field.clone(),
         0.0,
@@ -51,10 +52,10 @@ fn extrema_on_orbit<F: Linearize + Clone>(
             Section::new(section.index, section.value, section.direction),
         ])
     })
-    .map_err(|e| err(e.to_string()))?;
+    .map_err(ode)?;
     let (mut out, mut returns) = (vec![], 0);
     loop {
-        match st.step().map_err(|e| err(e.to_string()))? {
+        match st.step().map_err(ode)? {
             StopReason::Event {
                 section: 0, rising, ..
             } => {
@@ -77,12 +78,11 @@ fn extrema_on_orbit<F: Linearize + Clone>(
 
 /// The grazing problem in the plane: unknowns w = (u on the section, p1), parameter p2;
 /// equations: the orbit closes (P^n(u) - u = 0) and its tracked extremum touches the level.
+/// The orbit problem holds both lenses ([`Plane`]), so its cache is keyed on the state and
+/// both parameters.
 struct GrazingProblem<F: Linearize, S1, S2> {
-    orbit: PeriodicProblem<F, Box<dyn FnMut(&mut F, f64) -> Result<(), String>>>,
+    orbit: PeriodicProblem<F, Plane<S1, S2>>,
     field: F,
-    set1: S1,
-    set2: S2,
-    p2: std::rc::Rc<std::cell::Cell<f64>>,
     surface: GrazingSurface,
     track: usize,
     h: f64,
@@ -91,32 +91,38 @@ struct GrazingProblem<F: Linearize, S1, S2> {
 impl<F, S1, S2> GrazingProblem<F, S1, S2>
 where
     F: Linearize + Clone,
-    S1: FnMut(&mut F, f64) -> Result<(), String>,
-    S2: FnMut(&mut F, f64) -> Result<(), String>,
+    S1: Lens<F>,
+    S2: Lens<F>,
 {
     fn at_p2(&mut self, p2: f64) {
-        if self.p2.get() != p2 {
-            self.p2.set(p2);
-            self.orbit.forget();
-        }
+        self.orbit.lens_mut().p2 = p2;
     }
 
-    /// The tracked extremum's distance beyond the level at (u, p1, p2).
-    fn distance(&mut self, u: &[f64], p1: f64, p2: f64) -> Result<f64, ContError> {
-        (self.set1)(&mut self.field, p1)
+    /// The signed distances beyond the level of the surface coordinate's extrema on the orbit
+    /// from u at (p1, p2).
+    fn extrema(&mut self, u: &[f64], p1: f64, p2: f64) -> Result<Vec<f64>, ContError> {
+        let lens = self.orbit.lens_mut();
+        lens.first
+            .set(&mut self.field, p1)
             .map_err(|reason| ContError::Evaluation { p: p1, reason })?;
-        (self.set2)(&mut self.field, p2)
+        lens.second
+            .set(&mut self.field, p2)
             .map_err(|reason| ContError::Evaluation { p: p1, reason })?;
         let x0 = self.orbit.embed(u);
         let sec = *self.orbit.section();
-        let e = extrema_on_orbit(
+        extrema_on_orbit(
             &self.field,
             &x0,
             &sec,
             self.orbit.n_returns(),
             &self.surface,
             p1,
-        )?;
+        )
+    }
+
+    /// The tracked extremum's distance beyond the level at (u, p1, p2).
+    fn distance(&mut self, u: &[f64], p1: f64, p2: f64) -> Result<f64, ContError> {
+        let e = self.extrema(u, p1, p2)?;
         e.get(self.track).copied().ok_or(ContError::Evaluation {
             p: p1,
             reason: format!(
@@ -131,8 +137,8 @@ where
 impl<F, S1, S2> Problem for GrazingProblem<F, S1, S2>
 where
     F: Linearize + Clone,
-    S1: FnMut(&mut F, f64) -> Result<(), String>,
-    S2: FnMut(&mut F, f64) -> Result<(), String>,
+    S1: Lens<F>,
+    S2: Lens<F>,
 {
     fn dim(&self) -> usize {
         self.orbit.dim() + 1
@@ -197,7 +203,8 @@ where
 /// coordinate touches its level. Seed: the section coordinates u0 of an orbit at (p1, p2)
 /// near grazing (e.g. a located grazing point of a one-parameter branch in p1); the tracked
 /// extremum is the one nearest the level there. p2 runs in `settings`' [p_min, p_max] and
-/// direction, p1 must stay in `p1_range`. `set1`/`set2` set the parameters on the field.
+/// direction, p1 must stay in `p1_range`. The lenses `set1`/`set2` set the parameters on the
+/// field.
 #[allow(clippy::too_many_arguments)]
 pub fn grazing_curve<F, S1, S2>(
     map: ReturnMap<F>,
@@ -211,34 +218,25 @@ pub fn grazing_curve<F, S1, S2>(
     settings: ContSettings,
 ) -> Result<GrazingCurve, ContError>
 where
-    F: Linearize + Clone + 'static,
-    S1: FnMut(&mut F, f64) -> Result<(), String> + Clone + 'static,
-    S2: FnMut(&mut F, f64) -> Result<(), String> + Clone + 'static,
+    F: Linearize + Clone,
+    S1: Lens<F>,
+    S2: Lens<F>,
 {
-    let cell = std::rc::Rc::new(std::cell::Cell::new(p2));
-    let (mut s1, mut s2, c) = (set1.clone(), set2.clone(), cell.clone());
-    let both: Box<dyn FnMut(&mut F, f64) -> Result<(), String>> =
-        Box::new(move |f: &mut F, p: f64| {
-            s1(f, p)?;
-            s2(f, c.get())
-        });
     let field = map.flow().field().clone();
+    let plane = Plane {
+        first: set1,
+        second: set2,
+        p2,
+    };
     let mut pr = GrazingProblem {
-        orbit: PeriodicProblem::new(map, both, n_returns),
+        orbit: PeriodicProblem::new(map, plane, n_returns),
         field,
-        set1,
-        set2,
-        p2: cell,
         surface,
         track: 0,
         h: 1e-6,
     };
     // The tracked extremum: the one nearest the level at the seed.
-    (pr.set1)(&mut pr.field, p1).map_err(|reason| ContError::Evaluation { p: p1, reason })?;
-    (pr.set2)(&mut pr.field, p2).map_err(|reason| ContError::Evaluation { p: p1, reason })?;
-    let x0 = pr.orbit.embed(u0);
-    let sec = *pr.orbit.section();
-    let e = extrema_on_orbit(&pr.field, &x0, &sec, n_returns, &pr.surface, p1)?;
+    let e = pr.extrema(u0, p1, p2)?;
     pr.track = (0..e.len())
         .min_by(|&i, &j| e[i].abs().total_cmp(&e[j].abs()))
         .ok_or(ContError::Evaluation {
@@ -263,7 +261,7 @@ where
             p2: pt0.p,
             x: embed(&palc, &pt0.u),
         }],
-        end: String::new(),
+        end: End::Open,
     };
     curve.end = walk_curve(&mut palc, &mut curve.points, |palc, pt| {
         let q1 = in_box(pt.u[m], p1_range)?;

@@ -6,8 +6,8 @@
 
 use super::walk_curve;
 use crate::spectrum::{eigenvalues, hopf_test};
-use huntmap_continuation::{central_difference, ContError, ContSettings, Palc, Problem};
-use huntmap_system::{mode_of, Linearize};
+use huntmap_continuation::{central_difference, ContError, ContSettings, End, Palc, Problem};
+use huntmap_system::{mode_of, Lens, Linearize, Plane};
 use serde::Serialize;
 
 /// A point of a Hopf curve.
@@ -23,21 +23,24 @@ pub struct HopfCurvePoint {
 #[derive(Clone, Debug, Serialize)]
 pub struct HopfCurve {
     pub points: Vec<HopfCurvePoint>,
-    pub end: String,
+    pub end: End,
 }
 
-struct HopfProblem<F, S> {
+struct HopfProblem<F, L1, L2> {
     field: F,
-    set: S,
+    /// p1 and p2.
+    lens: Plane<L1, L2>,
     x_eq: Vec<f64>,
     /// Relative steps of the central differences in p1 and p2.
     h: f64,
 }
 
-impl<F: Linearize, S: FnMut(&mut F, f64, f64) -> Result<(), String>> HopfProblem<F, S> {
+impl<F: Linearize, L1: Lens<F>, L2: Lens<F>> HopfProblem<F, L1, L2> {
     /// The critical pair's real part and frequency at (p1, p2).
     fn critical(&mut self, p1: f64, p2: f64) -> Result<(f64, f64), ContError> {
-        (self.set)(&mut self.field, p1, p2)
+        self.lens.p2 = p2;
+        self.lens
+            .set(&mut self.field, p1)
             .map_err(|reason| ContError::Evaluation { p: p1, reason })?;
         let n = self.field.dim();
         let mut j = vec![0.0; n * n];
@@ -64,7 +67,7 @@ impl<F: Linearize, S: FnMut(&mut F, f64, f64) -> Result<(), String>> HopfProblem
     }
 }
 
-impl<F: Linearize, S: FnMut(&mut F, f64, f64) -> Result<(), String>> Problem for HopfProblem<F, S> {
+impl<F: Linearize, L1: Lens<F>, L2: Lens<F>> Problem for HopfProblem<F, L1, L2> {
     fn dim(&self) -> usize {
         1
     }
@@ -95,11 +98,11 @@ impl<F: Linearize, S: FnMut(&mut F, f64, f64) -> Result<(), String>> Problem for
 
 /// Traces the Hopf curve of the equilibrium `x_eq` through the seed (p1, p2 near the curve:
 /// p2 is corrected at fixed p1) in the box p1 in [settings.p_min, settings.p_max], p2 in
-/// `p2_range`, in `settings.direction` of p1. `set(field, p1, p2)` sets both parameters;
-/// `p2_scale` scales p2 in the arclength (p1 by `settings.p_scale`).
-pub fn hopf_curve<F: Linearize, S: FnMut(&mut F, f64, f64) -> Result<(), String>>(
+/// `p2_range`, in `settings.direction` of p1. The lenses `(set1, set2)` set p1 and p2 (in that
+/// order); `p2_scale` scales p2 in the arclength (p1 by `settings.p_scale`).
+pub fn hopf_curve<F: Linearize, L1: Lens<F>, L2: Lens<F>>(
     field: F,
-    set: S,
+    (set1, set2): (L1, L2),
     x_eq: &[f64],
     (p1, p2): (f64, f64),
     p2_range: (f64, f64),
@@ -108,12 +111,16 @@ pub fn hopf_curve<F: Linearize, S: FnMut(&mut F, f64, f64) -> Result<(), String>
 ) -> Result<HopfCurve, ContError> {
     let problem = HopfProblem {
         field,
-        set,
+        lens: Plane {
+            first: set1,
+            second: set2,
+            p2,
+        },
         x_eq: x_eq.to_vec(),
         h: 1e-6,
     };
     let mut palc = Palc::new(problem, &[p2], p1, &[p2_scale], settings)?;
-    let point = |palc: &mut Palc<HopfProblem<F, S>>, p1: f64, p2: f64| {
+    let point = |palc: &mut Palc<HopfProblem<F, L1, L2>>, p1: f64, p2: f64| {
         palc.problem
             .critical(p1, p2)
             .map(|(_, omega)| HopfCurvePoint { p1, p2, omega })
@@ -121,14 +128,14 @@ pub fn hopf_curve<F: Linearize, S: FnMut(&mut F, f64, f64) -> Result<(), String>
     let first = palc.current().clone();
     let mut curve = HopfCurve {
         points: vec![point(&mut palc, first.p, first.u[0])?],
-        end: String::new(),
+        end: End::Open,
     };
     curve.end = walk_curve(&mut palc, &mut curve.points, |palc, pt| {
         let q2 = pt.u[0];
         if q2 < p2_range.0 || q2 > p2_range.1 {
-            return Err(format!("the curve leaves the box: p2 = {q2}"));
+            return Err(End::left_box("p2", q2));
         }
-        point(palc, pt.p, q2).map_err(|e| e.to_string())
+        point(palc, pt.p, q2).map_err(End::from)
     });
     Ok(curve)
 }
@@ -140,9 +147,12 @@ mod tests {
 
     #[test]
     fn hopf_curve_of_a_focus_is_the_parabola() {
-        let set = |f: &mut Focus, b: f64, a: f64| {
-            f.a = a;
+        let set_b = |f: &mut Focus, b: f64| -> Result<(), String> {
             f.b = b;
+            Ok(())
+        };
+        let set_a = |f: &mut Focus, a: f64| -> Result<(), String> {
+            f.a = a;
             Ok(())
         };
         let s = ContSettings {
@@ -157,7 +167,7 @@ mod tests {
         // p1 = b, p2 = a; seed off the curve in a.
         let c = hopf_curve(
             Focus { a: 0.0, b: 0.0 },
-            set,
+            (set_b, set_a),
             &[0.0, 0.0],
             (-1.2, 1.0),
             (-1.0, 3.0),

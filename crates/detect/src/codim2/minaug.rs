@@ -5,7 +5,7 @@
 
 use super::{in_box, walk_curve};
 use crate::spectrum::eigenvalues;
-use huntmap_continuation::{central_difference, ContError, ContSettings, Palc, Problem};
+use huntmap_continuation::{central_difference, ContError, ContSettings, End, Palc, Problem};
 use serde::Serialize;
 
 /// A point of a curve of singular points (fold, period doubling, pitchfork, Neimark-Sacker).
@@ -30,7 +30,7 @@ pub struct SingularCurvePoint {
 #[derive(Clone, Debug, Serialize)]
 pub struct SingularCurve {
     pub points: Vec<SingularCurvePoint>,
-    pub end: String,
+    pub end: End,
 }
 
 /// The singularity a curve of fixed points of a map M keeps: which test matrix the
@@ -229,8 +229,8 @@ pub fn singular_curve<P: Problem, S2: FnMut(&mut P, f64)>(
 }
 
 /// Traces a curve of fixed points of `inner` (F(u, p1) = M(u) - u, continued in p1) with the
-/// `singularity` in (p1, p2). `set2(inner, p2)` sets the second parameter (and must make
-/// `inner` forget what it cached). Seed: a located singular point (u0, p1) at p2 (Palc
+/// `singularity` in (p1, p2). `set2(inner, p2)` sets the second parameter (e.g. the `p2` of
+/// the inner orbit problem's [`huntmap_continuation::Plane`] lens, which keys its cache). Seed: a located singular point (u0, p1) at p2 (Palc
 /// corrects it at fixed p2); the bordering vectors are the right and left null vectors of
 /// the test matrix there. p2 runs in `settings`' range and direction, p1 must stay in
 /// `p1_range`; u and p1 are scaled by `u_scale` (empty: ones) and `p1_scale`.
@@ -327,17 +327,17 @@ pub fn singular_curve_of<P: Problem, S2: FnMut(&mut P, f64)>(
     let mut prev = palc.current().clone();
     let mut curve = SingularCurve {
         points: vec![point(&mut palc.problem, &prev)?],
-        end: String::new(),
+        end: End::Open,
     };
     let mut resonance = None;
     curve.end = walk_curve(&mut palc, &mut curve.points, |palc, pt| {
         in_box(pt.u[m], p1_range)?;
-        let q = point(&mut palc.problem, pt).map_err(|e| e.to_string())?;
+        let q = point(&mut palc.problem, pt).map_err(End::from)?;
         match q.kappa {
             Some(kappa) if kappa.abs() >= 1.0 => {
                 let (end, located) = locate_resonance(palc, &prev, pt);
                 resonance = located.map(|x| point(&mut palc.problem, &x));
-                Err(end)
+                Err(End::Degenerate { why: end })
             }
             _ => {
                 prev = pt.clone();
@@ -347,7 +347,11 @@ pub fn singular_curve_of<P: Problem, S2: FnMut(&mut P, f64)>(
     });
     match resonance {
         Some(Ok(q)) => curve.points.push(q),
-        Some(Err(e)) => curve.end += &format!(" (the resonance point failed: {e})"),
+        Some(Err(e)) => {
+            if let End::Degenerate { why } = &mut curve.end {
+                why.push_str(&format!(" (the resonance point failed: {e})"));
+            }
+        }
         None => {}
     }
     Ok(curve)
