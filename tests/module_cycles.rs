@@ -27,21 +27,32 @@ fn code(path: &Path) -> String {
         .join("\n")
 }
 
-/// The identifiers after each `crate::` in `text`.
-fn crate_paths(text: &str) -> Vec<String> {
-    text.match_indices("crate::")
-        .filter(|(i, _)| {
-            // not `huntmap_crate::` or similar
-            *i == 0
-                || !text.as_bytes()[i - 1].is_ascii_alphanumeric() && text.as_bytes()[i - 1] != b'_'
-        })
-        .map(|(i, m)| {
-            text[i + m.len()..]
-                .chars()
-                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
-                .collect()
-        })
+fn ident(text: &str) -> String {
+    text.trim_start()
+        .chars()
+        .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
         .collect()
+}
+
+/// The first path segment of each item after `crate::` in `text` (`crate::grid::Cell` gives
+/// `grid`; `crate::{error::ScanError, Cell}` gives `error` and `Cell`).
+fn crate_paths(text: &str) -> Vec<String> {
+    let bytes = text.as_bytes();
+    let mut out = Vec::new();
+    for (i, m) in text.match_indices("crate::") {
+        // not `huntmap_crate::` or similar
+        if i > 0 && (bytes[i - 1].is_ascii_alphanumeric() || bytes[i - 1] == b'_') {
+            continue;
+        }
+        let rest = &text[i + m.len()..];
+        if let Some(group) = rest.strip_prefix('{') {
+            let end = group.find('}').unwrap_or(group.len());
+            out.extend(group[..end].split(',').map(ident).filter(|s| !s.is_empty()));
+        } else {
+            out.push(ident(rest));
+        }
+    }
+    out
 }
 
 /// Per top-level module of the crate at `src`: the top-level modules it uses.
@@ -63,15 +74,16 @@ fn graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
         .map(|p| top(p))
         .filter(|m| m != "lib" && m != "main")
         .collect();
-    // `pub use module::Item` at the root: Item leads to module.
+    // `pub use module::Item` / `pub use module::{A, B}` at the root: the items lead to module.
     let mut reexport: BTreeMap<String, String> = BTreeMap::new();
     for root in ["lib.rs", "main.rs"] {
         let path = src.join(root);
         if !path.exists() {
             continue;
         }
-        for line in code(&path).lines() {
-            let Some(rest) = line.trim().strip_prefix("pub use ") else {
+        let text = code(&path);
+        for stmt in text.split(';') {
+            let Some(rest) = stmt.trim().strip_prefix("pub use ") else {
                 continue;
             };
             let Some((module, items)) = rest.split_once("::") else {
@@ -81,11 +93,13 @@ fn graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
                 continue;
             }
             for item in items
-                .trim_matches(|c| c == '{' || c == '}' || c == ';')
+                .trim_matches(|c: char| c == '{' || c == '}' || c.is_whitespace())
                 .split(',')
             {
-                let name = item.trim().trim_end_matches(['}', ';']);
-                reexport.insert(name.to_string(), module.to_string());
+                let name = ident(item.rsplit("::").next().unwrap_or(""));
+                if !name.is_empty() {
+                    reexport.insert(name, module.to_string());
+                }
             }
         }
     }
@@ -169,5 +183,9 @@ fn the_cycle_finder_finds_a_cycle() {
     assert_eq!(
         crate_paths("use crate::grid::Cell; x = huntmap_crate::y; crate::store::save"),
         ["grid", "store"]
+    );
+    assert_eq!(
+        crate_paths("use crate::{error::ScanError, Cell};"),
+        ["error", "Cell"]
     );
 }

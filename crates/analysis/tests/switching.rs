@@ -136,6 +136,8 @@ fn decaying_motion_is_stationary_at_once() {
     p.v = 90.0;
     let mut x0 = [0.0; huntmap_model::state::DIM];
     x0[huntmap_model::state::y_w(0)] = 0.005;
-    let e = section_point(&Bogie::new(p), &x0, 60.0).unwrap_err().to_string();
+    let e = section_point(&Bogie::new(p), &x0, 60.0)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("decays onto the centred equilibrium"), "{e}");
 }

@@ -61,8 +61,39 @@ pub fn work() -> Work {
     }
 }
 
+/// Work counters, cumulative over the stepper's life (see `Dop853::reset_stats`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Accepted steps (including those cut at a switch or a terminal section).
+    pub accepted: u64,
+    /// Rejected step attempts.
+    pub rejected: u64,
+    /// Evaluations of the right-hand side.
+    pub rhs_evals: u64,
+    /// Steps redone to land on a switching surface or a terminal section.
+    pub redos: u64,
+    /// Steps whose 7th-order dense output was computed (3 evaluations each).
+    pub dense: u64,
+    /// Steps put onto a switching surface by an Euler step instead of a further redo.
+    pub euler: u64,
+}
+
+impl Stats {
+    /// The counts since `earlier`.
+    pub(crate) fn since(self, earlier: Stats) -> Stats {
+        Stats {
+            accepted: self.accepted - earlier.accepted,
+            rejected: self.rejected - earlier.rejected,
+            rhs_evals: self.rhs_evals - earlier.rhs_evals,
+            redos: self.redos - earlier.redos,
+            dense: self.dense - earlier.dense,
+            euler: self.euler - earlier.euler,
+        }
+    }
+}
+
 /// Records a stepper's counts `d` (of a field with `columns` tangent columns, 0: plain).
-pub(crate) fn add(d: &crate::Stats, columns: usize) {
+pub(crate) fn add(d: &Stats, columns: usize) {
     STEPS.fetch_add(d.accepted, Ordering::Relaxed);
     REJECTED.fetch_add(d.rejected, Ordering::Relaxed);
     REDOS.fetch_add(d.redos, Ordering::Relaxed);

@@ -14,78 +14,11 @@
 //! a multiplier of H through −1 is a symmetry-breaking pitchfork, through +1 a fold.
 
 use crate::flow::Flow;
-use crate::{Complex, HalfPeriod, PeriodicOrbit, ShootingError};
-use faer::Mat;
+pub use crate::spectrum::{
+    match_error, multipliers, sort_by_modulus, trivial_error, trivial_index,
+};
+use crate::{HalfPeriod, PeriodicOrbit, ShootingError};
 use huntmap_system::{Linearize, Symmetric};
-
-/// Sorts by modulus, largest first; equal moduli: larger imaginary part first.
-pub fn sort_by_modulus(z: &mut [Complex]) {
-    z.sort_by(|a, b| {
-        b.norm()
-            .total_cmp(&a.norm())
-            .then(b.im.total_cmp(&a.im))
-            .then(b.re.total_cmp(&a.re))
-    });
-}
-
-/// Eigenvalues of the n×n row-major matrix m, sorted by modulus, largest first.
-pub fn multipliers(m: &[f64], n: usize) -> Result<Vec<Complex>, ShootingError> {
-    if m.len() != n * n {
-        return Err(ShootingError::DimensionMismatch {
-            expected: n * n,
-            found: m.len(),
-        });
-    }
-    if m.iter().any(|v| !v.is_finite()) {
-        return Err(ShootingError::Eigenvalues { n });
-    }
-    if n == 0 {
-        return Ok(Vec::new());
-    }
-    let a = Mat::<f64>::from_fn(n, n, |i, j| m[i * n + j]);
-    let ev = a
-        .eigenvalues()
-        .map_err(|_| ShootingError::Eigenvalues { n })?;
-    let mut z: Vec<Complex> = ev.into_iter().map(Complex::from).collect();
-    sort_by_modulus(&mut z);
-    Ok(z)
-}
-
-/// Index of the multiplier closest to 1 (the trivial one), if any.
-pub fn trivial_index(multipliers: &[Complex]) -> Option<usize> {
-    let one = Complex::new(1.0, 0.0);
-    multipliers
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1.distance(one).total_cmp(&b.1.distance(one)))
-        .map(|(i, _)| i)
-}
-
-/// |μ − 1| for the multiplier closest to 1 (infinite when there is none).
-pub fn trivial_error(multipliers: &[Complex]) -> f64 {
-    trivial_index(multipliers).map_or(f64::INFINITY, |i| {
-        multipliers[i].distance(Complex::new(1.0, 0.0))
-    })
-}
-
-/// How far two lists of multipliers are from being the same multiset (as far as a nearest
-/// match tells): the largest distance from an element of either list to the nearest element
-/// of the other. Infinite when the lengths differ.
-pub fn match_error(a: &[Complex], b: &[Complex]) -> f64 {
-    if a.len() != b.len() {
-        return f64::INFINITY;
-    }
-    let one_way = |a: &[Complex], b: &[Complex]| {
-        a.iter()
-            .map(|z| {
-                b.iter()
-                    .map(|w| z.distance(*w))
-                    .fold(f64::INFINITY, f64::min)
-            })
-            .fold(0.0, f64::max)
-    };
-    one_way(a, b).max(one_way(b, a))
-}
 
 fn symmetric_image<F: Symmetric + ?Sized>(field: &F, x: &[f64]) -> Vec<f64> {
     let mut out = vec![0.0; x.len()];
@@ -170,6 +103,7 @@ pub fn attach_half_period<F: Linearize + Symmetric>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Complex;
 
     #[test]
     fn sorted_by_modulus_largest_first() {

@@ -64,17 +64,21 @@ pub mod flow;
 pub mod multiple;
 pub mod newton;
 pub mod orbit;
+pub mod plane;
 pub mod section;
 pub mod settings;
+pub mod spectrum;
 
 pub use error::ShootingError;
 pub use flow::{Flow, FlowPoint};
 pub use huntmap_ode::Direction;
 pub use multiple::MultipleShooting;
 pub use newton::SingleShooting;
-pub use orbit::{Complex, HalfPeriod, PeriodicOrbit};
-pub use section::{PoincareSection, Return, ReturnMap};
+pub use orbit::{HalfPeriod, PeriodicOrbit};
+pub use plane::PoincareSection;
+pub use section::{Return, ReturnMap};
 pub use settings::ShootingSettings;
+pub use spectrum::Complex;
 
 use huntmap_system::Linearize;
 

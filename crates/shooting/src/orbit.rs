@@ -3,67 +3,10 @@
 //! Floquet multipliers (eigenvalues of M, sorted by modulus), with the half-period map of a
 //! symmetric orbit when it has been computed ([`crate::floquet::attach_half_period`]).
 
-use crate::floquet;
+use crate::spectrum;
+pub use crate::spectrum::Complex;
 use crate::ShootingError;
 use serde::{Deserialize, Serialize};
-
-/// A complex number, stored (and serialized) as the pair (re, im).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(from = "(f64, f64)", into = "(f64, f64)")]
-pub struct Complex {
-    /// Real part.
-    pub re: f64,
-    /// Imaginary part.
-    pub im: f64,
-}
-
-impl Complex {
-    /// re + i im.
-    pub fn new(re: f64, im: f64) -> Self {
-        Complex { re, im }
-    }
-
-    /// Modulus |z|.
-    pub fn norm(self) -> f64 {
-        self.re.hypot(self.im)
-    }
-
-    /// Argument in (−π, π].
-    pub fn arg(self) -> f64 {
-        self.im.atan2(self.re)
-    }
-
-    /// z².
-    pub fn square(self) -> Self {
-        Complex::new(
-            self.re * self.re - self.im * self.im,
-            2.0 * self.re * self.im,
-        )
-    }
-
-    /// |z − w|.
-    pub fn distance(self, w: Complex) -> f64 {
-        (self.re - w.re).hypot(self.im - w.im)
-    }
-}
-
-impl From<(f64, f64)> for Complex {
-    fn from((re, im): (f64, f64)) -> Self {
-        Complex { re, im }
-    }
-}
-
-impl From<Complex> for (f64, f64) {
-    fn from(z: Complex) -> Self {
-        (z.re, z.im)
-    }
-}
-
-impl From<faer::c64> for Complex {
-    fn from(z: faer::c64) -> Self {
-        Complex { re: z.re, im: z.im }
-    }
-}
 
 /// The half-period map of a symmetric orbit, x(t + T/2) = S x(t):
 /// H = S Φ(T/2), so that M = H² and the Floquet multipliers are the squares of H's.
@@ -114,8 +57,8 @@ impl PeriodicOrbit {
         residual: f64,
     ) -> Result<Self, ShootingError> {
         let n = x0.len();
-        let multipliers = floquet::multipliers(&monodromy, n)?;
-        let trivial_multiplier_error = floquet::trivial_error(&multipliers);
+        let multipliers = spectrum::multipliers(&monodromy, n)?;
+        let trivial_multiplier_error = spectrum::trivial_error(&multipliers);
         Ok(PeriodicOrbit {
             x0,
             period,
@@ -149,7 +92,7 @@ impl PeriodicOrbit {
 
     /// Index in `multipliers` of the trivial multiplier (the one closest to 1).
     pub fn trivial_index(&self) -> usize {
-        floquet::trivial_index(&self.multipliers).unwrap_or(0)
+        spectrum::trivial_index(&self.multipliers).unwrap_or(0)
     }
 
     /// The n − 1 multipliers other than the trivial one, sorted by modulus, largest first.

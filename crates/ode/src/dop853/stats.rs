@@ -4,22 +4,7 @@
 use super::Dop853;
 use huntmap_system::VectorField;
 
-/// Work counters, cumulative over the stepper's life (see [`Dop853::reset_stats`]).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Stats {
-    /// Accepted steps (including those cut at a switch or a terminal section).
-    pub accepted: u64,
-    /// Rejected step attempts.
-    pub rejected: u64,
-    /// Evaluations of the right-hand side.
-    pub rhs_evals: u64,
-    /// Steps redone to land on a switching surface or a terminal section.
-    pub redos: u64,
-    /// Steps whose 7th-order dense output was computed (3 evaluations each).
-    pub dense: u64,
-    /// Steps put onto a switching surface by an Euler step instead of a further redo.
-    pub euler: u64,
-}
+pub use crate::work::Stats;
 
 /// A stepper's [`Stats`] and the part of them already added to the process-wide counters
 /// ([`crate::work`]). They are added when the stepper is dropped (or its stats reset), not on
@@ -30,20 +15,6 @@ pub(super) struct Tally {
     pub(super) columns: usize,
     pub(super) stats: Stats,
     pub(super) flushed: Stats,
-}
-
-impl Stats {
-    /// The counts since `earlier`.
-    fn since(self, earlier: Stats) -> Stats {
-        Stats {
-            accepted: self.accepted - earlier.accepted,
-            rejected: self.rejected - earlier.rejected,
-            rhs_evals: self.rhs_evals - earlier.rhs_evals,
-            redos: self.redos - earlier.redos,
-            dense: self.dense - earlier.dense,
-            euler: self.euler - earlier.euler,
-        }
-    }
 }
 
 impl Tally {
