@@ -193,6 +193,43 @@ pub enum Singular {
     PeriodDoubling,
 }
 
+impl Singular {
+    /// The special point's kind.
+    pub fn kind(self) -> Kind {
+        match self {
+            Singular::Fold => Kind::Fold,
+            Singular::Pitchfork => Kind::Pitchfork,
+            Singular::PeriodDoubling => Kind::PeriodDoubling,
+        }
+    }
+}
+
+/// The curve (v, axis) of the first fold, pitchfork or period doubling on the period-1 family
+/// through the attractor at the base speed (simulated from y_w1 = 5 mm), followed in v in
+/// `v_dir` (+1/-1) within `v_range`: the seed by hand, instead of the instability search's
+/// point. Returns the seed's speed and the curve (p1 = v, p2 = axis).
+pub fn bogie_singular_curve_from(
+    base: &Params,
+    axis: Param,
+    to: f64,
+    kind: Singular,
+    v_dir: f64,
+    v_range: (f64, f64),
+) -> Result<(f64, SingularCurve), AnalysisError> {
+    orbit_axis(axis)?;
+    let want = kind.kind();
+    let (sp, symmetric) = locate_on_family(
+        base,
+        &hunting_start(),
+        (want, v_dir),
+        v_range,
+        &|_| true,
+        &format!("no {}", want.name()),
+    )?;
+    let c = singular_curve_through(base, axis, to, (&sp, symmetric), want, v_range)?;
+    Ok((sp.param, c))
+}
+
 /// The curve (v, axis) of the instability search's fold (nonlinear critical speed), pitchfork
 /// (symmetry breaking) or period doubling (instability speed), seeded by `instability` at the
 /// base parameters and traced in `axis` towards `to` by the minimally augmented system on the
@@ -207,10 +244,11 @@ pub fn bogie_singular_curve(
 ) -> Result<(f64, SingularCurve), AnalysisError> {
     orbit_axis(axis)?;
     let r = crate::instability(base, &crate::InstabilitySettings::default())?;
-    let (want, v) = match kind {
-        Singular::Fold => (Kind::Fold, r.v_nonlinear_critical),
-        Singular::Pitchfork => (Kind::Pitchfork, r.v_symmetry_breaking),
-        Singular::PeriodDoubling => (Kind::PeriodDoubling, r.v_instability),
+    let want = kind.kind();
+    let v = match kind {
+        Singular::Fold => r.v_nonlinear_critical,
+        Singular::Pitchfork => r.v_symmetry_breaking,
+        Singular::PeriodDoubling => r.v_instability,
     };
     let v = v.ok_or_else(|| format!("the instability search found no {} speed", want.name()))?;
     let (sp, symmetric) = r

@@ -10,9 +10,8 @@ use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::curves::{
     bogie_grazing_curve, bogie_hopf_curve, bogie_ns_curve, bogie_ns_seed, bogie_singular_curve,
-    singular_curve_through, Singular,
+    bogie_singular_curve_from, Singular,
 };
-use huntmap_analysis::from_scan::locate_on_family;
 use huntmap_model::Param;
 use huntmap_plot::{save_figure, Figure, Series};
 use std::path::PathBuf;
@@ -307,24 +306,8 @@ fn singular_curve(
     let (v_seed, c) = match r.v_seed {
         None => bogie_singular_curve(&base, r.axis, r.to, kind, v_range)?,
         Some(v) => {
-            // By hand: the first such point on the family through the attractor at v.
-            let want = match kind {
-                Singular::Fold => huntmap_detect::Kind::Fold,
-                Singular::Pitchfork => huntmap_detect::Kind::Pitchfork,
-                Singular::PeriodDoubling => huntmap_detect::Kind::PeriodDoubling,
-            };
             base.set(Param::v, v).map_err(|e| format!("--seed: {e}"))?;
-            let x0 = huntmap_model::state::hunting_start();
-            let (sp, sym) = locate_on_family(
-                &base,
-                &x0,
-                (want, v_direction(&a.v_dir)?),
-                v_range,
-                &|_| true,
-                &format!("no {}", want.name()),
-            )?;
-            let c = singular_curve_through(&base, r.axis, r.to, (&sp, sym), want, v_range)?;
-            (sp.param, c)
+            bogie_singular_curve_from(&base, r.axis, r.to, kind, v_direction(&a.v_dir)?, v_range)?
         }
     };
     let pts: Vec<(f64, f64)> = c.points.iter().map(|q| (q.p1, q.p2)).collect();
