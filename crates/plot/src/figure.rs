@@ -224,6 +224,37 @@ pub(crate) fn scale_for(w: u32, h: u32) -> f64 {
         .clamp(0.6, 3.0)
 }
 
+/// Draws `title` centred at the top of `area` (`w` pixels wide, drawing scale `s`), shrunk by
+/// steps of 10 % (down to 8 px) until it fits within `margin` on both sides; returns the height
+/// it takes, 0 for an empty title.
+pub(crate) fn draw_title<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    w: i32,
+    margin: i32,
+    s: f64,
+) -> Result<i32, String> {
+    if title.is_empty() {
+        return Ok(0);
+    }
+    let mut size = 26.0 * s;
+    let mut font: TextStyle = (FONT_FAMILY, size).into();
+    let (mut tw, mut th) = area.estimate_text_size(title, &font).map_err(de)?;
+    while tw as i32 > w - 2 * margin && size > 8.0 {
+        size *= 0.9;
+        font = (FONT_FAMILY, size).into();
+        (tw, th) = area.estimate_text_size(title, &font).map_err(de)?;
+    }
+    let pad = (6.0 * s).round() as i32;
+    area.draw(&Text::new(
+        title,
+        (w / 2, pad),
+        font.color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top)),
+    ))
+    .map_err(de)?;
+    Ok(th as i32 + 2 * pad)
+}
+
 /// Tick label for `v` on an axis spanning `range` (about 8 labels):
 /// fixed-point with just enough decimals for the tick step, or scientific
 /// notation for very large or very small magnitudes.
@@ -404,6 +435,30 @@ pub(crate) fn clip_polyline(points: &[Pt], xr: (f64, f64), yr: (f64, f64)) -> Ve
     }
     flush(&mut cur, &mut out);
     out
+}
+
+/// `line` clipped to the box `xr` x `yr` and mapped to pixels by `to_px`: one pixel polyline
+/// per piece inside the box, repeated pixels dropped, pieces shorter than two pixels left out.
+pub(crate) fn polyline_pixels(
+    line: &[Pt],
+    xr: (f64, f64),
+    yr: (f64, f64),
+    to_px: impl Fn(&Pt) -> (i32, i32),
+) -> Vec<Vec<(i32, i32)>> {
+    clip_polyline(line, xr, yr)
+        .into_iter()
+        .map(|piece| {
+            let mut p: Vec<(i32, i32)> = Vec::with_capacity(piece.len());
+            for q in &piece {
+                let b = to_px(q);
+                if p.last() != Some(&b) {
+                    p.push(b);
+                }
+            }
+            p
+        })
+        .filter(|p| p.len() >= 2)
+        .collect()
 }
 
 /// Maps data points to pixels and drops consecutive duplicates.

@@ -43,10 +43,12 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::FontTransform;
 
-use crate::figure::{clip_polyline, rgb, scale_for, tick_label};
+use crate::figure::{draw_title, polyline_pixels, rgb, scale_for, tick_label};
 use crate::font::FONT_FAMILY;
 use crate::palette::{ClassFill, Rgb};
-use crate::regions::{paint_fill, MapCurve, Pattern, REGION_MAP_HEIGHT, REGION_MAP_WIDTH};
+use crate::regions::{
+    curve_width, draw_curves, paint_fill, MapCurve, Pattern, REGION_MAP_HEIGHT, REGION_MAP_WIDTH,
+};
 use crate::{de, save_both, Painter, PlotError, Target};
 
 /// Width in pixels of a scalar map drawn by [`save_scalar_map`] (that of a
@@ -965,25 +967,7 @@ impl Painter for Prepared<'_> {
         let margin = px(14.0);
 
         // Title over the whole picture (smaller when it would not fit).
-        let mut title_h = 0;
-        if !map.title.is_empty() {
-            let mut size = 26.0 * s;
-            let mut font: TextStyle = (FONT_FAMILY, size).into();
-            let (mut tw, mut th) = area.estimate_text_size(&map.title, &font).map_err(de)?;
-            while tw as i32 > w - 2 * margin && size > 8.0 {
-                size *= 0.9;
-                font = (FONT_FAMILY, size).into();
-                (tw, th) = area.estimate_text_size(&map.title, &font).map_err(de)?;
-            }
-            let pad = px(6.0);
-            area.draw(&Text::new(
-                map.title.as_str(),
-                (w / 2, pad),
-                font.color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top)),
-            ))
-            .map_err(de)?;
-            title_h = th as i32 + 2 * pad;
-        }
+        let title_h = draw_title(area, &map.title, w, margin, s)?;
         let body = area.split_vertically(title_h).1;
 
         // Colour bar ticks: the contour levels, else the single value.
@@ -1099,22 +1083,8 @@ impl Painter for Prepared<'_> {
             }
         }
 
-        let pixels = |line: &[(f64, f64)]| -> Vec<Vec<(i32, i32)>> {
-            clip_polyline(line, xr, yr)
-                .into_iter()
-                .map(|piece| {
-                    let mut p: Vec<(i32, i32)> = Vec::with_capacity(piece.len());
-                    for q in &piece {
-                        let b = chart.backend_coord(q);
-                        if p.last() != Some(&b) {
-                            p.push(b);
-                        }
-                    }
-                    p
-                })
-                .filter(|p| p.len() >= 2)
-                .collect()
-        };
+        let pixels =
+            |line: &[(f64, f64)]| polyline_pixels(line, xr, yr, |q| chart.backend_coord(q));
 
         // Contours: black on a thin white halo, labelled.
         let contour_w = px(1.2).max(1) as u32;
@@ -1203,24 +1173,8 @@ impl Painter for Prepared<'_> {
         }
 
         // Curves on a white halo, as on region maps.
-        let curve_w = px(3.5).max(2) as u32;
-        let halo_w = curve_w + 2 * px(2.5).max(1) as u32;
-        let (dash, dash_gap) = (px(14.0).max(4), px(8.0).max(3));
-        for c in &map.curves {
-            for p in pixels(&c.points) {
-                screen
-                    .draw(&PathElement::new(p.clone(), WHITE.stroke_width(halo_w)))
-                    .map_err(de)?;
-                let style = rgb(c.color).stroke_width(curve_w);
-                if c.dashed {
-                    screen
-                        .draw(&DashedPathElement::new(p, dash, dash_gap, style))
-                        .map_err(de)?;
-                } else {
-                    screen.draw(&PathElement::new(p, style)).map_err(de)?;
-                }
-            }
-        }
+        draw_curves(&screen, &map.curves, s, pixels)?;
+        let curve_w = curve_width(s);
 
         // Boxes (solid) and outlines (dashed) on a dark halo.
         let outline_w = px(2.5).max(1) as u32;

@@ -38,7 +38,7 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::figure::{clip_polyline, rgb, scale_for, tick_label};
+use crate::figure::{draw_title, polyline_pixels, rgb, scale_for, tick_label};
 use crate::font::FONT_FAMILY;
 use crate::palette::{class_color, class_fill, ClassFill, Rgb};
 use crate::{de, save_both, Painter, PlotError, Target};
@@ -725,6 +725,42 @@ struct Prepared<'a> {
     grid: Grid,
 }
 
+/// The line width of curves on maps and in their legends, at drawing scale `s`.
+pub(crate) fn curve_width(s: f64) -> u32 {
+    ((3.5 * s).round() as i32).max(2) as u32
+}
+
+/// Draws `curves` on a white halo (dashed where asked), each mapped to pixel polylines by
+/// `pixels`, at drawing scale `s`: the Hopf and fold curves on region maps, any curve on a
+/// scalar map.
+pub(crate) fn draw_curves<DB: DrawingBackend>(
+    screen: &DrawingArea<DB, Shift>,
+    curves: &[MapCurve],
+    s: f64,
+    pixels: impl Fn(&[(f64, f64)]) -> Vec<Vec<(i32, i32)>>,
+) -> Result<(), String> {
+    let px = |v: f64| (v * s).round() as i32;
+    let curve_w = curve_width(s);
+    let halo_w = curve_w + 2 * px(2.5).max(1) as u32;
+    let (dash, dash_gap) = (px(14.0).max(4), px(8.0).max(3));
+    for c in curves {
+        for p in pixels(&c.points) {
+            screen
+                .draw(&PathElement::new(p.clone(), WHITE.stroke_width(halo_w)))
+                .map_err(de)?;
+            let style = rgb(c.color).stroke_width(curve_w);
+            if c.dashed {
+                screen
+                    .draw(&DashedPathElement::new(p, dash, dash_gap, style))
+                    .map_err(de)?;
+            } else {
+                screen.draw(&PathElement::new(p, style)).map_err(de)?;
+            }
+        }
+    }
+    Ok(())
+}
+
 impl Painter for Prepared<'_> {
     fn paint<DB: DrawingBackend>(
         &self,
@@ -742,25 +778,7 @@ impl Painter for Prepared<'_> {
         let (x_area, y_area) = (px(60.0), px(90.0));
 
         // Title over the whole picture (smaller when it would not fit).
-        let mut title_h = 0;
-        if !map.title.is_empty() {
-            let mut size = 26.0 * s;
-            let mut font: TextStyle = (FONT_FAMILY, size).into();
-            let (mut tw, mut th) = area.estimate_text_size(&map.title, &font).map_err(de)?;
-            while tw as i32 > w - 2 * margin && size > 8.0 {
-                size *= 0.9;
-                font = (FONT_FAMILY, size).into();
-                (tw, th) = area.estimate_text_size(&map.title, &font).map_err(de)?;
-            }
-            let pad = px(6.0);
-            area.draw(&Text::new(
-                map.title.as_str(),
-                (w / 2, pad),
-                font.color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top)),
-            ))
-            .map_err(de)?;
-            title_h = th as i32 + 2 * pad;
-        }
+        let title_h = draw_title(area, &map.title, w, margin, s)?;
         let body = area.split_vertically(title_h).1;
         let bh = h - title_h;
         let plot_h = (bh - 2 * margin - x_area).max(10);
@@ -870,22 +888,8 @@ impl Painter for Prepared<'_> {
             }
         }
 
-        let pixels = |line: &[(f64, f64)]| -> Vec<Vec<(i32, i32)>> {
-            clip_polyline(line, xr, yr)
-                .into_iter()
-                .map(|piece| {
-                    let mut p: Vec<(i32, i32)> = Vec::with_capacity(piece.len());
-                    for q in &piece {
-                        let b = chart.backend_coord(q);
-                        if p.last() != Some(&b) {
-                            p.push(b);
-                        }
-                    }
-                    p
-                })
-                .filter(|p| p.len() >= 2)
-                .collect()
-        };
+        let pixels =
+            |line: &[(f64, f64)]| polyline_pixels(line, xr, yr, |q| chart.backend_coord(q));
         let line_w = px(2.0).max(1) as u32;
         for line in &map.boundaries {
             for p in pixels(line) {
@@ -894,24 +898,8 @@ impl Painter for Prepared<'_> {
                     .map_err(de)?;
             }
         }
-        let curve_w = px(3.5).max(2) as u32;
-        let halo_w = curve_w + 2 * px(2.5).max(1) as u32;
-        let (dash, dash_gap) = (px(14.0).max(4), px(8.0).max(3));
-        for c in &map.curves {
-            for p in pixels(&c.points) {
-                screen
-                    .draw(&PathElement::new(p.clone(), WHITE.stroke_width(halo_w)))
-                    .map_err(de)?;
-                let style = rgb(c.color).stroke_width(curve_w);
-                if c.dashed {
-                    screen
-                        .draw(&DashedPathElement::new(p, dash, dash_gap, style))
-                        .map_err(de)?;
-                } else {
-                    screen.draw(&PathElement::new(p, style)).map_err(de)?;
-                }
-            }
-        }
+        draw_curves(&screen, &map.curves, s, pixels)?;
+        let curve_w = curve_width(s);
 
         let x_fmt = move |v: &f64| tick_label(*v, xr);
         let y_fmt = move |v: &f64| tick_label(*v, yr);
