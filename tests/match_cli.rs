@@ -74,9 +74,27 @@ fn a_match_is_the_same_on_one_and_two_threads_and_after_a_resume() {
         assert!(one.join(f).is_file(), "{f}");
     }
     assert!(String::from_utf8_lossy(&o.stdout).contains("optimum: K_px ="));
+    // Where families end: exactly the neighbour pairs of the 2x2 grid whose speeds differ by
+    // more than the default 10 m/s (designs in rows of K_px: 0-1 and 2-3 along K_px, 0-2 and
+    // 1-3 along K_py).
+    let v: Vec<f64> = rows.iter().map(|r| r[3].parse().unwrap()).collect();
+    let want = [(0, 1), (2, 3), (0, 2), (1, 3)]
+        .iter()
+        .filter(|(a, b)| (v[*a] - v[*b]).abs() > 10.0)
+        .count();
+    let jumps = read(&one.join("jumps.csv"));
+    assert!(jumps.starts_with("state,K_px_a,K_py_a,K_px_b,K_py_b,v_a,kind_a,v_b,kind_b,jump"));
+    assert_eq!(jumps.lines().count() - 1, want, "{jumps}\n{surface}");
+    for l in jumps.lines().skip(1) {
+        let size: f64 = l.rsplit(',').next().unwrap().parse().unwrap();
+        assert!(size > 10.0, "{jumps}");
+    }
+    assert_eq!(json["family_ends"]["neighbour_pairs"], 4);
+    assert_eq!(json["family_ends"]["per_state"]["new"]["jumps"], want);
     let two = tmpdir("two");
     run_match(&two, &["--threads", "2"]);
     assert_eq!(read(&two.join("surface.csv")), surface);
+    assert_eq!(read(&two.join("jumps.csv")), jumps);
     // Stopped after one grid line, then resumed from the checkpoint.
     let resumed = tmpdir("resumed");
     let o = run_match(&resumed, &["--max-lines", "1"]);
@@ -98,6 +116,7 @@ fn bad_match_input_is_one_line_naming_it() {
         (vec!["--wheels", "old"], "--wheels"),
         (vec!["--kpx", "5e6"], "--kpx"),
         (vec!["--kpy", "6e6,2e6"], "--kpy"),
+        (vec!["--jump", "0"], "--jump"),
     ] {
         let mut a = vec!["match", "--out", o];
         a.extend(&args);

@@ -63,6 +63,69 @@ pub fn evaluate(states: &[Params], k_px: f64, k_py: f64) -> Design {
     }
 }
 
+/// Where the surface jumps: two neighbouring designs of the grid (along K_px or K_py) whose
+/// instability speeds for one wheel state differ by more than the threshold. On a smooth part
+/// of the surface neighbours lie on one family and differ little; a jump is where the family
+/// the up-ramp rule follows ends (or changes kind) and another takes over.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Jump {
+    /// The wheel state (index into the states of the designs).
+    pub state: usize,
+    /// (K_px, K_py) of the two designs [N/m].
+    pub from: (f64, f64),
+    pub to: (f64, f64),
+    pub v_from: f64,
+    pub v_to: f64,
+    pub kind_from: String,
+    pub kind_to: String,
+}
+
+impl Jump {
+    /// The size of the jump [m/s].
+    pub fn size(&self) -> f64 {
+        (self.v_to - self.v_from).abs()
+    }
+}
+
+/// The jumps of more than `threshold` [m/s] between neighbouring designs of an `nx` x `ny` grid
+/// (`designs` row by row, K_px fastest), per wheel state; designs without a value for the
+/// state are left out. Largest first.
+pub fn jumps(designs: &[Design], nx: usize, ny: usize, threshold: f64) -> Vec<Jump> {
+    let mut out = Vec::new();
+    if designs.len() != nx * ny {
+        return out;
+    }
+    let states = designs.first().map_or(0, |d| d.v_instability.len());
+    for state in 0..states {
+        for j in 0..ny {
+            for i in 0..nx {
+                let a = &designs[j * nx + i];
+                let right = (i + 1 < nx).then(|| &designs[j * nx + i + 1]);
+                let up = (j + 1 < ny).then(|| &designs[(j + 1) * nx + i]);
+                for b in [right, up].into_iter().flatten() {
+                    let (Some(va), Some(vb)) = (a.v_instability[state], b.v_instability[state])
+                    else {
+                        continue;
+                    };
+                    if (vb - va).abs() > threshold {
+                        out.push(Jump {
+                            state,
+                            from: (a.k_px, a.k_py),
+                            to: (b.k_px, b.k_py),
+                            v_from: va,
+                            v_to: vb,
+                            kind_from: a.kind[state].clone(),
+                            kind_to: b.kind[state].clone(),
+                        });
+                    }
+                }
+            }
+        }
+    }
+    out.sort_by(|p, q| q.size().total_cmp(&p.size()));
+    out
+}
+
 /// Nelder-Mead maximisation of `f` over the box [x0, x1] x [y0, y1] (coordinates scaled to the
 /// unit square, points clamped into it) from the simplex `start`, with at most `max_evals`
 /// evaluations (whatever the tolerance); stops when the simplex is smaller than `tol` of the
@@ -167,6 +230,42 @@ mod tests {
             kind: vec![],
             objective: v,
         }
+    }
+
+    fn graded(k_px: f64, k_py: f64, v: Option<f64>, kind: &str) -> Design {
+        Design {
+            k_px,
+            k_py,
+            v_instability: vec![v],
+            kind: vec![kind.into()],
+            objective: v,
+        }
+    }
+
+    #[test]
+    fn jumps_are_the_neighbour_pairs_beyond_the_threshold() {
+        // A 3x2 grid, smooth (1 m/s a step) but for one family ending between columns 1 and 2
+        // of the lower row, and one design without a value.
+        let g = vec![
+            graded(1.0, 1.0, Some(100.0), "fold"),
+            graded(2.0, 1.0, Some(101.0), "fold"),
+            graded(3.0, 1.0, Some(140.0), "period-doubling"),
+            graded(1.0, 2.0, Some(100.5), "fold"),
+            graded(2.0, 2.0, Some(101.5), "fold"),
+            graded(3.0, 2.0, None, "error: x"),
+        ];
+        let j = jumps(&g, 3, 2, 5.0);
+        assert_eq!(j.len(), 1, "{j:?}");
+        assert_eq!((j[0].from, j[0].to), ((2.0, 1.0), (3.0, 1.0)));
+        assert_eq!(
+            (j[0].kind_from.as_str(), j[0].kind_to.as_str()),
+            ("fold", "period-doubling")
+        );
+        assert!((j[0].size() - 39.0).abs() < 1e-12);
+        // Below the smooth steps every pair is a jump (the 5 pairs with values on both sides).
+        assert_eq!(jumps(&g, 3, 2, 0.1).len(), 5);
+        // A grid that does not match its size gives nothing rather than a wrong pairing.
+        assert!(jumps(&g, 2, 2, 0.1).is_empty());
     }
 
     #[test]

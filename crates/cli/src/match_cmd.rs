@@ -10,7 +10,7 @@ use crate::output::{f, opt, write_atomic, Csv};
 use crate::params::ParamArgs;
 use crate::scalar_out::{field, scalar_map, Field};
 use clap::Args;
-use huntmap_analysis::matching::{evaluate, nelder_mead, Design};
+use huntmap_analysis::matching::{evaluate, jumps, nelder_mead, Design, Jump};
 use huntmap_model::{Param, Params, Preset};
 use huntmap_plot::{contour_lines, save_scalar_map, Marker, ScalarMap};
 use huntmap_scan::{store, LineResult, ScanSpec};
@@ -46,6 +46,10 @@ pub struct MatchArgs {
     /// resumes).
     #[arg(long, value_name = "N")]
     pub max_lines: Option<usize>,
+    /// Where families end: neighbouring grid designs whose instability speeds (per wheel
+    /// state) differ by more than this [m/s] are listed in jumps.csv and match.json.
+    #[arg(long, default_value_t = 10.0)]
+    pub jump: f64,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -135,6 +139,12 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
     }
     if !(2..=100).contains(&a.grid) {
         return Err(format!("--grid = {}: must lie in [2, 100]", a.grid));
+    }
+    if !(a.jump.is_finite() && a.jump > 0.0) {
+        return Err(format!(
+            "--jump = {}: must be a positive speed [m/s]",
+            a.jump
+        ));
     }
     if a.refine > 200 {
         return Err(format!("--refine = {}: at most 200", a.refine));
@@ -319,6 +329,37 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         csv
     };
     rows(&designs).write(&a.out.join("surface.csv"))?;
+    // Where families end: the jumps between neighbouring designs.
+    let family_ends = jumps(&designs, nx, ny, a.jump);
+    let mut jcsv = Csv::new(&[
+        "state", "K_px_a", "K_py_a", "K_px_b", "K_py_b", "v_a", "kind_a", "v_b", "kind_b", "jump",
+    ]);
+    for j in &family_ends {
+        jcsv.row([
+            names[j.state].to_string(),
+            f(j.from.0),
+            f(j.from.1),
+            f(j.to.0),
+            f(j.to.1),
+            f(j.v_from),
+            j.kind_from.clone(),
+            f(j.v_to),
+            j.kind_to.clone(),
+            f(j.size()),
+        ]);
+    }
+    jcsv.write(&a.out.join("jumps.csv"))?;
+    let ends_per_state: serde_json::Map<String, serde_json::Value> = names
+        .iter()
+        .enumerate()
+        .map(|(k, n)| {
+            let mine: Vec<&Jump> = family_ends.iter().filter(|j| j.state == k).collect();
+            (
+                n.to_string(),
+                serde_json::json!({ "jumps": mine.len(), "largest": mine.iter().take(5).collect::<Vec<_>>() }),
+            )
+        })
+        .collect();
     rows(&refined).write(&a.out.join("refine.csv"))?;
     let polys = |ls: &[Vec<(f64, f64)>]| -> Vec<Vec<(f64, f64)>> {
         ls.iter()
@@ -335,6 +376,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         "within_1_ms": { "contours_N_per_m": polys(&r1), "grid_cells": c1 },
         "within_5_ms": { "contours_N_per_m": polys(&r5), "grid_cells": c5 },
         "paper_box": { "k_px": PAPER_KPX, "k_py": PAPER_KPY, "centre_and_corners": paper, "worst": paper_worst },
+        "family_ends": { "threshold_m_s": a.jump, "neighbour_pairs": ny * (nx - 1) + nx * (ny - 1), "per_state": ends_per_state },
         "refinement": { "evaluations": refined.len(), "wall_time_s": refine_wall },
         "grid_wall_time_s": grid_wall,
         "wall_time_s": started.elapsed().as_secs_f64(),
@@ -404,6 +446,28 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         "the paper's box (K_px 18-22, K_py 6-6.5 MN/m): centre {}; worst of centre and corners {paper_worst:.2} m/s",
         per(&paper[0])
     );
+    for (k, n) in names.iter().enumerate() {
+        let mine: Vec<&Jump> = family_ends.iter().filter(|j| j.state == k).collect();
+        match mine.first() {
+            None => crate::say!(
+                "{n} wheels: no jump of more than {} m/s between neighbouring designs",
+                a.jump
+            ),
+            Some(big) => crate::say!(
+                "{n} wheels: {} of {} neighbouring pairs jump by more than {} m/s (families end there; jumps.csv), the largest {:.1} m/s between ({:.1}, {:.2}) and ({:.1}, {:.2}) MN/m ({} -> {})",
+                mine.len(),
+                ny * (nx - 1) + nx * (ny - 1),
+                a.jump,
+                big.size(),
+                big.from.0 * 1e-6,
+                big.from.1 * 1e-6,
+                big.to.0 * 1e-6,
+                big.to.1 * 1e-6,
+                big.kind_from,
+                big.kind_to
+            ),
+        }
+    }
     crate::say!(
         "grid {}x{} per wheel state in {grid_wall:.0} s, {} refinement designs in {refine_wall:.0} s, written to {}",
         a.grid,
