@@ -12,7 +12,7 @@ use crate::spectrum::{eigenvalues, map_tests, unstable_count};
 use huntmap_continuation::{
     ContError, ContSettings, End, HalfPeriodProblem, Palc, PeriodicProblem, Point, Step,
 };
-use huntmap_ode::{Direction, Dop853, Section, Settings, StopReason};
+use huntmap_ode::{Direction, Dop853, OdeError, Section, Settings, StopReason};
 use huntmap_shooting::floquet::half_period;
 use huntmap_shooting::PeriodicOrbit;
 use huntmap_system::{Lens, Linearize, Symmetric};
@@ -114,7 +114,7 @@ fn observe<F: Linearize + Clone>(
     period: f64,
     surfaces: &[GrazingSurface],
     rtol: f64,
-) -> Result<(Vec<Vec<f64>>, Vec<f64>), String> {
+) -> Result<(Vec<Vec<f64>>, Vec<f64>), OdeError> {
     // Nothing to watch: no integration.
     if surfaces.is_empty() {
         return Ok((vec![], vec![]));
@@ -135,10 +135,8 @@ fn observe<F: Linearize + Clone>(
         x0,
         period + shift,
         Settings::with_tol(rtol, rtol * 1e-2),
-    )
-    .map_err(|e| e.to_string())?
-    .with_sections(sections)
-    .map_err(|e| e.to_string())?;
+    )?
+    .with_sections(sections)?;
     let n = surfaces.len();
     let (mut extrema, mut max_abs) = (vec![Vec::new(); n], vec![0.0_f64; n]);
     let mut visit = |x: &[f64]| {
@@ -148,7 +146,7 @@ fn observe<F: Linearize + Clone>(
     };
     visit(x0);
     loop {
-        match st.step().map_err(|e| e.to_string())? {
+        match st.step()? {
             StopReason::Done => break,
             StopReason::Event { section, t, rising } => {
                 if t < shift {
@@ -326,7 +324,7 @@ fn orbit_point<P: OrbitProblem>(
     let p = pt.p;
     let info = pr.info(&pt.u, p, s.symmetry_tol)?;
     let (extrema, max_abs) = observe(pr.field(), &info.x0, info.period, &s.surfaces, s.rtol)
-        .map_err(|reason| ContError::Evaluation { p, reason })?;
+        .map_err(|source| ContError::Integration { p, source })?;
     Ok(OrbitPoint {
         p,
         x: info.x0,
@@ -621,7 +619,7 @@ fn detect_between<P: OrbitProblem>(
                 // Only the extrema: the plain flow, no multipliers.
                 let (x0, period) = pr.section_orbit(&pt.u, pt.p)?;
                 let (extrema, _) = observe(pr.field(), &x0, period, &s.surfaces, s.rtol)
-                    .map_err(|reason| ContError::Evaluation { p: pt.p, reason })?;
+                    .map_err(|source| ContError::Integration { p: pt.p, source })?;
                 return Ok(grazing_value(&extrema[g], track));
             }
             Ok(value(&orbit_point(pr, pt, s)?))
