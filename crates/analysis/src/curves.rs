@@ -4,7 +4,7 @@
 //! contact count changes), and its curves of folds, pitchforks, period doublings and
 //! Neimark-Sacker points (minimally augmented systems on the map the point was found on).
 
-use crate::branches::{at_speed, bogie_surfaces, sigma_t};
+use crate::branches::{at_speed, bogie_surfaces, sigma_t, with_param};
 use crate::error::AnalysisError;
 use crate::from_scan::locate_on_family;
 use crate::switching::hopf_point;
@@ -32,8 +32,7 @@ pub fn bogie_hopf_curve(
             "--axis: the Hopf curve is traced in (axis, v); choose an axis other than v".into(),
         );
     }
-    let mut seed = base.clone();
-    seed.set(axis, from)?;
+    let seed = with_param(base, axis, from)?;
     let v0 = hopf_point(&seed, Param::v, v_range.0, v_range.1, 1e-6)?;
     let s = ContSettings {
         ds0: 0.01,
@@ -357,8 +356,7 @@ pub fn singular_curve_through(
     use huntmap_model::state::Y_T;
     use huntmap_shooting::PoincareSection;
     orbit_axis(axis)?;
-    let mut at = base.clone();
-    at.set(Param::v, sp.param)?;
+    let at = at_speed(base, sp.param)?;
     let a0 = base.get(axis);
     // v is the inner problem's parameter, the axis the plane's second (the orbit problem's
     // cache is keyed on both).

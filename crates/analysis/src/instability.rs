@@ -102,13 +102,7 @@ pub struct OtherFamily {
 }
 
 fn bogie_at(base: &Params, v: f64) -> Result<Bogie, AnalysisError> {
-    let mut p = base.clone();
-    p.set(Param::v, v)?;
-    Ok(Bogie::new(p))
-}
-
-fn initial_state() -> [f64; DIM] {
-    huntmap_model::state::hunting_start()
+    Ok(Bogie::new(at_speed(base, v)?))
 }
 
 /// A stable period-1 orbit by simulation at one of the candidate speeds.
@@ -116,7 +110,7 @@ fn find_start(base: &Params, candidates: &[f64]) -> Result<Start, AnalysisError>
     let mut why = vec![];
     for &v in candidates {
         let b = bogie_at(base, v)?;
-        let guess = match section_point(&b, &initial_state(), 60.0) {
+        let guess = match section_point(&b, &hunting_start(), 60.0) {
             Ok(g) => g,
             Err(e) => {
                 why.push(format!("{v:.2} m/s: {e}"));
@@ -1005,7 +999,7 @@ pub fn ramp_check(base: &Params, r: &Instability, step: f64) -> Result<RampCheck
         ..huntmap_scan::SimSettings::default()
     };
     let settle = 120.0;
-    let mut x0 = initial_state();
+    let mut x0 = hunting_start();
     // Start on the period-1 attractor at v_start.
     let b = bogie_at(base, r.v_start)?;
     if let Ok(x) = section_point(&b, &x0, 60.0) {

@@ -2,7 +2,7 @@
 //! equilibrium, the doubled orbit born at a period doubling, the asymmetric pair born at a
 //! symmetry-breaking pitchfork; each as a [`Begin::Switch`] for [`follow_from`].
 
-use crate::branches::{sigma_t, Begin};
+use crate::branches::{sigma_t, with_param, Begin};
 use crate::error::AnalysisError;
 use huntmap_continuation::{HalfPeriodProblem, PeriodicProblem};
 use huntmap_detect::switching::{branch_direction, hopf_direction};
@@ -13,9 +13,7 @@ use huntmap_model::{Bogie, Param, Params};
 use huntmap_shooting::{PoincareSection, ReturnMap, ShootingSettings};
 
 fn bogie_at(base: &Params, axis: Param, p: f64) -> Result<Bogie, AnalysisError> {
-    let mut q = base.clone();
-    q.set(axis, p)?;
-    Ok(Bogie::new(q))
+    Ok(Bogie::new(with_param(base, axis, p)?))
 }
 
 /// The first Hopf point of the centred equilibrium in `axis` going from `a` to `b`: the
@@ -28,9 +26,7 @@ pub fn hopf_point(
     tol: f64,
 ) -> Result<f64, AnalysisError> {
     let abscissa = |p: f64| -> Result<f64, AnalysisError> {
-        let mut q = base.clone();
-        q.set(axis, p)?;
-        Ok(spectral_abscissa(&q)?.0)
+        Ok(spectral_abscissa(&with_param(base, axis, p)?)?.0)
     };
     let steps = 200;
     let (mut lo, mut f_lo) = (a, abscissa(a)?);

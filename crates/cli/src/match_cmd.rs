@@ -349,11 +349,14 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         ]);
     }
     jcsv.write(&a.out.join("jumps.csv"))?;
+    let pairs = ny * (nx - 1) + nx * (ny - 1);
+    let ends_of: Vec<Vec<&Jump>> = (0..names.len())
+        .map(|k| family_ends.iter().filter(|j| j.state == k).collect())
+        .collect();
     let ends_per_state: serde_json::Map<String, serde_json::Value> = names
         .iter()
-        .enumerate()
-        .map(|(k, n)| {
-            let mine: Vec<&Jump> = family_ends.iter().filter(|j| j.state == k).collect();
+        .zip(&ends_of)
+        .map(|(n, mine)| {
             (
                 n.to_string(),
                 serde_json::json!({ "jumps": mine.len(), "largest": mine.iter().take(5).collect::<Vec<_>>() }),
@@ -376,7 +379,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         "within_1_ms": { "contours_N_per_m": polys(&r1), "grid_cells": c1 },
         "within_5_ms": { "contours_N_per_m": polys(&r5), "grid_cells": c5 },
         "paper_box": { "k_px": PAPER_KPX, "k_py": PAPER_KPY, "centre_and_corners": paper, "worst": paper_worst },
-        "family_ends": { "threshold_m_s": a.jump, "neighbour_pairs": ny * (nx - 1) + nx * (ny - 1), "per_state": ends_per_state },
+        "family_ends": { "threshold_m_s": a.jump, "neighbour_pairs": pairs, "per_state": ends_per_state },
         "refinement": { "evaluations": refined.len(), "wall_time_s": refine_wall },
         "grid_wall_time_s": grid_wall,
         "wall_time_s": started.elapsed().as_secs_f64(),
@@ -446,8 +449,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         "the paper's box (K_px 18-22, K_py 6-6.5 MN/m): centre {}; worst of centre and corners {paper_worst:.2} m/s",
         per(&paper[0])
     );
-    for (k, n) in names.iter().enumerate() {
-        let mine: Vec<&Jump> = family_ends.iter().filter(|j| j.state == k).collect();
+    for (n, mine) in names.iter().zip(&ends_of) {
         match mine.first() {
             None => crate::say!(
                 "{n} wheels: no jump of more than {} m/s between neighbouring designs",
@@ -456,7 +458,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
             Some(big) => crate::say!(
                 "{n} wheels: {} of {} neighbouring pairs jump by more than {} m/s (families end there; jumps.csv), the largest {:.1} m/s between ({:.1}, {:.2}) and ({:.1}, {:.2}) MN/m ({} -> {})",
                 mine.len(),
-                ny * (nx - 1) + nx * (ny - 1),
+                pairs,
                 a.jump,
                 big.size(),
                 big.from.0 * 1e-6,

@@ -129,12 +129,10 @@ pub fn label_key(l: &str) -> (u8, Vec<u64>, String) {
     if l.starts_with("SHM") {
         return (0, vec![], l.into());
     }
+    // The first member's n-p-q (its head word); AS where the text ends so.
     let head = l.split(' ').next().unwrap_or("");
-    let nums: Vec<u64> = head.split('-').filter_map(|p| p.parse().ok()).collect();
-    if nums.len() == 3 && head.split('-').count() == 3 {
-        let mut k = nums;
-        k.push(u64::from(l.ends_with(" AS")));
-        return (1, k, l.into());
+    if let Some(RegionLabel::Periodic { n, p, q, .. }) = RegionLabel::parse(head) {
+        return (1, vec![n, p, q, u64::from(l.ends_with(" AS"))], l.into());
     }
     let rank = [
         "quasi-periodic",

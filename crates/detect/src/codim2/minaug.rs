@@ -230,9 +230,9 @@ pub fn singular_curve<P: Problem, S2: FnMut(&mut P, f64)>(
 
 /// Traces a curve of fixed points of `inner` (F(u, p1) = M(u) - u, continued in p1) with the
 /// `singularity` in (p1, p2). `set2(inner, p2)` sets the second parameter (e.g. the `p2` of
-/// the inner orbit problem's [`huntmap_continuation::Plane`] lens, which keys its cache). Seed: a located singular point (u0, p1) at p2 (Palc
-/// corrects it at fixed p2); the bordering vectors are the right and left null vectors of
-/// the test matrix there. p2 runs in `settings`' range and direction, p1 must stay in
+/// the inner orbit problem's [`huntmap_continuation::Plane`] lens, which keys its cache).
+/// Seed: a located singular point (u0, p1) at p2 (Palc corrects it at fixed p2); the
+/// bordering vectors are the right and left null vectors of the test matrix there. p2 runs in `settings`' range and direction, p1 must stay in
 /// `p1_range`; u and p1 are scaled by `u_scale` (empty: ones) and `p1_scale`.
 ///
 /// A Neimark-Sacker curve reports the critical pair (kappa, theta) at each point and ends
