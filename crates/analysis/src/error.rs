@@ -3,6 +3,7 @@
 //! did not converge), and the study's own refusals and findings as one line of text.
 
 use huntmap_continuation::ContError;
+use huntmap_detect::switching::HopfSeedError;
 use huntmap_model::ModelError;
 use huntmap_ode::OdeError;
 use huntmap_scan::ScanError;
@@ -24,6 +25,9 @@ pub enum AnalysisError {
     /// Continuation failed (a corrector, a singular system, an evaluation).
     #[error(transparent)]
     Continuation(#[from] ContError),
+    /// The linear orbit of a Hopf point (a branch's start) could not be set up.
+    #[error(transparent)]
+    HopfSeed(#[from] HopfSeedError),
     /// A simulation or classification of the scan layer failed.
     #[error(transparent)]
     Scan(#[from] ScanError),

@@ -2,7 +2,7 @@
 //! F_x = the exact Jacobian of the field (`Linearize`) and F_p by central differences.
 
 use crate::error::ContError;
-use crate::problem::{central_difference, Problem};
+use crate::problem::{central_difference, Linearization, Problem};
 use huntmap_system::{mode_of, Lens, Linearize};
 
 /// The equilibrium problem of the field `field`, whose parameter is set by the lens `set`.
@@ -49,24 +49,18 @@ impl<F: Linearize, S: Lens<F>> Problem for Equilibrium<F, S> {
         Ok(())
     }
 
-    fn jacobian(
-        &mut self,
-        x: &[f64],
-        p: f64,
-        f: &mut [f64],
-        ju: &mut [f64],
-        jp: &mut [f64],
-    ) -> Result<(), ContError> {
+    fn jacobian(&mut self, x: &[f64], p: f64, out: &mut Linearization) -> Result<(), ContError> {
         let n = self.field.dim();
         let rel = self.dp_rel;
-        central_difference(p, rel, &mut jp[..n], |q, out| self.residual(x, q, out))?;
+        central_difference(p, rel, &mut out.jp[..n], |q, f| self.residual(x, q, f))?;
         self.at(p)?;
         let mode = mode_of(&self.field, x);
         let mut eye = vec![0.0; n * n];
         for i in 0..n {
             eye[i * n + i] = 1.0;
         }
-        self.field.rhs_and_jv(0.0, x, mode, &eye, n, f, ju);
+        self.field
+            .rhs_and_jv(0.0, x, mode, &eye, n, &mut out.f, &mut out.ju);
         Ok(())
     }
 }

@@ -9,7 +9,7 @@
 
 use crate::error::ContError;
 use crate::linalg::{dot, norm, solve};
-use crate::problem::Problem;
+use crate::problem::{Linearization, Problem};
 use crate::settings::ContSettings;
 use serde::{Deserialize, Serialize};
 
@@ -76,11 +76,7 @@ impl<P: Problem> Palc<P> {
     ) -> Result<Self, ContError> {
         settings.validate()?;
         let n = problem.dim();
-        let u_scale = if u_scale.is_empty() {
-            vec![1.0; n]
-        } else {
-            u_scale.to_vec()
-        };
+        let u_scale = scales_or_ones(u_scale, n);
         if u0.len() != n
             || u_scale.len() != n
             || u_scale.iter().any(|s| !(s.is_finite() && *s > 0.0))
@@ -133,11 +129,7 @@ impl<P: Problem> Palc<P> {
     ) -> Result<Self, ContError> {
         settings.validate()?;
         let n = problem.dim();
-        let u_scale = if u_scale.is_empty() {
-            vec![1.0; n]
-        } else {
-            u_scale.to_vec()
-        };
+        let u_scale = scales_or_ones(u_scale, n);
         if u_b.len() != n || dir.len() != n || u_scale.len() != n {
             return Err(ContError::InvalidSetting {
                 field: "u_b/dir/u_scale",
@@ -438,7 +430,7 @@ impl<P: Problem> Palc<P> {
         let sp = self.settings.p_scale;
         let tol = self.settings.newton_tol;
         let mut w = w_pred.to_vec();
-        let (mut f, mut ju, mut jp) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
+        let mut lin = Linearization::new(n);
         // Chord mode starts from the given bordered matrix and improves it by Broyden's (good)
         // rank-one update of its F rows after each iteration (the constraint row is exact).
         let mut a = match chord {
@@ -458,14 +450,14 @@ impl<P: Problem> Palc<P> {
             let (u, p) = self.unscale(&w);
             match chord {
                 Some(_) => {
-                    self.problem.residual(&u, p, &mut f)?;
+                    self.problem.residual(&u, p, &mut lin.f)?;
                     if let Some((d, f_before)) = &last {
                         let dd: f64 = d.iter().map(|x| x * x).sum();
                         if dd > 0.0 {
                             for r in 0..n {
                                 let row = &mut a[r * (n + 1)..(r + 1) * (n + 1)];
                                 let ad: f64 = row.iter().zip(d).map(|(x, y)| x * y).sum();
-                                let k = (f[r] - f_before[r] - ad) / dd;
+                                let k = (lin.f[r] - f_before[r] - ad) / dd;
                                 for (x, y) in row.iter_mut().zip(d) {
                                     *x += k * y;
                                 }
@@ -474,17 +466,17 @@ impl<P: Problem> Palc<P> {
                     }
                 }
                 None => {
-                    self.problem.jacobian(&u, p, &mut f, &mut ju, &mut jp)?;
+                    self.problem.jacobian(&u, p, &mut lin)?;
                     for r in 0..n {
                         for c in 0..n {
-                            a[r * (n + 1) + c] = ju[r * n + c] * self.u_scale[c];
+                            a[r * (n + 1) + c] = lin.ju[r * n + c] * self.u_scale[c];
                         }
-                        a[r * (n + 1) + n] = jp[r] * sp;
+                        a[r * (n + 1) + n] = lin.jp[r] * sp;
                     }
                     a[n * (n + 1)..].copy_from_slice(tau);
                 }
             }
-            let fnorm = f.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let fnorm = lin.f.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             let constraint: f64 = (0..=n).map(|i| tau[i] * (w[i] - w_pred[i])).sum();
             // Converged when F is below the tolerance on the hyperplane (near a branch point the
             // bordered matrix is nearly singular and a further step is only noise; near a
@@ -524,14 +516,14 @@ impl<P: Problem> Palc<P> {
                 stalls = 0;
             }
             prev_fnorm = fnorm;
-            let mut rhs: Vec<f64> = f.iter().map(|v| -v).collect();
+            let mut rhs: Vec<f64> = lin.f.iter().map(|v| -v).collect();
             rhs.push(-constraint);
             let delta = solve(&a, &rhs).ok_or(ContError::Singular { p })?;
             for (wi, d) in w.iter_mut().zip(&delta) {
                 *wi += d;
             }
             if chord.is_some() {
-                last = Some((delta.clone(), f.clone()));
+                last = Some((delta.clone(), lin.f.clone()));
             }
             last_step = delta.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             if !w.iter().all(|v| v.is_finite()) {
@@ -539,6 +531,15 @@ impl<P: Problem> Palc<P> {
             }
         }
         Ok(None)
+    }
+}
+
+/// The unknowns' scales: `u_scale`, or ones where it is empty.
+fn scales_or_ones(u_scale: &[f64], n: usize) -> Vec<f64> {
+    if u_scale.is_empty() {
+        vec![1.0; n]
+    } else {
+        u_scale.to_vec()
     }
 }
 
@@ -555,19 +556,19 @@ fn newton_fixed_p<P: Problem>(
 ) -> Result<(Vec<f64>, usize), ContError> {
     let n = problem.dim();
     let mut u = u0.to_vec();
-    let (mut f, mut ju, mut jp) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
+    let mut lin = Linearization::new(n);
     let mut last_step = f64::INFINITY;
     for it in 1..=s.max_newton * 2 {
-        problem.jacobian(&u, p0, &mut f, &mut ju, &mut jp)?;
+        problem.jacobian(&u, p0, &mut lin)?;
         // Converged by the corrector's rule (`Palc::newton`): F below the tolerance, or at the
         // integrator's noise floor; a Newton step that keeps jittering at the noise level
         // would otherwise never pass the step test below.
-        let fnorm = f.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let fnorm = lin.f.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         if fnorm <= s.newton_tol || (fnorm <= 10.0 * s.newton_tol && last_step <= NEGLIGIBLE_STEP) {
             return Ok((u, it - 1));
         }
-        let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
-        let delta = solve(&ju, &rhs).ok_or(ContError::Singular { p: p0 })?;
+        let rhs: Vec<f64> = lin.f.iter().map(|v| -v).collect();
+        let delta = solve(&lin.ju, &rhs).ok_or(ContError::Singular { p: p0 })?;
         for (ui, d) in u.iter_mut().zip(&delta) {
             *ui += d;
         }
@@ -577,11 +578,11 @@ fn newton_fixed_p<P: Problem>(
             return Ok((u, it));
         }
     }
-    problem.residual(&u, p0, &mut f)?;
+    problem.residual(&u, p0, &mut lin.f)?;
     Err(ContError::NewtonDiverged {
         p: p0,
         iterations: s.max_newton * 2,
-        residual: norm(&f),
+        residual: norm(&lin.f),
     })
 }
 
@@ -595,14 +596,14 @@ fn tangent<P: Problem>(
     previous: &[f64],
 ) -> Result<(Vec<f64>, Vec<f64>), ContError> {
     let n = problem.dim();
-    let (mut f, mut ju, mut jp) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
-    problem.jacobian(u, p, &mut f, &mut ju, &mut jp)?;
+    let mut lin = Linearization::new(n);
+    problem.jacobian(u, p, &mut lin)?;
     let mut a = vec![0.0; (n + 1) * (n + 1)];
     for r in 0..n {
         for c in 0..n {
-            a[r * (n + 1) + c] = ju[r * n + c] * u_scale[c];
+            a[r * (n + 1) + c] = lin.ju[r * n + c] * u_scale[c];
         }
-        a[r * (n + 1) + n] = jp[r] * p_scale;
+        a[r * (n + 1) + n] = lin.jp[r] * p_scale;
     }
     a[n * (n + 1)..].copy_from_slice(previous);
     let mut rhs = vec![0.0; n + 1];
@@ -635,13 +636,11 @@ mod tests {
             &mut self,
             u: &[f64],
             p: f64,
-            f: &mut [f64],
-            ju: &mut [f64],
-            jp: &mut [f64],
+            out: &mut Linearization,
         ) -> Result<(), ContError> {
-            self.residual(u, p, f)?;
-            ju[0] = 2.0 * u[0];
-            jp[0] = 2.0 * p;
+            self.residual(u, p, &mut out.f)?;
+            out.ju[0] = 2.0 * u[0];
+            out.jp[0] = 2.0 * p;
             Ok(())
         }
     }

@@ -12,7 +12,7 @@
 //! equations (n + n^2) only for F_u; F_p is a central difference of plain flows.
 
 use crate::error::ContError;
-use crate::problem::{central_difference, Problem};
+use crate::problem::{central_difference, Linearization, Problem};
 use huntmap_ode::{Dop853, Section, Settings, StopReason};
 use huntmap_shooting::{PoincareSection, Return, ReturnMap};
 use huntmap_system::{Lens, Linearize, Symmetric};
@@ -232,22 +232,20 @@ fn fixed_point_jacobian<T: SectionMap>(
     t: &mut T,
     u: &[f64],
     p: f64,
-    f: &mut [f64],
-    ju: &mut [f64],
-    jp: &mut [f64],
+    out: &mut Linearization,
 ) -> Result<(), ContError> {
     let m = u.len();
     let rel = t.dp_rel();
-    central_difference(p, rel, &mut jp[..m], |q, out| {
-        out.copy_from_slice(&t.image(u, q)?);
+    central_difference(p, rel, &mut out.jp[..m], |q, image| {
+        image.copy_from_slice(&t.image(u, q)?);
         Ok(())
     })?;
     let dmap = t.reduced_derivative(u, p)?;
     let img = t.image(u, p)?;
     for i in 0..m {
-        f[i] = img[i] - u[i];
+        out.f[i] = img[i] - u[i];
         for j in 0..m {
-            ju[i * m + j] = dmap[i * m + j] - if i == j { 1.0 } else { 0.0 };
+            out.ju[i * m + j] = dmap[i * m + j] - if i == j { 1.0 } else { 0.0 };
         }
     }
     Ok(())
@@ -267,26 +265,25 @@ impl<F: Linearize + Clone, S: Lens<F>> SectionMap for PeriodicProblem<F, S> {
     }
 }
 
-impl<F: Linearize + Clone, S: Lens<F>> Problem for PeriodicProblem<F, S> {
-    fn dim(&self) -> usize {
-        self.core.map.dim() - 1
-    }
-
-    fn residual(&mut self, u: &[f64], p: f64, f: &mut [f64]) -> Result<(), ContError> {
-        fixed_point_residual(self, u, p, f)
-    }
-
-    fn jacobian(
-        &mut self,
-        u: &[f64],
-        p: f64,
-        f: &mut [f64],
-        ju: &mut [f64],
-        jp: &mut [f64],
-    ) -> Result<(), ContError> {
-        fixed_point_jacobian(self, u, p, f, ju, jp)
-    }
+/// The zero problem F(u, p) = image(u, p) - u of a [`SectionMap`] on its n-1 section
+/// coordinates (one impl for both section problems; `$bounds` are the field's).
+macro_rules! fixed_point_problem {
+    ($problem:ident, $($bounds:tt)+) => {
+        impl<F: $($bounds)+, S: Lens<F>> Problem for $problem<F, S> {
+            fn dim(&self) -> usize {
+                self.core.map.dim() - 1
+            }
+            fn residual(&mut self, u: &[f64], p: f64, f: &mut [f64]) -> Result<(), ContError> {
+                fixed_point_residual(self, u, p, f)
+            }
+            fn jacobian(&mut self, u: &[f64], p: f64, out: &mut Linearization) -> Result<(), ContError> {
+                fixed_point_jacobian(self, u, p, out)
+            }
+        }
+    };
 }
+
+fixed_point_problem!(PeriodicProblem, Linearize + Clone);
 
 /// Symmetric periodic orbits, x(t + T/2) = S x(t), as fixed points of the half-period map
 /// H = S ∘ P_half, where P_half takes a point of the section x_k = c (crossed in one direction)
@@ -391,23 +388,4 @@ impl<F: Linearize + Symmetric + Clone, S: Lens<F>> SectionMap for HalfPeriodProb
     }
 }
 
-impl<F: Linearize + Symmetric + Clone, S: Lens<F>> Problem for HalfPeriodProblem<F, S> {
-    fn dim(&self) -> usize {
-        self.core.map.dim() - 1
-    }
-
-    fn residual(&mut self, u: &[f64], p: f64, f: &mut [f64]) -> Result<(), ContError> {
-        fixed_point_residual(self, u, p, f)
-    }
-
-    fn jacobian(
-        &mut self,
-        u: &[f64],
-        p: f64,
-        f: &mut [f64],
-        ju: &mut [f64],
-        jp: &mut [f64],
-    ) -> Result<(), ContError> {
-        fixed_point_jacobian(self, u, p, f, ju, jp)
-    }
-}
+fixed_point_problem!(HalfPeriodProblem, Linearize + Symmetric + Clone);

@@ -10,15 +10,36 @@ pub trait Problem {
     fn dim(&self) -> usize;
     /// Writes F(u, p) into `f`.
     fn residual(&mut self, u: &[f64], p: f64, f: &mut [f64]) -> Result<(), ContError>;
-    /// Writes F(u, p), dF/du (n×n row-major) and dF/dp.
-    fn jacobian(
-        &mut self,
-        u: &[f64],
-        p: f64,
-        f: &mut [f64],
-        ju: &mut [f64],
-        jp: &mut [f64],
-    ) -> Result<(), ContError>;
+    /// Writes F(u, p), dF/du and dF/dp into `out` (of dimension n).
+    fn jacobian(&mut self, u: &[f64], p: f64, out: &mut Linearization) -> Result<(), ContError>;
+}
+
+/// F, dF/du and dF/dp at one point of a [`Problem`] of dimension n: the buffers that
+/// [`Problem::jacobian`] fills, allocated once by the caller and reused.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Linearization {
+    /// F(u, p), length n.
+    pub f: Vec<f64>,
+    /// dF/du, n×n row-major.
+    pub ju: Vec<f64>,
+    /// dF/dp, length n.
+    pub jp: Vec<f64>,
+}
+
+impl Linearization {
+    /// Zeros for a problem of dimension n.
+    pub fn new(n: usize) -> Self {
+        Linearization {
+            f: vec![0.0; n],
+            ju: vec![0.0; n * n],
+            jp: vec![0.0; n],
+        }
+    }
+
+    /// The dimension n.
+    pub fn dim(&self) -> usize {
+        self.f.len()
+    }
 }
 
 /// The default F_p (or the derivative in any one scalar): the central difference

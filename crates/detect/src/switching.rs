@@ -3,7 +3,7 @@
 //! doubled orbit at a period doubling, the asymmetric pair at a pitchfork).
 
 use crate::spectrum::{eigenpair_near, real_eigenvector_near};
-use huntmap_continuation::{ContError, Problem};
+use huntmap_continuation::{ContError, Linearization, Problem};
 use huntmap_ode::Direction;
 use huntmap_shooting::PoincareSection;
 use huntmap_system::{mode_of, Linearize};
@@ -19,6 +19,36 @@ pub struct HopfSeed {
     pub real_part: f64,
 }
 
+/// Why the linear orbit of a Hopf point could not be set up.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum HopfSeedError {
+    /// The equilibrium or the section does not fit the field.
+    #[error(
+        "hopf_direction: the equilibrium has {components} components and the section index \
+         is {index}, the field has dimension {dim}"
+    )]
+    Dimensions {
+        components: usize,
+        index: usize,
+        dim: usize,
+    },
+    /// The eigenvalue solver failed on the Jacobian.
+    #[error("eigenvalues of the Jacobian failed")]
+    Eigenvalues,
+    /// All eigenvalues are real.
+    #[error("the equilibrium has no complex eigenvalue pair (no Hopf point)")]
+    NoComplexPair,
+    /// The eigenvector of the critical pair could not be computed.
+    #[error("eigenvectors failed")]
+    Eigenvectors,
+    /// The critical mode leaves the section coordinate at rest.
+    #[error(
+        "the critical mode does not move the section coordinate x[{index}]: choose another \
+         section"
+    )]
+    SectionAtRest { index: usize },
+}
+
 /// The linear orbit of the critical eigenvalue pair of the equilibrium `x_eq` (the complex
 /// pair nearest the imaginary axis), phased so that it crosses `section` in its direction:
 /// with q_k = r e^{i phi} the section component of the eigenvector, the point on the section is
@@ -28,31 +58,29 @@ pub fn hopf_direction<F: Linearize>(
     field: &F,
     x_eq: &[f64],
     section: &PoincareSection,
-) -> Result<HopfSeed, String> {
+) -> Result<HopfSeed, HopfSeedError> {
     let n = field.dim();
     if x_eq.len() != n || section.index >= n {
-        return Err(format!(
-            "hopf_direction: the equilibrium has {} components and the section index is {}, the field has dimension {n}",
-            x_eq.len(),
-            section.index
-        ));
+        return Err(HopfSeedError::Dimensions {
+            components: x_eq.len(),
+            index: section.index,
+            dim: n,
+        });
     }
     let mut j = vec![0.0; n * n];
     field.jacobian(0.0, x_eq, mode_of(field, x_eq), &mut j);
-    let ev = crate::spectrum::eigenvalues(&j, n).ok_or("eigenvalues of the Jacobian failed")?;
+    let ev = crate::spectrum::eigenvalues(&j, n).ok_or(HopfSeedError::Eigenvalues)?;
     let critical = ev
         .iter()
         .copied()
         .filter(|z| z.1 > 1e-9 * (1.0 + z.0.abs()))
         .min_by(|a, b| a.0.abs().total_cmp(&b.0.abs()))
-        .ok_or("the equilibrium has no complex eigenvalue pair (no Hopf point)")?;
-    let ((re, im), q) = eigenpair_near(&j, n, critical).ok_or("eigenvectors failed")?;
+        .ok_or(HopfSeedError::NoComplexPair)?;
+    let ((re, im), q) = eigenpair_near(&j, n, critical).ok_or(HopfSeedError::Eigenvectors)?;
     let k = section.index;
     let (qr, qi) = q[k];
     if qr.hypot(qi) < 1e-12 {
-        return Err(format!(
-            "the critical mode does not move the section coordinate x[{k}]: choose another section"
-        ));
+        return Err(HopfSeedError::SectionAtRest { index: k });
     }
     let phi = qi.atan2(qr);
     let target = match section.direction {
@@ -84,12 +112,12 @@ pub fn branch_direction<P: Problem>(
     multiplier: f64,
 ) -> Result<(f64, Vec<f64>), ContError> {
     let n = problem.dim();
-    let (mut f, mut ju, mut jp) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
-    problem.jacobian(u, p, &mut f, &mut ju, &mut jp)?;
+    let mut lin = Linearization::new(n);
+    problem.jacobian(u, p, &mut lin)?;
     for i in 0..n {
-        ju[i * n + i] += 1.0;
+        lin.ju[i * n + i] += 1.0;
     }
-    real_eigenvector_near(&ju, n, multiplier).ok_or(ContError::Evaluation {
+    real_eigenvector_near(&lin.ju, n, multiplier).ok_or(ContError::Evaluation {
         p,
         reason: "eigenvectors of the map's Jacobian failed".into(),
     })

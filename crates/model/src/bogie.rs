@@ -428,26 +428,16 @@ impl Bogie {
         })
     }
 
-    /// J·V for columns col0..col0+N of the n×m block `v`, using the structure of Eq.(10):
+    /// J·V for the DIM×DIM block `v` (the variational equations' J·Φ), using the structure of Eq.(10):
     /// the contact forces on wheelset i depend on its own (y, ydot, psi, psidot) alone, so
     /// they are differentiated with four infinitesimals; the rest is linear, with the
     /// constant [`LinearPart`]. J·V = A·V + B·(C_i applied to wheelset i's four rows of V).
     /// The same numbers as [`Bogie::jv_dual`] to rounding, at a fraction of the cost
     /// (`model/benches/rhs.rs`).
-    #[allow(clippy::too_many_arguments)]
-    fn jv_split<const N: usize>(
-        &self,
-        x: &[f64],
-        mode: Mode,
-        v: &[f64],
-        col0: usize,
-        m: usize,
-        f_out: &mut [f64],
-        jv_out: &mut [f64],
-    ) {
+    fn jv_split(&self, x: &[f64], mode: Mode, v: &[f64], f_out: &mut [f64], jv_out: &mut [f64]) {
         let p = &self.params;
         let delta0_sc = sin_cos_f64(p.delta0);
-        let cols = N.min(m - col0);
+        const M: usize = DIM;
         let xs: &[f64; DIM] = x[..DIM].try_into().expect("state of dimension DIM");
         // The contact of each wheelset with its derivatives in (y, ydot, psi, psidot); the
         // field from them.
@@ -486,11 +476,11 @@ impl Bogie {
         });
         f_out[..DIM].copy_from_slice(&f);
         // The contact inputs' tangents: C_i times wheelset i's rows of V.
-        let mut ext = [[0.0; N]; 6];
+        let mut ext = [[0.0; M]; 6];
         for (i, l) in local.iter().enumerate() {
             let rows = [y_w(i), vy_w(i), psi_w(i), vpsi_w(i)];
             for (q, &r) in rows.iter().enumerate() {
-                let vr = &v[r * m + col0..r * m + col0 + cols];
+                let vr = &v[r * M..(r + 1) * M];
                 for (e, d) in ext[2 * i..2 * i + 2].iter_mut().zip(l) {
                     let dq = d.du[q];
                     for (o, vv) in e.iter_mut().zip(vr) {
@@ -499,19 +489,17 @@ impl Bogie {
                 }
             }
         }
-        for r in 0..DIM {
-            jv_out[r * m + col0..r * m + col0 + cols].fill(0.0);
-        }
+        jv_out[..DIM * M].fill(0.0);
         self.with_linear_part(|lp| {
             for k in 0..lp.len {
                 let (r, c) = (lp.at[k].0 as usize, lp.at[k].1 as usize);
                 let a = lp.value[k];
                 let src: &[f64] = if c < DIM {
-                    &v[c * m + col0..c * m + col0 + cols]
+                    &v[c * M..(c + 1) * M]
                 } else {
-                    &ext[c - DIM][..cols]
+                    &ext[c - DIM]
                 };
-                let dst = &mut jv_out[r * m + col0..r * m + col0 + cols];
+                let dst = &mut jv_out[r * M..(r + 1) * M];
                 for (o, s) in dst.iter_mut().zip(src) {
                     *o += a * s;
                 }
@@ -565,7 +553,7 @@ impl Linearize for Bogie {
     ) {
         match m {
             1 => self.jv_dual::<1>(x, mode, v, 0, 1, f_out, jv_out),
-            DIM => self.jv_split::<DIM>(x, mode, v, 0, DIM, f_out, jv_out),
+            DIM => self.jv_split(x, mode, v, f_out, jv_out),
             _ => {
                 let mut col = 0;
                 while col < m {

@@ -67,6 +67,27 @@ impl Section {
         }
     }
 
+    /// Checks that the section fits a field of dimension n: its index below n, its value
+    /// finite.
+    pub fn check(&self, n: usize) -> Result<(), crate::OdeError> {
+        let invalid = |field, value, reason| crate::OdeError::InvalidSetting {
+            field,
+            value,
+            reason,
+        };
+        if self.index >= n {
+            return Err(invalid(
+                "section.index",
+                self.index as f64,
+                "must be below the field's dimension",
+            ));
+        }
+        if !self.value.is_finite() {
+            return Err(invalid("section.value", self.value, "must be finite"));
+        }
+        Ok(())
+    }
+
     /// The event function g(x) = `x[index]` − value.
     #[inline]
     pub fn g(&self, x: &[f64]) -> f64 {

@@ -91,3 +91,26 @@ pub enum ShootingError {
     #[error("integration failed: {0}")]
     Integration(#[from] OdeError),
 }
+
+impl ShootingError {
+    /// An integrator's refusal of a setting or a dimension as this crate's own
+    /// [`ShootingError::InvalidSetting`] / [`ShootingError::DimensionMismatch`] (the user gave
+    /// it to shooting); any other integrator error as [`ShootingError::Integration`].
+    pub fn from_setting(e: OdeError) -> Self {
+        match e {
+            OdeError::InvalidSetting {
+                field,
+                value,
+                reason,
+            } => ShootingError::InvalidSetting {
+                field,
+                value,
+                reason,
+            },
+            OdeError::DimensionMismatch { expected, found } => {
+                ShootingError::DimensionMismatch { expected, found }
+            }
+            e => ShootingError::Integration(e),
+        }
+    }
+}

@@ -93,15 +93,7 @@ impl<F: Linearize> MultipleShooting<F> {
         guess: &[f64],
         n_returns: usize,
     ) -> Result<PeriodicOrbit, ShootingError> {
-        let n = self.flow.dim();
-        if guess.len() != n {
-            return Err(ShootingError::DimensionMismatch {
-                expected: n,
-                found: guess.len(),
-            });
-        }
-        let mut x = guess.to_vec();
-        x[self.section.index] = self.section.value;
+        let x = self.section.put_on(guess, self.flow.dim())?;
         let t0 = self.flow.to_section(&x, &self.section, n_returns)?.t;
         let m = self.settings.segments;
         let mut points = Vec::with_capacity(m);

@@ -168,15 +168,10 @@ impl<F: Linearize> SingleShooting<F> {
         n_returns: usize,
     ) -> Result<PeriodicOrbit, ShootingError> {
         let n = self.map.dim();
-        if guess.len() != n {
-            return Err(ShootingError::DimensionMismatch {
-                expected: n,
-                found: guess.len(),
-            });
-        }
         let section = *self.map.section();
+        let guess = section.put_on(guess, n)?;
         let map = &mut self.map;
-        let sol = damped_newton(section.reduce(guess), &self.settings, |u| {
+        let sol = damped_newton(section.reduce(&guess), &self.settings, |u| {
             let x = section.embed(u);
             let ret: Return = map.eval(&x, n_returns)?;
             let pu = section.reduce(&ret.x);

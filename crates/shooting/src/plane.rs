@@ -48,21 +48,23 @@ impl PoincareSection {
 
     /// Checks that the section fits a field of dimension n.
     pub fn check(&self, n: usize) -> Result<(), ShootingError> {
-        if self.index >= n {
-            return Err(ShootingError::InvalidSetting {
-                field: "section.index",
-                value: self.index as f64,
-                reason: "must be below the field's dimension",
+        self.terminal()
+            .check(n)
+            .map_err(ShootingError::from_setting)
+    }
+
+    /// A guess of dimension n put on the section (its x_k replaced by c); a guess of another
+    /// length is refused.
+    pub fn put_on(&self, guess: &[f64], n: usize) -> Result<Vec<f64>, ShootingError> {
+        if guess.len() != n {
+            return Err(ShootingError::DimensionMismatch {
+                expected: n,
+                found: guess.len(),
             });
         }
-        if !self.value.is_finite() {
-            return Err(ShootingError::InvalidSetting {
-                field: "section.value",
-                value: self.value,
-                reason: "must be finite",
-            });
-        }
-        Ok(())
+        let mut x = guess.to_vec();
+        x[self.index] = self.value;
+        Ok(x)
     }
 
     /// The n − 1 free coordinates of x (x without x_k).

@@ -5,7 +5,7 @@
 use super::{in_box, walk_curve};
 use crate::orbits::GrazingSurface;
 use huntmap_continuation::{
-    central_difference, ContError, ContSettings, End, Palc, PeriodicProblem, Problem,
+    Bordered, ContError, ContSettings, End, Palc, PeriodicProblem, TestFunction,
 };
 use huntmap_ode::{Direction, Dop853, Section, Settings, StopReason};
 use huntmap_shooting::ReturnMap;
@@ -76,53 +76,48 @@ fn extrema_on_orbit<F: Linearize + Clone>(
     }
 }
 
-/// The grazing problem in the plane: unknowns w = (u on the section, p1), parameter p2;
-/// equations: the orbit closes (P^n(u) - u = 0) and its tracked extremum touches the level.
-/// The orbit problem holds both lenses ([`Plane`]), so its cache is keyed on the state and
-/// both parameters.
-struct GrazingProblem<F: Linearize, S1, S2> {
-    orbit: PeriodicProblem<F, Plane<S1, S2>>,
+/// The grazing test of an orbit problem: the distance beyond the level of one local extremum
+/// (number `track` in time order) of the surface's coordinate on the orbit, computed on a copy
+/// of the field with both parameters of the orbit problem's [`Plane`] lens. Bordered with the
+/// orbit problem ([`Bordered`]) it makes the grazing curve's system: the orbit closes
+/// (P^n(u) - u = 0) and its tracked extremum touches the level, in the unknowns (u, p1) with
+/// parameter p2; the orbit problem's cache is keyed on the state and both parameters.
+struct Grazing<F> {
     field: F,
     surface: GrazingSurface,
     track: usize,
-    h: f64,
 }
 
-impl<F, S1, S2> GrazingProblem<F, S1, S2>
-where
-    F: Linearize + Clone,
-    S1: Lens<F>,
-    S2: Lens<F>,
-{
-    fn at_p2(&mut self, p2: f64) {
-        self.orbit.lens_mut().p2 = p2;
-    }
+type Orbit<F, S1, S2> = PeriodicProblem<F, Plane<S1, S2>>;
 
+impl<F: Linearize + Clone> Grazing<F> {
     /// The signed distances beyond the level of the surface coordinate's extrema on the orbit
-    /// from u at (p1, p2).
-    fn extrema(&mut self, u: &[f64], p1: f64, p2: f64) -> Result<Vec<f64>, ContError> {
-        let lens = self.orbit.lens_mut();
+    /// from u at p1 and the orbit problem's p2.
+    fn extrema<S1: Lens<F>, S2: Lens<F>>(
+        &mut self,
+        orbit: &mut Orbit<F, S1, S2>,
+        u: &[f64],
+        p1: f64,
+    ) -> Result<Vec<f64>, ContError> {
+        let lens = orbit.lens_mut();
+        let p2 = lens.p2;
         lens.first
             .set(&mut self.field, p1)
             .map_err(|reason| ContError::Evaluation { p: p1, reason })?;
         lens.second
             .set(&mut self.field, p2)
             .map_err(|reason| ContError::Evaluation { p: p1, reason })?;
-        let x0 = self.orbit.embed(u);
-        let sec = *self.orbit.section();
-        extrema_on_orbit(
-            &self.field,
-            &x0,
-            &sec,
-            self.orbit.n_returns(),
-            &self.surface,
-            p1,
-        )
+        let x0 = orbit.embed(u);
+        let sec = *orbit.section();
+        extrema_on_orbit(&self.field, &x0, &sec, orbit.n_returns(), &self.surface, p1)
     }
+}
 
-    /// The tracked extremum's distance beyond the level at (u, p1, p2).
-    fn distance(&mut self, u: &[f64], p1: f64, p2: f64) -> Result<f64, ContError> {
-        let e = self.extrema(u, p1, p2)?;
+impl<F: Linearize + Clone, S1: Lens<F>, S2: Lens<F>> TestFunction<Orbit<F, S1, S2>> for Grazing<F> {
+    /// The tracked extremum's distance beyond the level.
+    fn g(&mut self, orbit: &mut Orbit<F, S1, S2>, w: &[f64]) -> Result<f64, ContError> {
+        let (m, p1) = (w.len() - 1, w[w.len() - 1]);
+        let e = self.extrema(orbit, &w[..m], p1)?;
         e.get(self.track).copied().ok_or(ContError::Evaluation {
             p: p1,
             reason: format!(
@@ -130,70 +125,6 @@ where
                 self.track,
                 e.len()
             ),
-        })
-    }
-}
-
-impl<F, S1, S2> Problem for GrazingProblem<F, S1, S2>
-where
-    F: Linearize + Clone,
-    S1: Lens<F>,
-    S2: Lens<F>,
-{
-    fn dim(&self) -> usize {
-        self.orbit.dim() + 1
-    }
-    fn residual(&mut self, w: &[f64], p2: f64, f: &mut [f64]) -> Result<(), ContError> {
-        let m = w.len() - 1;
-        self.at_p2(p2);
-        self.orbit.residual(&w[..m], w[m], &mut f[..m])?;
-        f[m] = self.distance(&w[..m], w[m], p2)?;
-        Ok(())
-    }
-    fn jacobian(
-        &mut self,
-        w: &[f64],
-        p2: f64,
-        f: &mut [f64],
-        ju: &mut [f64],
-        jp: &mut [f64],
-    ) -> Result<(), ContError> {
-        let m = w.len() - 1;
-        let (u, p1) = (&w[..m], w[m]);
-        self.at_p2(p2);
-        let (mut fu, mut fj, mut fp) = (vec![0.0; m], vec![0.0; m * m], vec![0.0; m]);
-        self.orbit.jacobian(u, p1, &mut fu, &mut fj, &mut fp)?;
-        // d(orbit equations)/d p2 by a central difference.
-        let h = self.h;
-        central_difference(p2, h, &mut jp[..m], |q2, out| {
-            self.at_p2(q2);
-            self.orbit.residual(u, p1, out)
-        })?;
-        self.at_p2(p2);
-        let k = m + 1;
-        for r in 0..m {
-            f[r] = fu[r];
-            for c in 0..m {
-                ju[r * k + c] = fj[r * m + c];
-            }
-            ju[r * k + m] = fp[r];
-        }
-        // The distance row by central differences in u, p1 and p2.
-        f[m] = self.distance(u, p1, p2)?;
-        let mut v = w.to_vec();
-        for c in 0..=m {
-            let mut d = [0.0];
-            central_difference(w[c], h, &mut d, |q, g| {
-                v[c] = q;
-                g[0] = self.distance(&v[..m], v[m], p2)?;
-                Ok(())
-            })?;
-            v[c] = w[c];
-            ju[m * k + c] = d[0];
-        }
-        central_difference(p2, h, &mut jp[m..=m], |q2, g| {
-            g[0] = self.distance(u, p1, q2)?;
-            Ok(())
         })
     }
 }
@@ -228,21 +159,22 @@ where
         second: set2,
         p2,
     };
-    let mut pr = GrazingProblem {
-        orbit: PeriodicProblem::new(map, plane, n_returns),
+    let mut orbit = PeriodicProblem::new(map, plane, n_returns);
+    let mut test = Grazing {
         field,
         surface,
         track: 0,
-        h: 1e-6,
     };
     // The tracked extremum: the one nearest the level at the seed.
-    let e = pr.extrema(u0, p1, p2)?;
-    pr.track = (0..e.len())
+    let e = test.extrema(&mut orbit, u0, p1)?;
+    test.track = (0..e.len())
         .min_by(|&i, &j| e[i].abs().total_cmp(&e[j].abs()))
         .ok_or(ContError::Evaluation {
             p: p1,
             reason: "the orbit has no extremum on the surface's side".into(),
         })?;
+    let set2 = |orbit: &mut Orbit<F, S1, S2>, p2: f64| orbit.lens_mut().p2 = p2;
+    let pr = Bordered::new(orbit, test, set2, 1e-6);
     let mut w0 = u0.to_vec();
     w0.push(p1);
     let mut scale = u_scale.to_vec();
@@ -253,13 +185,12 @@ where
     let m = u0.len();
     let mut palc = Palc::new(pr, &w0, p2, &scale, settings)?;
     let pt0 = palc.current().clone();
-    let embed =
-        |palc: &Palc<GrazingProblem<F, S1, S2>>, w: &[f64]| palc.problem.orbit.embed(&w[..m]);
+    let embed = |orbit: &Orbit<F, S1, S2>, w: &[f64]| orbit.embed(&w[..m]);
     let mut curve = GrazingCurve {
         points: vec![GrazingCurvePoint {
             p1: pt0.u[m],
             p2: pt0.p,
-            x: embed(&palc, &pt0.u),
+            x: embed(&palc.problem.inner, &pt0.u),
         }],
         end: End::Open,
     };
@@ -268,7 +199,7 @@ where
         Ok(GrazingCurvePoint {
             p1: q1,
             p2: pt.p,
-            x: embed(palc, &pt.u),
+            x: embed(&palc.problem.inner, &pt.u),
         })
     });
     Ok(curve)

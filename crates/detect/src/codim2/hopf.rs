@@ -6,7 +6,9 @@
 
 use super::walk_curve;
 use crate::spectrum::{eigenvalues, hopf_test};
-use huntmap_continuation::{central_difference, ContError, ContSettings, End, Palc, Problem};
+use huntmap_continuation::{
+    central_difference, ContError, ContSettings, End, Linearization, Palc, Problem,
+};
 use huntmap_system::{mode_of, Lens, Linearize, Plane};
 use serde::Serialize;
 
@@ -75,21 +77,14 @@ impl<F: Linearize, L1: Lens<F>, L2: Lens<F>> Problem for HopfProblem<F, L1, L2> 
         f[0] = self.critical(p, u[0])?.0;
         Ok(())
     }
-    fn jacobian(
-        &mut self,
-        u: &[f64],
-        p: f64,
-        f: &mut [f64],
-        ju: &mut [f64],
-        jp: &mut [f64],
-    ) -> Result<(), ContError> {
-        f[0] = self.critical(p, u[0])?.0;
+    fn jacobian(&mut self, u: &[f64], p: f64, out: &mut Linearization) -> Result<(), ContError> {
+        out.f[0] = self.critical(p, u[0])?.0;
         let h = self.h;
-        central_difference(u[0], h, &mut ju[..1], |q2, g| {
+        central_difference(u[0], h, &mut out.ju[..1], |q2, g| {
             g[0] = self.critical(p, q2)?.0;
             Ok(())
         })?;
-        central_difference(p, h, &mut jp[..1], |q1, g| {
+        central_difference(p, h, &mut out.jp[..1], |q1, g| {
             g[0] = self.critical(q1, u[0])?.0;
             Ok(())
         })

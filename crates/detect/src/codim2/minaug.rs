@@ -5,7 +5,9 @@
 
 use super::{in_box, walk_curve};
 use crate::spectrum::eigenvalues;
-use huntmap_continuation::{central_difference, ContError, ContSettings, End, Palc, Problem};
+use huntmap_continuation::{
+    Bordered, ContError, ContSettings, End, Linearization, Palc, Problem, TestFunction,
+};
 use serde::Serialize;
 
 /// A point of a curve of singular points (fold, period doubling, pitchfork, Neimark-Sacker).
@@ -94,8 +96,8 @@ fn critical_pair(mults: &[(f64, f64)]) -> Option<(f64, f64)> {
     Some((kappa, (0.5 * (a.1.abs() + b.1.abs())).atan2(kappa)))
 }
 
-/// Minimally augmented system of a singular fixed point of a map M: F(u, p1) = M(u) - u = 0
-/// and g = 0, where g is the last component of the solution of the bordered system
+/// The test of the minimally augmented system of a singular fixed point of a map M,
+/// F(u, p1) = M(u) - u = 0 and g = 0 (a [`Bordered`] problem): g is the last component of the solution of the bordered system
 /// [T, b; c^T, 0] (v, g) = (0, 1) with T the [`Singularity`]'s test matrix: g vanishes where T
 /// is singular. Unknowns (u, p1), parameter p2.
 ///
@@ -103,23 +105,30 @@ fn critical_pair(mults: &[(f64, f64)]) -> Option<(f64, f64)> {
 /// bialternate product's entries are products of DM's); it is divided by the largest
 /// component of its gradient in (u, p1) at the seed, so that g measures a distance from the
 /// singular set in the unknowns' units and Newton's tolerance means on it what it means on F.
-struct SingularProblem<P, S2> {
-    inner: P,
-    set2: S2,
+struct MinAug {
     singularity: Singularity,
     b: Vec<f64>,
     c: Vec<f64>,
     g_scale: f64,
-    h: f64,
 }
 
-impl<P: Problem, S2: FnMut(&mut P, f64)> SingularProblem<P, S2> {
-    /// g at (u, p1) (p2 already set), with F.
-    fn test(&mut self, u: &[f64], p1: f64, f: &mut [f64]) -> Result<f64, ContError> {
-        let m = u.len();
-        let (mut ju, mut jp) = (vec![0.0; m * m], vec![0.0; m]);
-        self.inner.jacobian(u, p1, f, &mut ju, &mut jp)?;
-        let (t, k) = self.singularity.test_matrix(&ju, m);
+/// The minimally augmented system: the fixed-point problem bordered by the test g.
+type SingularProblem<P, S2> = Bordered<P, MinAug, S2>;
+
+impl<P: Problem> TestFunction<P> for MinAug {
+    fn g(&mut self, inner: &mut P, w: &[f64]) -> Result<f64, ContError> {
+        let mut scratch = vec![0.0; w.len() - 1];
+        self.g_with_f(inner, w, &mut scratch)
+    }
+
+    /// g at w = (u, p1) (p2 already set), with F from the same inner Jacobian.
+    fn g_with_f(&mut self, inner: &mut P, w: &[f64], f: &mut [f64]) -> Result<f64, ContError> {
+        let m = w.len() - 1;
+        let p1 = w[m];
+        let mut lin = Linearization::new(m);
+        inner.jacobian(&w[..m], p1, &mut lin)?;
+        f.copy_from_slice(&lin.f);
+        let (t, k) = self.singularity.test_matrix(&lin.ju, m);
         let n = k + 1;
         let mut a = vec![0.0; n * n];
         for r in 0..k {
@@ -133,82 +142,25 @@ impl<P: Problem, S2: FnMut(&mut P, f64)> SingularProblem<P, S2> {
             huntmap_continuation::linalg::solve(&a, &rhs).ok_or(ContError::Singular { p: p1 })?;
         Ok(sol[k] * self.g_scale)
     }
-
-    /// The critical pair (kappa, theta) of DM at w = (u, p1), p2.
-    fn critical_pair(&mut self, w: &[f64], p2: f64) -> Result<(f64, f64), ContError> {
-        let m = w.len() - 1;
-        (self.set2)(&mut self.inner, p2);
-        let (mut f, mut dm, mut jp) = (vec![0.0; m], vec![0.0; m * m], vec![0.0; m]);
-        self.inner
-            .jacobian(&w[..m], w[m], &mut f, &mut dm, &mut jp)?;
-        for i in 0..m {
-            dm[i * m + i] += 1.0;
-        }
-        eigenvalues(&dm, m)
-            .and_then(|ev| critical_pair(&ev))
-            .ok_or(ContError::Evaluation {
-                p: w[m],
-                reason: "the multipliers of DM failed".into(),
-            })
-    }
 }
 
-impl<P: Problem, S2: FnMut(&mut P, f64)> Problem for SingularProblem<P, S2> {
-    fn dim(&self) -> usize {
-        self.inner.dim() + 1
+/// The critical pair (kappa, theta) of DM at w = (u, p1), p2.
+fn critical_pair_at<P: Problem, S2: FnMut(&mut P, f64)>(
+    pr: &mut SingularProblem<P, S2>,
+    w: &[f64],
+    p2: f64,
+) -> Result<(f64, f64), ContError> {
+    let m = w.len() - 1;
+    let mut dm = pr.inner_jacobian(w, p2)?.ju.clone();
+    for i in 0..m {
+        dm[i * m + i] += 1.0;
     }
-    fn residual(&mut self, w: &[f64], p2: f64, f: &mut [f64]) -> Result<(), ContError> {
-        let m = w.len() - 1;
-        (self.set2)(&mut self.inner, p2);
-        f[m] = self.test(&w[..m], w[m], &mut f[..m])?;
-        Ok(())
-    }
-    fn jacobian(
-        &mut self,
-        w: &[f64],
-        p2: f64,
-        f: &mut [f64],
-        ju: &mut [f64],
-        jp: &mut [f64],
-    ) -> Result<(), ContError> {
-        let m = w.len() - 1;
-        let k = m + 1;
-        let (u, p1) = (&w[..m], w[m]);
-        (self.set2)(&mut self.inner, p2);
-        let (mut fj, mut fp, mut fu) = (vec![0.0; m * m], vec![0.0; m], vec![0.0; m]);
-        self.inner.jacobian(u, p1, &mut fu, &mut fj, &mut fp)?;
-        for r in 0..m {
-            f[r] = fu[r];
-            for c in 0..m {
-                ju[r * k + c] = fj[r * m + c];
-            }
-            ju[r * k + m] = fp[r];
-        }
-        let mut scratch = vec![0.0; m];
-        f[m] = self.test(u, p1, &mut scratch)?;
-        // g's derivatives in (u, p1) by central differences.
-        let h = self.h;
-        let mut v = w.to_vec();
-        for c in 0..=m {
-            let mut d = [0.0];
-            central_difference(w[c], h, &mut d, |q, g| {
-                v[c] = q;
-                g[0] = self.test(&v[..m], v[m], &mut scratch)?;
-                Ok(())
-            })?;
-            v[c] = w[c];
-            ju[m * k + c] = d[0];
-        }
-        // d/dp2 of F and g.
-        central_difference(p2, h, &mut jp[..k], |q2, out| {
-            (self.set2)(&mut self.inner, q2);
-            let (fo, go) = out.split_at_mut(m);
-            go[0] = self.test(u, p1, fo)?;
-            Ok(())
-        })?;
-        (self.set2)(&mut self.inner, p2);
-        Ok(())
-    }
+    eigenvalues(&dm, m)
+        .and_then(|ev| critical_pair(&ev))
+        .ok_or(ContError::Evaluation {
+            p: w[m],
+            reason: "the multipliers of DM failed".into(),
+        })
 }
 
 /// Traces a curve of singular fixed points of `inner` (F(u, p1) = M(u) - u, continued in p1)
@@ -255,11 +207,11 @@ pub fn singular_curve_of<P: Problem, S2: FnMut(&mut P, f64)>(
         reason: what,
     };
     set2(&mut inner, p2);
-    let (mut f, mut ju, mut jp) = (vec![0.0; m], vec![0.0; m * m], vec![0.0; m]);
-    inner.jacobian(u0, p1, &mut f, &mut ju, &mut jp)?;
+    let mut lin = Linearization::new(m);
+    inner.jacobian(u0, p1, &mut lin)?;
     // Bordering vectors: the right and left eigenvectors of the test matrix for the eigenvalue
     // nearest 0 at the seed.
-    let (t, k) = singularity.test_matrix(&ju, m);
+    let (t, k) = singularity.test_matrix(&lin.ju, m);
     if k == 0 {
         return Err(fail(format!(
             "a {singularity:?} curve needs at least two unknowns, not {m}"
@@ -275,27 +227,25 @@ pub fn singular_curve_of<P: Problem, S2: FnMut(&mut P, f64)>(
         null(&t, "right null vector")?,
         null(&tt, "left null vector")?,
     );
-    let mut pr = SingularProblem {
-        inner,
-        set2,
+    let test = MinAug {
         singularity,
         b,
         c,
         g_scale: 1.0,
-        h: 1e-6,
     };
+    let mut pr = Bordered::new(inner, test, set2, 1e-6);
     let mut w0 = u0.to_vec();
     w0.push(p1);
     let n = m + 1;
-    let (mut f, mut jw, mut jp) = (vec![0.0; n], vec![0.0; n * n], vec![0.0; n]);
-    pr.jacobian(&w0, p2, &mut f, &mut jw, &mut jp)?;
-    let grad = jw[m * n..].iter().fold(0.0_f64, |a, b| a.max(b.abs()));
+    let mut lin = Linearization::new(n);
+    pr.jacobian(&w0, p2, &mut lin)?;
+    let grad = lin.ju[m * n..].iter().fold(0.0_f64, |a, b| a.max(b.abs()));
     if grad.is_finite() && grad > 0.0 {
-        pr.g_scale = 1.0 / grad;
+        pr.test.g_scale = 1.0 / grad;
     }
     let ns = singularity == Singularity::NeimarkSacker;
     if ns {
-        let (kappa, _) = pr.critical_pair(&w0, p2)?;
+        let (kappa, _) = critical_pair_at(&mut pr, &w0, p2)?;
         if kappa.abs() >= 1.0 {
             return Err(fail(format!(
                 "the seed's critical pair is real (kappa = {kappa}): a neutral saddle, not a \
@@ -312,7 +262,7 @@ pub fn singular_curve_of<P: Problem, S2: FnMut(&mut P, f64)>(
     let mut palc = Palc::new(pr, &w0, p2, &scale, settings)?;
     let point = |pr: &mut SingularProblem<P, S2>, pt: &huntmap_continuation::Point| {
         let pair = if ns {
-            Some(pr.critical_pair(&pt.u, pt.p)?)
+            Some(critical_pair_at(pr, &pt.u, pt.p)?)
         } else {
             None
         };
@@ -367,7 +317,7 @@ fn locate_resonance<P: Problem, S2: FnMut(&mut P, f64)>(
 ) -> (String, Option<huntmap_continuation::Point>) {
     let m = to.u.len() - 1;
     let mut test = |pr: &mut SingularProblem<P, S2>, x: &huntmap_continuation::Point| {
-        pr.critical_pair(&x.u, x.p).map(|(k, _)| k * k - 1.0)
+        critical_pair_at(pr, &x.u, x.p).map(|(k, _)| k * k - 1.0)
     };
     let ends = test(&mut palc.problem, from).and_then(|a| Ok((a, test(&mut palc.problem, to)?)));
     let tol = 1e-8 * palc.settings().p_scale;
@@ -378,10 +328,7 @@ fn locate_resonance<P: Problem, S2: FnMut(&mut P, f64)>(
                   not a Neimark-Sacker bifurcation";
     match located {
         Ok(x) => {
-            let kappa = palc
-                .problem
-                .critical_pair(&x.u, x.p)
-                .map_or(f64::NAN, |q| q.0);
+            let kappa = critical_pair_at(&mut palc.problem, &x.u, x.p).map_or(f64::NAN, |q| q.0);
             let which = if kappa > 0.0 { "1:1" } else { "1:2" };
             let end = format!(
                 "the critical pair turns real at p2 = {}, p1 = {} (kappa = {kappa:.9}, the \

@@ -21,20 +21,7 @@ impl<F: VectorField> Dop853<F> {
     /// current state lies (within `event_tol` in t) does not fire at the start.
     pub fn set_sections(&mut self, sections: Vec<Section>) -> Result<(), OdeError> {
         for s in &sections {
-            if s.index >= self.n {
-                return Err(OdeError::InvalidSetting {
-                    field: "section.index",
-                    value: s.index as f64,
-                    reason: "must be below the field's dimension",
-                });
-            }
-            if !s.value.is_finite() {
-                return Err(OdeError::InvalidSetting {
-                    field: "section.value",
-                    value: s.value,
-                    reason: "must be finite",
-                });
-            }
+            s.check(self.n)?;
         }
         self.has_terminal = sections.iter().any(|s| s.terminal);
         self.g_prev = vec![0.0; sections.len()];
