@@ -575,7 +575,7 @@ fn family_candidates(
             let b = bogie_at(base, v)?;
             let mut x0 = [0.0; DIM];
             x0[y_w(0)] = y0;
-            let Ok(g) = section_point(&b, &x0, 60.0) else {
+            let Some(g) = settled_section_point(&b, &x0)? else {
                 return Ok(None);
             };
             let Ok(st) = start_orbit(&b, &g, v) else {
@@ -590,6 +590,28 @@ fn family_candidates(
         })
         .collect::<Result<Vec<_>, AnalysisError>>()
         .map(|c| c.into_iter().flatten().collect())
+}
+
+/// Where the motion from `x0` settles, on sigma_t: the simulation stops as soon as its sigma_t
+/// points repeat to 1e-6 (a periodic attractor, which shooting then closes), else after 60 s.
+/// None where the motion decays onto the centred state, derails, or crosses sigma_t no more.
+fn settled_section_point(b: &Bogie, x0: &[f64; DIM]) -> Result<Option<Vec<f64>>, AnalysisError> {
+    use huntmap_scan::{ClassifySettings, EarlyStop, Outcome, SimSettings};
+    let sim = SimSettings {
+        transient: 60.0,
+        // Past the early stop, only to the next sigma_t crossing (section_point below).
+        record: 1e-3,
+        lyapunov: false,
+        early_stop: Some(EarlyStop {
+            tol: 1e-6,
+            n_max: ClassifySettings::default().n_max,
+        }),
+        ..SimSettings::default()
+    };
+    let Outcome::Finished(rec) = huntmap_scan::simulate(b, x0, &sim)? else {
+        return Ok(None);
+    };
+    Ok(section_point(b, &rec.final_state, 0.01).ok())
 }
 
 /// Other stable period-1 families of the window, from the [`family_candidates`]: each stable
