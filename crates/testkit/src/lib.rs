@@ -9,15 +9,22 @@
 //!   attracting energy level, [`AttractingDeadBand`]), an odd system with a pair of
 //!   non-symmetric cycles ([`TwinCycles`]) and a flow that never returns ([`Drift`]);
 //! * [`rng`] — small seeded generators, so that every randomised test sees the same cases;
-//! * [`alloc`] — a counting global allocator for the tests that a hot path does not allocate.
+//! * [`alloc`] — a counting global allocator for the tests that a hot path does not allocate;
+//! * [`check`] — what assertions share: the largest difference of two vectors, a caught
+//!   panic's message.
+
+#[doc(hidden)]
+pub use huntmap_system as __system;
 
 pub mod alloc;
+pub mod check;
 pub mod rng;
 pub mod systems;
 
 pub use alloc::{allocations, Counting};
+pub use check::{max_abs_diff, panic_message};
 pub use rng::{SplitMix64, XorShift};
 pub use systems::{
-    apply, AttractingDeadBand, DeadBand, DeadBandExact, Drift, Focus, Harmonic, StuartLandau,
-    TwinCycles, VanDerPol, VanDerPolDivergence, VDP1_PERIOD,
+    apply, band_edge, AttractingDeadBand, DeadBand, DeadBandExact, Drift, Focus, Harmonic,
+    StuartLandau, TwinCycles, VanDerPol, VanDerPolDivergence, VDP1_PERIOD,
 };

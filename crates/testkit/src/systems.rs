@@ -1,7 +1,7 @@
 //! Textbook systems whose solutions, periodic orbits and multipliers are known, each with its
 //! answer beside it.
 
-use huntmap_system::{Linearize, Mode, Symmetric, VectorField};
+use huntmap_system::{Mode, Symmetric, VectorField};
 use std::f64::consts::PI;
 
 /// jv = J v for a dense n×n row-major J and an n×m row-major block v.
@@ -17,26 +17,50 @@ pub fn apply(j: &[f64], n: usize, v: &[f64], m: usize, jv: &mut [f64]) {
     }
 }
 
-/// Implements `Linearize` from a `jac(&self, x, mode) -> [f64; N*N]` method.
+/// Implements [`Linearize`](huntmap_system::Linearize) for a type from one of its inherent
+/// methods, f coming from `rhs` first:
+///
+/// * `linearize_from_jac!(T, n)`: from a dense `jac(&self, x, mode) -> [f64; n * n]`
+///   (row-major), applied to the block V by [`apply`];
+/// * `linearize_from_jac!(T, jv)`: from `jv(&self, x, mode, v, m, jv)`, which writes J·V itself.
+#[macro_export]
 macro_rules! linearize_from_jac {
+    ($t:ty, jv) => {
+        $crate::linearize_from_jac!(@with $t, |this, x, mode, v, m, jv| this.jv(x, mode, v, m, jv));
+    };
     ($t:ty, $n:expr) => {
-        impl Linearize for $t {
+        $crate::linearize_from_jac!(@with $t, |this, x, mode, v, m, jv| {
+            $crate::apply(&this.jac(x, mode), $n, v, m, jv)
+        });
+    };
+    (@with $t:ty, |$this:ident, $x:ident, $mode:ident, $v:ident, $m:ident, $jv:ident| $body:expr) => {
+        impl $crate::__system::Linearize for $t {
             fn rhs_and_jv(
                 &self,
                 t: f64,
-                x: &[f64],
-                mode: Mode,
-                v: &[f64],
-                m: usize,
+                $x: &[f64],
+                $mode: $crate::__system::Mode,
+                $v: &[f64],
+                $m: usize,
                 f: &mut [f64],
-                jv: &mut [f64],
+                $jv: &mut [f64],
             ) {
-                self.rhs(t, x, mode, f);
-                let j = self.jac(x, mode);
-                apply(&j, $n, v, m, jv);
+                $crate::__system::VectorField::rhs(self, t, $x, $mode, f);
+                let $this = self;
+                $body
             }
         }
     };
+}
+
+/// The switching functions of the dead band |x| ≤ e whose modes have bit 0 for x > e and bit 1
+/// for x > −e: g0 = x − e, g1 = x + e.
+pub fn band_edge(k: usize, x: f64, e: f64) -> f64 {
+    if k == 0 {
+        x - e
+    } else {
+        x + e
+    }
 }
 
 /// x'' = −x as (x, v): every orbit has period 2π and monodromy I; from (1, 0): x = cos t,
@@ -194,7 +218,8 @@ pub struct DeadBand {
 }
 
 impl DeadBand {
-    fn force(&self, x: f64, mode: Mode) -> (f64, f64) {
+    /// The spring force F(x) on the piece `mode` and its derivative.
+    pub fn force(&self, x: f64, mode: Mode) -> (f64, f64) {
         let mut f = 0.0;
         let mut df = 0.0;
         if mode & 1 != 0 {
@@ -395,11 +420,7 @@ impl VectorField for AttractingDeadBand {
         2
     }
     fn switch_fn(&self, k: usize, x: &[f64]) -> f64 {
-        if k == 0 {
-            x[0] - self.e
-        } else {
-            x[0] + self.e
-        }
+        band_edge(k, x[0], self.e)
     }
 }
 linearize_from_jac!(AttractingDeadBand, 3);
