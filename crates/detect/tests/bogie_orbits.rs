@@ -4,7 +4,9 @@
 //! stability change; the two flange sides of a symmetric orbit graze at the same speed.
 
 use huntmap_continuation::{ContSettings, HalfPeriodProblem, PeriodicProblem};
-use huntmap_detect::orbits::{continue_orbit, GrazingSurface, OrbitBranch, OrbitSettings};
+use huntmap_detect::orbits::{
+    continue_orbit, GrazingSurface, OrbitBranch, OrbitProblem, OrbitSettings,
+};
 use huntmap_detect::Kind;
 use huntmap_model::state::*;
 use huntmap_model::{Bogie, Param, Params};
@@ -60,30 +62,23 @@ fn branch(half: bool) -> OrbitBranch {
         surfaces: surfaces(),
         ..OrbitSettings::default()
     };
-    let mut quiet =
-        |_: &huntmap_detect::orbits::OrbitPoint, _: &[huntmap_detect::SpecialPoint]| true;
+    // The same continuation of either problem (they are of different types).
+    fn follow<P: OrbitProblem>(
+        problem: P,
+        u0: &[f64],
+        scale: &[f64],
+        s: &OrbitSettings,
+    ) -> OrbitBranch {
+        let mut quiet =
+            |_: &huntmap_detect::orbits::OrbitPoint, _: &[huntmap_detect::SpecialPoint]| true;
+        continue_orbit(problem, u0, 114.0, scale, s, &mut quiet).unwrap()
+    }
     if half {
         let map = ReturnMap::new(b, PoincareSection::falling(Y_T, 0.0), &ss).unwrap();
-        continue_orbit(
-            HalfPeriodProblem::new(map, set, sec),
-            &u0,
-            114.0,
-            &scale,
-            &s,
-            &mut quiet,
-        )
-        .unwrap()
+        follow(HalfPeriodProblem::new(map, set, sec), &u0, &scale, &s)
     } else {
         let map = ReturnMap::new(b, sec, &ss).unwrap();
-        continue_orbit(
-            PeriodicProblem::new(map, set, 1),
-            &u0,
-            114.0,
-            &scale,
-            &s,
-            &mut quiet,
-        )
-        .unwrap()
+        follow(PeriodicProblem::new(map, set, 1), &u0, &scale, &s)
     }
 }
 

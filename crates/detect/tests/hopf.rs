@@ -7,7 +7,7 @@ use huntmap_detect::equilibria::continue_equilibrium;
 use huntmap_detect::Kind;
 use huntmap_model::linear::critical_speed;
 use huntmap_model::{Bogie, Param, Params, DIM};
-use huntmap_system::{Linearize, Mode, VectorField};
+use huntmap_system::{Mode, VectorField};
 
 /// Stuart-Landau in Cartesian form, shifted so the equilibrium sits at (mu, 0):
 /// with (x, y) = (X - mu, Y): x' = mu x - w y - x r^2, y' = w x + mu y - y r^2.
@@ -36,18 +36,9 @@ impl VectorField for ShiftedHopf {
     }
 }
 
-impl Linearize for ShiftedHopf {
-    fn rhs_and_jv(
-        &self,
-        _t: f64,
-        x: &[f64],
-        _m: Mode,
-        v: &[f64],
-        m: usize,
-        f: &mut [f64],
-        jv: &mut [f64],
-    ) {
-        f.copy_from_slice(&self.f(x));
+impl ShiftedHopf {
+    /// J·V on the piece `mode`, for `Linearize`.
+    fn jv(&self, x: &[f64], _mode: Mode, v: &[f64], m: usize, jv: &mut [f64]) {
         let (a, b) = (x[0] - self.mu, x[1]);
         let j = [
             self.mu - 3.0 * a * a - b * b,
@@ -61,6 +52,7 @@ impl Linearize for ShiftedHopf {
         }
     }
 }
+huntmap_testkit::linearize_from_jac!(ShiftedHopf, jv);
 
 #[test]
 fn hopf_normal_form_hopf_at_zero() {

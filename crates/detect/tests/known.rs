@@ -8,13 +8,20 @@
 
 use huntmap_continuation::{ContSettings, PeriodicProblem};
 use huntmap_detect::orbits::{
-    continue_orbit, continue_switched, GrazingSurface, OrbitPoint, OrbitSettings,
+    continue_orbit, continue_switched, GrazingSurface, OrbitBranch, OrbitPoint, OrbitProblem,
+    OrbitSettings,
 };
 use huntmap_detect::switching::{branch_direction, hopf_direction};
 use huntmap_detect::{Kind, SpecialPoint};
 use huntmap_ode::{Direction, Dop853, Section, Settings};
 use huntmap_shooting::{shoot, PoincareSection, ReturnMap, ShootingSettings};
-use huntmap_system::{Linearize, Mode, Symmetric, VectorField};
+use huntmap_system::{Mode, Symmetric, VectorField};
+
+/// The orbits of `problem` continued from u0 at p0, every point kept.
+fn follow<P: OrbitProblem>(problem: P, u0: &[f64], p0: f64, s: &OrbitSettings) -> OrbitBranch {
+    let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
+    continue_orbit(problem, u0, p0, &[], s, &mut all).unwrap()
+}
 
 /// x'' = -x + eps (a^2 - x^2 - x'^2) x' - k dz(x), dz the dead-band function of width e.
 #[derive(Clone)]
@@ -53,26 +60,13 @@ impl VectorField for Circle {
         2
     }
     fn switch_fn(&self, k: usize, x: &[f64]) -> f64 {
-        if k == 0 {
-            x[0] - self.e
-        } else {
-            x[0] + self.e
-        }
+        huntmap_testkit::band_edge(k, x[0], self.e)
     }
 }
 
-impl Linearize for Circle {
-    fn rhs_and_jv(
-        &self,
-        t: f64,
-        x: &[f64],
-        mode: Mode,
-        v: &[f64],
-        m: usize,
-        f: &mut [f64],
-        jv: &mut [f64],
-    ) {
-        self.rhs(t, x, mode, f);
+impl Circle {
+    /// J·V on the piece `mode`, for `Linearize`.
+    fn jv(&self, x: &[f64], mode: Mode, v: &[f64], m: usize, jv: &mut [f64]) {
         let kk = if self.contact(mode) == 0.0 {
             0.0
         } else {
@@ -87,12 +81,18 @@ impl Linearize for Circle {
         }
     }
 }
+huntmap_testkit::linearize_from_jac!(Circle, jv);
 
 impl Symmetric for Circle {
     fn apply_symmetry(&self, x: &[f64], out: &mut [f64]) {
         out[0] = -x[0];
         out[1] = -x[1];
     }
+}
+
+fn circle_a(f: &mut Circle, a: f64) -> Result<(), String> {
+    f.a = a;
+    Ok(())
 }
 
 fn grazing_of_circle(ds_max: f64) -> Vec<SpecialPoint> {
@@ -111,10 +111,7 @@ fn grazing_of_circle(ds_max: f64) -> Vec<SpecialPoint> {
         orbit.period
     );
     let map = ReturnMap::new(sys, sec, &ss).unwrap();
-    let set = |f: &mut Circle, a: f64| {
-        f.a = a;
-        Ok(())
-    };
+    let set = circle_a;
     let s = OrbitSettings {
         cont: ContSettings {
             ds0: 0.01,
@@ -141,16 +138,12 @@ fn grazing_of_circle(ds_max: f64) -> Vec<SpecialPoint> {
         tol: 1e-9,
         ..OrbitSettings::default()
     };
-    let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
-    let br = continue_orbit(
+    let br = follow(
         PeriodicProblem::new(map, set, 1),
         &sec.reduce(&orbit.x0),
         0.5,
-        &[],
         &s,
-        &mut all,
-    )
-    .unwrap();
+    );
     br.special
         .into_iter()
         .filter(|s| s.kind == Kind::Grazing)
@@ -191,18 +184,9 @@ impl VectorField for Rossler {
     }
 }
 
-impl Linearize for Rossler {
-    fn rhs_and_jv(
-        &self,
-        t: f64,
-        x: &[f64],
-        mode: Mode,
-        v: &[f64],
-        m: usize,
-        f: &mut [f64],
-        jv: &mut [f64],
-    ) {
-        self.rhs(t, x, mode, f);
+impl Rossler {
+    /// J·V on the piece `mode`, for `Linearize`.
+    fn jv(&self, x: &[f64], _mode: Mode, v: &[f64], m: usize, jv: &mut [f64]) {
         for col in 0..m {
             let (v0, v1, v2) = (v[col], v[m + col], v[2 * m + col]);
             jv[col] = -v1 - v2;
@@ -211,6 +195,7 @@ impl Linearize for Rossler {
         }
     }
 }
+huntmap_testkit::linearize_from_jac!(Rossler, jv);
 
 /// The identity is a (trivial) symmetry of any field; no orbit of Rössler is mapped onto itself
 /// by it with a half-period shift, so every orbit reads as asymmetric.
@@ -238,8 +223,22 @@ fn rossler_c(f: &mut Rossler, c: f64) -> Result<(), String> {
     Ok(())
 }
 
+/// Rössler's orbits continued in c from 2.4 up to `c_max`.
+fn rossler_up_to(c_max: f64) -> OrbitSettings {
+    OrbitSettings {
+        cont: ContSettings {
+            ds0: 0.01,
+            ds_max: 0.05,
+            p_min: 2.4,
+            p_max: c_max,
+            ..ContSettings::default()
+        },
+        ..OrbitSettings::default()
+    }
+}
+
 /// The period-1 branch of Rössler from c = 2.5 up to 3.2.
-fn rossler_period_1() -> huntmap_detect::orbits::OrbitBranch {
+fn rossler_period_1() -> OrbitBranch {
     let sys = Rossler {
         a: 0.2,
         b: 0.2,
@@ -250,26 +249,13 @@ fn rossler_period_1() -> huntmap_detect::orbits::OrbitBranch {
     let orbit = shoot(sys.clone(), sec, &rossler_attractor(2.5), 1, &ss).unwrap();
     let map = ReturnMap::new(sys, sec, &ss).unwrap();
     let set = rossler_c;
-    let s = OrbitSettings {
-        cont: ContSettings {
-            ds0: 0.01,
-            ds_max: 0.05,
-            p_min: 2.4,
-            p_max: 3.2,
-            ..ContSettings::default()
-        },
-        ..OrbitSettings::default()
-    };
-    let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
-    continue_orbit(
+    let s = rossler_up_to(3.2);
+    follow(
         PeriodicProblem::new(map, set, 1),
         &sec.reduce(&orbit.x0),
         2.5,
-        &[],
         &s,
-        &mut all,
     )
-    .unwrap()
 }
 
 #[test]
@@ -314,18 +300,9 @@ impl VectorField for Bautin {
     }
 }
 
-impl Linearize for Bautin {
-    fn rhs_and_jv(
-        &self,
-        t: f64,
-        x: &[f64],
-        mode: Mode,
-        v: &[f64],
-        m: usize,
-        f: &mut [f64],
-        jv: &mut [f64],
-    ) {
-        self.rhs(t, x, mode, f);
+impl Bautin {
+    /// J·V on the piece `mode`, for `Linearize`.
+    fn jv(&self, x: &[f64], _mode: Mode, v: &[f64], m: usize, jv: &mut [f64]) {
         let r2 = x[0] * x[0] + x[1] * x[1];
         let g = self.mu + self.beta * r2 - r2 * r2;
         let dg = self.beta - 2.0 * r2; // dg/d(r^2)
@@ -337,6 +314,7 @@ impl Linearize for Bautin {
         }
     }
 }
+huntmap_testkit::linearize_from_jac!(Bautin, jv);
 
 impl Symmetric for Bautin {
     fn apply_symmetry(&self, x: &[f64], out: &mut [f64]) {
@@ -345,16 +323,18 @@ impl Symmetric for Bautin {
     }
 }
 
-#[test]
-fn bautin_fold_of_cycles_is_where_the_branch_turns_and_the_branch_ends_at_the_hopf_point() {
+type BautinLens = fn(&mut Bautin, f64) -> Result<(), String>;
+
+fn bautin_mu(f: &mut Bautin, mu: f64) -> Result<(), String> {
+    f.mu = mu;
+    Ok(())
+}
+
+/// The cycles of Bautin (beta = 1) on y = 0 rising, continued in mu within ±0.5 going
+/// `direction`: the problem at mu = 0 and the settings.
+fn bautin_in_mu(direction: f64) -> (PeriodicProblem<Bautin, BautinLens>, OrbitSettings) {
     let sys = Bautin { mu: 0.0, beta: 1.0 };
-    let sec = PoincareSection::rising(1, 0.0);
-    let ss = ShootingSettings::default();
-    let map = ReturnMap::new(sys, sec, &ss).unwrap();
-    let set = |f: &mut Bautin, mu: f64| {
-        f.mu = mu;
-        Ok(())
-    };
+    let map = ReturnMap::new(sys, bautin_section(), &ShootingSettings::default()).unwrap();
     let s = OrbitSettings {
         cont: ContSettings {
             ds0: 0.01,
@@ -362,22 +342,23 @@ fn bautin_fold_of_cycles_is_where_the_branch_turns_and_the_branch_ends_at_the_ho
             p_min: -0.5,
             p_max: 0.5,
             p_scale: 1.0,
-            direction: -1.0,
+            direction,
             ..ContSettings::default()
         },
         ..OrbitSettings::default()
     };
-    let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
+    (PeriodicProblem::new(map, bautin_mu as BautinLens, 1), s)
+}
+
+fn bautin_section() -> PoincareSection {
+    PoincareSection::rising(1, 0.0)
+}
+
+#[test]
+fn bautin_fold_of_cycles_is_where_the_branch_turns_and_the_branch_ends_at_the_hopf_point() {
+    let (problem, s) = bautin_in_mu(-1.0);
     // Start on the big cycle r = 1 at mu = 0 and go down in mu.
-    let br = continue_orbit(
-        PeriodicProblem::new(map, set, 1),
-        &[1.0],
-        0.0,
-        &[],
-        &s,
-        &mut all,
-    )
-    .unwrap();
+    let br = follow(problem, &[1.0], 0.0, &s);
     // Every point is a circle g = 0 with the closed-form multiplier (the return map's residual
     // is about 2 pi g r, converged to 1e-10).
     for o in &br.points {
@@ -437,16 +418,7 @@ fn rossler_doubled_branch_switched_at_the_period_doubling_is_the_simulated_perio
         (mu + 1.0).abs() < 1e-4,
         "multiplier {mu} at the period doubling"
     );
-    let s = OrbitSettings {
-        cont: ContSettings {
-            ds0: 0.01,
-            ds_max: 0.05,
-            p_min: 2.4,
-            p_max: 3.5,
-            ..ContSettings::default()
-        },
-        ..OrbitSettings::default()
-    };
+    let s = rossler_up_to(3.5);
     let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
     let doubled = continue_switched(
         PeriodicProblem::new(ReturnMap::new(sys, sec, &ss).unwrap(), rossler_c, 2),
@@ -485,12 +457,7 @@ fn rossler_doubled_branch_switched_at_the_period_doubling_is_the_simulated_perio
     )
     .unwrap();
     let image = map.eval(&last.x, 1).unwrap().x;
-    let dist = |a: &[f64], b: &[f64]| {
-        a.iter()
-            .zip(b)
-            .map(|(p, q)| (p - q).abs())
-            .fold(0.0, f64::max)
-    };
+    let dist = huntmap_testkit::max_abs_diff;
     let d = dist(&x_sim, &last.x).min(dist(&x_sim, &image));
     assert!(
         d < 1e-6,
@@ -507,32 +474,15 @@ fn rossler_doubled_branch_switched_at_the_period_doubling_is_the_simulated_perio
 
 #[test]
 fn bautin_branch_switched_at_the_hopf_point_turns_at_the_fold_onto_the_big_cycle() {
-    let sys = Bautin { mu: 0.0, beta: 1.0 };
-    let sec = PoincareSection::rising(1, 0.0);
-    let seed = hopf_direction(&sys, &[0.0, 0.0], &sec).unwrap();
+    let sec = bautin_section();
+    let seed = hopf_direction(&Bautin { mu: 0.0, beta: 1.0 }, &[0.0, 0.0], &sec).unwrap();
     // The linear orbit of x' = -y, y' = x crosses y = 0 rising at x > 0.
     assert!((seed.omega - 1.0).abs() < 1e-12 && seed.real_part.abs() < 1e-12);
     assert!((seed.direction[0] - 1.0).abs() < 1e-12 && seed.direction[1] == 0.0);
-    let ss = ShootingSettings::default();
-    let map = ReturnMap::new(sys, sec, &ss).unwrap();
-    let set = |f: &mut Bautin, mu: f64| {
-        f.mu = mu;
-        Ok(())
-    };
-    let s = OrbitSettings {
-        cont: ContSettings {
-            ds0: 0.01,
-            ds_max: 0.05,
-            p_min: -0.5,
-            p_max: 0.5,
-            p_scale: 1.0,
-            ..ContSettings::default()
-        },
-        ..OrbitSettings::default()
-    };
+    let (problem, s) = bautin_in_mu(1.0);
     let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
     let br = continue_switched(
-        PeriodicProblem::new(map, set, 1),
+        problem,
         &sec.reduce(&[0.0, 0.0]),
         0.0,
         &sec.reduce(&seed.direction),
@@ -578,10 +528,7 @@ fn dead_band_grazing_curve_is_the_closed_form_line() {
         level: 0.6,
         label: 0,
     };
-    let set_a = |f: &mut Circle, a: f64| -> Result<(), String> {
-        f.a = a;
-        Ok(())
-    };
+    let set_a = circle_a;
     let set_k = |f: &mut Circle, k: f64| -> Result<(), String> {
         f.k = k;
         Ok(())
@@ -625,23 +572,18 @@ fn dead_band_grazing_curve_is_the_closed_form_line() {
 
 #[test]
 fn bautin_fold_curve_is_mu_equals_minus_beta_squared_over_four() {
-    let sec = PoincareSection::rising(1, 0.0);
-    let ss = ShootingSettings::default();
     let map = ReturnMap::new(
         Bautin {
             mu: -0.25,
             beta: 1.0,
         },
-        sec,
-        &ss,
+        bautin_section(),
+        &ShootingSettings::default(),
     )
     .unwrap();
-    type L = fn(&mut Bautin, f64) -> Result<(), String>;
+    type L = BautinLens;
     let set = huntmap_continuation::Plane {
-        first: (|f: &mut Bautin, mu: f64| {
-            f.mu = mu;
-            Ok(())
-        }) as L,
+        first: bautin_mu as L,
         second: (|f: &mut Bautin, beta: f64| {
             f.beta = beta;
             Ok(())

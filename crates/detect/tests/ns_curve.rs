@@ -80,18 +80,9 @@ impl VectorField for Torus {
     }
 }
 
-impl Linearize for Torus {
-    fn rhs_and_jv(
-        &self,
-        t: f64,
-        x: &[f64],
-        mode: Mode,
-        v: &[f64],
-        m: usize,
-        f: &mut [f64],
-        jv: &mut [f64],
-    ) {
-        self.rhs(t, x, mode, f);
+impl Torus {
+    /// J·V on the piece `mode`, for `Linearize`.
+    fn jv(&self, x: &[f64], _mode: Mode, v: &[f64], m: usize, jv: &mut [f64]) {
         let (r, g, dg) = self.transverse(x);
         let (cx, cy) = (x[0] / r, x[1] / r);
         let r3 = r * r * r;
@@ -114,6 +105,7 @@ impl Linearize for Torus {
         }
     }
 }
+huntmap_testkit::linearize_from_jac!(Torus, jv);
 
 /// S = I: no orbit is symmetric (x(T/2) is the cycle's far side), so the orbit branches use
 /// the full return map's multipliers only.
