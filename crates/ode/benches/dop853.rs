@@ -10,6 +10,7 @@ mod common;
 use common::{DeadBandChain, VanDerPol};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use huntmap_ode::{Direction, Dop853, Section, Settings, Tangent};
+use huntmap_system::VectorField;
 
 fn settings(dense: bool) -> Settings {
     Settings {
@@ -20,44 +21,51 @@ fn settings(dense: bool) -> Settings {
     }
 }
 
+/// Benchmark `name`: `field` from `x0` over 100 s with `s`, stopping on none of `sections`.
+fn over_100s<F: VectorField + Clone>(
+    c: &mut Criterion,
+    name: &str,
+    field: &F,
+    x0: &[f64],
+    s: Settings,
+    sections: &[Section],
+) {
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            let mut ode = Dop853::new(field.clone(), 0.0, black_box(x0), 100.0, s).unwrap();
+            if !sections.is_empty() {
+                ode = ode.with_sections(sections.to_vec()).unwrap();
+            }
+            ode.run_to_end().unwrap();
+            black_box(ode.state()[0])
+        })
+    });
+}
+
 fn bench(c: &mut Criterion) {
     let f = VanDerPol { mu: 1.0 };
-    c.bench_function("vdp_100s_rtol1e-8", |b| {
-        b.iter(|| {
-            let mut ode =
-                Dop853::new(f, 0.0, black_box(&[2.0, 0.0]), 100.0, settings(false)).unwrap();
-            ode.run_to_end().unwrap();
-            black_box(ode.state()[0])
-        })
-    });
-    c.bench_function("vdp_100s_rtol1e-8_dense", |b| {
-        b.iter(|| {
-            let mut ode =
-                Dop853::new(f, 0.0, black_box(&[2.0, 0.0]), 100.0, settings(true)).unwrap();
-            ode.run_to_end().unwrap();
-            black_box(ode.state()[0])
-        })
-    });
-    c.bench_function("vdp_100s_rtol1e-8_section", |b| {
-        b.iter(|| {
-            let mut ode = Dop853::new(f, 0.0, black_box(&[2.0, 0.0]), 100.0, settings(true))
-                .unwrap()
-                .with_sections(vec![Section::new(1, 0.0, Direction::Falling)])
-                .unwrap();
-            ode.run_to_end().unwrap();
-            black_box(ode.state()[0])
-        })
-    });
-    c.bench_function("vdp_100s_rtol1e-8_tangent", |b| {
-        let tan = Tangent::full(f);
-        let z0 = tan.initial_state(&[2.0, 0.0]).unwrap();
-        b.iter(|| {
-            let mut ode =
-                Dop853::new(tan.clone(), 0.0, black_box(&z0), 100.0, settings(false)).unwrap();
-            ode.run_to_end().unwrap();
-            black_box(ode.state()[0])
-        })
-    });
+    let x0 = [2.0, 0.0];
+    over_100s(c, "vdp_100s_rtol1e-8", &f, &x0, settings(false), &[]);
+    over_100s(c, "vdp_100s_rtol1e-8_dense", &f, &x0, settings(true), &[]);
+    let falling = [Section::new(1, 0.0, Direction::Falling)];
+    over_100s(
+        c,
+        "vdp_100s_rtol1e-8_section",
+        &f,
+        &x0,
+        settings(true),
+        &falling,
+    );
+    let tan = Tangent::full(f);
+    let z0 = tan.initial_state(&x0).unwrap();
+    over_100s(
+        c,
+        "vdp_100s_rtol1e-8_tangent",
+        &tan,
+        &z0,
+        settings(false),
+        &[],
+    );
     // Variational equations of a 6-dim linear chain with a dead band (n + n² = 42 components),
     // two switching surfaces.
     let chain = Tangent::full(DeadBandChain::bench());
@@ -68,27 +76,15 @@ fn bench(c: &mut Criterion) {
         blowup_dim: 6,
         ..settings(false)
     };
-    c.bench_function("chain6_tangent_100s_switches", |b| {
-        b.iter(|| {
-            let mut ode =
-                Dop853::new(chain.clone(), 0.0, black_box(&z0), 100.0, chain_settings).unwrap();
-            ode.run_to_end().unwrap();
-            black_box(ode.state()[0])
-        })
-    });
+    let name = "chain6_tangent_100s_switches";
+    over_100s(c, name, &chain, &z0, chain_settings, &[]);
     // The same with the switch tests interpolating only the base state.
     let chain_settings = Settings {
         switch_dim: 6,
         ..chain_settings
     };
-    c.bench_function("chain6_tangent_100s_switches_switch_dim6", |b| {
-        b.iter(|| {
-            let mut ode =
-                Dop853::new(chain.clone(), 0.0, black_box(&z0), 100.0, chain_settings).unwrap();
-            ode.run_to_end().unwrap();
-            black_box(ode.state()[0])
-        })
-    });
+    let name = "chain6_tangent_100s_switches_switch_dim6";
+    over_100s(c, name, &chain, &z0, chain_settings, &[]);
 }
 
 criterion_group!(benches, bench);

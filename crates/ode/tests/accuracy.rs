@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{CosGrowth, Harmonic};
+use common::{step_to_end, CosGrowth, Harmonic};
 use huntmap_ode::{Direction, Dop853, Section, Settings, StopReason};
 use std::f64::consts::PI;
 
@@ -191,13 +191,10 @@ fn direction_filter_and_time_order() {
         .with_sections(secs)
         .unwrap();
     let mut got = Vec::new();
-    loop {
-        match ode.step().unwrap() {
-            StopReason::Event { t, section, rising } => got.push((t, section, rising)),
-            StopReason::Done => break,
-            r => panic!("{r:?}"),
-        }
-    }
+    step_to_end(&mut ode, |r| match r {
+        StopReason::Event { t, section, rising } => got.push((t, section, rising)),
+        r => panic!("{r:?}"),
+    });
     assert_eq!(got.len(), 2, "{got:?}");
     assert_eq!((got[0].1, got[1].1), (1, 0));
     // One step of h = 2: the dense output is only ~1e-4 accurate there.
@@ -207,14 +204,19 @@ fn direction_filter_and_time_order() {
     assert!(!got[0].2 && !got[1].2);
 }
 
+/// Harmonic from (1, 0) with no end, stopping on v = 0 crossed in `direction`.
+fn harmonic_to_section(direction: Direction) -> Dop853<Harmonic> {
+    let s = Settings::with_tol(1e-12, 1e-12);
+    Dop853::new(Harmonic, 0.0, &[1.0, 0.0], f64::INFINITY, s)
+        .unwrap()
+        .with_sections(vec![Section::terminal(1, 0.0, direction)])
+        .unwrap()
+}
+
 #[test]
 fn terminal_section_stops_on_it() {
     // v = −sin t rises through 0 at t = π, 3π, ...; the state there is (−1, 0).
-    let s = Settings::with_tol(1e-12, 1e-12);
-    let mut ode = Dop853::new(Harmonic, 0.0, &[1.0, 0.0], f64::INFINITY, s)
-        .unwrap()
-        .with_sections(vec![Section::terminal(1, 0.0, Direction::Rising)])
-        .unwrap();
+    let mut ode = harmonic_to_section(Direction::Rising);
     for k in 0..5 {
         let t = ode.step_to_event(0).unwrap().unwrap();
         let expect = PI * (2 * k + 1) as f64;
@@ -229,11 +231,7 @@ fn terminal_section_stops_on_it() {
 #[test]
 fn shooting_restart_from_section() {
     // Start on the section (v = 0), shoot to the next falling crossing: half a period.
-    let s = Settings::with_tol(1e-12, 1e-12);
-    let mut ode = Dop853::new(Harmonic, 0.0, &[1.0, 0.0], f64::INFINITY, s)
-        .unwrap()
-        .with_sections(vec![Section::terminal(1, 0.0, Direction::Both)])
-        .unwrap();
+    let mut ode = harmonic_to_section(Direction::Both);
     let mut x = [1.0, 0.0];
     for _ in 0..4 {
         ode.reset(0.0, &x).unwrap();
@@ -254,13 +252,11 @@ fn backward_integration() {
         .with_sections(vec![Section::new(0, 0.5, Direction::Both)])
         .unwrap();
     let mut ts = Vec::new();
-    loop {
-        match ode.step().unwrap() {
-            StopReason::Event { t, rising, .. } => ts.push((t, rising)),
-            StopReason::Done => break,
-            _ => {}
+    step_to_end(&mut ode, |r| {
+        if let StopReason::Event { t, rising, .. } = r {
+            ts.push((t, rising));
         }
-    }
+    });
     assert_eq!(ode.t(), -2.0 * PI);
     assert!((ode.state()[0] - 1.0).abs() < 1e-9);
     assert_eq!(ts.len(), 2);

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{DeadBand, HarmonicWithSurface, VanDerPol};
+use common::{step_to_end, DeadBand, HarmonicWithSurface, VanDerPol};
 use huntmap_ode::{Direction, Dop853, Section, Settings, StopReason, Tangent};
 
 #[global_allocator]
@@ -77,13 +77,11 @@ fn stepping_does_not_allocate() {
     let mut sliced = Dop853::new(tan, 0.0, &z0, 100.0, s).unwrap();
     let before = allocs();
     let mut grazes = 0;
-    loop {
-        match graze.step().unwrap() {
-            StopReason::Switch { .. } => grazes += 1,
-            StopReason::Done => break,
-            _ => {}
+    step_to_end(&mut graze, |r| {
+        if let StopReason::Switch { .. } = r {
+            grazes += 1;
         }
-    }
+    });
     sliced.run_to_end().unwrap();
     assert_eq!(allocs() - before, 0);
     assert!(grazes >= 16, "{grazes} grazing switches");

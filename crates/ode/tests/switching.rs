@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{DeadBand, DeadBandBlind, DeadBandExact, HarmonicWithSurface};
+use common::{step_to_end, DeadBand, DeadBandBlind, DeadBandExact, HarmonicWithSurface};
 use huntmap_ode::{Dop853, Settings, StopReason};
 
 const K: f64 = 4.0;
@@ -127,13 +127,11 @@ fn grazing_excursion_within_one_step_is_caught() {
     };
     let mut ode = Dop853::new(HarmonicWithSurface { level }, 0.0, &x0, 1.0, s).unwrap();
     let mut got = Vec::new();
-    loop {
-        match ode.step().unwrap() {
-            StopReason::Switch { t, index, rising } => got.push((t, index, rising)),
-            StopReason::Done => break,
-            _ => {}
+    step_to_end(&mut ode, |r| {
+        if let StopReason::Switch { t, index, rising } = r {
+            got.push((t, index, rising));
         }
-    }
+    });
     let a = level.acos();
     assert_eq!(got.len(), 2, "{got:?}");
     assert!(got[0].2 && !got[1].2);
@@ -257,13 +255,11 @@ fn crossing_exactly_at_a_step_end() {
         let field = HarmonicWithSurface { level: tc.cos() };
         let mut ode = Dop853::new(field, 0.0, &[1.0, 0.0], 3.0, s).unwrap();
         let mut got = Vec::new();
-        loop {
-            match ode.step().unwrap() {
-                StopReason::Switch { t, rising, .. } => got.push((t, rising)),
-                StopReason::Done => break,
-                _ => {}
+        step_to_end(&mut ode, |r| {
+            if let StopReason::Switch { t, rising, .. } = r {
+                got.push((t, rising));
             }
-        }
+        });
         assert_eq!(got.len(), 1, "j = {j}: {got:?}");
         assert!(
             (got[0].0 - tc).abs() < 1e-8 && !got[0].1,
@@ -288,13 +284,11 @@ fn tangential_grazing_does_not_break_the_run() {
         let x0 = [t0.cos(), -t0.sin()];
         let mut ode = Dop853::new(HarmonicWithSurface { level }, t0, &x0, t_end, s).unwrap();
         let mut n = 0;
-        loop {
-            match ode.step().unwrap() {
-                StopReason::Switch { .. } => n += 1,
-                StopReason::Done => break,
-                _ => {}
+        step_to_end(&mut ode, |r| {
+            if let StopReason::Switch { .. } = r {
+                n += 1;
             }
-        }
+        });
         println!(
             "level 1 - {:e}: {n} switches, {:?}",
             1.0 - level,
@@ -385,13 +379,11 @@ fn run_parabola(p: Parabola, t_end: f64, s: Settings) -> (Vec<(f64, bool)>, Vec<
     let mut ode = Dop853::new(p, 0.0, &p.x0(), t_end, s).unwrap();
     assert_eq!(ode.mode(), 1);
     let mut got = Vec::new();
-    loop {
-        match ode.step().unwrap() {
-            StopReason::Switch { t, rising, .. } => got.push((t, rising)),
-            StopReason::Done => break,
-            _ => {}
+    step_to_end(&mut ode, |r| {
+        if let StopReason::Switch { t, rising, .. } = r {
+            got.push((t, rising));
         }
-    }
+    });
     (got, ode.state().to_vec())
 }
 
@@ -510,13 +502,11 @@ fn switch_dim_limits_what_switching_functions_see() {
         let f = Checked(tan.clone(), seen);
         let mut ode = Dop853::new(f, 0.0, &z0, t_end, s).unwrap();
         let mut ts = Vec::new();
-        loop {
-            match ode.step().unwrap() {
-                StopReason::Switch { t, .. } => ts.push(t),
-                StopReason::Done => break,
-                _ => {}
+        step_to_end(&mut ode, |r| {
+            if let StopReason::Switch { t, .. } = r {
+                ts.push(t);
             }
-        }
+        });
         runs.push((ts, ode.state().to_vec()));
     }
     let (a, b) = (&runs[0], &runs[1]);

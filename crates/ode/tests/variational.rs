@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{flow, DeadBand, VanDerPol};
+use common::{flow, step_to_end, DeadBand, VanDerPol};
 use huntmap_ode::{Dop853, Settings, StopReason, Tangent};
 use huntmap_system::{Linearize, VectorField};
 
@@ -80,13 +80,11 @@ fn dead_band_tangent_matches_finite_differences_across_contacts() {
     let t1 = 12.0;
     let mut counter = Dop853::new(field, 0.0, &x0, t1, s).unwrap();
     let mut switches = 0;
-    loop {
-        match counter.step().unwrap() {
-            StopReason::Switch { .. } => switches += 1,
-            StopReason::Done => break,
-            _ => {}
+    step_to_end(&mut counter, |r| {
+        if let StopReason::Switch { .. } = r {
+            switches += 1;
         }
-    }
+    });
     assert!(switches >= 6, "{switches} switches");
     let (_, jv) = jacobian_variational(field, &x0, t1, s);
     let jf = jacobian_fd(field, &x0, t1, s, 1e-5);

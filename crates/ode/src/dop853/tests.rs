@@ -15,6 +15,17 @@ impl VectorField for Monomial {
     }
 }
 
+/// One fixed step of h = 1 from 0 on [`Monomial`]`(p)`, with or without the dense output.
+fn one_unit_step(p: i32, dense_output: bool) -> Dop853<Monomial> {
+    let s = Settings {
+        dense_output,
+        ..Settings::fixed(1.0)
+    };
+    let mut ode = Dop853::new(Monomial(p), 0.0, &[0.0], 1.0, s).unwrap();
+    ode.step().unwrap();
+    ode
+}
+
 #[test]
 fn one_step_is_exact_for_degree_eight() {
     let mut ode = Dop853::new(Monomial(7), 0.0, &[0.0], 1.0, Settings::fixed(1.0)).unwrap();
@@ -24,12 +35,7 @@ fn one_step_is_exact_for_degree_eight() {
 
 #[test]
 fn dense_output_is_exact_for_degree_seven() {
-    let s = Settings {
-        dense_output: true,
-        ..Settings::fixed(1.0)
-    };
-    let mut ode = Dop853::new(Monomial(6), 0.0, &[0.0], 1.0, s).unwrap();
-    ode.step().unwrap();
+    let ode = one_unit_step(6, true);
     for j in 0..=10 {
         let t = j as f64 / 10.0;
         let y = ode.interpolate_component(t, 0);
@@ -39,13 +45,8 @@ fn dense_output_is_exact_for_degree_seven() {
 
 #[test]
 fn cubic_hermite_without_dense_output() {
-    let s = Settings {
-        dense_output: false,
-        ..Settings::fixed(1.0)
-    };
     // Cubic Hermite reproduces cubics.
-    let mut ode = Dop853::new(Monomial(2), 0.0, &[0.0], 1.0, s).unwrap();
-    ode.step().unwrap();
+    let ode = one_unit_step(2, false);
     assert_eq!(ode.stats().rhs_evals, 1 + 12);
     let y = ode.interpolate_component(0.3, 0);
     assert!((y - 0.027).abs() < 1e-15, "{y}");

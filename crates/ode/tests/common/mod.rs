@@ -2,7 +2,7 @@
 //! ones only the integrator's tests need are here.
 #![allow(dead_code)]
 
-use huntmap_system::{Linearize, Mode, VectorField};
+use huntmap_system::{Mode, VectorField};
 #[allow(unused_imports)]
 pub use huntmap_testkit::{DeadBand, DeadBandExact, Harmonic, VanDerPol};
 
@@ -15,11 +15,10 @@ pub struct HarmonicWithSurface {
 
 impl VectorField for HarmonicWithSurface {
     fn dim(&self) -> usize {
-        2
+        Harmonic.dim()
     }
-    fn rhs(&self, _t: f64, x: &[f64], _m: Mode, out: &mut [f64]) {
-        out[0] = x[1];
-        out[1] = -x[0];
+    fn rhs(&self, t: f64, x: &[f64], m: Mode, out: &mut [f64]) {
+        Harmonic.rhs(t, x, m, out);
     }
     fn n_switch(&self) -> usize {
         1
@@ -131,18 +130,18 @@ impl DeadBandChain {
         }
     }
 
+    /// The dead-band spring on q1: its force and stiffness are the contact's, its switching
+    /// functions the chain's.
+    fn band(&self) -> DeadBand {
+        DeadBand {
+            k: self.kc,
+            e: self.e,
+        }
+    }
+
     /// Contact force and stiffness on q1.
     fn contact(&self, q1: f64, mode: Mode) -> (f64, f64) {
-        let (mut f, mut df) = (0.0, 0.0);
-        if mode & 1 != 0 {
-            f += self.kc * (q1 - self.e);
-            df += self.kc;
-        }
-        if mode & 2 != 0 {
-            f += self.kc * (q1 + self.e);
-            df += self.kc;
-        }
-        (f, df)
+        self.band().force(q1, mode)
     }
 }
 
@@ -159,40 +158,42 @@ impl VectorField for DeadBandChain {
         out[5] = q[1] - 2.0 * q[2] - self.c * p[2];
     }
     fn n_switch(&self) -> usize {
-        2
+        self.band().n_switch()
     }
     fn switch_fn(&self, k: usize, x: &[f64]) -> f64 {
-        if k == 0 {
-            x[0] - self.e
-        } else {
-            -x[0] - self.e
-        }
+        self.band().switch_fn(k, x)
     }
 }
 
-impl Linearize for DeadBandChain {
-    fn rhs_and_jv(
-        &self,
-        t: f64,
-        x: &[f64],
-        mode: Mode,
-        v: &[f64],
-        m: usize,
-        f_out: &mut [f64],
-        jv_out: &mut [f64],
-    ) {
-        self.rhs(t, x, mode, f_out);
+impl DeadBandChain {
+    /// J·V on the piece `mode`, for `Linearize`.
+    fn jv(&self, x: &[f64], mode: Mode, v: &[f64], m: usize, jv: &mut [f64]) {
         let dfc = self.contact(x[0], mode).1;
         let c = self.c;
         for j in 0..m {
             let vq = [v[j], v[m + j], v[2 * m + j]];
             let vp = [v[3 * m + j], v[4 * m + j], v[5 * m + j]];
-            jv_out[j] = vp[0];
-            jv_out[m + j] = vp[1];
-            jv_out[2 * m + j] = vp[2];
-            jv_out[3 * m + j] = -(2.0 + dfc) * vq[0] + vq[1] - c * vp[0];
-            jv_out[4 * m + j] = vq[0] - 2.0 * vq[1] + vq[2] - c * vp[1];
-            jv_out[5 * m + j] = vq[1] - 2.0 * vq[2] - c * vp[2];
+            jv[j] = vp[0];
+            jv[m + j] = vp[1];
+            jv[2 * m + j] = vp[2];
+            jv[3 * m + j] = -(2.0 + dfc) * vq[0] + vq[1] - c * vp[0];
+            jv[4 * m + j] = vq[0] - 2.0 * vq[1] + vq[2] - c * vp[1];
+            jv[5 * m + j] = vq[1] - 2.0 * vq[2] - c * vp[2];
+        }
+    }
+}
+huntmap_testkit::linearize_from_jac!(DeadBandChain, jv);
+
+/// Steps `ode` until it is done, handing every stop before that (plain steps too) to
+/// `on_stop`.
+pub fn step_to_end<F: VectorField>(
+    ode: &mut huntmap_ode::Dop853<F>,
+    mut on_stop: impl FnMut(huntmap_ode::StopReason),
+) {
+    loop {
+        match ode.step().unwrap() {
+            huntmap_ode::StopReason::Done => break,
+            r => on_stop(r),
         }
     }
 }
