@@ -6,6 +6,7 @@ use huntmap_ode::{Direction, Dop853, Section, Settings, StopReason};
 use huntmap_shooting::{
     floquet, PeriodicOrbit, PoincareSection, ShootingError, ShootingSettings, SingleShooting,
 };
+use huntmap_testkit::max_abs_diff;
 use std::time::Instant;
 
 fn bogie() -> Bogie {
@@ -14,14 +15,9 @@ fn bogie() -> Bogie {
     Bogie::new(p)
 }
 
-/// sigma_t of Eq.(15): y_t = 0 crossed with ydot_t > 0.
-fn sigma_t() -> PoincareSection {
-    PoincareSection::rising(state::Y_T, 0.0)
-}
-
-#[test]
-fn bogie_period_one_hunting_at_114() {
-    let clock = Instant::now();
+/// The centred state with the leading wheelset 5 mm aside, and the tight tolerances the tests
+/// simulate it with.
+fn displaced() -> ([f64; state::DIM], Settings) {
     let mut x = [0.0; state::DIM];
     x[state::y_w(0)] = 0.005;
     let sim = Settings {
@@ -29,13 +25,30 @@ fn bogie_period_one_hunting_at_114() {
         atol: 1e-13,
         ..Settings::default()
     };
-    let mut ode = Dop853::new(bogie(), 0.0, &x, 40.0, sim).unwrap();
-    ode.run_to_end().unwrap();
+    (x, sim)
+}
+
+/// sigma_t of Eq.(15): y_t = 0 crossed with ydot_t > 0.
+fn sigma_t() -> PoincareSection {
+    PoincareSection::rising(state::Y_T, 0.0)
+}
+
+/// Runs `ode` on to its next sigma_t crossing, stopping there: the state.
+fn on_to_sigma_t(ode: &mut Dop853<Bogie>) -> Vec<f64> {
     ode.set_t_end(f64::INFINITY).unwrap();
     ode.set_sections(vec![Section::terminal(state::Y_T, 0.0, Direction::Rising)])
         .unwrap();
     ode.step_to_event(0).unwrap().unwrap();
-    let guess = ode.state().to_vec();
+    ode.state().to_vec()
+}
+
+#[test]
+fn bogie_period_one_hunting_at_114() {
+    let clock = Instant::now();
+    let (x, sim) = displaced();
+    let mut ode = Dop853::new(bogie(), 0.0, &x, 40.0, sim).unwrap();
+    ode.run_to_end().unwrap();
+    let guess = on_to_sigma_t(&mut ode);
     let t_sim = clock.elapsed();
 
     let mut sh = SingleShooting::new(bogie(), sigma_t(), ShootingSettings::default()).unwrap();
@@ -48,21 +61,9 @@ fn bogie_period_one_hunting_at_114() {
     ode.set_sections(Vec::new()).unwrap();
     ode.set_t_end(80.0).unwrap();
     ode.run_to_end().unwrap();
-    ode.set_t_end(f64::INFINITY).unwrap();
-    ode.set_sections(vec![Section::terminal(state::Y_T, 0.0, Direction::Rising)])
-        .unwrap();
-    ode.step_to_event(0).unwrap().unwrap();
-    let attractor = ode.state().to_vec();
-    let dist = attractor
-        .iter()
-        .zip(&o.x0)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    let guess_dist = guess
-        .iter()
-        .zip(&o.x0)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
+    let attractor = on_to_sigma_t(&mut ode);
+    let dist = max_abs_diff(&attractor, &o.x0);
+    let guess_dist = max_abs_diff(&guess, &o.x0);
     let impacts = o.x0[state::y_w(0)];
     println!(
         "bogie v = 114: T = {:.12} s, iterations {}, residual {:.1e}, trivial error {:.1e}, \
@@ -109,13 +110,7 @@ fn bogie_period_one_hunting_at_114() {
 /// and DP^1 against central differences of the return map, through flange contact.
 #[test]
 fn bogie_newton_from_the_transient_and_finite_differences() {
-    let mut x = [0.0; state::DIM];
-    x[state::y_w(0)] = 0.005;
-    let sim = Settings {
-        rtol: 1e-11,
-        atol: 1e-13,
-        ..Settings::default()
-    };
+    let (x, sim) = displaced();
     let mut ode = Dop853::new(bogie(), 0.0, &x, f64::INFINITY, sim)
         .unwrap()
         .with_sections(vec![Section::terminal(state::Y_T, 0.0, Direction::Rising)])
@@ -138,11 +133,7 @@ fn bogie_newton_from_the_transient_and_finite_differences() {
                     "guess {k}"
                 );
                 let first = reference.get_or_insert_with(|| o.clone());
-                let d =
-                    o.x0.iter()
-                        .zip(&first.x0)
-                        .map(|(a, b)| (a - b).abs())
-                        .fold(0.0, f64::max);
+                let d = max_abs_diff(&o.x0, &first.x0);
                 assert!(d < 1e-9, "guess {k}: another orbit, {d:e} away");
                 hunting += 1;
             }

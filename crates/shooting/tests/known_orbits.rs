@@ -14,10 +14,14 @@ fn settings() -> ShootingSettings {
     ShootingSettings::default()
 }
 
+/// Single shooting on Van der Pol (mu = 1) on its section with `s`.
+fn vdp1(s: ShootingSettings) -> SingleShooting<VanDerPol> {
+    SingleShooting::new(VanDerPol { mu: 1.0 }, VanDerPol::section(), s).unwrap()
+}
+
 #[test]
 fn van_der_pol_mu1_period_and_multipliers() {
-    let mut sh =
-        SingleShooting::new(VanDerPol { mu: 1.0 }, VanDerPol::section(), settings()).unwrap();
+    let mut sh = vdp1(settings());
     let o = sh.solve(&[0.0, 1.0], 1).unwrap();
     println!(
         "VdP mu=1: T = {:.15}, x0 = {:?}, iterations {}, residual {:.1e}, trivial error {:.1e}, \
@@ -88,20 +92,10 @@ fn harmonic_oscillator_monodromy_is_identity() {
     assert!((r.time - 2.0 * PI).abs() < 1e-10, "T = {}", r.time);
     assert!((r.x[0] - 1.0).abs() < 1e-10 && r.x[1] == 0.0);
     let eye = [1.0, 0.0, 0.0, 1.0];
-    let err = r
-        .fundamental
-        .iter()
-        .zip(eye)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
+    let err = max_abs_diff(&r.fundamental, &eye);
     assert!(err < 1e-9, "|Φ − I| = {err:e}");
     // DP = (I − f e_1ᵀ/f_1) Φ with f = (0, −1): diag(1, 0).
-    let dp_err = r
-        .jacobian
-        .iter()
-        .zip([1.0, 0.0, 0.0, 0.0])
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
+    let dp_err = max_abs_diff(&r.jacobian, &[1.0, 0.0, 0.0, 0.0]);
     assert!(dp_err < 1e-9);
     // Two returns: 4π, still the identity.
     let r2 = map.eval(&[2.0, 0.0], 2).unwrap();
@@ -168,8 +162,7 @@ fn dead_band_through_switching_surfaces() {
 
 #[test]
 fn van_der_pol_is_symmetric_and_half_period_squares() {
-    let mut sh =
-        SingleShooting::new(VanDerPol { mu: 1.0 }, VanDerPol::section(), settings()).unwrap();
+    let mut sh = vdp1(settings());
     let mut o = sh.solve(&[0.0, 1.0], 1).unwrap();
     let tol = sh.settings().symmetry_tol;
     let flow = sh.flow_mut();
@@ -187,22 +180,6 @@ fn van_der_pol_is_symmetric_and_half_period_squares() {
     assert!(floquet::trivial_error(&h.multipliers) < 1e-8);
     let other = h.multipliers[1];
     assert!(other.re > 0.0 && other.im.abs() < 1e-12);
-    // The same in one call; and multiple shooting agrees on H.
-    let o1 = sh.solve_with_half_period(&[0.0, 1.0], 1).unwrap();
-    assert_eq!(o1.half_period.as_ref(), Some(&h));
-    let mut ms = MultipleShooting::new(
-        VanDerPol { mu: 1.0 },
-        VanDerPol::section(),
-        ShootingSettings {
-            segments: 3,
-            ..settings()
-        },
-    )
-    .unwrap();
-    let om = ms.solve_with_half_period(&[0.0, 2.0], 1).unwrap();
-    let hm = om.half_period.unwrap();
-    assert!(floquet::match_error(&hm.multipliers, &h.multipliers) < 1e-9);
-    // Serializes with its half-period map.
     // The same in one call; and multiple shooting agrees on H.
     let o1 = sh.solve_with_half_period(&[0.0, 1.0], 1).unwrap();
     assert_eq!(o1.half_period.as_ref(), Some(&h));
@@ -340,8 +317,7 @@ fn errors_are_values() {
             ..
         }) if value == 2.0
     ));
-    let mut sh =
-        SingleShooting::new(VanDerPol { mu: 1.0 }, VanDerPol::section(), settings()).unwrap();
+    let mut sh = vdp1(settings());
     assert_eq!(
         sh.solve(&[0.0], 1).unwrap_err(),
         ShootingError::DimensionMismatch {
@@ -380,15 +356,10 @@ fn errors_are_values() {
         other => panic!("{other:?}"),
     }
     // Too few iterations: NewtonDiverged with the count and the residual.
-    let mut sh = SingleShooting::new(
-        VanDerPol { mu: 1.0 },
-        VanDerPol::section(),
-        ShootingSettings {
-            max_iter: 1,
-            ..settings()
-        },
-    )
-    .unwrap();
+    let mut sh = vdp1(ShootingSettings {
+        max_iter: 1,
+        ..settings()
+    });
     match sh.solve(&[0.0, 0.5], 1) {
         Err(ShootingError::NewtonDiverged {
             iterations,
@@ -400,15 +371,10 @@ fn errors_are_values() {
         other => panic!("{other:?}"),
     }
     // An integration failure at the guess is reported as such.
-    let mut sh = SingleShooting::new(
-        VanDerPol { mu: 1.0 },
-        VanDerPol::section(),
-        ShootingSettings {
-            max_steps: 3,
-            ..settings()
-        },
-    )
-    .unwrap();
+    let mut sh = vdp1(ShootingSettings {
+        max_steps: 3,
+        ..settings()
+    });
     assert!(matches!(
         sh.solve(&[0.0, 1.0], 1),
         Err(ShootingError::Integration(_))

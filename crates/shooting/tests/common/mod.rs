@@ -6,8 +6,8 @@
 use huntmap_shooting::PoincareSection;
 #[allow(unused_imports)]
 pub use huntmap_testkit::{
-    apply, AttractingDeadBand as DeadBand, Drift, Harmonic, StuartLandau, TwinCycles, VanDerPol,
-    VanDerPolDivergence, VDP1_PERIOD,
+    apply, max_abs_diff, AttractingDeadBand as DeadBand, Drift, Harmonic, StuartLandau, TwinCycles,
+    VanDerPol, VanDerPolDivergence, VDP1_PERIOD,
 };
 
 /// The Poincaré section a fixture's known orbit is shot on.
