@@ -39,6 +39,18 @@ class Recording:
         self.diverged = None
 
 
+def flip_piece(pieces, i, side, te, x, rec):
+    """Wheelset i's flange piece across the surface y_wi = side * eta, met at te in the state
+    x: free flight becomes contact on `side` (an impact, recorded into `rec` if given), contact
+    becomes free flight."""
+    if pieces[i] == 0:
+        pieces[i] = side
+        if rec is not None:
+            rec.impacts.append((te, i, "R" if side > 0 else "L", x[i]))
+    else:
+        pieces[i] = 0
+
+
 def integrate(P, x0, t0, t1, rtol, atol, rec=None, derail=0.1, h0=None):
     """Integrates from t0 to t1 across the flange switches; records into `rec` if given.
     Returns (x_end, nfev, diverged_reason, h_next)."""
@@ -114,12 +126,7 @@ def integrate(P, x0, t0, t1, rtol, atol, rec=None, derail=0.1, h0=None):
             te = t_old + xs * h
             x = x_end.copy()
             x[9 + wi] = wside * eta  # on the surface
-            if pieces[wi] == 0:
-                pieces[wi] = wside
-                if rec is not None:
-                    rec.impacts.append((te, wi, "R" if wside > 0 else "L", x[wi]))
-            else:
-                pieces[wi] = 0
+            flip_piece(pieces, wi, wside, te, x, rec)
             h_next = max(solver.h_abs, 1e-10)
             nfev += solver.nfev
             if te >= t1:
@@ -131,13 +138,18 @@ def integrate(P, x0, t0, t1, rtol, atol, rec=None, derail=0.1, h0=None):
             return y_new.copy(), nfev, None, solver.h_abs
 
 
-def simulate(P, x0, transient=40.0, record=20.0, rtol=1e-8, atol=1e-10):
+def transient_then_record(integrate_span, x0, transient, record):
+    """Integrates from x0 over the transient (not recorded), then over the record into a new
+    Recording, which it returns (with the divergence that stopped either, if one did).
+    `integrate_span(x, t0, t1, rec, h0)` integrates from t0 to t1, recording into `rec` if
+    given, from the step size h0 (None: its own choice), and returns (x_end, nfev,
+    diverged_reason, h_next)."""
     rec = Recording()
     x = np.array(x0, dtype=float)
     nfev = 0
     h = None
     if transient > 0:
-        x, n, div, h = integrate(P, x, 0.0, transient, rtol, atol)
+        x, n, div, h = integrate_span(x, 0.0, transient, None, None)
         nfev += n
         if div:
             rec.diverged = div
@@ -145,12 +157,19 @@ def simulate(P, x0, transient=40.0, record=20.0, rtol=1e-8, atol=1e-10):
             rec.nfev = nfev
             return rec
     rec.t0, rec.t1 = transient, transient + record
-    x, n, div, h = integrate(P, x, transient, transient + record, rtol, atol, rec, h0=h)
+    x, n, div, h = integrate_span(x, transient, transient + record, rec, h)
     nfev += n
     rec.diverged = div
     rec.final_state = x
     rec.nfev = nfev
     return rec
+
+
+def simulate(P, x0, transient=40.0, record=20.0, rtol=1e-8, atol=1e-10):
+    def span(x, t0, t1, rec, h0):
+        return integrate(P, x, t0, t1, rtol, atol, rec, h0=h0)
+
+    return transient_then_record(span, x0, transient, record)
 
 
 # ---- classification: crates/scan/src/classify.rs ----

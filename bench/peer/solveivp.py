@@ -14,7 +14,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import model
-from simulate import Recording, piece_of
+from simulate import flip_piece, piece_of, transient_then_record
 
 DIM, DOF = 18, 9
 
@@ -96,12 +96,7 @@ def integrate(P, x0, t0, t1, rtol, atol, rec=None, derail=0.1):
             g = events[k]
             i = next(i for i in range(3) for key, fn in sw.items() if fn is g and key[0] == i)
             side, d = next(key[1:] for key, fn in sw.items() if fn is g)
-            if pieces[i] == 0:
-                pieces[i] = side
-                if rec is not None:
-                    rec.impacts.append((te, i, "R" if side > 0 else "L", x[i]))
-            else:
-                pieces[i] = 0
+            flip_piece(pieces, i, side, te, x, rec)
             x[9 + i] = side * eta  # on the surface
             t = te
         else:
@@ -111,21 +106,8 @@ def integrate(P, x0, t0, t1, rtol, atol, rec=None, derail=0.1):
 
 
 def simulate(P, x0, transient=40.0, record=20.0, rtol=1e-8, atol=1e-10):
-    rec = Recording()
-    x = np.array(x0, dtype=float)
-    nfev = 0
-    if transient > 0:
-        x, n, div = integrate(P, x, 0.0, transient, rtol, atol)
-        nfev += n
-        if div:
-            rec.diverged = div
-            rec.final_state = x
-            rec.nfev = nfev
-            return rec
-    rec.t0, rec.t1 = transient, transient + record
-    x, n, div = integrate(P, x, transient, transient + record, rtol, atol, rec)
-    nfev += n
-    rec.diverged = div
-    rec.final_state = x
-    rec.nfev = nfev
-    return rec
+    def span(x, t0, t1, rec, h0):
+        # solve_ivp chooses its own first step each time: no step size in or out.
+        return (*integrate(P, x, t0, t1, rtol, atol, rec), None)
+
+    return transient_then_record(span, x0, transient, record)
