@@ -95,6 +95,11 @@ fn circle_a(f: &mut Circle, a: f64) -> Result<(), String> {
     Ok(())
 }
 
+fn circle_k(f: &mut Circle, k: f64) -> Result<(), String> {
+    f.k = k;
+    Ok(())
+}
+
 fn grazing_of_circle(ds_max: f64) -> Vec<SpecialPoint> {
     let sys = Circle {
         a: 0.5,
@@ -528,11 +533,6 @@ fn dead_band_grazing_curve_is_the_closed_form_line() {
         level: 0.6,
         label: 0,
     };
-    let set_a = circle_a;
-    let set_k = |f: &mut Circle, k: f64| -> Result<(), String> {
-        f.k = k;
-        Ok(())
-    };
     let s = ContSettings {
         ds0: 0.02,
         ds_max: 0.1,
@@ -546,8 +546,8 @@ fn dead_band_grazing_curve_is_the_closed_form_line() {
     let c = huntmap_detect::codim2::grazing_curve(
         ReturnMap::new(sys.clone(), sec, &ss).unwrap(),
         1,
-        set_a,
-        set_k,
+        circle_a,
+        circle_k,
         surface,
         (&sp.u, sp.param, 50.0),
         (0.3, 1.0),
