@@ -198,27 +198,18 @@ fn bad_settings_are_named() {
 fn a_growing_tiny_motion_is_not_stationary() {
     let mut x = [0.0; DIM];
     x[y_w(0)] = 1e-9;
-    let (a, _) = attractor_at(
-        &bogie(109.0),
-        &x,
-        &SimSettings {
+    let at = |v: f64| {
+        let s = SimSettings {
             transient: 0.0,
             ..quick()
-        },
-        &ClassifySettings::default(),
-    )
-    .unwrap();
+        };
+        attractor_at(&bogie(v), &x, &s, &ClassifySettings::default())
+            .unwrap()
+            .0
+    };
+    let a = at(109.0);
     assert_ne!(a.kind, Kind::Stationary, "{a:?}");
-    let (a, _) = attractor_at(
-        &bogie(100.0),
-        &x,
-        &SimSettings {
-            transient: 0.0,
-            ..quick()
-        },
-        &ClassifySettings::default(),
-    )
-    .unwrap();
+    let a = at(100.0);
     assert_eq!(a.kind, Kind::Stationary, "{a:?}");
 }
 

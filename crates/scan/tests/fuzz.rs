@@ -34,15 +34,12 @@ use huntmap_scan::diagram::attractor_at;
 use huntmap_scan::simulate::STEP_LIMIT;
 use huntmap_scan::{ClassifySettings, EarlyStop, Kind, Outcome, ScanError, SimSettings};
 use huntmap_shooting::{shoot, PoincareSection, ShootingError, ShootingSettings};
+use huntmap_testkit::panic_message;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::{Duration, Instant};
 
-/// xorshift64* (Vigna 2016), the workspace's test generator (crates/testkit), included by
-/// path.
-#[allow(dead_code)]
-#[path = "../../testkit/src/rng.rs"]
-mod rng;
-use rng::XorShift as Rng;
+/// xorshift64* (Vigna 2016), the workspace's test generator.
+use huntmap_testkit::XorShift as Rng;
 
 /// The physical range of a parameter, written out independently of the model crate.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -855,11 +852,7 @@ fn run(cfg: Config) {
             Ok(Ok(())) => {}
             Ok(Err(e)) => failures.push(format!("case {k} (seed {seed:#x}): property: {e}")),
             Err(p) => {
-                let msg = p
-                    .downcast_ref::<String>()
-                    .cloned()
-                    .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                    .unwrap_or_default();
+                let msg = panic_message(&*p);
                 failures.push(format!("case {k} (seed {seed:#x}): PANIC: {msg}"));
             }
         }
