@@ -5,7 +5,7 @@
 //! separates the basins.
 
 use huntmap_analysis::disturbance::{
-    band, disturbance_at, Band, DisturbanceSettings, Family, Fate,
+    band, disturbance_at, Band, Disturbance, DisturbanceSettings, Family, Fate,
 };
 use huntmap_model::state::{y_w, DIM};
 use huntmap_model::{Bogie, Param, Params, Preset};
@@ -21,6 +21,11 @@ fn base() -> Params {
 fn the_band() -> &'static Band {
     static B: OnceLock<Band> = OnceLock::new();
     B.get_or_init(|| band(&base(), 110.0).expect("the criterion bogie's period-1 family"))
+}
+
+/// The critical disturbance of the leading wheelset at v on [`the_band`].
+fn leading_at(v: f64, s: &DisturbanceSettings) -> Disturbance {
+    disturbance_at(&base(), the_band(), v, &Family::Leading, s).unwrap()
 }
 
 /// The attractor from y_w1 = a at v after a long transient (100 s), by the scan's classifier.
@@ -53,14 +58,7 @@ fn the_band_is_the_criterion_bogies() {
 
 #[test]
 fn zero_above_the_linear_critical_speed_without_simulating() {
-    let r = disturbance_at(
-        &base(),
-        the_band(),
-        110.0,
-        &Family::Leading,
-        &DisturbanceSettings::default(),
-    )
-    .unwrap();
+    let r = leading_at(110.0, &DisturbanceSettings::default());
     assert_eq!(r.status, "zero-above-linear-critical");
     assert_eq!(r.a_min, Some(0.0));
     assert_eq!(r.simulations, 0);
@@ -68,14 +66,7 @@ fn zero_above_the_linear_critical_speed_without_simulating() {
 
 #[test]
 fn none_below_the_fold() {
-    let r = disturbance_at(
-        &base(),
-        the_band(),
-        85.0,
-        &Family::Leading,
-        &DisturbanceSettings::default(),
-    )
-    .unwrap();
+    let r = leading_at(85.0, &DisturbanceSettings::default());
     assert_eq!(r.status, "none-below-fold");
     assert_eq!(r.a_min, None);
     // One simulation from the largest amplitude (3 eta), which returns to the centre.
@@ -90,7 +81,7 @@ fn the_bracket_straddles_the_basin_boundary_at_100_m_s() {
         orbit_check: true,
         ..DisturbanceSettings::default()
     };
-    let r = disturbance_at(&base(), the_band(), 100.0, &Family::Leading, &s).unwrap();
+    let r = leading_at(100.0, &s);
     assert_eq!(r.status, "found");
     let (lo, hi) = (r.bracket.0.unwrap(), r.bracket.1.unwrap());
     assert!(hi / lo <= 1.01 + 1e-12, "bracket [{lo}, {hi}]");
@@ -118,7 +109,7 @@ fn the_bracket_straddles_the_basin_boundary_at_100_m_s() {
 fn a_min_falls_as_the_speed_rises_towards_v_l() {
     let s = DisturbanceSettings::default();
     let at = |v: f64| {
-        let r = disturbance_at(&base(), the_band(), v, &Family::Leading, &s).unwrap();
+        let r = leading_at(v, &s);
         assert_eq!(r.status, "found", "{}", r.summary());
         r.a_min.unwrap()
     };

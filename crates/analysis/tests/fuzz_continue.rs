@@ -28,6 +28,7 @@ use huntmap_detect::orbits::{OrbitBranch, OrbitPoint};
 use huntmap_detect::SpecialPoint;
 use huntmap_model::state::{y_w, DIM};
 use huntmap_model::{Bogie, Param, Params};
+use huntmap_testkit::panic_message;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::Instant;
 
@@ -217,11 +218,7 @@ fn fuzz(seed: u64, cases: usize, wild: f64, sim_time: f64) {
         );
         match r {
             Err(p) => {
-                let msg = p
-                    .downcast_ref::<String>()
-                    .cloned()
-                    .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                    .unwrap_or_default();
+                let msg = panic_message(&*p);
                 failures.push(format!("case {k} ({c:?}): panicked: {msg}"));
             }
             Ok(end) => {

@@ -110,12 +110,7 @@ fn hopf_branch_meets_the_simulated_family_and_the_doubled_branch_is_the_period_2
     let ss = ShootingSettings::default();
     let mut map = ReturnMap::new(b, sigma_t(), &ss).unwrap();
     let image = map.eval(&last.x, 1).unwrap().x;
-    let dist = |a: &[f64], b: &[f64]| {
-        a.iter()
-            .zip(b)
-            .map(|(p, q)| (p - q).abs())
-            .fold(0.0, f64::max)
-    };
+    let dist = huntmap_testkit::max_abs_diff;
     let d = dist(&x_sim, &last.x).min(dist(&x_sim, &image));
     assert!(
         d < 1e-6,
