@@ -110,13 +110,15 @@ fn hopf_branch_meets_the_simulated_family_and_the_doubled_branch_is_the_period_2
     let ss = ShootingSettings::default();
     let mut map = ReturnMap::new(b, sigma_t(), &ss).unwrap();
     let image = map.eval(&last.x, 1).unwrap().x;
-    let dist = huntmap_testkit::max_abs_diff;
-    let d = dist(&x_sim, &last.x).min(dist(&x_sim, &image));
+    let d = huntmap_testkit::distance_to_nearest(&x_sim, &[&last.x, &image]);
     assert!(
         d < 1e-6,
         "the doubled orbit is {d} from the simulated attractor"
     );
-    assert!(dist(&last.x, &image) > 1e-4, "the two points differ");
+    assert!(
+        huntmap_testkit::max_abs_diff(&last.x, &image) > 1e-4,
+        "the two points differ"
+    );
     // Twice the period of the period-1 orbit at the doubling (to the first order in the
     // distance from it).
     let t1 = asym.points[pd.index].period;

@@ -462,14 +462,13 @@ fn rossler_doubled_branch_switched_at_the_period_doubling_is_the_simulated_perio
     )
     .unwrap();
     let image = map.eval(&last.x, 1).unwrap().x;
-    let dist = huntmap_testkit::max_abs_diff;
-    let d = dist(&x_sim, &last.x).min(dist(&x_sim, &image));
+    let d = huntmap_testkit::distance_to_nearest(&x_sim, &[&last.x, &image]);
     assert!(
         d < 1e-6,
         "the branch's orbit is {d} from the simulated attractor"
     );
     // And it is not a period-1 orbit: its two points differ.
-    assert!(dist(&last.x, &image) > 0.1);
+    assert!(huntmap_testkit::max_abs_diff(&last.x, &image) > 0.1);
     eprintln!(
         "Rössler doubled branch: c = {:.6} to 3.5, {} points, |x_sim - x| = {d:.1e}",
         first.p,

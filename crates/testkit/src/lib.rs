@@ -10,8 +10,8 @@
 //!   non-symmetric cycles ([`TwinCycles`]) and a flow that never returns ([`Drift`]);
 //! * [`rng`] — small seeded generators, so that every randomised test sees the same cases;
 //! * [`alloc`] — a counting global allocator for the tests that a hot path does not allocate;
-//! * [`check`] — what assertions share: the largest difference of two vectors, a caught
-//!   panic's message.
+//! * [`check`] — what assertions share: the largest difference of two vectors, the distance
+//!   to the nearest of several, a caught panic's message.
 
 #[doc(hidden)]
 pub use huntmap_system as __system;
@@ -22,7 +22,7 @@ pub mod rng;
 pub mod systems;
 
 pub use alloc::{allocations, Counting};
-pub use check::{max_abs_diff, panic_message};
+pub use check::{distance_to_nearest, max_abs_diff, panic_message};
 pub use rng::{SplitMix64, XorShift};
 pub use systems::{
     apply, band_edge, AttractingDeadBand, DeadBand, DeadBandExact, Drift, Focus, Harmonic,
