@@ -149,34 +149,38 @@ impl<const N: usize> Dual<N> {
     }
 }
 
-impl<const N: usize> Add for Dual<N> {
-    type Output = Self;
-    #[inline(always)]
-    fn add(self, o: Self) -> Self {
-        let mut du = self.du;
-        for k in 0..N {
-            du[k] += o.du[k];
+/// Dual ± Dual and Dual ± f64: componentwise on the value and the infinitesimals.
+macro_rules! additive {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<const N: usize> $tr for Dual<N> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self {
+                let mut du = self.du;
+                for (d, e) in du.iter_mut().zip(o.du) {
+                    *d = *d $op e;
+                }
+                Dual {
+                    re: self.re $op o.re,
+                    du,
+                }
+            }
         }
-        Dual {
-            re: self.re + o.re,
-            du,
+        impl<const N: usize> $tr<f64> for Dual<N> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, o: f64) -> Self {
+                Dual {
+                    re: self.re $op o,
+                    du: self.du,
+                }
+            }
         }
-    }
+    };
 }
-impl<const N: usize> Sub for Dual<N> {
-    type Output = Self;
-    #[inline(always)]
-    fn sub(self, o: Self) -> Self {
-        let mut du = self.du;
-        for k in 0..N {
-            du[k] -= o.du[k];
-        }
-        Dual {
-            re: self.re - o.re,
-            du,
-        }
-    }
-}
+additive!(Add, add, +);
+additive!(Sub, sub, -);
+
 impl<const N: usize> Mul for Dual<N> {
     type Output = Self;
     #[inline(always)]
@@ -213,26 +217,6 @@ impl<const N: usize> Neg for Dual<N> {
             *d = -*d;
         }
         Dual { re: -self.re, du }
-    }
-}
-impl<const N: usize> Add<f64> for Dual<N> {
-    type Output = Self;
-    #[inline(always)]
-    fn add(self, o: f64) -> Self {
-        Dual {
-            re: self.re + o,
-            du: self.du,
-        }
-    }
-}
-impl<const N: usize> Sub<f64> for Dual<N> {
-    type Output = Self;
-    #[inline(always)]
-    fn sub(self, o: f64) -> Self {
-        Dual {
-            re: self.re - o,
-            du: self.du,
-        }
     }
 }
 impl<const N: usize> Mul<f64> for Dual<N> {

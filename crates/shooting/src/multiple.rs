@@ -232,37 +232,8 @@ impl<F: Linearize + Symmetric> MultipleShooting<F> {
 mod tests {
     use super::matmul;
     use crate::{MultipleShooting, PoincareSection, ShootingError, ShootingSettings};
-    use huntmap_system::{Linearize, Mode, VectorField};
-
-    /// x' = y, y' = -x.
-    struct Rotation;
-    impl VectorField for Rotation {
-        fn dim(&self) -> usize {
-            2
-        }
-        fn rhs(&self, _t: f64, x: &[f64], _m: Mode, f: &mut [f64]) {
-            f[0] = x[1];
-            f[1] = -x[0];
-        }
-    }
-    impl Linearize for Rotation {
-        fn rhs_and_jv(
-            &self,
-            t: f64,
-            x: &[f64],
-            m: Mode,
-            v: &[f64],
-            k: usize,
-            f: &mut [f64],
-            jv: &mut [f64],
-        ) {
-            self.rhs(t, x, m, f);
-            for c in 0..k {
-                jv[c] = v[k + c];
-                jv[k + c] = -v[c];
-            }
-        }
-    }
+    /// x' = y, y' = -x (testkit's Harmonic).
+    use huntmap_testkit::Harmonic as Rotation;
 
     #[test]
     fn a_collapsed_period_is_no_orbit() {
