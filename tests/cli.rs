@@ -2,7 +2,9 @@
 //! one-line error that names the field and the value (exit status 2), destroying nothing.
 
 mod common;
-use common::huntmap;
+use common::{
+    csv_rows, huntmap, huntmap_into, huntmap_into_ok, huntmap_ok, larger_than, one_line_error, read,
+};
 
 use std::path::PathBuf;
 use std::process::Output;
@@ -66,52 +68,54 @@ fn simulate_json_has_the_documented_fields() {
 #[test]
 fn simulate_writes_time_series_and_phase_portraits() {
     let d = tmpdir("sim");
-    let o = huntmap(&[
-        "simulate",
-        "--v",
-        "114",
-        "--transient",
-        "20",
-        "--record",
-        "2",
-        "--no-lyapunov",
-        "--out",
-        d.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let ts = std::fs::read_to_string(d.join("timeseries.csv")).unwrap();
+    huntmap_into_ok(
+        &d,
+        &[
+            "simulate",
+            "--v",
+            "114",
+            "--transient",
+            "20",
+            "--record",
+            "2",
+            "--no-lyapunov",
+        ],
+    );
+    let ts = read(&d.join("timeseries.csv"));
     assert!(ts.starts_with("t,ydot_w1"));
     assert!(ts.lines().count() > 900, "2 s at 2 ms");
-    for f in ["phase.png", "phase.svg", "sections.csv", "attractor.json"] {
-        assert!(d.join(f).metadata().unwrap().len() > 100, "{f}");
-    }
+    larger_than(
+        &d,
+        100,
+        &["phase.png", "phase.svg", "sections.csv", "attractor.json"],
+    );
 }
 
 #[test]
 fn diagram_writes_sections_classes_and_pictures() {
     let d = tmpdir("diag");
-    let o = huntmap(&[
-        "diagram",
-        "--from",
-        "112",
-        "--to",
-        "116",
-        "--step",
-        "2",
-        "--both",
-        "--first-transient",
-        "20",
-        "--transient",
-        "3",
-        "--record",
-        "3",
-        "--out",
-        d.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let classes = std::fs::read_to_string(d.join("classes.csv")).unwrap();
+    huntmap_into_ok(
+        &d,
+        &[
+            "diagram",
+            "--from",
+            "112",
+            "--to",
+            "116",
+            "--step",
+            "2",
+            "--both",
+            "--first-transient",
+            "20",
+            "--transient",
+            "3",
+            "--record",
+            "3",
+        ],
+    );
+    let classes = read(&d.join("classes.csv"));
     assert_eq!(classes.lines().count(), 1 + 2 * 3, "{classes}");
-    let sections = std::fs::read_to_string(d.join("sections.csv")).unwrap();
+    let sections = read(&d.join("sections.csv"));
     assert!(
         sections.lines().any(|l| l.contains("sigma_w"))
             && sections.lines().any(|l| l.contains("sigma_t"))
@@ -134,60 +138,42 @@ fn bad_input_gives_one_line_errors() {
     let unknown = write("unknown.toml", "K_pyy = 5e6\n");
     let negative = write("negative.toml", "m_t = -24373\n");
     let text = write("text.toml", "mu = \"high\"\n");
-    let cases: Vec<(Vec<&str>, &str)> = vec![
-        (vec!["critical", "--set", "K_py=-1"], "K_py"),
-        (vec!["critical", "--set", "mu=0"], "mu"),
-        (vec!["critical", "--set", "eta=-0.001"], "eta"),
-        (vec!["critical", "--set", "m_w=nan"], "m_w"),
-        (vec!["critical", "--set", "K_px=inf"], "K_px"),
-        (vec!["critical", "--set", "Kpy=5e6"], "Kpy"),
-        (vec!["critical", "--set", "K_py"], "NAME=VALUE"),
-        (vec!["critical", "--set", "K_py=abc"], "abc"),
+    // `critical --set`: values out of range, not finite or not a number, no parameter's name.
+    let set = [
+        ("K_py=-1", "K_py"),
+        ("mu=0", "mu"),
+        ("eta=-0.001", "eta"),
+        ("m_w=nan", "m_w"),
+        ("K_px=inf", "K_px"),
+        ("Kpy=5e6", "Kpy"),
+        ("K_py", "NAME=VALUE"),
+        ("K_py=abc", "abc"),
+    ];
+    let mut cases: Vec<(Vec<&str>, &str)> = set
+        .map(|(value, word)| (vec!["critical", "--set", value], word))
+        .into();
+    #[rustfmt::skip]
+    cases.extend([
         (vec!["critical", "--preset", "old"], "old"),
         (vec!["critical", "--params", &malformed], "malformed.toml"),
         (vec!["critical", "--params", &unknown], "K_pyy"),
         (vec!["critical", "--params", &negative], "m_t"),
         (vec!["critical", "--params", &text], "mu"),
-        (
-            vec!["critical", "--params", "/nonexistent/p.toml"],
-            "/nonexistent/p.toml",
-        ),
+        (vec!["critical", "--params", "/nonexistent/p.toml"], "/nonexistent/p.toml"),
         (vec!["simulate", "--v", "0"], "v"),
         (vec!["simulate", "--v", "-5"], "v"),
         (vec!["simulate", "--v", "100", "--init", "yw9=0.1"], "yw9"),
         (vec!["simulate", "--v", "100", "--init", "yw1=x"], "yw1"),
         (vec!["simulate", "--v", "100", "--record", "0"], "record"),
         (vec!["simulate", "--v", "100", "--rtol", "-1"], "rtol"),
-        (
-            vec![
-                "diagram", "--from", "30", "--to", "40", "--step", "0", "--out", "/tmp/x",
-            ],
-            "step",
-        ),
-        (
-            vec![
-                "diagram", "--axis", "speed", "--from", "30", "--to", "40", "--step", "1", "--out",
-                "/tmp/x",
-            ],
-            "speed",
-        ),
-        (
-            vec![
-                "diagram", "--axis", "mu", "--from", "-0.1", "--to", "0.2", "--step", "0.1",
-                "--out", "/tmp/x",
-            ],
-            "mu",
-        ),
-    ];
+        (vec!["diagram", "--from", "30", "--to", "40", "--step", "0", "--out", "/tmp/x"], "step"),
+        (vec!["diagram", "--axis", "speed", "--from", "30", "--to", "40", "--step", "1", "--out",
+            "/tmp/x"], "speed"),
+        (vec!["diagram", "--axis", "mu", "--from", "-0.1", "--to", "0.2", "--step", "0.1",
+            "--out", "/tmp/x"], "mu"),
+    ]);
     for (args, word) in cases {
-        let o = huntmap(&args);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-        assert!(
-            err.starts_with("error: ") && err.trim_end().lines().count() == 1,
-            "{args:?}: not one line: {err}"
-        );
-        assert!(err.contains(word), "{args:?}: {err:?} does not name {word}");
+        one_line_error(&huntmap(&args), word, &format!("{args:?}"));
     }
 }
 
@@ -197,20 +183,13 @@ fn unwritable_output_is_reported_and_nothing_is_destroyed() {
     let d = tmpdir("unwritable");
     let file = d.join("results");
     std::fs::write(&file, "precious").unwrap();
-    let o = huntmap(&[
-        "simulate",
-        "--v",
-        "60",
-        "--transient",
-        "1",
-        "--record",
-        "1",
-        "--out",
-        file.to_str().unwrap(),
-    ]);
+    let o = huntmap_into(
+        &file,
+        &["simulate", "--v", "60", "--transient", "1", "--record", "1"],
+    );
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("results"));
-    assert_eq!(std::fs::read_to_string(&file).unwrap(), "precious");
+    assert_eq!(read(&file), "precious");
 }
 
 #[test]
@@ -231,16 +210,10 @@ fn instability_json_has_the_documented_fields() {
 #[test]
 fn continue_writes_branch_special_points_and_plot() {
     let d = tmpdir("cont");
-    let j = json(&huntmap(&[
-        "continue",
-        "--from",
-        "114",
-        "--to",
-        "116",
-        "--json",
-        "--out",
-        d.to_str().unwrap(),
-    ]));
+    let j = json(&huntmap_into(
+        &d,
+        &["continue", "--from", "114", "--to", "116", "--json"],
+    ));
     let kinds: Vec<&str> = j["special"]
         .as_array()
         .unwrap()
@@ -251,44 +224,35 @@ fn continue_writes_branch_special_points_and_plot() {
         kinds.contains(&"pitchfork") && kinds.contains(&"grazing"),
         "{kinds:?}"
     );
-    for f in [
-        "branch.json",
-        "branch.csv",
-        "special.csv",
-        "branch.png",
-        "branch.svg",
-    ] {
-        assert!(d.join(f).metadata().unwrap().len() > 50, "{f}");
-    }
-    let e = huntmap(&[
-        "continue",
-        "--axis",
-        "speed",
-        "--from",
-        "114",
-        "--to",
-        "116",
-        "--out",
-        d.to_str().unwrap(),
-    ]);
+    larger_than(
+        &d,
+        50,
+        &[
+            "branch.json",
+            "branch.csv",
+            "special.csv",
+            "branch.png",
+            "branch.svg",
+        ],
+    );
+    let e = huntmap_into(
+        &d,
+        &[
+            "continue", "--axis", "speed", "--from", "114", "--to", "116",
+        ],
+    );
     assert_eq!(e.status.code(), Some(2));
 }
 
 #[test]
 fn continue_from_the_hopf_point_and_switch_at_a_pitchfork() {
     let d = tmpdir("cont-hopf");
-    let j = json(&huntmap(&[
-        "continue",
-        "--start",
-        "hopf",
-        "--from",
-        "100",
-        "--to",
-        "110",
-        "--json",
-        "--out",
-        d.to_str().unwrap(),
-    ]));
+    let j = json(&huntmap_into(
+        &d,
+        &[
+            "continue", "--start", "hopf", "--from", "100", "--to", "110", "--json",
+        ],
+    ));
     assert!(
         j["start"]
             .as_str()
@@ -311,33 +275,25 @@ fn continue_from_the_hopf_point_and_switch_at_a_pitchfork() {
     );
     // Switch onto the asymmetric orbit at the pitchfork of a symmetric branch.
     let sym = tmpdir("cont-sym");
-    huntmap(&[
-        "continue",
-        "--from",
-        "115",
-        "--to",
-        "115.6",
-        "--out",
-        sym.to_str().unwrap(),
-    ]);
+    huntmap_into(&sym, &["continue", "--from", "115", "--to", "115.6"]);
     let asym = tmpdir("cont-asym");
-    let j = json(&huntmap(&[
-        "continue",
-        "--start",
-        sym.join("branch.json").to_str().unwrap(),
-        "--switch",
-        "pitchfork",
-        "--from",
-        "115.3",
-        "--to",
-        "116",
-        "--json",
-        "--out",
-        asym.to_str().unwrap(),
-    ]));
+    let j = json(&huntmap_into(
+        &asym,
+        &[
+            "continue",
+            "--start",
+            sym.join("branch.json").to_str().unwrap(),
+            "--switch",
+            "pitchfork",
+            "--from",
+            "115.3",
+            "--to",
+            "116",
+            "--json",
+        ],
+    ));
     assert!(j["start"].as_str().unwrap().contains("pitchfork"), "{j}");
-    let b: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(asym.join("branch.json")).unwrap()).unwrap();
+    let b: serde_json::Value = serde_json::from_str(&read(&asym.join("branch.json"))).unwrap();
     let pts = b["points"].as_array().unwrap();
     assert!(pts.len() > 3, "{b}");
     // Every point of the switched branch is asymmetric.
@@ -372,20 +328,12 @@ fn continue_from_the_hopf_point_and_switch_at_a_pitchfork() {
 #[test]
 fn trace_hopf_curve_matches_critical() {
     let d = tmpdir("trace");
-    let j = json(&huntmap(&[
-        "trace",
-        "--kind",
-        "hopf",
-        "--axis",
-        "K_py",
-        "--from",
-        "6e6",
-        "--to",
-        "7e6",
-        "--json",
-        "--out",
-        d.to_str().unwrap(),
-    ]));
+    let j = json(&huntmap_into(
+        &d,
+        &[
+            "trace", "--kind", "hopf", "--axis", "K_py", "--from", "6e6", "--to", "7e6", "--json",
+        ],
+    ));
     let pts = j["points"].as_array().unwrap();
     assert!(pts.len() >= 3, "{j}");
     // The curve's value at K_py = 7e6 is `critical` at K_py = 7e6.
@@ -398,19 +346,12 @@ fn trace_hopf_curve_matches_critical() {
     );
     assert!((a - b).abs() < 1e-3, "trace {a} vs critical {b}");
     assert!(d.join("curves.csv").metadata().unwrap().len() > 30);
-    let o = huntmap(&[
-        "trace",
-        "--kind",
-        "torus",
-        "--axis",
-        "K_py",
-        "--from",
-        "6e6",
-        "--to",
-        "7e6",
-        "--out",
-        d.to_str().unwrap(),
-    ]);
+    let o = huntmap_into(
+        &d,
+        &[
+            "trace", "--kind", "torus", "--axis", "K_py", "--from", "6e6", "--to", "7e6",
+        ],
+    );
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         o.status.code() == Some(2) && err.contains("--kind") && err.trim_end().lines().count() == 1,
@@ -438,7 +379,7 @@ fn diagram_spec_files_are_checked() {
     for e in
         std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scans/diagrams")).unwrap()
     {
-        let text = std::fs::read_to_string(e.unwrap().path()).unwrap();
+        let text = read(&e.unwrap().path());
         let t: toml::Table = text.parse().unwrap();
         for k in t.keys() {
             assert!(
@@ -468,31 +409,21 @@ fn diagram_spec_files_are_checked() {
 #[test]
 fn trace_from_a_scan_follows_its_pitchfork_boundary() {
     let d = tmpdir("trace-scan");
-    let scan = huntmap(&[
+    huntmap_ok(&[
         "scan",
         concat!(env!("CARGO_MANIFEST_DIR"), "/../../scans/quick-trace.toml"),
         "--out",
         d.to_str().unwrap(),
     ]);
-    assert!(
-        scan.status.success(),
-        "{}",
-        String::from_utf8_lossy(&scan.stderr)
-    );
-    let o = huntmap(&[
+    huntmap_ok(&[
         "trace",
         "--from",
         d.to_str().unwrap(),
         "--kind",
         "pitchfork",
     ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let cmp = std::fs::read_to_string(d.join("comparison.csv")).unwrap();
-    let rows: Vec<Vec<String>> = cmp
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(str::to_string).collect())
-        .collect();
+    let cmp = read(&d.join("comparison.csv"));
+    let rows = csv_rows(&cmp);
     // One pitchfork boundary on each of the three lines, all within the tolerance.
     assert_eq!(rows.len(), 3, "{cmp}");
     for r in &rows {
@@ -502,14 +433,10 @@ fn trace_from_a_scan_follows_its_pitchfork_boundary() {
             .unwrap_or_else(|_| panic!("no curve value: {cmp}"));
         assert!(diff.abs() <= 0.05, "{cmp}");
     }
-    let curve = std::fs::read_to_string(d.join("curves.csv")).unwrap();
-    let pts: Vec<(f64, f64)> = curve
-        .lines()
-        .skip(1)
-        .map(|l| {
-            let c: Vec<&str> = l.split(',').collect();
-            (c[3].parse().unwrap(), c[4].parse().unwrap())
-        })
+    let curve = read(&d.join("curves.csv"));
+    let pts: Vec<(f64, f64)> = csv_rows(&curve)
+        .iter()
+        .map(|c| (c[3].parse().unwrap(), c[4].parse().unwrap()))
         .collect();
     // Across the scan's range 5.0-5.4 MN/m, falling in v as K_py grows.
     let (lo, hi) = (pts.first().unwrap(), pts.last().unwrap());
@@ -532,26 +459,28 @@ fn trace_from_a_scan_follows_its_pitchfork_boundary() {
         "curve {} vs instability {v_sb}",
         at(5.2e6)
     );
-    for f in ["regions_w1_traced.png", "regions_w1_traced.svg"] {
-        assert!(d.join(f).metadata().unwrap().len() > 1000, "{f}");
-    }
+    larger_than(
+        &d,
+        1000,
+        &["regions_w1_traced.png", "regions_w1_traced.svg"],
+    );
     // A seed given by hand: the pitchfork on the family through the attractor at 114 m/s.
     let hand = tmpdir("trace-seed");
-    let o = huntmap(&[
-        "trace",
-        "--seed",
-        "v=114,K_py=5.2e6",
-        "--kind",
-        "pitchfork",
-        "--v-dir",
-        "up",
-        "--to",
-        "5.3e6",
-        "--out",
-        hand.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let first = std::fs::read_to_string(hand.join("curves.csv")).unwrap();
+    huntmap_into_ok(
+        &hand,
+        &[
+            "trace",
+            "--seed",
+            "v=114,K_py=5.2e6",
+            "--kind",
+            "pitchfork",
+            "--v-dir",
+            "up",
+            "--to",
+            "5.3e6",
+        ],
+    );
+    let first = read(&hand.join("curves.csv"));
     let v0: f64 = first
         .lines()
         .nth(1)
@@ -571,15 +500,7 @@ fn trace_from_a_scan_follows_its_pitchfork_boundary() {
         "v=114,K_py=abc",
         "v=-1,K_py=5e6",
     ] {
-        let o = huntmap(&[
-            "trace",
-            "--seed",
-            bad,
-            "--to",
-            "6e6",
-            "--out",
-            hand.to_str().unwrap(),
-        ]);
+        let o = huntmap_into(&hand, &["trace", "--seed", bad, "--to", "6e6"]);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(
             o.status.code() == Some(2)

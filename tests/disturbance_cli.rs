@@ -4,7 +4,10 @@
 //! merged from shards.
 
 mod common;
-use common::huntmap;
+use common::{
+    are_files, csv_rows, huntmap, huntmap_into_ok, huntmap_ok, one_line_error, read,
+    scan_file_refused,
+};
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
@@ -13,57 +16,27 @@ fn tmpdir(name: &str) -> PathBuf {
     common::scratch("dist", name, true)
 }
 
-fn one_line_error(o: &Output, want: &str, case: &str) {
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{case}: {e}");
-    assert_eq!(e.trim().lines().count(), 1, "{case}: {e}");
-    assert!(
-        e.starts_with("error: ") && e.contains(want),
-        "{case}: want {want:?} in {e}"
-    );
-}
-
 #[test]
 fn bad_disturbance_input_is_one_line_naming_it() {
     let out = tmpdir("bad");
     let o = out.to_str().unwrap();
-    for (args, want) in [
+    #[rustfmt::skip]
+    let cases = [
         (vec!["--v", "2000"], "v"),
         (vec!["--v", "-5"], "v"),
         (vec!["--v", "100", "--family", "sideways"], "\"sideways\""),
         (vec!["--v", "100", "--family", "direction"], "--direction"),
-        (
-            vec![
-                "--v",
-                "100",
-                "--family",
-                "direction",
-                "--direction",
-                "y_q=1",
-            ],
-            "\"y_q\"",
-        ),
+        (vec!["--v", "100", "--family", "direction", "--direction", "y_q=1"], "\"y_q\""),
         (vec!["--v", "100", "--ratio", "1"], "--ratio"),
-        (
-            vec!["--v", "100", "--max-simulations", "0"],
-            "--max-simulations",
-        ),
-        (
-            vec!["--v", "100", "--max-amplitude", "-1"],
-            "--max-amplitude",
-        ),
+        (vec!["--v", "100", "--max-simulations", "0"], "--max-simulations"),
+        (vec!["--v", "100", "--max-amplitude", "-1"], "--max-amplitude"),
         (vec!["--v", "100", "--cap", "1e9"], "--cap"),
-        (
-            vec!["--axis", "K_py", "--from", "1", "--to", "2", "--out", o],
-            "--axis",
-        ),
-        (
-            vec!["--axis", "v", "--from", "100", "--to", "90", "--out", o],
-            "--to",
-        ),
+        (vec!["--axis", "K_py", "--from", "1", "--to", "2", "--out", o], "--axis"),
+        (vec!["--axis", "v", "--from", "100", "--to", "90", "--out", o], "--to"),
         (vec!["--axis", "v", "--from", "90", "--to", "100"], "--out"),
         (vec![], "--v"),
-    ] {
+    ];
+    for (args, want) in cases {
         let mut a = vec!["disturbance"];
         a.extend(&args);
         one_line_error(&huntmap(&a), want, &args.join(" "));
@@ -73,8 +46,7 @@ fn bad_disturbance_input_is_one_line_naming_it() {
 fn json(args: &[&str]) -> serde_json::Value {
     let mut a = vec!["disturbance", "--json"];
     a.extend(args);
-    let o = huntmap(&a);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = huntmap_ok(&a);
     serde_json::from_slice(&o.stdout).unwrap()
 }
 
@@ -89,14 +61,15 @@ fn zero_above_v_l_none_below_the_fold_and_a_bracket_between() {
     assert!(below["a_min"].is_null());
     let out = tmpdir("one");
     let r = json(&["--v", "104", "--out", out.to_str().unwrap()]);
-    for f in [
-        "disturbance.json",
-        "meta.json",
-        "separatrix.png",
-        "separatrix.svg",
-    ] {
-        assert!(out.join(f).is_file(), "{f}");
-    }
+    are_files(
+        &out,
+        &[
+            "disturbance.json",
+            "meta.json",
+            "separatrix.png",
+            "separatrix.svg",
+        ],
+    );
     assert_eq!(r["status"], "found");
     let lo = r["bracket"][0].as_f64().unwrap();
     let hi = r["bracket"][1].as_f64().unwrap();
@@ -138,20 +111,7 @@ family = "leading"
 "#;
 
 fn scan(file: &Path, out: &Path, extra: &[&str]) -> Output {
-    let mut a = vec![
-        "scan",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    a.extend(extra);
-    let o = huntmap(&a);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    o
-}
-
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+    huntmap_into_ok(out, &[&["scan", file.to_str().unwrap()], extra].concat())
 }
 
 #[test]
@@ -162,11 +122,7 @@ fn a_disturbance_map_is_the_same_however_it_is_run() {
     let one = root.join("one");
     scan(&file, &one, &["--threads", "1"]);
     let values = read(&one.join("values.csv"));
-    let rows: Vec<Vec<&str>> = values
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').collect())
-        .collect();
+    let rows = csv_rows(&values);
     assert_eq!(rows.len(), 6, "{values}");
     // Per line: below the fold, found, above v_L (v_L 107.38 and 104.22 m/s).
     for line in rows.chunks(3) {
@@ -191,15 +147,14 @@ fn a_disturbance_map_is_the_same_however_it_is_run() {
     let sharded = root.join("sharded");
     scan(&file, &sharded, &["--shard", "0/2"]);
     scan(&file, &sharded, &["--shard", "1/2"]);
-    let o = huntmap(&["merge", sharded.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    huntmap_ok(&["merge", sharded.to_str().unwrap()]);
     assert_eq!(read(&sharded.join("values.csv")), values);
 }
 
 #[test]
 fn a_disturbance_scan_file_is_checked_by_key() {
     let root = tmpdir("keys");
-    for (from, to, want) in [
+    let cases = [
         (
             "family = \"leading\"",
             "family = \"sideways\"",
@@ -230,15 +185,8 @@ fn a_disturbance_scan_file_is_checked_by_key() {
             "[refine]\ntolerance = 1\n[disturbance]",
             "refine.tolerance",
         ),
-    ] {
-        let f = root.join("bad.toml");
-        std::fs::write(&f, MAP.replace(from, to)).unwrap();
-        let o = huntmap(&[
-            "scan",
-            f.to_str().unwrap(),
-            "--out",
-            root.join("o").to_str().unwrap(),
-        ]);
-        one_line_error(&o, want, to);
+    ];
+    for (from, to, want) in cases {
+        scan_file_refused(&root, &MAP.replace(from, to), want, to);
     }
 }

@@ -9,17 +9,13 @@
 //! write redirected to /dev/full (a symbolic link at its name), whose writes fail with ENOSPC.
 
 mod common;
-use common::huntmap;
+use common::{huntmap, quick, stderr};
 
 use huntmap_scan::store;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-fn quick() -> String {
-    format!("{}/../../scans/quick-test.toml", env!("CARGO_MANIFEST_DIR"))
-}
 
 fn scan(out: &Path, extra: &[&str]) -> Output {
     let file = quick();
@@ -33,10 +29,6 @@ fn scan(out: &Path, extra: &[&str]) -> Output {
     ];
     args.extend_from_slice(extra);
     huntmap(&args)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).to_string()
 }
 
 fn scan_ok(out: &Path, extra: &[&str]) -> String {

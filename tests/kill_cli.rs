@@ -13,16 +13,9 @@ fn tmpdir(name: &str) -> PathBuf {
     common::scratch("kill", name, true)
 }
 
-fn scanfile() -> String {
-    format!(
-        "{}/../../scans/quick-shard.toml",
-        env!("CARGO_MANIFEST_DIR")
-    )
-}
-
 fn cmd(out: &Path, extra: &[&str]) -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_huntmap"));
-    let file = scanfile();
+    let file = common::scan_file("quick-shard.toml");
     c.args([
         "scan",
         &file,

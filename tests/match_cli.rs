@@ -2,7 +2,7 @@
 //! after a stop and a resume; bad input is refused in one line.
 
 mod common;
-use common::huntmap;
+use common::{are_files, csv_rows, huntmap, huntmap_into_ok, one_line, read};
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
@@ -11,30 +11,23 @@ fn tmpdir(name: &str) -> PathBuf {
     common::scratch("match", name, false)
 }
 
-fn run_match(out: &Path, extra: &[&str]) -> Output {
-    let mut a = vec![
-        "match",
-        "--wheels",
-        "new",
-        "--kpx",
-        "18e6,22e6",
-        "--kpy",
-        "6e6,6.5e6",
-        "--grid",
-        "2",
-        "--refine",
-        "0",
-        "--out",
-    ];
-    a.push(out.to_str().unwrap());
-    a.extend(extra);
-    let o = huntmap(&a);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    o
-}
+/// The small box: 2 x 2 designs for new wheels, no refinement.
+const BOX: [&str; 11] = [
+    "match",
+    "--wheels",
+    "new",
+    "--kpx",
+    "18e6,22e6",
+    "--kpy",
+    "6e6,6.5e6",
+    "--grid",
+    "2",
+    "--refine",
+    "0",
+];
 
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+fn run_match(out: &Path, extra: &[&str]) -> Output {
+    huntmap_into_ok(out, &[&BOX[..], extra].concat())
 }
 
 #[test]
@@ -43,11 +36,7 @@ fn a_match_is_the_same_on_one_and_two_threads_and_after_a_resume() {
     let o = run_match(&one, &["--threads", "1"]);
     let surface = read(&one.join("surface.csv"));
     // Four designs, each with a speed and a kind (the up-ramp rule is total).
-    let rows: Vec<Vec<&str>> = surface
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').collect())
-        .collect();
+    let rows = csv_rows(&surface);
     assert_eq!(rows.len(), 4, "{surface}");
     for r in &rows {
         let v: f64 = r[3]
@@ -65,14 +54,15 @@ fn a_match_is_the_same_on_one_and_two_threads_and_after_a_resume() {
             .len(),
         5
     );
-    for f in [
-        "surface_new.png",
-        "surface_min.png",
-        "new/scan.toml",
-        "new/values.csv",
-    ] {
-        assert!(one.join(f).is_file(), "{f}");
-    }
+    are_files(
+        &one,
+        &[
+            "surface_new.png",
+            "surface_min.png",
+            "new/scan.toml",
+            "new/values.csv",
+        ],
+    );
     assert!(String::from_utf8_lossy(&o.stdout).contains("optimum: K_px ="));
     // Where families end: exactly the neighbour pairs of the 2x2 grid whose speeds differ by
     // more than the default 10 m/s (designs in rows of K_px: 0-1 and 2-3 along K_px, 0-2 and
@@ -120,10 +110,7 @@ fn bad_match_input_is_one_line_naming_it() {
     ] {
         let mut a = vec!["match", "--out", o];
         a.extend(&args);
-        let r = huntmap(&a);
-        let e = String::from_utf8_lossy(&r.stderr);
-        assert_eq!(r.status.code(), Some(2), "{args:?}: {e}");
-        assert_eq!(e.trim().lines().count(), 1, "{args:?}: {e}");
+        let e = one_line(&huntmap(&a), &format!("{args:?}"));
         assert!(e.contains(want), "{args:?}: want {want} in {e}");
     }
 }

@@ -4,23 +4,13 @@
 //! line naming the key.
 
 mod common;
-use common::huntmap;
+use common::{csv_rows, huntmap, ok, quick, scan_file_refused};
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 
 fn tmpdir(name: &str) -> PathBuf {
     common::scratch("scan", name, true)
-}
-
-fn quick() -> String {
-    format!("{}/../../scans/quick-test.toml", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn ok(o: &Output) -> String {
-    let err = String::from_utf8_lossy(&o.stderr).to_string();
-    assert!(o.status.success(), "stderr: {err}");
-    err
 }
 
 fn scan(out: &Path, extra: &[&str]) -> String {
@@ -59,11 +49,7 @@ fn stopped_and_killed_scans_resume_to_identical_bytes() {
     let cells = std::fs::read_to_string(a.join("cells.csv")).unwrap();
     // One row per cell, distinct attractor and wheelset; attractor 0 (the up ramp's) in every
     // cell, at most one more (the down ramp's) per cell.
-    let rows: Vec<Vec<&str>> = cells
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').collect())
-        .collect();
+    let rows = csv_rows(&cells);
     assert_eq!(
         rows.iter().filter(|r| r[4] == "0").count(),
         12 * 2,
@@ -128,31 +114,15 @@ fn stopped_and_killed_scans_resume_to_identical_bytes() {
 fn bad_scan_files_are_refused_by_key() {
     let root = tmpdir("bad");
     let text = std::fs::read_to_string(quick()).unwrap();
-    for (edit, key) in [
-        (
-            text.replace("[refine]", "[refine]\nspeed = 3"),
-            "refine.speed",
-        ),
-        (text.replace("from = 100", "from = 130"), "x.to"),
-        (text.replace("from = 5.2e6", "from = -1"), "y.from"),
-        (
-            text.replace("record = 5", "record = -5"),
-            "simulation.record",
-        ),
-        (text.replace("param = \"v\"", "param = \"vv\""), "x.param"),
-    ] {
-        let f = root.join("bad.toml");
-        std::fs::write(&f, edit).unwrap();
-        let o = huntmap(&[
-            "scan",
-            f.to_str().unwrap(),
-            "--out",
-            root.join("o").to_str().unwrap(),
-        ]);
-        assert_eq!(o.status.code(), Some(2));
-        let e = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(e.trim().lines().count(), 1, "{e}");
-        assert!(e.starts_with("error: ") && e.contains(key), "{key}: {e}");
+    let cases = [
+        ("[refine]", "[refine]\nspeed = 3", "refine.speed"),
+        ("from = 100", "from = 130", "x.to"),
+        ("from = 5.2e6", "from = -1", "y.from"),
+        ("record = 5", "record = -5", "simulation.record"),
+        ("param = \"v\"", "param = \"vv\"", "x.param"),
+    ];
+    for (from, to, key) in cases {
+        scan_file_refused(&root, &text.replace(from, to), key, key);
     }
     let o = huntmap(&["plot", root.join("nothing").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));

@@ -3,7 +3,7 @@
 //! one-line error naming it; the Slurm scripts run the shards as an array with a dependent merge.
 
 mod common;
-use common::huntmap;
+use common::{huntmap, huntmap_into, ok, scan_file};
 
 use huntmap_scan::shard;
 use std::path::{Path, PathBuf};
@@ -11,16 +11,6 @@ use std::process::{Command, Output};
 
 fn tmpdir(name: &str) -> PathBuf {
     common::scratch("shard", name, true)
-}
-
-fn scanfile(name: &str) -> String {
-    format!("{}/../../scans/{name}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn ok(o: &Output) -> String {
-    let err = String::from_utf8_lossy(&o.stderr).to_string();
-    assert!(o.status.success(), "stderr: {err}");
-    err
 }
 
 /// A failure with one line on stderr, returned.
@@ -32,16 +22,10 @@ fn fails(o: &Output) -> String {
 }
 
 fn run_shard(file: &str, out: &Path, id: &str) -> String {
-    ok(&huntmap(&[
-        "scan",
-        file,
-        "--out",
-        out.to_str().unwrap(),
-        "--shard",
-        id,
-        "--threads",
-        "1",
-    ]))
+    ok(&huntmap_into(
+        out,
+        &["scan", file, "--shard", id, "--threads", "1"],
+    ))
 }
 
 fn same_results(a: &Path, b: &Path) {
@@ -55,16 +39,9 @@ fn same_results(a: &Path, b: &Path) {
 #[test]
 fn merged_shards_equal_the_unsharded_scan() {
     let root = tmpdir("equal");
-    let file = scanfile("quick-shard.toml");
+    let file = scan_file("quick-shard.toml");
     let full = root.join("full");
-    ok(&huntmap(&[
-        "scan",
-        &file,
-        "--out",
-        full.to_str().unwrap(),
-        "--threads",
-        "2",
-    ]));
+    ok(&huntmap_into(&full, &["scan", &file, "--threads", "2"]));
     // 5 lines in 1, 2, 3 and 5 shards (more shards than lines are refused: one would own no
     // line).
     for n in [1usize, 2, 3, 5] {
@@ -73,16 +50,10 @@ fn merged_shards_equal_the_unsharded_scan() {
         for i in (0..n).rev() {
             let id = format!("{i}/{n}");
             if i == 0 && n == 2 {
-                let msg = ok(&huntmap(&[
-                    "scan",
-                    &file,
-                    "--out",
-                    d.to_str().unwrap(),
-                    "--shard",
-                    &id,
-                    "--max-lines",
-                    "1",
-                ]));
+                let msg = ok(&huntmap_into(
+                    &d,
+                    &["scan", &file, "--shard", &id, "--max-lines", "1"],
+                ));
                 assert!(msg.contains("stopped with 1 of 3"), "{msg}");
                 let msg = fails(&huntmap(&["merge", d.to_str().unwrap()]));
                 assert!(
@@ -106,7 +77,7 @@ fn merged_shards_equal_the_unsharded_scan() {
 #[test]
 fn bad_shards_are_named() {
     let root = tmpdir("bad");
-    let file = scanfile("quick-shard.toml");
+    let file = scan_file("quick-shard.toml");
     let d = root.join("s");
     let ds = d.to_str().unwrap();
     for id in ["0/3", "1/3"] {
@@ -184,20 +155,21 @@ fn bad_shards_are_named() {
 #[test]
 fn slurm_writes_an_array_and_a_dependent_merge() {
     let root = tmpdir("slurm");
-    let file = scanfile("quick-shard.toml");
+    let file = scan_file("quick-shard.toml");
     let out = root.join("r");
-    let msg = ok(&huntmap(&[
-        "slurm",
-        &file,
-        "--tasks",
-        "4",
-        "--partition",
-        "debug",
-        "--time",
-        "0:10:00",
-        "--out",
-        out.to_str().unwrap(),
-    ]));
+    let msg = ok(&huntmap_into(
+        &out,
+        &[
+            "slurm",
+            &file,
+            "--tasks",
+            "4",
+            "--partition",
+            "debug",
+            "--time",
+            "0:10:00",
+        ],
+    ));
     assert!(msg.contains("submit.sh"), "{msg}");
     let scan = std::fs::read_to_string(out.join("slurm/scan.sbatch")).unwrap();
     for want in [
