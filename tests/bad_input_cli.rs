@@ -3,58 +3,122 @@
 //! byte as it was (nothing lost).
 
 mod common;
-use common::huntmap;
+use common::{
+    huntmap, huntmap_into, huntmap_into_ok, huntmap_ok, one_line_error, quick, snapshot, stderr,
+};
 
-use std::path::{Path, PathBuf};
-use std::process::Output;
+use std::path::PathBuf;
 
 fn tmpdir(name: &str) -> PathBuf {
     common::scratch("bad", name, true)
 }
 
-fn quick() -> String {
-    format!("{}/../../scans/quick-test.toml", env!("CARGO_MANIFEST_DIR"))
+/// A scratch folder for `name` and the path of an output folder `d` in it (not created).
+fn tmpdir_and_out(name: &str) -> (PathBuf, PathBuf) {
+    let root = tmpdir(name);
+    let d = root.join("d");
+    (root, d)
 }
 
-fn one_line_error(o: &Output, want: &str, case: &str) {
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{case}: {e}");
-    assert_eq!(e.trim().lines().count(), 1, "{case}: {e}");
-    assert!(
-        e.starts_with("error: ") && e.contains(want),
-        "{case}: want {want:?} in {e}"
-    );
+/// How a bad scan file is refused: `Invalid`, a file that cannot be read, or a value of the
+/// wrong type, sign or range (refused before anything is written, by scan and by slurm);
+/// `Limit`, a file that used to hang, run into the step limit or pass nonsense (refused by key
+/// and value, in well under 10 s).
+#[derive(Clone, Copy, PartialEq)]
+enum Fault {
+    Invalid,
+    Limit,
 }
+use Fault::{Invalid, Limit};
 
-fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .filter(|e| e.path().is_file())
-        .map(|e| {
-            (
-                e.file_name().to_string_lossy().to_string(),
-                std::fs::read(e.path()).unwrap(),
-            )
-        })
-        .collect();
-    v.sort();
-    v
+/// Bad scan files made by one replacement in scans/quick-test.toml. Each: how it is refused,
+/// the case's name, the text replaced and by what, what the error must contain.
+#[rustfmt::skip]
+const REPLACED: [(Fault, &str, &str, &str, &str); 35] = [
+    // Refused before anything is written, by scan and by slurm.
+    (Invalid, "malformed TOML", "name = \"quick-test\"", "name = \"quick", "line"),
+    (Invalid, "unclosed table", "[refine]", "[refine", "line"),
+    (Invalid, "unknown key in a section", "[refine]", "[refine]\nspeed = 3", "refine.speed"),
+    (Invalid, "points a string", "points = 6", "points = \"6\"", "x.points"),
+    (Invalid, "from a string", "from = 100", "from = \"a\"", "x.from"),
+    (Invalid, "points fractional", "points = 6", "points = 6.5", "x.points"),
+    (Invalid, "wheelsets not a list", "wheelsets = [1, 2]", "wheelsets = 1", "wheelsets"),
+    (Invalid, "NaN bound", "from = 100", "from = nan", "x.from"),
+    (Invalid, "infinite bound", "to = 125", "to = inf", "x.to"),
+    (Invalid, "minus infinite bound", "from = 100", "from = -inf", "x.from"),
+    (Invalid, "negative ramp bound", "from = 5.2e6", "from = -1", "y.from"),
+    (Invalid, "empty grid", "points = 6", "points = 0", "x.points"),
+    (Invalid, "one point", "points = 6", "points = 1", "x.points"),
+    (Invalid, "reversed range", "to = 125", "to = 90", "x.to"),
+    (Invalid, "empty range", "to = 125", "to = 100", "x.to"),
+    (Invalid, "enormous grid", "points = 6", "points = 1000000000", "x.points"),
+    (Invalid, "unknown axis name", "param = \"v\"", "param = \"speed\"", "x.param"),
+    (Invalid, "same parameter on both axes", "param = \"K_py\"", "param = \"v\"", "y.param"),
+    (Invalid, "unknown sweep axis", "axis = \"x\"", "axis = \"z\"", "sweep.axis"),
+    (Invalid, "unknown direction", "direction = \"both\"", "direction = \"sideways\"", "sweep.direction"),
+    (Invalid, "wheelset 4", "wheelsets = [1, 2]", "wheelsets = [4]", "wheelsets"),
+    (Invalid, "wheelset 0", "wheelsets = [1, 2]", "wheelsets = [0]", "wheelsets"),
+    (Invalid, "negative transient", "transient = 5", "transient = -5", "simulation.transient"),
+    (Invalid, "negative record", "record = 5", "record = -5", "simulation.record"),
+    (Invalid, "unknown preset", "preset = \"new\"", "preset = \"old\"", "preset"),
+    (Invalid, "negative refine tolerance", "tolerance = 1.0", "tolerance = -1", "refine.tolerance"),
+    // Bisection below the float spacing of the axis (every tiny tolerance).
+    (Limit, "tolerance 1e-15", "tolerance = 1.0", "tolerance = 1e-15", "refine.tolerance: 1e-15"),
+    (Limit, "tolerance 1e-300", "tolerance = 1.0", "tolerance = 1e-300", "refine.tolerance: 1e-300"),
+    (Limit, "tolerance 5e-324", "tolerance = 1.0", "tolerance = 5e-324", "refine.tolerance: 5e-324"),
+    // Durations past 1e5 s of simulated time.
+    (Limit, "first_transient 1e308", "first_transient = 20", "first_transient = 1e308", "simulation.first_transient: 1e308"),
+    (Limit, "transient 1e308", "transient = 5", "transient = 1e308", "simulation.transient: 1e308"),
+    (Limit, "record 1e6", "record = 5", "record = 1e6", "simulation.record: 1000000 "),
+    // An axis end outside the physical range.
+    (Limit, "axis end unphysical", "to = 7e6", "to = 1e300", "y.to"),
+    // Ranges at the float spacing of their values.
+    (Limit, "range at float spacing", "from = 100", "from = 124.99999999999999", "x.to"),
+    (Limit, "range 1e-14 wide", "to = 125", "to = 100.00000000000001", "x.to"),
+];
+
+/// Bad scan files made by adding a [params] line. Each: how it is refused, the case's name, the
+/// line, what the error must contain.
+#[rustfmt::skip]
+const PARAMS: [(Fault, &str, &str, &str); 14] = [
+    // Values of the wrong sign or not finite, a name that is no parameter.
+    (Invalid, "negative mass", "m_w = -1", "m_w"),
+    (Invalid, "zero mass", "m_t = 0", "m_t"),
+    (Invalid, "negative stiffness", "K_px = -1e6", "K_px"),
+    (Invalid, "NaN stiffness", "K_sy = nan", "K_sy"),
+    (Invalid, "infinite parameter", "K_pz = inf", "K_pz"),
+    (Invalid, "unknown parameter", "K_foo = 1", "K_foo"),
+    // Outside their physical ranges (masses, stiffnesses, geometry, mu, lambda).
+    (Limit, "m_w tiny", "m_w = 5e-324", "m_w = 5e-324"),
+    (Limit, "m_w huge", "m_w = 1e308", "m_w = 1e308"),
+    (Limit, "m_t tiny", "m_t = 5e-324", "m_t = 5e-324"),
+    (Limit, "K_r huge", "K_r = 1e308", "K_r = 1e308"),
+    (Limit, "C_sy huge", "C_sy = 1e17", "C_sy = 1e17"),
+    (Limit, "eta huge", "eta = 3", "eta = 3"),
+    (Limit, "mu above 1", "mu = 5", "mu = 5"),
+    (Limit, "lambda above 1", "lambda = 7", "lambda = 7"),
+];
+
+/// The cases of `fault` in REPLACED and PARAMS: name, scan file, what the error must contain.
+/// The files are `text` with the replacement, or `params` of the [params] line.
+fn scan_file_cases(
+    fault: Fault,
+    text: &str,
+    params: impl Fn(&str) -> String,
+) -> Vec<(&'static str, String, &'static str)> {
+    let replaced = REPLACED.iter().filter(|c| c.0 == fault);
+    let added = PARAMS.iter().filter(|c| c.0 == fault);
+    replaced
+        .map(|&(_, case, from, to, want)| (case, text.replace(from, to), want))
+        .chain(added.map(|&(_, case, line, want)| (case, params(line), want)))
+        .collect()
 }
 
 #[test]
 fn bad_scan_files_are_one_line_errors_and_lose_nothing() {
     let root = tmpdir("files");
     let good = root.join("good");
-    let o = huntmap(&[
-        "scan",
-        &quick(),
-        "--out",
-        good.to_str().unwrap(),
-        "--threads",
-        "2",
-    ]);
-    assert!(o.status.success());
+    huntmap_into_ok(&good, &["scan", &quick(), "--threads", "2"]);
     let before = snapshot(&good);
     let text = std::fs::read_to_string(quick()).unwrap();
     let params = |extra: &str| {
@@ -63,166 +127,21 @@ fn bad_scan_files_are_one_line_errors_and_lose_nothing() {
             &format!("preset = \"new\"\n[params]\n{extra}"),
         )
     };
-    let cases: Vec<(&str, String, &str)> = vec![
-        (
-            "malformed TOML",
-            text.replace("name = \"quick-test\"", "name = \"quick"),
-            "line",
-        ),
-        (
-            "unclosed table",
-            text.replace("[refine]", "[refine"),
-            "line",
-        ),
-        (
-            "unknown top key",
-            format!("colour = 3\n{text}"),
-            "colour: unknown key",
-        ),
-        (
-            "unknown section",
-            format!("{text}\n[foo]\nx = 1\n"),
-            "foo: unknown key",
-        ),
-        (
-            "unknown key in a section",
-            text.replace("[refine]", "[refine]\nspeed = 3"),
-            "refine.speed",
-        ),
-        (
-            "points a string",
-            text.replace("points = 6", "points = \"6\""),
-            "x.points",
-        ),
-        (
-            "from a string",
-            text.replace("from = 100", "from = \"a\""),
-            "x.from",
-        ),
-        (
-            "points fractional",
-            text.replace("points = 6", "points = 6.5"),
-            "x.points",
-        ),
-        (
-            "wheelsets not a list",
-            text.replace("wheelsets = [1, 2]", "wheelsets = 1"),
-            "wheelsets",
-        ),
-        (
-            "NaN bound",
-            text.replace("from = 100", "from = nan"),
-            "x.from",
-        ),
-        (
-            "infinite bound",
-            text.replace("to = 125", "to = inf"),
-            "x.to",
-        ),
-        (
-            "minus infinite bound",
-            text.replace("from = 100", "from = -inf"),
-            "x.from",
-        ),
-        ("negative mass", params("m_w = -1"), "m_w"),
-        ("zero mass", params("m_t = 0"), "m_t"),
-        ("negative stiffness", params("K_px = -1e6"), "K_px"),
-        ("NaN stiffness", params("K_sy = nan"), "K_sy"),
-        ("infinite parameter", params("K_pz = inf"), "K_pz"),
-        ("unknown parameter", params("K_foo = 1"), "K_foo"),
-        (
-            "negative ramp bound",
-            text.replace("from = 5.2e6", "from = -1"),
-            "y.from",
-        ),
-        (
-            "empty grid",
-            text.replace("points = 6", "points = 0"),
-            "x.points",
-        ),
-        (
-            "one point",
-            text.replace("points = 6", "points = 1"),
-            "x.points",
-        ),
-        (
-            "reversed range",
-            text.replace("to = 125", "to = 90"),
-            "x.to",
-        ),
-        ("empty range", text.replace("to = 125", "to = 100"), "x.to"),
-        (
-            "enormous grid",
-            text.replace("points = 6", "points = 1000000000"),
-            "x.points",
-        ),
-        (
-            "unknown axis name",
-            text.replace("param = \"v\"", "param = \"speed\""),
-            "x.param",
-        ),
-        (
-            "same parameter on both axes",
-            text.replace("param = \"K_py\"", "param = \"v\""),
-            "y.param",
-        ),
-        (
-            "unknown sweep axis",
-            text.replace("axis = \"x\"", "axis = \"z\""),
-            "sweep.axis",
-        ),
-        (
-            "unknown direction",
-            text.replace("direction = \"both\"", "direction = \"sideways\""),
-            "sweep.direction",
-        ),
-        (
-            "wheelset 4",
-            text.replace("wheelsets = [1, 2]", "wheelsets = [4]"),
-            "wheelsets",
-        ),
-        (
-            "wheelset 0",
-            text.replace("wheelsets = [1, 2]", "wheelsets = [0]"),
-            "wheelsets",
-        ),
-        (
-            "negative transient",
-            text.replace("transient = 5", "transient = -5"),
-            "simulation.transient",
-        ),
-        (
-            "negative record",
-            text.replace("record = 5", "record = -5"),
-            "simulation.record",
-        ),
-        (
-            "unknown preset",
-            text.replace("preset = \"new\"", "preset = \"old\""),
-            "preset",
-        ),
-        (
-            "negative refine tolerance",
-            text.replace("tolerance = 1.0", "tolerance = -1"),
-            "refine.tolerance",
-        ),
+    #[rustfmt::skip]
+    let mut cases: Vec<(&str, String, &str)> = vec![
+        ("unknown top key", format!("colour = 3\n{text}"), "colour: unknown key"),
+        ("unknown section", format!("{text}\n[foo]\nx = 1\n"), "foo: unknown key"),
         ("empty file", String::new(), "name: missing"),
     ];
+    cases.extend(scan_file_cases(Invalid, &text, params));
     assert!(cases.len() >= 30);
     for (case, body, want) in &cases {
         let f = root.join("bad.toml");
         std::fs::write(&f, body).unwrap();
         // Against the finished directory: refused before anything is written.
-        let o = huntmap(&["scan", f.to_str().unwrap(), "--out", good.to_str().unwrap()]);
+        let o = huntmap_into(&good, &["scan", f.to_str().unwrap()]);
         one_line_error(&o, want, case);
-        let o = huntmap(&[
-            "slurm",
-            f.to_str().unwrap(),
-            "--tasks",
-            "2",
-            "--out",
-            good.to_str().unwrap(),
-        ]);
+        let o = huntmap_into(&good, &["slurm", f.to_str().unwrap(), "--tasks", "2"]);
         one_line_error(&o, want, case);
     }
     assert!(
@@ -234,58 +153,59 @@ fn bad_scan_files_are_one_line_errors_and_lose_nothing() {
     let o = huntmap(&["scan", root.join("none.toml").to_str().unwrap()]);
     one_line_error(&o, "none.toml", "missing scan file");
     std::fs::write(root.join("afile"), "x").unwrap();
-    let o = huntmap(&[
-        "scan",
-        &quick(),
-        "--out",
-        root.join("afile").to_str().unwrap(),
-    ]);
-    one_line_error(&o, "cannot create output directory", "--out is a file");
-    let o = huntmap(&[
-        "scan",
-        &quick(),
-        "--out",
-        root.join("afile/sub").to_str().unwrap(),
-    ]);
-    one_line_error(&o, "cannot create output directory", "--out under a file");
-    let o = huntmap(&[
-        "scan",
-        &quick(),
-        "--out",
-        good.to_str().unwrap(),
-        "--threads",
-        "0",
-    ]);
+    for (out, case) in [
+        ("afile", "--out is a file"),
+        ("afile/sub", "--out under a file"),
+    ] {
+        let o = huntmap_into(&root.join(out), &["scan", &quick()]);
+        one_line_error(&o, "cannot create output directory", case);
+    }
+    let o = huntmap_into(&good, &["scan", &quick(), "--threads", "0"]);
     one_line_error(&o, "--threads", "--threads 0");
 
     // The results directory of another scan: refused unless --force.
     let other = text.replace("to = 125", "to = 124");
     let f = root.join("other.toml");
     std::fs::write(&f, &other).unwrap();
-    let o = huntmap(&["scan", f.to_str().unwrap(), "--out", good.to_str().unwrap()]);
+    let o = huntmap_into(&good, &["scan", f.to_str().unwrap()]);
     one_line_error(&o, "another scan", "results of another scan");
-    let o = huntmap(&[
-        "scan",
-        f.to_str().unwrap(),
-        "--out",
-        good.to_str().unwrap(),
-        "--fresh",
-    ]);
+    let o = huntmap_into(&good, &["scan", f.to_str().unwrap(), "--fresh"]);
     one_line_error(&o, "--force", "results of another scan, --fresh");
     assert!(
         snapshot(&good) == before,
         "a refused scan changed the results directory"
     );
-    let o = huntmap(&[
-        "scan",
-        f.to_str().unwrap(),
-        "--out",
-        good.to_str().unwrap(),
-        "--force",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    huntmap_into_ok(&good, &["scan", f.to_str().unwrap(), "--force"]);
     let _ = std::fs::remove_dir_all(&root);
 }
+
+/// A short diagram and a short simulation, each but the folder after its --out.
+const DIAGRAM: [&str; 14] = [
+    "diagram",
+    "--from",
+    "110",
+    "--to",
+    "112",
+    "--step",
+    "1",
+    "--transient",
+    "1",
+    "--record",
+    "1",
+    "--first-transient",
+    "1",
+    "--out",
+];
+const SIMULATE: [&str; 8] = [
+    "simulate",
+    "--v",
+    "114",
+    "--transient",
+    "1",
+    "--record",
+    "1",
+    "--out",
+];
 
 /// Runs huntmap and checks the one-line refusal, and that it came in well under 10 s (a
 /// refusal never computes).
@@ -310,86 +230,16 @@ fn scan_files_that_cannot_be_computed_are_refused() {
     let text = std::fs::read_to_string(quick()).unwrap();
     let params = |extra: &str| format!("{text}\n[params]\n{extra}\n");
     let long = "9".repeat(100_000);
-    let cases: Vec<(&str, String, &str)> = vec![
-        // Bisection below the float spacing of the axis (every tiny tolerance).
-        (
-            "tolerance 1e-15",
-            text.replace("tolerance = 1.0", "tolerance = 1e-15"),
-            "refine.tolerance: 1e-15",
-        ),
-        (
-            "tolerance 1e-300",
-            text.replace("tolerance = 1.0", "tolerance = 1e-300"),
-            "refine.tolerance: 1e-300",
-        ),
-        (
-            "tolerance 5e-324",
-            text.replace("tolerance = 1.0", "tolerance = 5e-324"),
-            "refine.tolerance: 5e-324",
-        ),
-        // Durations past 1e5 s of simulated time.
-        (
-            "first_transient 1e308",
-            text.replace("first_transient = 20", "first_transient = 1e308"),
-            "simulation.first_transient: 1e308",
-        ),
-        (
-            "transient 1e308",
-            text.replace("transient = 5", "transient = 1e308"),
-            "simulation.transient: 1e308",
-        ),
-        (
-            "record 1e6",
-            text.replace("record = 5", "record = 1e6"),
-            "simulation.record: 1000000 ",
-        ),
-        // Parameters outside their physical ranges: masses, stiffnesses, geometry, mu, lambda.
-        ("m_w tiny", params("m_w = 5e-324"), "m_w = 5e-324"),
-        ("m_w huge", params("m_w = 1e308"), "m_w = 1e308"),
-        ("m_t tiny", params("m_t = 5e-324"), "m_t = 5e-324"),
-        ("K_r huge", params("K_r = 1e308"), "K_r = 1e308"),
-        ("C_sy huge", params("C_sy = 1e17"), "C_sy = 1e17"),
-        ("eta huge", params("eta = 3"), "eta = 3"),
-        ("mu above 1", params("mu = 5"), "mu = 5"),
-        ("lambda above 1", params("lambda = 7"), "lambda = 7"),
-        (
-            "axis end unphysical",
-            text.replace("to = 7e6", "to = 1e300"),
-            "y.to",
-        ),
-        // Ranges at the float spacing of their values.
-        (
-            "range at float spacing",
-            text.replace("from = 100", "from = 124.99999999999999"),
-            "x.to",
-        ),
-        (
-            "range 1e-14 wide",
-            text.replace("to = 125", "to = 100.00000000000001"),
-            "x.to",
-        ),
-        // Messages: the key that is wrong, a date called a date, long values cut.
-        (
-            "n_max 0",
-            format!("{text}\n[classify]\nn_max = 0\n"),
-            "classify.n_max: 0",
-        ),
-        (
-            "a date",
-            params("K_py = 1979-05-27"),
-            "is a date, not a number",
-        ),
-        (
-            "a 100000-digit number",
-            params(&format!("K_px = \"{long}\"")),
-            "K_px",
-        ),
-        (
-            "a 100000-character key",
-            params(&format!("{} = 1", "K".repeat(100_000))),
-            "unknown parameter",
-        ),
+    // Messages: the key that is wrong, a date called a date, long values cut.
+    #[rustfmt::skip]
+    let mut cases: Vec<(&str, String, &str)> = vec![
+        ("n_max 0", format!("{text}\n[classify]\nn_max = 0\n"), "classify.n_max: 0"),
+        ("a date", params("K_py = 1979-05-27"), "is a date, not a number"),
+        ("a 100000-digit number", params(&format!("K_px = \"{long}\"")), "K_px"),
+        ("a 100000-character key", params(&format!("{} = 1", "K".repeat(100_000))),
+            "unknown parameter"),
     ];
+    cases.extend(scan_file_cases(Limit, &text, params));
     for (case, body, want) in &cases {
         let f = root.join("bad.toml");
         std::fs::write(&f, body).unwrap();
@@ -399,8 +249,7 @@ fn scan_files_that_cannot_be_computed_are_refused() {
             want,
             case,
         );
-        let e =
-            String::from_utf8_lossy(&huntmap(&["scan", f.to_str().unwrap()]).stderr).to_string();
+        let e = stderr(&huntmap(&["scan", f.to_str().unwrap()]));
         assert!(
             !e.contains("toml_private") && !e.contains("early_stop.n_max"),
             "{case}: {e}"
@@ -414,13 +263,12 @@ fn scan_files_that_cannot_be_computed_are_refused() {
         format!("allow_unphysical = true\n{}", params("K_r = 1e12")),
     )
     .unwrap();
-    let o = huntmap(&[
+    huntmap_ok(&[
         "scan",
         f.to_str().unwrap(),
         "--out",
         root.join("u").to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let _ = std::fs::remove_dir_all(&root);
 }
 
@@ -429,10 +277,10 @@ fn scan_files_that_cannot_be_computed_are_refused() {
 /// shard counts, huge scans, Slurm times.
 #[test]
 fn flags_that_cannot_be_computed_are_refused() {
-    let root = tmpdir("flags");
-    let d = root.join("d");
+    let (root, d) = tmpdir_and_out("flags");
     let ds = d.to_str().unwrap();
     let q = quick();
+    #[rustfmt::skip]
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["critical", "--tol", "1e-15"], "--tol = 1e-15"),
         (vec!["critical", "--tol", "1e-300"], "--tol = 1e-300"),
@@ -440,142 +288,35 @@ fn flags_that_cannot_be_computed_are_refused() {
         (vec!["critical", "--set", "m_w=1e308"], "m_w = 1e308"),
         (vec!["critical", "--set", "m_t=5e-324"], "m_t = 5e-324"),
         (vec!["critical", "--set", "K_r=1e308"], "K_r = 1e308"),
-        (
-            vec!["critical", "--set", "I_wz=1e12"],
-            "I_wz = 1000000000000",
-        ),
-        (
-            vec!["simulate", "--v", "114", "--set", "m_w=1e308"],
-            "m_w = 1e308",
-        ),
+        (vec!["critical", "--set", "I_wz=1e12"], "I_wz = 1000000000000"),
+        (vec!["simulate", "--v", "114", "--set", "m_w=1e308"], "m_w = 1e308"),
         (vec!["simulate", "--v", "1e308"], "--v"),
-        (
-            vec!["simulate", "--v", "114", "--record", "1e308"],
-            "--record",
-        ),
-        (
-            vec!["simulate", "--v", "114", "--transient", "1e308"],
-            "--transient",
-        ),
-        (
-            vec![
-                "diagram", "--from", "110", "--to", "120", "--step", "1", "--record", "1e308",
-                "--out", ds,
-            ],
-            "--record",
-        ),
-        (
-            vec![
-                "diagram",
-                "--from",
-                "110",
-                "--to",
-                "120",
-                "--step",
-                "1",
-                "--first-transient",
-                "1e308",
-                "--out",
-                ds,
-            ],
-            "--first-transient",
-        ),
-        (
-            vec![
-                "diagram", "--from", "120", "--to", "110", "--step", "1", "--out", ds,
-            ],
-            "--down",
-        ),
-        (
-            vec![
-                "diagram",
-                "--from",
-                "100",
-                "--to",
-                "100.00000000000001",
-                "--step",
-                "1",
-                "--out",
-                ds,
-            ],
-            "--to",
-        ),
-        (
-            vec![
-                "diagram", "--from", "100", "--to", "101", "--step", "1e-14", "--out", ds,
-            ],
-            "--step",
-        ),
-        (
-            vec![
-                "diagram", "--from", "100", "--to", "1e308", "--step", "1", "--out", ds,
-            ],
-            "--to",
-        ),
-        (
-            vec![
-                "diagram", "--axis", "m_w", "--from", "1e-300", "--to", "1", "--step", "0.1",
-                "--out", ds,
-            ],
-            "--from",
-        ),
-        (
-            vec!["continue", "--from", "114", "--to", "1e308", "--out", ds],
-            "--to",
-        ),
-        (
-            vec!["simulate", "--v", "114", "--rtol", "1e-300"],
-            "--rtol: setting rtol = 1e-300",
-        ),
-        (
-            vec!["instability", "--check", "--check-step", "1e-15"],
-            "--check-step = 1e-15",
-        ),
-        (
-            vec![
-                "instability",
-                "--axis",
-                "K_py",
-                "--from",
-                "4e6",
-                "--to",
-                "4.000000000000001e6",
-                "--out",
-                ds,
-            ],
-            "too close",
-        ),
-        (
-            vec!["scan", &q, "--out", ds, "--threads", "100000"],
-            "--threads 100000",
-        ),
-        (
-            vec!["scan", &q, "--out", ds, "--threads", "1025"],
-            "--threads 1025",
-        ),
-        (
-            vec!["scan", &q, "--out", ds, "--shard", "7/1000000"],
-            "--shard 7/1000000",
-        ),
-        (
-            vec!["scan", &q, "--out", ds, "--shard", "2/3"],
-            "--shard 2/3",
-        ),
+        (vec!["simulate", "--v", "114", "--record", "1e308"], "--record"),
+        (vec!["simulate", "--v", "114", "--transient", "1e308"], "--transient"),
+        (vec!["diagram", "--from", "110", "--to", "120", "--step", "1", "--record", "1e308",
+            "--out", ds], "--record"),
+        (vec!["diagram", "--from", "110", "--to", "120", "--step", "1", "--first-transient",
+            "1e308", "--out", ds], "--first-transient"),
+        (vec!["diagram", "--from", "120", "--to", "110", "--step", "1", "--out", ds], "--down"),
+        (vec!["diagram", "--from", "100", "--to", "100.00000000000001", "--step", "1", "--out",
+            ds], "--to"),
+        (vec!["diagram", "--from", "100", "--to", "101", "--step", "1e-14", "--out", ds], "--step"),
+        (vec!["diagram", "--from", "100", "--to", "1e308", "--step", "1", "--out", ds], "--to"),
+        (vec!["diagram", "--axis", "m_w", "--from", "1e-300", "--to", "1", "--step", "0.1",
+            "--out", ds], "--from"),
+        (vec!["continue", "--from", "114", "--to", "1e308", "--out", ds], "--to"),
+        (vec!["simulate", "--v", "114", "--rtol", "1e-300"], "--rtol: setting rtol = 1e-300"),
+        (vec!["instability", "--check", "--check-step", "1e-15"], "--check-step = 1e-15"),
+        (vec!["instability", "--axis", "K_py", "--from", "4e6", "--to", "4.000000000000001e6",
+            "--out", ds], "too close"),
+        (vec!["scan", &q, "--out", ds, "--threads", "100000"], "--threads 100000"),
+        (vec!["scan", &q, "--out", ds, "--threads", "1025"], "--threads 1025"),
+        (vec!["scan", &q, "--out", ds, "--shard", "7/1000000"], "--shard 7/1000000"),
+        (vec!["scan", &q, "--out", ds, "--shard", "2/3"], "--shard 2/3"),
         (vec!["slurm", &q, "--tasks", "3", "--out", ds], "--tasks 3"),
-        (
-            vec!["slurm", &q, "--tasks", "2", "--time", "abc", "--out", ds],
-            "--time",
-        ),
-        (
-            vec![
-                "slurm", &q, "--tasks", "2", "--time", "1:2:3:4", "--out", ds,
-            ],
-            "--time",
-        ),
-        (
-            vec!["slurm", &q, "--tasks", "2", "--time", "2h", "--out", ds],
-            "--time",
-        ),
+        (vec!["slurm", &q, "--tasks", "2", "--time", "abc", "--out", ds], "--time"),
+        (vec!["slurm", &q, "--tasks", "2", "--time", "1:2:3:4", "--out", ds], "--time"),
+        (vec!["slurm", &q, "--tasks", "2", "--time", "2h", "--out", ds], "--time"),
     ];
     for (args, want) in &cases {
         refused_fast(args, want, &args.join(" "));
@@ -597,8 +338,7 @@ fn flags_that_cannot_be_computed_are_refused() {
         "--yes",
         "100000 x 100000",
     );
-    let e = String::from_utf8_lossy(&huntmap(&["scan", f.to_str().unwrap(), "--out", ds]).stderr)
-        .to_string();
+    let e = stderr(&huntmap(&["scan", f.to_str().unwrap(), "--out", ds]));
     assert!(
         e.contains("CPU hours") && e.contains("1e10 cells") || e.contains("10000000000 cells"),
         "{e}"
@@ -630,79 +370,46 @@ fn output_folders_belong_to_one_command() {
     let q = quick();
     let scan_dir = root.join("scan");
     let s = scan_dir.to_str().unwrap();
-    let o = huntmap(&["scan", &q, "--out", s, "--threads", "2"]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    huntmap_ok(&["scan", &q, "--out", s, "--threads", "2"]);
     let before = snapshot(&scan_dir);
-    let diag = [
-        "diagram",
-        "--from",
-        "110",
-        "--to",
-        "112",
-        "--step",
-        "1",
-        "--transient",
-        "1",
-        "--record",
-        "1",
-        "--first-transient",
-        "1",
-        "--out",
+    let into_scan: [(Vec<&str>, &str); 6] = [
+        ([&DIAGRAM[..], &[s]].concat(), "diagram into a scan"),
+        ([&SIMULATE[..], &[s]].concat(), "simulate into a scan"),
+        (
+            vec!["continue", "--from", "114", "--to", "115", "--out", s],
+            "continue into a scan",
+        ),
+        (
+            vec![
+                "instability",
+                "--axis",
+                "K_py",
+                "--from",
+                "5e6",
+                "--to",
+                "6e6",
+                "--points",
+                "2",
+                "--out",
+                s,
+            ],
+            "instability --axis into a scan",
+        ),
+        (
+            vec!["match", "--grid", "2", "--refine", "0", "--out", s],
+            "match into a scan",
+        ),
+        (
+            vec![
+                "trace", "--kind", "hopf", "--axis", "K_py", "--from", "4e6", "--to", "5e6",
+                "--out", s,
+            ],
+            "trace into a scan",
+        ),
     ];
-    let sim = [
-        "simulate",
-        "--v",
-        "114",
-        "--transient",
-        "1",
-        "--record",
-        "1",
-        "--out",
-    ];
-    refused_fast(
-        &[&diag[..], &[s]].concat(),
-        "holds the results of huntmap scan",
-        "diagram into a scan",
-    );
-    refused_fast(
-        &[&sim[..], &[s]].concat(),
-        "holds the results of huntmap scan",
-        "simulate into a scan",
-    );
-    refused_fast(
-        &["continue", "--from", "114", "--to", "115", "--out", s],
-        "holds the results of huntmap scan",
-        "continue into a scan",
-    );
-    refused_fast(
-        &[
-            "instability",
-            "--axis",
-            "K_py",
-            "--from",
-            "5e6",
-            "--to",
-            "6e6",
-            "--points",
-            "2",
-            "--out",
-            s,
-        ],
-        "holds the results of huntmap scan",
-        "instability --axis into a scan",
-    );
-    refused_fast(
-        &["match", "--grid", "2", "--refine", "0", "--out", s],
-        "holds the results of huntmap scan",
-        "match into a scan",
-    );
-    refused_fast(
-        &[
-            "trace", "--kind", "hopf", "--axis", "K_py", "--from", "4e6", "--to", "5e6", "--out", s,
-        ],
-        "holds the results of huntmap scan",
-        "trace into a scan",
-    );
+    for (args, case) in &into_scan {
+        refused_fast(args, "holds the results of huntmap scan", case);
+    }
     assert!(
         snapshot(&scan_dir) == before,
         "a refused command changed the scan's folder"
@@ -711,11 +418,10 @@ fn output_folders_belong_to_one_command() {
     // A diagram's folder: simulate --out and scan refused, --force lets simulate in.
     let dd = root.join("diagram");
     let dds = dd.to_str().unwrap();
-    let o = huntmap(&[&diag[..], &[dds]].concat());
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    huntmap_ok(&[&DIAGRAM[..], &[dds]].concat());
     let before_d = snapshot(&dd);
     refused_fast(
-        &[&sim[..], &[dds]].concat(),
+        &[&SIMULATE[..], &[dds]].concat(),
         "holds the results of huntmap diagram",
         "simulate into a diagram",
     );
@@ -728,10 +434,9 @@ fn output_folders_belong_to_one_command() {
         snapshot(&dd) == before_d,
         "a refused command changed the diagram's folder"
     );
-    let o = huntmap(&[&sim[..], &[dds, "--force"]].concat());
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    huntmap_ok(&[&SIMULATE[..], &[dds, "--force"]].concat());
     refused_fast(
-        &[&diag[..], &[dds]].concat(),
+        &[&DIAGRAM[..], &[dds]].concat(),
         "holds the results of huntmap simulate",
         "diagram after --force",
     );
@@ -744,15 +449,7 @@ fn output_folders_belong_to_one_command() {
     std::fs::write(&f, other).unwrap();
     let shards = root.join("shards");
     for i in ["0/2", "1/2"] {
-        let o = huntmap(&[
-            "scan",
-            f.to_str().unwrap(),
-            "--out",
-            shards.to_str().unwrap(),
-            "--shard",
-            i,
-        ]);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        huntmap_into_ok(&shards, &["scan", f.to_str().unwrap(), "--shard", i]);
     }
     let mixed = root.join("mixed");
     std::fs::create_dir_all(&mixed).unwrap();
@@ -790,8 +487,7 @@ fn output_folders_belong_to_one_command() {
         "shards of another scan",
         "a shard among another scan's shards",
     );
-    let o = huntmap(&["merge", mixed.to_str().unwrap(), "--force"]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    huntmap_ok(&["merge", mixed.to_str().unwrap(), "--force"]);
     let _ = std::fs::remove_dir_all(&root);
 }
 
@@ -799,8 +495,7 @@ fn output_folders_belong_to_one_command() {
 /// test, the way a running scan holds it).
 #[test]
 fn a_folder_held_by_another_run_is_refused() {
-    let root = tmpdir("lock");
-    let d = root.join("d");
+    let (root, d) = tmpdir_and_out("lock");
     std::fs::create_dir_all(&d).unwrap();
     let lock = std::fs::OpenOptions::new()
         .create(true)
@@ -823,24 +518,13 @@ fn a_folder_held_by_another_run_is_refused() {
         "diagram",
     );
     refused_fast(
-        &[
-            "simulate",
-            "--v",
-            "114",
-            "--transient",
-            "1",
-            "--record",
-            "1",
-            "--out",
-            ds,
-        ],
+        &[&SIMULATE[..], &[ds]].concat(),
         "another huntmap run holds",
         "simulate",
     );
     assert!(!d.join("meta.json").exists());
     drop(lock);
-    let o = huntmap(&["scan", &quick(), "--out", ds, "--threads", "2"]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    huntmap_ok(&["scan", &quick(), "--out", ds, "--threads", "2"]);
     let _ = std::fs::remove_dir_all(&root);
 }
 
@@ -848,31 +532,13 @@ fn a_folder_held_by_another_run_is_refused() {
 /// files are staged and moved in at the end): here the staging folder cannot be made.
 #[test]
 fn a_failed_diagram_leaves_the_previous_one_whole() {
-    let root = tmpdir("staged");
-    let d = root.join("d");
+    let (root, d) = tmpdir_and_out("staged");
     let ds = d.to_str().unwrap();
-    let args = [
-        "diagram",
-        "--from",
-        "110",
-        "--to",
-        "112",
-        "--step",
-        "1",
-        "--transient",
-        "1",
-        "--record",
-        "1",
-        "--first-transient",
-        "1",
-        "--out",
-        ds,
-    ];
-    let o = huntmap(&args);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let args = [&DIAGRAM[..], &[ds]].concat();
+    huntmap_ok(&args);
     let before = snapshot(&d);
     std::fs::write(d.join(".pictures.tmp"), "in the way").unwrap();
-    let o = huntmap(&[&args[..12], &["3", "--out", ds]].concat());
+    let o = huntmap(&[&DIAGRAM[..12], &["3", "--out", ds]].concat());
     one_line_error(&o, ".pictures.tmp", "staging folder blocked");
     let mut after = snapshot(&d);
     after.retain(|(n, _)| n != ".pictures.tmp");
@@ -896,8 +562,7 @@ fn the_class_does_not_depend_on_the_exponent() {
             "--json",
         ];
         args.extend_from_slice(extra);
-        let o = huntmap(&args);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let o = huntmap_ok(&args);
         serde_json::from_slice(&o.stdout).unwrap()
     };
     let (with, without) = (class(&[]), class(&["--no-lyapunov"]));
@@ -934,11 +599,9 @@ fn the_class_does_not_depend_on_the_exponent() {
 /// Bytes appended to a finished map.bin are called trailing bytes, not a truncation.
 #[test]
 fn garbage_after_a_map_is_called_trailing_bytes() {
-    let root = tmpdir("trailing");
-    let d = root.join("d");
+    let (root, d) = tmpdir_and_out("trailing");
     let ds = d.to_str().unwrap();
-    let o = huntmap(&["scan", &quick(), "--out", ds, "--threads", "2"]);
-    assert!(o.status.success());
+    huntmap_ok(&["scan", &quick(), "--out", ds, "--threads", "2"]);
     let mut bytes = std::fs::read(d.join("map.bin")).unwrap();
     bytes.extend_from_slice(b"garbage");
     std::fs::write(d.join("map.bin"), bytes).unwrap();
