@@ -2,7 +2,7 @@
 //! simulation, in any parameter, with its special points; writes the branch, a table of special
 //! points and a plot.
 
-use crate::output::{claim, f, write_atomic, Csv, LOCK_FILE};
+use crate::output::{f, write_atomic, Csv};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::branch_start::{branch_start, BranchStart, FormulationChoice, StartRequest};
@@ -12,7 +12,6 @@ use huntmap_detect::orbits::{OrbitBranch, OrbitPoint};
 use huntmap_detect::Kind;
 use huntmap_model::Param;
 use huntmap_plot::{save_figure, Annotation, Figure, Series, Style};
-use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
@@ -51,12 +50,8 @@ pub struct ContinueArgs {
     /// Print the special points as JSON.
     #[arg(long)]
     pub json: bool,
-    /// Output directory.
-    #[arg(long)]
-    pub out: PathBuf,
-    /// Replace the results of another command (a scan, a diagram) in --out.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub output: crate::output::OutDir,
 }
 
 pub fn run(a: &ContinueArgs) -> Result<(), String> {
@@ -87,7 +82,7 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
         ));
     }
     // Held until the branch is written: another command's folder, or a second run, refused.
-    let _claim = claim(&a.out, "continue", LOCK_FILE, a.force)?;
+    let _claim = a.output.claim("continue")?;
     let range = (a.from.min(a.to), a.from.max(a.to));
     let dir = if a.to > a.from { 1.0 } else { -1.0 };
     let formulation = FormulationChoice::parse(&a.formulation)?;
@@ -123,7 +118,7 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
     )?;
     eprintln!();
     write_outputs(a, axis, &br)?;
-    crate::output::write_run_meta(&a.out, "continue")?;
+    crate::output::write_run_meta(&a.output.out, "continue")?;
     let specials: Vec<serde_json::Value> = br
         .special
         .iter()
@@ -219,10 +214,10 @@ fn max_mult(o: &OrbitPoint) -> f64 {
 fn write_outputs(a: &ContinueArgs, axis: Param, br: &OrbitBranch) -> Result<(), String> {
     let name = axis.name();
     let json = serde_json::to_string(br).map_err(|e| e.to_string())?;
-    write_atomic(&a.out.join("branch.json"), json.as_bytes())?;
+    write_atomic(&a.output.out.join("branch.json"), json.as_bytes())?;
     // The same branch in bincode, with a length and checksum (huntmap_scan::store).
     write_atomic(
-        &a.out.join("branch.bin"),
+        &a.output.out.join("branch.bin"),
         &huntmap_scan::store::encode_with(b"HMBRANCH", br),
     )?;
     let mut csv = Csv::new(&[
@@ -257,7 +252,7 @@ fn write_outputs(a: &ContinueArgs, axis: Param, br: &OrbitBranch) -> Result<(), 
         row.push(f(max_mult(o)));
         csv.row(row);
     }
-    csv.write(&a.out.join("branch.csv"))?;
+    csv.write(&a.output.out.join("branch.csv"))?;
     let mut sp = Csv::new(&[
         "kind",
         name,
@@ -284,7 +279,7 @@ fn write_outputs(a: &ContinueArgs, axis: Param, br: &OrbitBranch) -> Result<(), 
             m(1),
         ]);
     }
-    sp.write(&a.out.join("special.csv"))?;
+    sp.write(&a.output.out.join("special.csv"))?;
     // Plot: max |y_w1| along the branch, stable solid, unstable dashed, special points marked.
     let (scale, unit) = axis.display();
     let mut fig = Figure::new(
@@ -354,6 +349,6 @@ fn write_outputs(a: &ContinueArgs, axis: Param, br: &OrbitBranch) -> Result<(), 
             text: label,
         });
     }
-    save_figure(&fig, &a.out.join("branch")).map_err(|e| e.to_string())?;
+    save_figure(&fig, &a.output.out.join("branch")).map_err(|e| e.to_string())?;
     Ok(())
 }

@@ -14,7 +14,6 @@ use huntmap_analysis::matching::{evaluate, jumps, nelder_mead, Design, Jump};
 use huntmap_model::{Param, Params, Preset};
 use huntmap_plot::{contour_lines, save_scalar_map, Marker, ScalarMap};
 use huntmap_scan::{store, LineResult, ScanSpec};
-use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
@@ -53,12 +52,8 @@ pub struct MatchArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
-    /// Output directory.
-    #[arg(long)]
-    pub out: PathBuf,
-    /// Replace the results of another command (a scan, a diagram) in --out.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub output: crate::output::OutDir,
 }
 
 fn range(name: &str, s: &str) -> Result<(f64, f64), String> {
@@ -163,12 +158,12 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
             p
         })
         .collect();
-    let _claim = crate::output::claim(&a.out, "match", crate::output::LOCK_FILE, a.force)?;
+    let _claim = a.output.claim("match")?;
     let started = std::time::Instant::now();
     // The grid: one scan per wheel state.
     let mut grids = vec![];
     for (name, _) in names.iter().zip(&states) {
-        let dir = a.out.join(name);
+        let dir = a.output.out.join(name);
         crate::output::ensure_dir(&dir)?;
         let file = dir.join("scan.toml");
         let text = scan_text(a, &base, name, kpx, kpy);
@@ -178,7 +173,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
             threads: a.threads,
             out: Some(dir.clone()),
             fresh: a.fresh,
-            force: a.force,
+            force: a.output.force,
             max_lines: a.max_lines,
             shard: None,
             yes: true,
@@ -328,7 +323,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         }
         csv
     };
-    rows(&designs).write(&a.out.join("surface.csv"))?;
+    rows(&designs).write(&a.output.out.join("surface.csv"))?;
     // Where families end: the jumps between neighbouring designs.
     let family_ends = jumps(&designs, nx, ny, a.jump);
     let mut jcsv = Csv::new(&[
@@ -348,7 +343,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
             f(j.size()),
         ]);
     }
-    jcsv.write(&a.out.join("jumps.csv"))?;
+    jcsv.write(&a.output.out.join("jumps.csv"))?;
     let pairs = ny * (nx - 1) + nx * (ny - 1);
     let ends_of: Vec<Vec<&Jump>> = (0..names.len())
         .map(|k| family_ends.iter().filter(|j| j.state == k).collect())
@@ -363,7 +358,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
             )
         })
         .collect();
-    rows(&refined).write(&a.out.join("refine.csv"))?;
+    rows(&refined).write(&a.output.out.join("refine.csv"))?;
     let polys = |ls: &[Vec<(f64, f64)>]| -> Vec<Vec<(f64, f64)>> {
         ls.iter()
             .map(|l| l.iter().map(|(x, y)| (x / sx, y / sy)).collect())
@@ -385,13 +380,13 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         "wall_time_s": started.elapsed().as_secs_f64(),
     });
     write_atomic(
-        &a.out.join("match.json"),
+        &a.output.out.join("match.json"),
         serde_json::to_string_pretty(&json)
             .map_err(|e| e.to_string())?
             .as_bytes(),
     )?;
     draw(a, &names, &grids, &designs, &optimum, &r1)?;
-    crate::output::write_run_meta(&a.out, "match")?;
+    crate::output::write_run_meta(&a.output.out, "match")?;
     if a.json {
         crate::say!(
             "{}",
@@ -475,7 +470,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         a.grid,
         a.grid,
         refined.len(),
-        a.out.display()
+        a.output.out.display()
     );
     Ok(())
 }
@@ -518,7 +513,7 @@ fn draw(
     for (g, name) in grids.iter().zip(names) {
         let mut m = scalar_map(&g.spec, &g.lines)?;
         m.title = format!("Instability speed, {name} wheels");
-        save_scalar_map(&decorate(m), &a.out.join(format!("surface_{name}")))
+        save_scalar_map(&decorate(m), &a.output.out.join(format!("surface_{name}")))
             .map_err(|e| e.to_string())?;
     }
     let f0 = &grids[0].field;
@@ -543,6 +538,6 @@ fn draw(
     .with_markers(markers)
     .with_marker_label("a wheel state's onset not period 1 (value = its v_L)")
     .with_no_value_label("no value (error)");
-    save_scalar_map(&decorate(m), &a.out.join("surface_min")).map_err(|e| e.to_string())?;
+    save_scalar_map(&decorate(m), &a.output.out.join("surface_min")).map_err(|e| e.to_string())?;
     Ok(())
 }

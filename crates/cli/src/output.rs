@@ -11,6 +11,25 @@ pub fn ensure_dir(dir: &Path) -> Result<(), String> {
         .map_err(|e| format!("cannot create output directory {}: {e}", dir.display()))
 }
 
+/// `--out DIR` and `--force` of a command that needs a folder of its own (`continue`,
+/// `match`).
+#[derive(clap::Args, Debug)]
+pub struct OutDir {
+    /// Output directory.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Replace the results of another command (a scan, a diagram) in --out.
+    #[arg(long)]
+    pub force: bool,
+}
+
+impl OutDir {
+    /// Claims the folder for `command` (see [`claim`]).
+    pub fn claim(&self, command: &str) -> Result<Claim, String> {
+        claim(&self.out, command, LOCK_FILE, self.force)
+    }
+}
+
 /// The file in an output folder naming the command whose results it holds.
 const OWNER_FILE: &str = ".huntmap-owner";
 /// The file in an output folder that a running huntmap holds an advisory lock on (a shard
