@@ -438,6 +438,45 @@ fn objective(spec: &ScanSpec) -> Option<&'static huntmap_scan::grid::LineObjecti
     }
 }
 
+/// Writes a finished scan's meta.json: the scan, the run and the map's fingerprint, with the
+/// keys `own` of its objective (the keys are written sorted by name).
+fn write_meta(
+    out: &Path,
+    spec: &ScanSpec,
+    map: &StoredMap,
+    run: &RunInfo,
+    own: serde_json::Value,
+) -> Result<(), String> {
+    let mut meta = serde_json::json!({
+        "name": spec.name,
+        "description": spec.description,
+        "scan_file": run.scan_file,
+        "preset": spec.preset,
+        "params": spec.params,
+        "x": spec.x, "y": spec.y,
+        "ramped_axis": spec.ramp,
+        "simulation": spec.sim,
+        "huntmap_version": env!("CARGO_PKG_VERSION"),
+        "git_commit": git_commit(),
+        "threads": run.threads,
+        "wall_time_s": run.wall,
+        "lines_resumed": run.resumed,
+        "lines_computed": run.computed,
+        "merged_shards": run.shards,
+        "rhs_evaluations": run.rhs_evaluations,
+        "fingerprint": format!("{:016x}", map.fingerprint),
+    });
+    if let (Some(all), serde_json::Value::Object(own)) = (meta.as_object_mut(), own) {
+        all.extend(own);
+    }
+    write_atomic(
+        &out.join("meta.json"),
+        serde_json::to_string_pretty(&meta)
+            .map_err(|e| e.to_string())?
+            .as_bytes(),
+    )
+}
+
 /// The outputs of a finished scan with a scalar objective: values.csv, lines.csv, the colour
 /// map and meta.json.
 fn write_scalar_results(
@@ -460,35 +499,18 @@ fn write_scalar_results(
         *statuses.entry(c.status.clone()).or_default() += 1;
     }
     let simulations: usize = cells.iter().map(|c| c.simulations).sum();
-    let meta = serde_json::json!({
-        "name": spec.name,
-        "description": spec.description,
-        "scan_file": run.scan_file,
-        "objective": spec.objective,
-        "preset": spec.preset,
-        "params": spec.params,
-        "x": spec.x, "y": spec.y,
-        "ramped_axis": spec.ramp,
-        "simulation": spec.sim,
-        "cells": cells.len(),
-        "statuses": statuses,
-        "simulations": simulations,
-        "simulations_per_cell": if cells.is_empty() { 0.0 } else { simulations as f64 / cells.len() as f64 },
-        "huntmap_version": env!("CARGO_PKG_VERSION"),
-        "git_commit": git_commit(),
-        "threads": run.threads,
-        "wall_time_s": run.wall,
-        "lines_resumed": run.resumed,
-        "lines_computed": run.computed,
-        "merged_shards": run.shards,
-        "rhs_evaluations": run.rhs_evaluations,
-        "fingerprint": format!("{:016x}", map.fingerprint),
-    });
-    write_atomic(
-        &out.join("meta.json"),
-        serde_json::to_string_pretty(&meta)
-            .map_err(|e| e.to_string())?
-            .as_bytes(),
+    write_meta(
+        out,
+        spec,
+        map,
+        run,
+        serde_json::json!({
+            "objective": spec.objective,
+            "cells": cells.len(),
+            "statuses": statuses,
+            "simulations": simulations,
+            "simulations_per_cell": if cells.is_empty() { 0.0 } else { simulations as f64 / cells.len() as f64 },
+        }),
     )?;
     let sims = if matches!(
         spec.objective,
@@ -519,7 +541,6 @@ fn write_results(
     if !spec.objective.is_classes() {
         return write_scalar_results(out, spec, map, run);
     }
-    let fingerprint = map.fingerprint;
     let cells_per_line = spec.axes().0.points * (1 + usize::from(spec.both) + spec.starts.len());
     let wall = run.wall;
     let ev = evaluations(spec, &map.lines);
@@ -534,14 +555,7 @@ fn write_results(
         crate::plot_cmd::draw(dir, spec, &map.lines, curves.as_ref())
     })?;
     let cells_computed = run.computed * cells_per_line;
-    let meta = serde_json::json!({
-        "name": spec.name,
-        "description": spec.description,
-        "scan_file": run.scan_file,
-        "preset": spec.preset,
-        "params": spec.params,
-        "x": spec.x, "y": spec.y,
-        "ramped_axis": spec.ramp,
+    let own = serde_json::json!({
         "direction": if spec.both { "both" } else if spec.up { "up" } else { "down" },
         "starts": spec.starts.iter().map(|x| huntmap_model::state::NAMES.iter().zip(x).filter(|(_, v)| **v != 0.0).map(|(k, v)| (k.to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>()).collect::<Vec<_>>(),
         "extend_cap": spec.extend_cap,
@@ -549,28 +563,13 @@ fn write_results(
         "cell_checks": cell_checks(&map.lines),
         "checks_thread_s": run.extension_cpu_s,
         "first_transient": spec.first_transient,
-        "simulation": spec.sim,
         "classify": spec.cls,
         "refine_tolerance": spec.refine_tol,
         "wheelsets": spec.wheelsets.iter().map(|w| w + 1).collect::<Vec<_>>(),
-        "huntmap_version": env!("CARGO_PKG_VERSION"),
-        "git_commit": git_commit(),
-        "threads": run.threads,
-        "wall_time_s": wall,
-        "lines_resumed": run.resumed,
-        "lines_computed": run.computed,
-        "merged_shards": run.shards,
-        "rhs_evaluations": run.rhs_evaluations,
         "cells_per_s": if wall > 0.0 && run.shards.is_none() { (cells_computed as f64) / wall } else { 0.0 },
         "evaluations": ev,
-        "fingerprint": format!("{fingerprint:016x}"),
     });
-    write_atomic(
-        &out.join("meta.json"),
-        serde_json::to_string_pretty(&meta)
-            .map_err(|e| e.to_string())?
-            .as_bytes(),
-    )?;
+    write_meta(out, spec, map, run, own)?;
     match run.shards {
         None => eprintln!(
             "scan {}: {} cells + {} refinement evaluations (uniform grid to the same tolerance: {}) in {:.1} s on {} threads, written to {}",
