@@ -247,32 +247,46 @@ fn curve(
         &format!("{name} [{unit}]"),
         "v [m/s]",
     );
-    let series =
-        |get: &dyn Fn(&huntmap_analysis::sweep::CurvePoint) -> Option<f64>| -> Vec<(f64, f64)> {
-            pts.iter()
-                .filter_map(|c| get(c).map(|v| (c.value * scale, v)))
-                .collect()
+    // A speed: its value at a point, a solid line (or dashed), its label and colour.
+    type Speed = (
+        fn(&huntmap_analysis::sweep::CurvePoint) -> Option<f64>,
+        bool,
+        &'static str,
+        (u8, u8, u8),
+    );
+    let speeds: [Speed; 4] = [
+        (
+            |c| c.v_instability,
+            true,
+            "instability speed",
+            (200, 40, 40),
+        ),
+        (
+            |c| c.v_symmetry_breaking,
+            true,
+            "symmetry breaking",
+            (120, 60, 160),
+        ),
+        (
+            |c| c.v_nonlinear_critical,
+            true,
+            "nonlinear critical (fold)",
+            (20, 120, 40),
+        ),
+        (|c| c.v_linear, false, "linear critical v_L", (20, 60, 200)),
+    ];
+    for (get, solid, label, color) in speeds {
+        let points: Vec<(f64, f64)> = pts
+            .iter()
+            .filter_map(|c| get(c).map(|v| (c.value * scale, v)))
+            .collect();
+        let line = if solid {
+            Series::line(points)
+        } else {
+            Series::dashed(points)
         };
-    fig.series.push(
-        Series::line(series(&|c| c.v_instability))
-            .with_label("instability speed")
-            .with_color((200, 40, 40)),
-    );
-    fig.series.push(
-        Series::line(series(&|c| c.v_symmetry_breaking))
-            .with_label("symmetry breaking")
-            .with_color((120, 60, 160)),
-    );
-    fig.series.push(
-        Series::line(series(&|c| c.v_nonlinear_critical))
-            .with_label("nonlinear critical (fold)")
-            .with_color((20, 120, 40)),
-    );
-    fig.series.push(
-        Series::dashed(series(&|c| c.v_linear))
-            .with_label("linear critical v_L")
-            .with_color((20, 60, 200)),
-    );
+        fig.series.push(line.with_label(label).with_color(color));
+    }
     save_figure(&fig, &out.join("curve")).map_err(|e| e.to_string())?;
     if a.json {
         crate::say!(
