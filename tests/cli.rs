@@ -138,7 +138,8 @@ fn bad_input_gives_one_line_errors() {
     let unknown = write("unknown.toml", "K_pyy = 5e6\n");
     let negative = write("negative.toml", "m_t = -24373\n");
     let text = write("text.toml", "mu = \"high\"\n");
-    // `critical --set`: values out of range, not finite or not a number, no parameter's name.
+    // `critical --set`: values out of range, not finite or not a number, no NAME=VALUE, no
+    // parameter's name.
     let set = [
         ("K_py=-1", "K_py"),
         ("mu=0", "mu"),
