@@ -4,7 +4,7 @@
 use crate::error::AnalysisError;
 use huntmap_continuation::{ContSettings, HalfPeriodProblem, PeriodicProblem};
 use huntmap_detect::orbits::{
-    continue_orbit, continue_switched, GrazingSurface, OrbitBranch, OrbitPoint, OrbitSettings,
+    continue_orbit, GrazingSurface, OrbitBranch, OrbitPoint, OrbitSettings,
 };
 use huntmap_detect::SpecialPoint;
 use huntmap_model::state::*;
@@ -198,12 +198,16 @@ pub fn follow_from(
         s: &OrbitSettings,
         on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
     ) -> Result<OrbitBranch, huntmap_continuation::ContError> {
-        match begin {
-            Begin::At(st) => continue_orbit(problem, u0, st.p, scale, s, on_point),
-            Begin::Switch { p, dir, eps, .. } => {
-                continue_switched(problem, u0, *p, dir, *eps, scale, s, on_point)
-            }
-        }
+        let start = match begin {
+            Begin::At(st) => huntmap_continuation::Start::At { u0, p0: st.p },
+            Begin::Switch { p, dir, eps, .. } => huntmap_continuation::Start::Switch {
+                u_b: u0,
+                p_b: *p,
+                dir,
+                eps: *eps,
+            },
+        };
+        continue_orbit(problem, start, scale, s, on_point)
     }
     let r = match formulation {
         Formulation::Symmetric => {

@@ -20,7 +20,7 @@ pub use equilibrium::Equilibrium;
 pub use error::ContError;
 /// The parameter lenses of the problems (defined in huntmap-system, below the model).
 pub use huntmap_system::{Lens, Plane};
-pub use palc::{EndReason, Palc, Point, Step};
+pub use palc::{EndReason, Palc, Point, Start, Step};
 pub use periodic::{HalfPeriodProblem, PeriodicProblem};
 pub use problem::{central_difference, Linearization, Problem};
 pub use settings::ContSettings;

@@ -64,7 +64,37 @@ pub struct Palc<P: Problem> {
     chord_only: bool,
 }
 
+/// Where a branch begins.
+#[derive(Clone, Copy, Debug)]
+pub enum Start<'a> {
+    /// At (u0, p0), corrected at fixed p0 ([`Palc::new`]).
+    At { u0: &'a [f64], p0: f64 },
+    /// Leaving the point (u_b, p_b) of another branch in the unscaled direction `dir` of the
+    /// unknowns, the first step `eps` a scaled arclength ([`Palc::switch`]).
+    Switch {
+        u_b: &'a [f64],
+        p_b: f64,
+        dir: &'a [f64],
+        eps: f64,
+    },
+}
+
 impl<P: Problem> Palc<P> {
+    /// The branch from `start`: [`Palc::new`] or [`Palc::switch`].
+    pub fn begin(
+        problem: P,
+        start: Start<'_>,
+        u_scale: &[f64],
+        settings: ContSettings,
+    ) -> Result<Self, ContError> {
+        match start {
+            Start::At { u0, p0 } => Palc::new(problem, u0, p0, u_scale, settings),
+            Start::Switch { u_b, p_b, dir, eps } => {
+                Palc::switch(problem, u_b, p_b, dir, eps, u_scale, settings)
+            }
+        }
+    }
+
     /// Corrects (u0, p0) at fixed p0 and starts the branch there; `u_scale` (length n, or empty
     /// for ones) scales the unknowns in the arclength.
     pub fn new(
@@ -74,9 +104,7 @@ impl<P: Problem> Palc<P> {
         u_scale: &[f64],
         settings: ContSettings,
     ) -> Result<Self, ContError> {
-        settings.validate()?;
-        let n = problem.dim();
-        let u_scale = scales_or_ones(u_scale, n);
+        let (n, u_scale) = checked_scales(&problem, u_scale, &settings)?;
         if u0.len() != n
             || u_scale.len() != n
             || u_scale.iter().any(|s| !(s.is_finite() && *s > 0.0))
@@ -127,9 +155,7 @@ impl<P: Problem> Palc<P> {
         u_scale: &[f64],
         settings: ContSettings,
     ) -> Result<Self, ContError> {
-        settings.validate()?;
-        let n = problem.dim();
-        let u_scale = scales_or_ones(u_scale, n);
+        let (n, u_scale) = checked_scales(&problem, u_scale, &settings)?;
         if u_b.len() != n || dir.len() != n || u_scale.len() != n {
             return Err(ContError::InvalidSetting {
                 field: "u_b/dir/u_scale",
@@ -534,13 +560,21 @@ impl<P: Problem> Palc<P> {
     }
 }
 
-/// The unknowns' scales: `u_scale`, or ones where it is empty.
-fn scales_or_ones(u_scale: &[f64], n: usize) -> Vec<f64> {
-    if u_scale.is_empty() {
+/// The settings checked, and the problem's dimension n with the unknowns' scales: `u_scale`,
+/// or ones where it is empty.
+fn checked_scales<P: Problem>(
+    problem: &P,
+    u_scale: &[f64],
+    settings: &ContSettings,
+) -> Result<(usize, Vec<f64>), ContError> {
+    settings.validate()?;
+    let n = problem.dim();
+    let scales = if u_scale.is_empty() {
         vec![1.0; n]
     } else {
         u_scale.to_vec()
-    }
+    };
+    Ok((n, scales))
 }
 
 /// A Newton correction below this (max-norm, scaled unknowns: a relative change) is

@@ -10,7 +10,7 @@ use crate::locate::{locate, TestFn};
 use crate::special::{Kind, SpecialPoint};
 use crate::spectrum::{eigenvalues, map_tests, unstable_count};
 use huntmap_continuation::{
-    ContError, ContSettings, End, HalfPeriodProblem, Palc, PeriodicProblem, Point, Step,
+    ContError, ContSettings, End, HalfPeriodProblem, Palc, PeriodicProblem, Point, Start, Step,
 };
 use huntmap_ode::{Direction, Dop853, OdeError, Section, Settings, StopReason};
 use huntmap_shooting::floquet::half_period;
@@ -387,39 +387,22 @@ fn tests(o: &OrbitPoint) -> [f64; 5] {
     [m[0], m[1], m[2], h[0], h[1]]
 }
 
-/// Continues the periodic orbit from the section point with free coordinates u0 at p0.
-/// `on_point(point, special points found since the previous point)` sees every point; it
-/// returns false to stop the branch there.
-pub fn continue_orbit<P: OrbitProblem>(
-    problem: P,
-    u0: &[f64],
-    p0: f64,
-    u_scale: &[f64],
-    s: &OrbitSettings,
-    on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
-) -> Result<OrbitBranch, ContError> {
-    let palc = Palc::new(problem, u0, p0, u_scale, s.cont.clone())?;
-    walk(palc, s, on_point)
-}
-
-/// Branch switching: continues the branch that leaves the point (u_b, p_b) of another branch
-/// in direction `dir` of the unknowns (see [`Palc::switch`]; `eps` is the first step, in scaled
-/// arclength): the periodic orbit born at a Hopf point (u_b the equilibrium, dir from
+/// Continues the periodic orbit from `start`: the section point with free coordinates u0 at
+/// p0, or a switch off the point (u_b, p_b) of another branch in direction `dir` of the
+/// unknowns (see [`Palc::switch`]; `eps` is the first step, in scaled arclength) — the
+/// periodic orbit born at a Hopf point (u_b the equilibrium, dir from
 /// [`crate::switching::hopf_direction`]), the doubled orbit at a period doubling (the problem
 /// with two returns, dir the eigenvector of DP for -1), the asymmetric pair at a pitchfork
-/// (the full map, dir the eigenvector of DH for -1).
-#[allow(clippy::too_many_arguments)]
-pub fn continue_switched<P: OrbitProblem>(
+/// (the full map, dir the eigenvector of DH for -1). `on_point(point, special points found
+/// since the previous point)` sees every point; it returns false to stop the branch there.
+pub fn continue_orbit<P: OrbitProblem>(
     problem: P,
-    u_b: &[f64],
-    p_b: f64,
-    dir: &[f64],
-    eps: f64,
+    start: Start<'_>,
     u_scale: &[f64],
     s: &OrbitSettings,
     on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
 ) -> Result<OrbitBranch, ContError> {
-    let palc = Palc::switch(problem, u_b, p_b, dir, eps, u_scale, s.cont.clone())?;
+    let palc = Palc::begin(problem, start, u_scale, s.cont.clone())?;
     walk(palc, s, on_point)
 }
 

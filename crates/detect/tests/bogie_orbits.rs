@@ -3,7 +3,7 @@
 //! pitchfork; the orbits' trivial multipliers are within 1e-8 of 1; simulation confirms the
 //! stability change; the two flange sides of a symmetric orbit graze at the same speed.
 
-use huntmap_continuation::{ContSettings, HalfPeriodProblem, PeriodicProblem};
+use huntmap_continuation::{ContSettings, HalfPeriodProblem, PeriodicProblem, Start};
 use huntmap_detect::orbits::{
     continue_orbit, GrazingSurface, OrbitBranch, OrbitProblem, OrbitSettings,
 };
@@ -71,7 +71,7 @@ fn branch(half: bool) -> OrbitBranch {
     ) -> OrbitBranch {
         let mut quiet =
             |_: &huntmap_detect::orbits::OrbitPoint, _: &[huntmap_detect::SpecialPoint]| true;
-        continue_orbit(problem, u0, 114.0, scale, s, &mut quiet).unwrap()
+        continue_orbit(problem, Start::At { u0, p0: 114.0 }, scale, s, &mut quiet).unwrap()
     }
     if half {
         let map = ReturnMap::new(b, PoincareSection::falling(Y_T, 0.0), &ss).unwrap();

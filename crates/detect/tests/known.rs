@@ -6,10 +6,9 @@
 //!   doubled branch switched there is the simulated period-2 attractor at c = 3.5;
 //! - the Bautin normal form: a fold of cycles at mu = -1/4, a subcritical Hopf point at 0.
 
-use huntmap_continuation::{ContSettings, PeriodicProblem};
+use huntmap_continuation::{ContSettings, PeriodicProblem, Start};
 use huntmap_detect::orbits::{
-    continue_orbit, continue_switched, GrazingSurface, OrbitBranch, OrbitPoint, OrbitProblem,
-    OrbitSettings,
+    continue_orbit, GrazingSurface, OrbitBranch, OrbitPoint, OrbitProblem, OrbitSettings,
 };
 use huntmap_detect::switching::{branch_direction, hopf_direction};
 use huntmap_detect::{Kind, SpecialPoint};
@@ -20,7 +19,7 @@ use huntmap_system::{Mode, Symmetric, VectorField};
 /// The orbits of `problem` continued from u0 at p0, every point kept.
 fn follow<P: OrbitProblem>(problem: P, u0: &[f64], p0: f64, s: &OrbitSettings) -> OrbitBranch {
     let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
-    continue_orbit(problem, u0, p0, &[], s, &mut all).unwrap()
+    continue_orbit(problem, Start::At { u0, p0 }, &[], s, &mut all).unwrap()
 }
 
 /// x'' = -x + eps (a^2 - x^2 - x'^2) x' - k dz(x), dz the dead-band function of width e.
@@ -425,12 +424,14 @@ fn rossler_doubled_branch_switched_at_the_period_doubling_is_the_simulated_perio
     );
     let s = rossler_up_to(3.5);
     let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
-    let doubled = continue_switched(
+    let doubled = continue_orbit(
         PeriodicProblem::new(ReturnMap::new(sys, sec, &ss).unwrap(), rossler_c, 2),
-        &pd.u,
-        pd.param,
-        &w,
-        0.01,
+        Start::Switch {
+            u_b: &pd.u,
+            p_b: pd.param,
+            dir: &w,
+            eps: 0.01,
+        },
         &[],
         &s,
         &mut all,
@@ -485,12 +486,14 @@ fn bautin_branch_switched_at_the_hopf_point_turns_at_the_fold_onto_the_big_cycle
     assert!((seed.direction[0] - 1.0).abs() < 1e-12 && seed.direction[1] == 0.0);
     let (problem, s) = bautin_in_mu(1.0);
     let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
-    let br = continue_switched(
+    let br = continue_orbit(
         problem,
-        &sec.reduce(&[0.0, 0.0]),
-        0.0,
-        &sec.reduce(&seed.direction),
-        0.05,
+        Start::Switch {
+            u_b: &sec.reduce(&[0.0, 0.0]),
+            p_b: 0.0,
+            dir: &sec.reduce(&seed.direction),
+            eps: 0.05,
+        },
         &[],
         &s,
         &mut all,

@@ -12,7 +12,7 @@
 //!
 //! With a = p1 - p2^2 the Neimark-Sacker curve is the parabola p1 = p2^2.
 
-use huntmap_continuation::{ContSettings, PeriodicProblem, Plane};
+use huntmap_continuation::{ContSettings, PeriodicProblem, Plane, Start};
 use huntmap_detect::codim2::{singular_curve_of, SingularCurve, Singularity};
 use huntmap_detect::orbits::{continue_orbit, OrbitPoint, OrbitSettings};
 use huntmap_detect::{Kind, SpecialPoint};
@@ -195,8 +195,10 @@ fn seed(twist: Twist, p2: f64) -> SpecialPoint {
     let mut all = |_: &OrbitPoint, _: &[SpecialPoint]| true;
     let br = continue_orbit(
         torus_problem(twist, p1, p2),
-        &[1.0, 0.0],
-        p1,
+        Start::At {
+            u0: &[1.0, 0.0],
+            p0: p1,
+        },
         &[],
         &s,
         &mut all,
