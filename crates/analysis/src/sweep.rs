@@ -30,18 +30,11 @@ pub fn along(
         .par_iter()
         .map(|&value| {
             let mut p = base.clone();
-            if let Err(e) = p.set(axis, value) {
-                return CurvePoint {
-                    value,
-                    v_instability: None,
-                    instability_kind: None,
-                    v_symmetry_breaking: None,
-                    v_nonlinear_critical: None,
-                    v_linear: None,
-                    error: Some(e.to_string()),
-                };
-            }
-            match instability(&p, s) {
+            let r = p
+                .set(axis, value)
+                .map_err(|e| e.to_string())
+                .and_then(|()| instability(&p, s).map_err(|e| e.to_string()));
+            match r {
                 Ok(r) => CurvePoint {
                     value,
                     v_instability: r.v_instability,
@@ -58,7 +51,7 @@ pub fn along(
                     v_symmetry_breaking: None,
                     v_nonlinear_critical: None,
                     v_linear: None,
-                    error: Some(e.to_string()),
+                    error: Some(e),
                 },
             }
         })
