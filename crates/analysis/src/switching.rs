@@ -4,7 +4,7 @@
 
 use crate::branches::{sigma_t, with_param, Begin};
 use crate::error::AnalysisError;
-use huntmap_continuation::{HalfPeriodProblem, PeriodicProblem};
+use huntmap_continuation::{HalfPeriodProblem, PeriodicProblem, Problem};
 use huntmap_detect::switching::{branch_direction, hopf_direction};
 use huntmap_detect::SpecialPoint;
 use huntmap_model::linear::spectral_abscissa;
@@ -97,35 +97,40 @@ pub fn hopf_begin(
     })
 }
 
+/// The start of a branch switched onto at a special point, and the multiplier found there.
+pub type Switched = Result<(Begin, f64), AnalysisError>;
+
 /// The start of the doubled branch at a period doubling `sp` of a period-1 branch (continued
 /// with two returns on the full map); `eps` is the first step relative to the orbit's size.
-pub fn doubling_begin(
-    base: &Params,
-    axis: Param,
-    sp: &SpecialPoint,
-    eps: f64,
-) -> Result<(Begin, f64), AnalysisError> {
-    let b = bogie_at(base, axis, sp.param)?;
-    let ss = ShootingSettings::default();
-    let map = ReturnMap::new(b, sigma_t(), &ss)?;
-    let mut pr = PeriodicProblem::new(map, axis, 1);
-    let (mu, w) = branch_direction(&mut pr, &sp.u, sp.param, -1.0)?;
-    Ok((switch_at(sp, w, eps), mu))
+pub fn doubling_begin(base: &Params, axis: Param, sp: &SpecialPoint, eps: f64) -> Switched {
+    begin_at(base, axis, sp, eps, sigma_t(), |map| {
+        PeriodicProblem::new(map, axis, 1)
+    })
 }
 
 /// The start of the asymmetric branch at a pitchfork `sp` of a symmetric branch (continued on
 /// the full map): the eigenvector of DH for -1.
-pub fn pitchfork_begin(
+pub fn pitchfork_begin(base: &Params, axis: Param, sp: &SpecialPoint, eps: f64) -> Switched {
+    let section = PoincareSection::falling(Y_T, 0.0);
+    begin_at(base, axis, sp, eps, section, |map| {
+        HalfPeriodProblem::new(map, axis, sigma_t())
+    })
+}
+
+/// The start of the branch born at `sp` where the problem that `problem` builds on the return
+/// map to `section` has the multiplier -1: the eigenvector for -1, `eps` relative to the
+/// orbit's size; with the multiplier found.
+fn begin_at<P: Problem>(
     base: &Params,
     axis: Param,
     sp: &SpecialPoint,
     eps: f64,
-) -> Result<(Begin, f64), AnalysisError> {
+    section: PoincareSection,
+    problem: impl FnOnce(ReturnMap<Bogie>) -> P,
+) -> Switched {
     let b = bogie_at(base, axis, sp.param)?;
-    let ss = ShootingSettings::default();
-    let map = ReturnMap::new(b, PoincareSection::falling(Y_T, 0.0), &ss)?;
-    let mut pr = HalfPeriodProblem::new(map, axis, sigma_t());
-    let (mu, w) = branch_direction(&mut pr, &sp.u, sp.param, -1.0)?;
+    let map = ReturnMap::new(b, section, &ShootingSettings::default())?;
+    let (mu, w) = branch_direction(&mut problem(map), &sp.u, sp.param, -1.0)?;
     Ok((switch_at(sp, w, eps), mu))
 }
 
