@@ -10,7 +10,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::font::FONT_FAMILY;
-use crate::{de, save_both, Painter, PlotError, Target, SVG_MAX_POINT_ELEMENTS};
+use crate::{de, save_both, Area, Painter, PlotError, Target, SVG_MAX_POINT_ELEMENTS};
 
 /// Default picture width in pixels.
 pub const DEFAULT_WIDTH: u32 = 1000;
@@ -182,12 +182,7 @@ pub fn save_figure(fig: &Figure, base: &Path) -> Result<Vec<PathBuf>, PlotError>
 }
 
 impl Painter for Figure {
-    fn paint<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        target: Target,
-    ) -> Result<(), String> {
-        area.fill(&WHITE).map_err(de)?;
+    fn paint<DB: DrawingBackend>(&self, area: &Area<DB>, target: Target) -> Result<(), String> {
         draw_figure(area, self, &self.title, target)
     }
 }
@@ -253,6 +248,68 @@ pub(crate) fn draw_title<DB: DrawingBackend>(
     ))
     .map_err(de)?;
     Ok(th as i32 + 2 * pad)
+}
+
+/// A chart with data coordinates in both axes.
+pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A chart over `xr` x `yr` in `area`, `margin` pixels inside its edges, with label areas of
+/// `x_area` pixels below and `y_area` pixels left of the plot (the maps' layout: no caption).
+pub(crate) fn map_chart<'a, DB: DrawingBackend>(
+    area: &'a Area<DB>,
+    margin: i32,
+    (x_area, y_area): (i32, i32),
+    (xr, yr): ((f64, f64), (f64, f64)),
+) -> Result<Chart<'a, DB>, String> {
+    ChartBuilder::on(area)
+        .margin(margin as u32)
+        .x_label_area_size(x_area as u32)
+        .y_label_area_size(y_area as u32)
+        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
+        .map_err(de)
+}
+
+/// The axes of `chart` over `xr` x `yr` at drawing scale `s`: about 8 tick labels a side
+/// ([`tick_label`]), the axis descriptions `labels` (x, y) and, where `grid`, a light grid
+/// (the maps have none).
+pub(crate) fn draw_axes<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    labels: (&str, &str),
+    (xr, yr): ((f64, f64), (f64, f64)),
+    s: f64,
+    grid: bool,
+) -> Result<(), String> {
+    let x_fmt = move |v: &f64| tick_label(*v, xr);
+    let y_fmt = move |v: &f64| tick_label(*v, yr);
+    let mut mesh = chart.configure_mesh();
+    mesh.x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .x_desc(labels.0)
+        .y_desc(labels.1)
+        .axis_desc_style((FONT_FAMILY, 20.0 * s))
+        .label_style((FONT_FAMILY, 15.0 * s))
+        .x_labels(8)
+        .y_labels(8);
+    if grid {
+        mesh.bold_line_style(RGBColor(220, 220, 220))
+            .light_line_style(RGBColor(240, 240, 240));
+    } else {
+        mesh.disable_mesh();
+    }
+    mesh.draw().map_err(de)
+}
+
+/// The black frame around `chart`'s plot area.
+pub(crate) fn draw_frame<DB: DrawingBackend>(chart: &Chart<'_, DB>) -> Result<(), String> {
+    let (pxr, pyr) = chart.plotting_area().get_pixel_range();
+    chart
+        .plotting_area()
+        .use_screen_coord()
+        .draw(&Rectangle::new(
+            [(pxr.start, pyr.start), (pxr.end - 1, pyr.end - 1)],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(de)
 }
 
 /// Tick label for `v` on an axis spanning `range` (about 8 labels):
@@ -560,22 +617,7 @@ pub(crate) fn draw_figure<DB: DrawingBackend>(
         .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
         .map_err(de)?;
 
-    let x_fmt = move |v: &f64| tick_label(*v, xr);
-    let y_fmt = move |v: &f64| tick_label(*v, yr);
-    chart
-        .configure_mesh()
-        .x_label_formatter(&x_fmt)
-        .y_label_formatter(&y_fmt)
-        .x_desc(fig.x_label.as_str())
-        .y_desc(fig.y_label.as_str())
-        .axis_desc_style((FONT_FAMILY, 20.0 * s))
-        .label_style((FONT_FAMILY, 15.0 * s))
-        .x_labels(8)
-        .y_labels(8)
-        .bold_line_style(RGBColor(220, 220, 220))
-        .light_line_style(RGBColor(240, 240, 240))
-        .draw()
-        .map_err(de)?;
+    draw_axes(&mut chart, (&fig.x_label, &fig.y_label), (xr, yr), s, true)?;
 
     let screen = chart.plotting_area().use_screen_coord();
     let (pxr, pyr) = chart.plotting_area().get_pixel_range();
@@ -686,13 +728,7 @@ pub(crate) fn draw_figure<DB: DrawingBackend>(
         }
     }
 
-    // Frame around the plot area.
-    screen
-        .draw(&Rectangle::new(
-            [(pxr.start, pyr.start), (pxr.end - 1, pyr.end - 1)],
-            BLACK.stroke_width(1),
-        ))
-        .map_err(de)?;
+    draw_frame(&chart)?;
 
     let note_font = (FONT_FAMILY, 15.0 * s).into_font();
     for a in &fig.annotations {

@@ -31,3 +31,17 @@ pub fn ensure_font() -> Result<(), PlotError> {
         .clone()
         .map_err(|reason| PlotError::Font { reason })
 }
+
+/// Text widths from the embedded font, as the painters measure them (for the layout tests).
+#[cfg(test)]
+pub(crate) fn measure() -> impl FnMut(&str, f64) -> i32 {
+    use plotters::prelude::*;
+    ensure_font().unwrap();
+    |t: &str, font: f64| {
+        let mut buf = vec![0u8; 3 * 4 * 4];
+        let root = BitMapBackend::with_buffer(&mut buf, (4, 4)).into_drawing_area();
+        root.estimate_text_size(t, &TextStyle::from((FONT_FAMILY, font)))
+            .unwrap()
+            .0 as i32
+    }
+}

@@ -37,19 +37,21 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::FontTransform;
 
-use crate::figure::{draw_title, polyline_pixels, rgb, scale_for, tick_label};
+use crate::figure::{
+    draw_axes, draw_frame, draw_title, map_chart, polyline_pixels, rgb, scale_for,
+};
 use crate::font::FONT_FAMILY;
 use crate::palette::{ClassFill, Rgb};
 use crate::regions::{
-    curve_width, draw_curves, paint_fill, MapCurve, Pattern, REGION_MAP_HEIGHT, REGION_MAP_WIDTH,
+    draw_curve_sample, draw_curves, paint_fill, MapCurve, Pattern, REGION_MAP_HEIGHT,
+    REGION_MAP_WIDTH,
 };
-use crate::{de, save_both, Painter, PlotError, Target};
+use crate::{de, save_both, Area, Painter, PlotError, Target};
 
 /// Width in pixels of a scalar map drawn by [`save_scalar_map`] (that of a
 /// region map).
@@ -953,13 +955,8 @@ fn along(p: &[(i32, i32)], frac: f64) -> ((i32, i32), f64) {
 }
 
 impl Painter for Prepared<'_> {
-    fn paint<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        _target: Target,
-    ) -> Result<(), String> {
+    fn paint<DB: DrawingBackend>(&self, area: &Area<DB>, _target: Target) -> Result<(), String> {
         let map = self.map;
-        area.fill(&WHITE).map_err(de)?;
         let (w, h) = area.dim_in_pixel();
         let (w, h) = (w as i32, h as i32);
         let s = scale_for(w as u32, h as u32);
@@ -1033,12 +1030,7 @@ impl Painter for Prepared<'_> {
             (self.x_edges[0], self.x_edges[self.x_edges.len() - 1]),
             (self.y_edges[0], self.y_edges[self.y_edges.len() - 1]),
         );
-        let mut chart = ChartBuilder::on(&plot_area)
-            .margin(lay.margin as u32)
-            .x_label_area_size(lay.x_area as u32)
-            .y_label_area_size(lay.y_area as u32)
-            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
-            .map_err(de)?;
+        let mut chart = map_chart(&plot_area, lay.margin, (lay.x_area, lay.y_area), (xr, yr))?;
         let screen = chart.plotting_area().use_screen_coord();
         let (pxr, pyr) = chart.plotting_area().get_pixel_range();
         let plot: Rect = (pxr.start, pyr.start, pxr.end, pyr.end);
@@ -1174,7 +1166,6 @@ impl Painter for Prepared<'_> {
 
         // Curves on a white halo, as on region maps.
         draw_curves(&screen, &map.curves, s, pixels)?;
-        let curve_w = curve_width(s);
 
         // Boxes (solid) and outlines (dashed) on a dark halo.
         let outline_w = px(2.5).max(1) as u32;
@@ -1263,27 +1254,8 @@ impl Painter for Prepared<'_> {
         }
 
         // Axes and frame.
-        let x_fmt = move |v: &f64| tick_label(*v, xr);
-        let y_fmt = move |v: &f64| tick_label(*v, yr);
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_label_formatter(&x_fmt)
-            .y_label_formatter(&y_fmt)
-            .x_desc(map.x_label.as_str())
-            .y_desc(map.y_label.as_str())
-            .axis_desc_style((FONT_FAMILY, 20.0 * s))
-            .label_style((FONT_FAMILY, 15.0 * s))
-            .x_labels(8)
-            .y_labels(8)
-            .draw()
-            .map_err(de)?;
-        screen
-            .draw(&Rectangle::new(
-                [(plot.0, plot.1), (plot.2 - 1, plot.3 - 1)],
-                BLACK.stroke_width(1),
-            ))
-            .map_err(de)?;
+        draw_axes(&mut chart, (&map.x_label, &map.y_label), (xr, yr), s, false)?;
+        draw_frame(&chart)?;
 
         // Colour bar over the plot's height.
         let (bx0, bx1) = (lay.bar_x, lay.bar_x + lay.bar_w);
@@ -1444,17 +1416,7 @@ impl Painter for Prepared<'_> {
                     area.draw(&Rectangle::new([a, b], BLACK.stroke_width(1)))
                         .map_err(de)?;
                 }
-                Item::Curve(k) => {
-                    let c = &map.curves[k];
-                    let p = vec![(a.0, mid), (b.0, mid)];
-                    let style = rgb(c.color).stroke_width(curve_w);
-                    if c.dashed {
-                        area.draw(&DashedPathElement::new(p, sw * 2 / 5, sw / 4, style))
-                            .map_err(de)?;
-                    } else {
-                        area.draw(&PathElement::new(p, style)).map_err(de)?;
-                    }
-                }
+                Item::Curve(k) => draw_curve_sample(area, &map.curves[k], (x0, mid), sw, s)?,
                 Item::More => {}
             }
             let tx = if *item == Item::More {
@@ -1994,95 +1956,7 @@ const CIVIDIS: [[f64; 3]; 256] = [
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn hex(c: Rgb) -> String {
-        format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)
-    }
-
-    fn close(a: Rgb, b: Rgb, tol: u8) -> bool {
-        a.0.abs_diff(b.0) <= tol && a.1.abs_diff(b.1) <= tol && a.2.abs_diff(b.2) <= tol
-    }
-
-    /// CIE L* (D65) of an sRGB colour.
-    fn lightness(c: Rgb) -> f64 {
-        let lin = |v: u8| {
-            let v = f64::from(v) / 255.0;
-            if v <= 0.04045 {
-                v / 12.92
-            } else {
-                ((v + 0.055) / 1.055).powf(2.4)
-            }
-        };
-        let y = 0.2126 * lin(c.0) + 0.7152 * lin(c.1) + 0.0722 * lin(c.2);
-        let f = if y > (6.0f64 / 29.0).powi(3) {
-            y.cbrt()
-        } else {
-            y / (3.0 * (6.0f64 / 29.0).powi(2)) + 4.0 / 29.0
-        };
-        116.0 * f - 16.0
-    }
-
-    #[test]
-    fn colormaps_match_matplotlib() {
-        let cases = [
-            (Colormap::Viridis, 0.0, (0x44, 0x01, 0x54)),
-            (Colormap::Viridis, 1.0, (0xfd, 0xe7, 0x25)),
-            (Colormap::Viridis, 0.5, (0x21, 0x91, 0x8c)),
-            (Colormap::Cividis, 0.0, (0x00, 0x22, 0x4e)),
-            (Colormap::Cividis, 1.0, (0xfe, 0xe8, 0x38)),
-            // matplotlib's cividis(0.5), entry 128 of its table.
-            (Colormap::Cividis, 0.5, (0x7d, 0x7c, 0x78)),
-        ];
-        for (map, t, want) in cases {
-            let got = colormap_rgb(map, t);
-            assert!(
-                close(got, want, 2),
-                "{map:?}({t}) = {} instead of {}",
-                hex(got),
-                hex(want)
-            );
-        }
-        // Clamped outside [0, 1]; NaN is the low end.
-        for map in [Colormap::Viridis, Colormap::Cividis] {
-            assert_eq!(colormap_rgb(map, -3.0), colormap_rgb(map, 0.0));
-            assert_eq!(colormap_rgb(map, 7.0), colormap_rgb(map, 1.0));
-            assert_eq!(colormap_rgb(map, f64::NAN), colormap_rgb(map, 0.0));
-        }
-        // Exact table entries at t = k / 255.
-        assert_eq!(
-            colormap_rgb(Colormap::Viridis, 128.0 / 255.0),
-            (33, 145, 140)
-        );
-    }
-
-    #[test]
-    fn colormap_lightness_increases() {
-        // The L* formula agrees with palette's Lab conversion on grays.
-        for l in [10.0, 35.0, 50.0, 72.0, 95.0] {
-            let g = crate::palette::lab_to_rgb(l, 0.0, 0.0);
-            assert!((lightness(g) - l).abs() < 0.5, "L*({g:?}) vs {l}");
-        }
-        for map in [Colormap::Viridis, Colormap::Cividis] {
-            let l: Vec<f64> = (0..50)
-                .map(|k| lightness(colormap_rgb(map, k as f64 / 49.0)))
-                .collect();
-            for (k, w) in l.windows(2).enumerate() {
-                assert!(
-                    w[1] > w[0],
-                    "{map:?}: L* falls from {} to {} at sample {k}",
-                    w[0],
-                    w[1]
-                );
-            }
-            // From dark to light, over most of the range.
-            assert!(
-                l[0] < 20.0 && l[49] > 88.0,
-                "{map:?}: L* {} .. {}",
-                l[0],
-                l[49]
-            );
-        }
-    }
+    use crate::font::measure;
 
     fn grid(f: impl Fn(f64, f64) -> f64, x: &[f64], y: &[f64]) -> Vec<Option<f64>> {
         let mut v = Vec::new();
@@ -2314,18 +2188,6 @@ mod tests {
         assert_eq!(value_label(57.3), "57.3");
         assert_eq!(value_label(0.001234), "0.001234");
         assert_eq!(value_label(-2.0), "-2");
-    }
-
-    /// Text widths from the embedded font, as the painter measures them.
-    fn measure() -> impl FnMut(&str, f64) -> i32 {
-        crate::font::ensure_font().unwrap();
-        |t: &str, font: f64| {
-            let mut buf = vec![0u8; 3 * 4 * 4];
-            let root = BitMapBackend::with_buffer(&mut buf, (4, 4)).into_drawing_area();
-            root.estimate_text_size(t, &TextStyle::from((FONT_FAMILY, font)))
-                .unwrap()
-                .0 as i32
-        }
     }
 
     #[test]

@@ -87,6 +87,8 @@ pub mod regions;
 
 use std::path::{Path, PathBuf};
 
+use plotters::prelude::DrawingBackend;
+
 pub use figure::{save_figure, Annotation, Figure, Series, Style, DEFAULT_HEIGHT, DEFAULT_WIDTH};
 pub use heatmap::{
     colormap_rgb, contour_lines, nice_step, save_scalar_map, save_scalar_map_sized, Colormap,
@@ -154,13 +156,23 @@ pub(crate) enum Target {
     Svg,
 }
 
-/// Something that can paint itself onto any plotters backend.
+/// A whole picture's drawing area on a plotters backend.
+pub(crate) type Area<DB> = plotters::prelude::DrawingArea<DB, plotters::coord::Shift>;
+
+/// Something that can paint itself onto any plotters backend, over the white background
+/// [`save_both`] fills the picture with.
 pub(crate) trait Painter {
-    fn paint<DB: plotters::prelude::DrawingBackend>(
-        &self,
-        area: &plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
-        target: Target,
-    ) -> Result<(), String>;
+    fn paint<DB: DrawingBackend>(&self, area: &Area<DB>, target: Target) -> Result<(), String>;
+}
+
+/// Fills `area` white and paints `p` over it.
+fn paint_on_white<P: Painter, DB: DrawingBackend>(
+    p: &P,
+    area: &Area<DB>,
+    target: Target,
+) -> Result<(), String> {
+    area.fill(&plotters::style::WHITE).map_err(de)?;
+    p.paint(area, target)
 }
 
 /// Paints `p` into `base.png` and `base.svg` (creating parent directories)
@@ -196,8 +208,7 @@ pub(crate) fn save_both<P: Painter>(
     let png_tmp = TempFile::new(&png, "png");
     {
         let root = BitMapBackend::new(png_tmp.path(), size).into_drawing_area();
-        let painted = p
-            .paint(&root, Target::Png)
+        let painted = paint_on_white(p, &root, Target::Png)
             .map_err(|reason| PlotError::Draw {
                 path: png.clone(),
                 reason,
@@ -219,11 +230,10 @@ pub(crate) fn save_both<P: Painter>(
     let mut doc = String::new();
     {
         let root = SVGBackend::with_string(&mut doc, size).into_drawing_area();
-        p.paint(&root, Target::Svg)
-            .map_err(|reason| PlotError::Draw {
-                path: svg.clone(),
-                reason,
-            })?;
+        paint_on_white(p, &root, Target::Svg).map_err(|reason| PlotError::Draw {
+            path: svg.clone(),
+            reason,
+        })?;
         root.present().map_err(|e| PlotError::Draw {
             path: svg.clone(),
             reason: e.to_string(),

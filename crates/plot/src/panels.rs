@@ -3,12 +3,11 @@
 
 use std::path::{Path, PathBuf};
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::figure::{draw_figure, scale_for, Figure};
 use crate::font::FONT_FAMILY;
-use crate::{de, save_both, Painter, PlotError, Target};
+use crate::{de, save_both, Area, Painter, PlotError, Target};
 
 struct Panels<'a> {
     figs: &'a [Figure],
@@ -32,12 +31,7 @@ fn panel_letter(i: usize) -> String {
 }
 
 impl Painter for Panels<'_> {
-    fn paint<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        target: Target,
-    ) -> Result<(), String> {
-        area.fill(&WHITE).map_err(de)?;
+    fn paint<DB: DrawingBackend>(&self, area: &Area<DB>, target: Target) -> Result<(), String> {
         let body = if self.title.is_empty() {
             area.clone()
         } else {

@@ -38,10 +38,12 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::figure::{draw_title, polyline_pixels, rgb, scale_for, tick_label};
+use crate::figure::{
+    draw_axes, draw_frame, draw_title, map_chart, polyline_pixels, rgb, scale_for,
+};
 use crate::font::FONT_FAMILY;
 use crate::palette::{class_color, class_fill, ClassFill, Rgb};
-use crate::{de, save_both, Painter, PlotError, Target};
+use crate::{de, save_both, Area, Painter, PlotError, Target};
 
 /// Width in pixels of a region map drawn by [`save_region_map`].
 pub const REGION_MAP_WIDTH: u32 = 1200;
@@ -761,15 +763,29 @@ pub(crate) fn draw_curves<DB: DrawingBackend>(
     Ok(())
 }
 
+/// The legend sample of curve `c`: a line two swatches (`sw` pixels) wide from `(x, y)`, in
+/// the curve's colour and width at drawing scale `s`, dashed where the curve is.
+pub(crate) fn draw_curve_sample<DB: DrawingBackend>(
+    area: &Area<DB>,
+    c: &MapCurve,
+    (x, y): (i32, i32),
+    sw: i32,
+    s: f64,
+) -> Result<(), String> {
+    let p = vec![(x, y), (x + 2 * sw, y)];
+    let style = rgb(c.color).stroke_width(curve_width(s));
+    if c.dashed {
+        area.draw(&DashedPathElement::new(p, sw * 2 / 5, sw / 4, style))
+            .map_err(de)
+    } else {
+        area.draw(&PathElement::new(p, style)).map_err(de)
+    }
+}
+
 impl Painter for Prepared<'_> {
-    fn paint<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-        _target: Target,
-    ) -> Result<(), String> {
+    fn paint<DB: DrawingBackend>(&self, area: &Area<DB>, _target: Target) -> Result<(), String> {
         let map = self.map;
         let g = &self.grid;
-        area.fill(&WHITE).map_err(de)?;
         let (w, h) = area.dim_in_pixel();
         let (w, h) = (w as i32, h as i32);
         let s = scale_for(w as u32, h as u32);
@@ -833,12 +849,7 @@ impl Painter for Prepared<'_> {
             (g.x_edges[0], *g.x_edges.last().unwrap_or(&1.0)),
             (g.y_edges[0], *g.y_edges.last().unwrap_or(&1.0)),
         );
-        let mut chart = ChartBuilder::on(&plot_area)
-            .margin(margin as u32)
-            .x_label_area_size(x_area as u32)
-            .y_label_area_size(y_area as u32)
-            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
-            .map_err(de)?;
+        let mut chart = map_chart(&plot_area, margin, (x_area, y_area), (xr, yr))?;
         let screen = chart.plotting_area().use_screen_coord();
 
         // Pattern sizes: stripes narrow enough that a cell shows them.
@@ -899,30 +910,9 @@ impl Painter for Prepared<'_> {
             }
         }
         draw_curves(&screen, &map.curves, s, pixels)?;
-        let curve_w = curve_width(s);
 
-        let x_fmt = move |v: &f64| tick_label(*v, xr);
-        let y_fmt = move |v: &f64| tick_label(*v, yr);
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_label_formatter(&x_fmt)
-            .y_label_formatter(&y_fmt)
-            .x_desc(map.x_label.as_str())
-            .y_desc(map.y_label.as_str())
-            .axis_desc_style((FONT_FAMILY, 20.0 * s))
-            .label_style((FONT_FAMILY, 15.0 * s))
-            .x_labels(8)
-            .y_labels(8)
-            .draw()
-            .map_err(de)?;
-        let (pxr, pyr) = chart.plotting_area().get_pixel_range();
-        screen
-            .draw(&Rectangle::new(
-                [(pxr.start, pyr.start), (pxr.end - 1, pyr.end - 1)],
-                BLACK.stroke_width(1),
-            ))
-            .map_err(de)?;
+        draw_axes(&mut chart, (&map.x_label, &map.y_label), (xr, yr), s, false)?;
+        draw_frame(&chart)?;
 
         // Legend right of the plot, top-aligned with it.
         let x0 = chart_w + legend_gap;
@@ -963,17 +953,7 @@ impl Painter for Prepared<'_> {
                         },
                     )?;
                 }
-                EntryKind::Curve(k) => {
-                    let c = &map.curves[k];
-                    let p = vec![(ex, mid), (ex + 2 * sw, mid)];
-                    let style = rgb(c.color).stroke_width(curve_w);
-                    if c.dashed {
-                        area.draw(&DashedPathElement::new(p, sw * 2 / 5, sw / 4, style))
-                            .map_err(de)?;
-                    } else {
-                        area.draw(&PathElement::new(p, style)).map_err(de)?;
-                    }
-                }
+                EntryKind::Curve(k) => draw_curve_sample(area, &map.curves[k], (ex, mid), sw, s)?,
             }
             if !matches!(e.kind, EntryKind::Curve(_)) {
                 area.draw(&Rectangle::new(
@@ -996,18 +976,7 @@ impl Painter for Prepared<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Text widths from the embedded font, as the painter measures them.
-    fn measure() -> impl FnMut(&str, f64) -> i32 {
-        crate::font::ensure_font().unwrap();
-        |t: &str, font: f64| {
-            let mut buf = vec![0u8; 3 * 4 * 4];
-            let root = BitMapBackend::with_buffer(&mut buf, (4, 4)).into_drawing_area();
-            root.estimate_text_size(t, &TextStyle::from((FONT_FAMILY, font)))
-                .unwrap()
-                .0 as i32
-        }
-    }
+    use crate::font::measure;
 
     fn classes(n: usize) -> Vec<(usize, String, usize)> {
         (0..n)

@@ -3,40 +3,15 @@
 //! Files go to a unique folder under the system temp dir, removed at the end
 //! of each test unless `HUNTMAP_PLOT_KEEP` is set (to look at them).
 
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+mod common;
 
+use std::path::Path;
+
+use common::{decode_png, lab, TempDir};
 use huntmap_plot::*;
 
-static COUNTER: AtomicUsize = AtomicUsize::new(0);
-
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(name: &str) -> TempDir {
-        let n = COUNTER.fetch_add(1, Ordering::SeqCst);
-        let dir = std::env::temp_dir().join(format!(
-            "huntmap-plot-heatmap-{}-{name}-{n}",
-            std::process::id()
-        ));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        TempDir(dir)
-    }
-    fn path(&self, file: &str) -> PathBuf {
-        self.0.join(file)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        if std::env::var_os("HUNTMAP_PLOT_KEEP").is_none() {
-            let _ = std::fs::remove_dir_all(&self.0);
-        } else {
-            eprintln!("kept {}", self.0.display());
-        }
-    }
-}
+/// The folders of these tests' pictures: `huntmap-plot-heatmap-<pid>-<name>-<n>`.
+const TEMP_PREFIX: &str = "huntmap-plot-heatmap";
 
 /// Width and height from a PNG's signature and IHDR chunk.
 fn png_size(path: &Path) -> (u32, u32) {
@@ -50,16 +25,7 @@ fn png_size(path: &Path) -> (u32, u32) {
 
 /// Decoded pixels as RGB triples.
 fn pixels(path: &Path) -> Vec<(u8, u8, u8)> {
-    let decoder = png::Decoder::new(std::io::Cursor::new(std::fs::read(path).unwrap()));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    buf.truncate(info.buffer_size());
-    let bpp = match info.color_type {
-        png::ColorType::Rgb => 3,
-        png::ColorType::Rgba => 4,
-        other => panic!("unexpected colour type {other:?}"),
-    };
+    let (_, _, bpp, buf) = decode_png(path);
     buf.chunks_exact(bpp).map(|p| (p[0], p[1], p[2])).collect()
 }
 
@@ -83,6 +49,81 @@ fn svg_texts(svg: &str) -> Vec<String> {
 
 fn count(px: &[(u8, u8, u8)], c: (u8, u8, u8)) -> usize {
     px.iter().filter(|&&p| p == c).count()
+}
+
+fn hex(c: Rgb) -> String {
+    format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)
+}
+
+fn close(a: Rgb, b: Rgb, tol: u8) -> bool {
+    a.0.abs_diff(b.0) <= tol && a.1.abs_diff(b.1) <= tol && a.2.abs_diff(b.2) <= tol
+}
+
+/// CIE L* (D65) of an sRGB colour.
+fn lightness(c: Rgb) -> f64 {
+    lab(c).0
+}
+
+#[test]
+fn colormaps_match_matplotlib() {
+    let cases = [
+        (Colormap::Viridis, 0.0, (0x44, 0x01, 0x54)),
+        (Colormap::Viridis, 1.0, (0xfd, 0xe7, 0x25)),
+        (Colormap::Viridis, 0.5, (0x21, 0x91, 0x8c)),
+        (Colormap::Cividis, 0.0, (0x00, 0x22, 0x4e)),
+        (Colormap::Cividis, 1.0, (0xfe, 0xe8, 0x38)),
+        // matplotlib's cividis(0.5), entry 128 of its table.
+        (Colormap::Cividis, 0.5, (0x7d, 0x7c, 0x78)),
+    ];
+    for (map, t, want) in cases {
+        let got = colormap_rgb(map, t);
+        assert!(
+            close(got, want, 2),
+            "{map:?}({t}) = {} instead of {}",
+            hex(got),
+            hex(want)
+        );
+    }
+    // Clamped outside [0, 1]; NaN is the low end.
+    for map in [Colormap::Viridis, Colormap::Cividis] {
+        assert_eq!(colormap_rgb(map, -3.0), colormap_rgb(map, 0.0));
+        assert_eq!(colormap_rgb(map, 7.0), colormap_rgb(map, 1.0));
+        assert_eq!(colormap_rgb(map, f64::NAN), colormap_rgb(map, 0.0));
+    }
+    // Exact table entries at t = k / 255.
+    assert_eq!(
+        colormap_rgb(Colormap::Viridis, 128.0 / 255.0),
+        (33, 145, 140)
+    );
+}
+
+#[test]
+fn colormap_lightness_increases() {
+    // The L* formula agrees with palette's Lab conversion on grays.
+    for l in [10.0, 35.0, 50.0, 72.0, 95.0] {
+        let g = huntmap_plot::palette::lab_to_rgb(l, 0.0, 0.0);
+        assert!((lightness(g) - l).abs() < 0.5, "L*({g:?}) vs {l}");
+    }
+    for map in [Colormap::Viridis, Colormap::Cividis] {
+        let l: Vec<f64> = (0..50)
+            .map(|k| lightness(colormap_rgb(map, k as f64 / 49.0)))
+            .collect();
+        for (k, w) in l.windows(2).enumerate() {
+            assert!(
+                w[1] > w[0],
+                "{map:?}: L* falls from {} to {} at sample {k}",
+                w[0],
+                w[1]
+            );
+        }
+        // From dark to light, over most of the range.
+        assert!(
+            l[0] < 20.0 && l[49] > 88.0,
+            "{map:?}: L* {} .. {}",
+            l[0],
+            l[49]
+        );
+    }
 }
 
 /// A 21 x 15 map of `v = 50 + 0.4 x + 0.3 y` on a non-uniform x grid, a
