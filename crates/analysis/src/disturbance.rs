@@ -960,52 +960,47 @@ fn scalar_cell(
 /// period-1 family is continued once for the line (its v_L and fold are the line's); along
 /// another axis once per cell. A cell whose computation fails keeps the error as its status.
 pub fn scan_line(
-    spec: &huntmap_scan::ScanSpec,
-    line_value: f64,
-    values: &[f64],
-    cell_done: &(dyn Fn() + Sync),
+    job: &huntmap_scan::objective::ObjectiveLine,
 ) -> Result<huntmap_scan::objective::ScalarLine, huntmap_scan::ScanError> {
     use huntmap_scan::cell::params_at;
     use huntmap_scan::objective::{Objective, ScalarLine};
-    let Objective::Disturbance(o) = &spec.objective else {
-        return Err(huntmap_scan::ScanError::Other(
-            "scan_line: the scan's objective is not disturbance".into(),
-        ));
+    let Objective::Disturbance(o) = &job.spec.objective else {
+        return Err(job.wrong_objective("disturbance"));
     };
     let (family, s) =
-        from_objective(spec, o).map_err(|e| huntmap_scan::ScanError::Other(e.to_string()))?;
-    let (ramp, _) = spec.axes();
+        from_objective(job.spec, o).map_err(|e| huntmap_scan::ScanError::Other(e.to_string()))?;
+    let (ramp, _) = job.spec.axes();
     let mut line = ScalarLine::default();
     if ramp.param == Param::v {
-        let top = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let base = params_at(spec, line_value, top)?;
+        let top = job.values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let base = params_at(job.spec, job.line_value, top)?;
         match band(&base, top) {
             Ok(b) => {
                 line.v_linear = Some(b.v_linear);
                 line.v_fold = b.v_fold;
-                for &v in values {
+                for &v in job.values {
                     line.cells
                         .push(scalar_cell(v, disturbance_at(&base, &b, v, &family, &s)));
-                    cell_done();
+                    (job.cell_done)();
                 }
             }
             Err(e) => {
-                for &v in values {
+                for &v in job.values {
                     line.cells.push(scalar_cell(
                         v,
                         Err(format!("the period-1 family: {e}").into()),
                     ));
-                    cell_done();
+                    (job.cell_done)();
                 }
             }
         }
     } else {
-        for &value in values {
-            let p = params_at(spec, line_value, value)?;
+        for &value in job.values {
+            let p = params_at(job.spec, job.line_value, value)?;
             let v = p.get(Param::v);
             let r = band(&p, v).and_then(|b| disturbance_at(&p, &b, v, &family, &s));
             line.cells.push(scalar_cell(value, r));
-            cell_done();
+            (job.cell_done)();
         }
     }
     Ok(line)

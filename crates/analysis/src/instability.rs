@@ -1064,16 +1064,11 @@ pub fn ramp_check(base: &Params, r: &Instability, step: f64) -> Result<RampCheck
 /// every cell (status: its kind; classes: the onset's; reference: v_L; lo: the onset speed).
 /// A cell whose computation fails keeps the error as its status.
 pub fn scan_line(
-    spec: &huntmap_scan::ScanSpec,
-    line_value: f64,
-    values: &[f64],
-    cell_done: &(dyn Fn() + Sync),
+    job: &huntmap_scan::objective::ObjectiveLine,
 ) -> Result<huntmap_scan::objective::ScalarLine, huntmap_scan::ScanError> {
     use huntmap_scan::objective::{Objective, ScalarCell, ScalarLine};
-    let Objective::Instability(o) = &spec.objective else {
-        return Err(huntmap_scan::ScanError::Other(
-            "scan_line: the scan's objective is not instability".into(),
-        ));
+    let Objective::Instability(o) = &job.spec.objective else {
+        return Err(job.wrong_objective("instability"));
     };
     let s = InstabilitySettings {
         v_min: o.v_min,
@@ -1083,8 +1078,8 @@ pub fn scan_line(
         down: false,
     };
     let mut line = ScalarLine::default();
-    for &value in values {
-        let p = huntmap_scan::cell::params_at(spec, line_value, value)?;
+    for &value in job.values {
+        let p = huntmap_scan::cell::params_at(job.spec, job.line_value, value)?;
         let cell = match instability(&p, &s) {
             Ok(r) => ScalarCell {
                 value,
@@ -1100,7 +1095,7 @@ pub fn scan_line(
             Err(e) => ScalarCell::failed(value, e.to_string()),
         };
         line.cells.push(cell);
-        cell_done();
+        (job.cell_done)();
     }
     Ok(line)
 }

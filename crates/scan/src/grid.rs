@@ -11,7 +11,7 @@ pub use crate::cell::Cell;
 use crate::cell::{evaluate_warm, params_at};
 use crate::classify::Kind;
 use crate::error::ScanError;
-use crate::objective::ScalarLine;
+use crate::objective::{ObjectiveLine, ScalarLine};
 use crate::refine::{refine_line, Boundary};
 use crate::scanfile::ScanSpec;
 use crate::starts::{distinct, Found, Start};
@@ -22,10 +22,8 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 pub use crate::label::region_label;
 
-/// Evaluates one line of a scalar objective: the scan, the line axis' value, the ramped axis'
-/// values, and a callback after each cell (the progress bar).
-pub type LineObjective =
-    dyn Fn(&ScanSpec, f64, &[f64], &(dyn Fn() + Sync)) -> Result<ScalarLine, ScanError> + Sync;
+/// Evaluates one line of a scalar objective.
+pub type LineObjective = dyn Fn(&ObjectiveLine<'_>) -> Result<ScalarLine, ScanError> + Sync;
 
 /// A finished line: its cells in the order of the ramped axis' values (ascending index, whatever
 /// the sweep direction) and its refined boundaries, for the primary ramp, the down ramp (with
@@ -174,7 +172,12 @@ pub fn run_line_with(
                 spec.objective.name()
             ))
         })?;
-        let scalar = f(spec, line_value, &values, cell_done)?;
+        let scalar = f(&ObjectiveLine {
+            spec,
+            line_value,
+            values: &values,
+            cell_done,
+        })?;
         return Ok(LineResult {
             index: j,
             value: line_value,
