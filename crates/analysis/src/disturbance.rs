@@ -960,7 +960,7 @@ fn scalar_cell(
 /// period-1 family is continued once for the line (its v_L and fold are the line's); along
 /// another axis once per cell. A cell whose computation fails keeps the error as its status.
 pub fn scan_line(
-    job: &huntmap_scan::objective::ObjectiveLine,
+    job: &huntmap_scan::grid::ObjectiveLine,
 ) -> Result<huntmap_scan::objective::ScalarLine, huntmap_scan::ScanError> {
     use huntmap_scan::cell::params_at;
     use huntmap_scan::objective::{Objective, ScalarLine};

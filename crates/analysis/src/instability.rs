@@ -1086,7 +1086,7 @@ pub fn ramp_check(base: &Params, r: &Instability, step: f64) -> Result<RampCheck
 /// every cell (status: its kind; classes: the onset's; reference: v_L; lo: the onset speed).
 /// A cell whose computation fails keeps the error as its status.
 pub fn scan_line(
-    job: &huntmap_scan::objective::ObjectiveLine,
+    job: &huntmap_scan::grid::ObjectiveLine,
 ) -> Result<huntmap_scan::objective::ScalarLine, huntmap_scan::ScanError> {
     use huntmap_scan::objective::{Objective, ScalarCell, ScalarLine};
     let Objective::Instability(o) = &job.spec.objective else {

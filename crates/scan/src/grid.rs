@@ -11,7 +11,7 @@ pub use crate::cell::Cell;
 use crate::cell::{evaluate_warm, params_at};
 use crate::classify::Kind;
 use crate::error::ScanError;
-use crate::objective::{ObjectiveLine, ScalarLine};
+use crate::objective::ScalarLine;
 use crate::refine::{refine_line, Boundary};
 use crate::scanfile::ScanSpec;
 use crate::starts::{distinct, Found, Start};
@@ -21,6 +21,24 @@ use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 pub use crate::label::region_label;
+
+/// One line of a scan with a scalar objective, as the engine hands it to the objective's
+/// evaluator (a [`LineObjective`]): the scan, the line axis' value, the ramped axis'
+/// values, and a callback after each cell (the progress bar).
+#[derive(Clone, Copy)]
+pub struct ObjectiveLine<'a> {
+    pub spec: &'a ScanSpec,
+    pub line_value: f64,
+    pub values: &'a [f64],
+    pub cell_done: &'a (dyn Fn() + Sync),
+}
+
+impl ObjectiveLine<'_> {
+    /// The error of the evaluator of objective `name` handed a scan of another objective.
+    pub fn wrong_objective(&self, name: &str) -> ScanError {
+        ScanError::Other(format!("scan_line: the scan's objective is not {name}"))
+    }
+}
 
 /// Evaluates one line of a scalar objective.
 pub type LineObjective = dyn Fn(&ObjectiveLine<'_>) -> Result<ScalarLine, ScanError> + Sync;

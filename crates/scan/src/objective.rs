@@ -6,8 +6,6 @@
 //! the up-ramp rule (`[instability]` table); both are evaluated by the analysis layer, which
 //! the scan crate does not depend on: the caller hands the engine a `grid::LineObjective`.
 
-use crate::error::ScanError;
-use crate::scanfile::ScanSpec;
 use serde::{Deserialize, Serialize};
 
 /// The objective of a scan file (`objective = "classes"` or `"disturbance"`).
@@ -113,22 +111,4 @@ pub struct ScalarLine {
     pub cells: Vec<ScalarCell>,
     pub v_linear: Option<f64>,
     pub v_fold: Option<f64>,
-}
-
-/// One line of a scan with a scalar objective, as the engine hands it to the objective's
-/// evaluator (a `grid::LineObjective`): the scan, the line axis' value, the ramped axis'
-/// values, and a callback after each cell (the progress bar).
-#[derive(Clone, Copy)]
-pub struct ObjectiveLine<'a> {
-    pub spec: &'a ScanSpec,
-    pub line_value: f64,
-    pub values: &'a [f64],
-    pub cell_done: &'a (dyn Fn() + Sync),
-}
-
-impl ObjectiveLine<'_> {
-    /// The error of the evaluator of objective `name` handed a scan of another objective.
-    pub fn wrong_objective(&self, name: &str) -> ScanError {
-        ScanError::Other(format!("scan_line: the scan's objective is not {name}"))
-    }
 }
