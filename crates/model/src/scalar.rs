@@ -157,8 +157,9 @@ macro_rules! additive {
             #[inline(always)]
             fn $f(self, o: Self) -> Self {
                 let mut du = self.du;
-                for (d, e) in du.iter_mut().zip(o.du) {
-                    *d = *d $op e;
+                #[allow(clippy::needless_range_loop)] // indexed: as fast as the old `+=` loops
+                for k in 0..N {
+                    du[k] = du[k] $op o.du[k];
                 }
                 Dual {
                     re: self.re $op o.re,
