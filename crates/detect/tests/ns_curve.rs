@@ -117,6 +117,7 @@ impl Symmetric for Torus {
 
 /// The Jacobian of `rhs_and_jv` against central differences of `rhs`, off the cycle.
 #[test]
+#[allow(clippy::approx_constant)] // 0.3183 is a rotation angle [rad], not 1/pi
 fn torus_jacobian_is_the_derivative_of_its_field() {
     for twist in [Twist::Rotation(0.3183), Twist::Shear(0.05)] {
         let sys = Torus {
@@ -247,6 +248,7 @@ fn trace(twist: Twist, p2_0: f64, p2_end: f64) -> SingularCurve {
 }
 
 #[test]
+#[allow(clippy::approx_constant)] // 0.3183 is a rotation angle [rad], not 1/pi
 fn torus_neimark_sacker_curve_is_the_parabola_with_the_rotation_angle() {
     let w = 0.3183;
     let started = std::time::Instant::now();

@@ -341,5 +341,5 @@ fn growth_of_round_off_is_not_an_unstable_centred_state() {
         classify_recording(&record(1e-13), &c).kind,
         Kind::Stationary
     );
-    assert!(1.5e-13 < NOISE_FLOOR && 1e-8 > NOISE_FLOOR);
+    const { assert!(1.5e-13 < NOISE_FLOOR && 1e-8 > NOISE_FLOOR) };
 }
