@@ -1,7 +1,7 @@
 //! `huntmap disturbance`: the smallest disturbance that starts hunting, at one speed or along
 //! the speed axis, beside the unstable period-1 orbit that separates the two basins.
 
-use crate::output::{f, opt, Csv};
+use crate::output::{f, opt, AxisCurve, Csv};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::disturbance::{
@@ -13,6 +13,12 @@ use rayon::prelude::*;
 
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
+#[command(mut_arg("axis", |a| a.help("Trace A_min along this axis (only `v`)")))]
+#[command(mut_arg("from", |a| a.help("First speed of --axis v [m/s]")))]
+#[command(mut_arg("to", |a| a.help("Last speed of --axis v [m/s]")))]
+#[command(mut_arg("points", |a| a.help("Speeds of --axis v, from --from to --to").required(false).default_value("21")))]
+#[command(mut_arg("out", |a| a.help("Output directory (JSON, CSV and plot; required with --axis)")))]
+#[command(mut_arg("force", |a| a.help("Replace the results of another command in --out")))]
 pub struct DisturbanceArgs {
     #[command(flatten)]
     pub params: ParamArgs,
@@ -46,24 +52,8 @@ pub struct DisturbanceArgs {
     /// Skip the two simulations started on the unstable orbit (shrunk and grown by 5 %).
     #[arg(long)]
     pub no_orbit_check: bool,
-    /// Trace A_min along this axis (only `v`).
-    #[arg(long)]
-    pub axis: Option<String>,
-    /// First speed of --axis v [m/s].
-    #[arg(long)]
-    pub from: Option<f64>,
-    /// Last speed of --axis v [m/s].
-    #[arg(long)]
-    pub to: Option<f64>,
-    /// Speeds of --axis v, from --from to --to.
-    #[arg(long, default_value_t = 21)]
-    pub points: usize,
-    /// Output directory (JSON, CSV and plot; required with --axis).
-    #[arg(long)]
-    pub out: Option<std::path::PathBuf>,
-    /// Replace the results of another command in --out.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub curve: AxisCurve,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
@@ -76,7 +66,7 @@ fn settings(a: &DisturbanceArgs) -> Result<DisturbanceSettings, String> {
         max_simulations: a.max_simulations,
         max_amplitude: a.max_amplitude,
         cap: a.cap,
-        orbit_check: !a.no_orbit_check && a.axis.is_none(),
+        orbit_check: !a.no_orbit_check && a.curve.axis.is_none(),
         ..DisturbanceSettings::default()
     };
     s.validate()
@@ -95,7 +85,7 @@ pub fn run(a: &DisturbanceArgs) -> Result<(), String> {
     let p = a.params.resolve()?;
     let family = Family::parse(&a.family, a.direction.as_deref())?;
     let s = settings(a)?;
-    if let Some(axis) = &a.axis {
+    if let Some(axis) = &a.curve.axis {
         if axis != "v" {
             return Err(format!(
                 "--axis {axis:?}: only v (map A_min over other planes with a scan file, objective = \"disturbance\")"
@@ -108,18 +98,18 @@ pub fn run(a: &DisturbanceArgs) -> Result<(), String> {
     }
     let v = a.v.ok_or("give --v (one speed) or --axis v --from --to")?;
     check_speed(a, "--v", v)?;
-    let claim = match &a.out {
+    let claim = match &a.curve.out {
         Some(out) => Some(crate::output::claim(
             out,
             "disturbance",
             crate::output::LOCK_FILE,
-            a.force,
+            a.curve.force,
         )?),
         None => None,
     };
     let b = band(&p, v)?;
     let r = disturbance_at(&p, &b, v, &family, &s)?;
-    if let Some(out) = &a.out {
+    if let Some(out) = &a.curve.out {
         let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
         crate::output::write_atomic(&out.join("disturbance.json"), text.as_bytes())?;
         separatrix_picture(out, &p, &family, &r)?;
@@ -257,7 +247,7 @@ fn curve(
     family: &Family,
     s: &DisturbanceSettings,
 ) -> Result<(), String> {
-    let (from, to) = match (a.from, a.to) {
+    let (from, to) = match (a.curve.from, a.curve.to) {
         (Some(x), Some(y)) => (x, y),
         _ => return Err("--axis v needs --from and --to".into()),
     };
@@ -270,16 +260,9 @@ fn curve(
             short(from)
         ));
     }
-    if a.points < 2 || a.points > 1000 {
-        return Err(format!("--points = {}: must lie in [2, 1000]", a.points));
-    }
-    let out = a.out.as_ref().ok_or("--axis needs --out DIR")?;
-    let _claim = crate::output::claim(out, "disturbance", crate::output::LOCK_FILE, a.force)?;
+    let (speeds, out, _claim) = a.curve.values_into("disturbance", (from, to))?;
     let started = std::time::Instant::now();
     let b = band(p, to)?;
-    let speeds: Vec<f64> = (0..a.points)
-        .map(|i| from + (to - from) * i as f64 / (a.points - 1) as f64)
-        .collect();
     let results: Vec<Result<Disturbance, String>> = speeds
         .par_iter()
         .with_max_len(1)

@@ -1,5 +1,6 @@
 //! `huntmap instability`: the instability speed of period-1 hunting in the paper's sense.
 
+use crate::output::AxisCurve;
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::{instability, ramp_check, InstabilitySettings};
@@ -7,6 +8,12 @@ use huntmap_model::error::short;
 
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
+#[command(mut_arg("axis", |a| a.help("Trace the instability speed along this parameter instead (K_py, K_px, mu, lambda, ...)")))]
+#[command(mut_arg("from", |a| a.help("First value of --axis")))]
+#[command(mut_arg("to", |a| a.help("Last value of --axis")))]
+#[command(mut_arg("points", |a| a.help("Values of --axis, from --from to --to").required(false).default_value("9")))]
+#[command(mut_arg("out", |a| a.help("Output directory of the --axis curve (CSV and plot)")))]
+#[command(mut_arg("force", |a| a.help("Replace the results of another command (a scan, a diagram) in --out")))]
 pub struct InstabilityArgs {
     #[command(flatten)]
     pub params: ParamArgs,
@@ -31,24 +38,8 @@ pub struct InstabilityArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
-    /// Trace the instability speed along this parameter instead (K_py, K_px, mu, lambda, ...).
-    #[arg(long)]
-    pub axis: Option<String>,
-    /// First value of --axis.
-    #[arg(long)]
-    pub from: Option<f64>,
-    /// Last value of --axis.
-    #[arg(long)]
-    pub to: Option<f64>,
-    /// Values of --axis, from --from to --to.
-    #[arg(long, default_value_t = 9)]
-    pub points: usize,
-    /// Output directory of the --axis curve (CSV and plot).
-    #[arg(long)]
-    pub out: Option<std::path::PathBuf>,
-    /// Replace the results of another command (a scan, a diagram) in --out.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub curve: AxisCurve,
 }
 
 pub fn run(a: &InstabilityArgs) -> Result<(), String> {
@@ -87,7 +78,7 @@ pub fn run(a: &InstabilityArgs) -> Result<(), String> {
         families: !a.no_families,
         ..InstabilitySettings::default()
     };
-    if let Some(axis) = &a.axis {
+    if let Some(axis) = &a.curve.axis {
         // A curve's points list no other families (seconds each).
         let s = InstabilitySettings {
             families: false,
@@ -193,7 +184,7 @@ fn curve(
             "--axis v: the instability speed is a speed; trace it along another parameter".into(),
         );
     }
-    let (from, to) = match (a.from, a.to) {
+    let (from, to) = match (a.curve.from, a.curve.to) {
         (Some(x), Some(y)) => (x, y),
         _ => return Err("--axis needs --from and --to".into()),
     };
@@ -208,14 +199,7 @@ fn curve(
             short(from)
         ));
     }
-    if a.points < 2 || a.points > 1000 {
-        return Err(format!("--points = {}: must lie in [2, 1000]", a.points));
-    }
-    let out = a.out.as_ref().ok_or("--axis needs --out DIR")?;
-    let _claim = crate::output::claim(out, "instability", crate::output::LOCK_FILE, a.force)?;
-    let values: Vec<f64> = (0..a.points)
-        .map(|i| from + (to - from) * i as f64 / (a.points - 1) as f64)
-        .collect();
+    let (values, out, _claim) = a.curve.values_into("instability", (from, to))?;
     let started = std::time::Instant::now();
     let pts = huntmap_analysis::sweep::along(p, axis, &values, s);
     let name = axis.name();

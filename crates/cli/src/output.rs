@@ -30,6 +30,47 @@ impl OutDir {
     }
 }
 
+/// `--axis`, `--from`, `--to`, `--points`, `--out` and `--force` of a command that also traces
+/// its result along one parameter (`instability`, `disturbance`). Each command gives the
+/// flags their help texts and `--points` its default (`#[command(mut_arg(..))]`), since what
+/// the axis may be and what the folder holds differ.
+#[derive(clap::Args, Debug)]
+pub struct AxisCurve {
+    #[arg(long)]
+    pub axis: Option<String>,
+    #[arg(long)]
+    pub from: Option<f64>,
+    #[arg(long)]
+    pub to: Option<f64>,
+    #[arg(long)]
+    pub points: usize,
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    #[arg(long)]
+    pub force: bool,
+}
+
+impl AxisCurve {
+    /// The --points values, evenly from `from` to `to`, and the --out folder, claimed for
+    /// `command` (refused: fewer than 2 or more than 1000 points, no --out).
+    pub fn values_into(
+        &self,
+        command: &str,
+        (from, to): (f64, f64),
+    ) -> Result<(Vec<f64>, &Path, Claim), String> {
+        let n = self.points;
+        if !(2..=1000).contains(&n) {
+            return Err(format!("--points = {n}: must lie in [2, 1000]"));
+        }
+        let out = self.out.as_deref().ok_or("--axis needs --out DIR")?;
+        let claim = claim(out, command, LOCK_FILE, self.force)?;
+        let values = (0..n)
+            .map(|i| from + (to - from) * i as f64 / (n - 1) as f64)
+            .collect();
+        Ok((values, out, claim))
+    }
+}
+
 /// The file in an output folder naming the command whose results it holds.
 const OWNER_FILE: &str = ".huntmap-owner";
 /// The file in an output folder that a running huntmap holds an advisory lock on (a shard
