@@ -2,7 +2,8 @@
 //! (`palc`), the problems it follows (`problem`, with the one default F_p, the central
 //! difference [`central_difference`]; equilibria of a vector field in `equilibrium`, periodic
 //! orbits on a Poincaré section in `periodic`; a problem bordered by one scalar test
-//! function, the extended system of a two-parameter curve, in `bordered`), why a branch or curve ended (`end`).
+//! function, the extended system of a two-parameter curve, in `bordered`), why a branch or
+//! curve ended (`end`).
 
 pub mod bordered;
 pub mod end;

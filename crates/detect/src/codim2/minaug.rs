@@ -97,9 +97,9 @@ fn critical_pair(mults: &[(f64, f64)]) -> Option<(f64, f64)> {
 }
 
 /// The test of the minimally augmented system of a singular fixed point of a map M,
-/// F(u, p1) = M(u) - u = 0 and g = 0 (a [`Bordered`] problem): g is the last component of the solution of the bordered system
-/// [T, b; c^T, 0] (v, g) = (0, 1) with T the [`Singularity`]'s test matrix: g vanishes where T
-/// is singular. Unknowns (u, p1), parameter p2.
+/// F(u, p1) = M(u) - u = 0 and g = 0 (a [`Bordered`] problem): g is the last component of the
+/// solution of the bordered system [T, b; c^T, 0] (v, g) = (0, 1) with T the [`Singularity`]'s
+/// test matrix: g vanishes where T is singular. Unknowns (u, p1), parameter p2.
 ///
 /// g's scale is arbitrary (it depends on the bordering vectors and the test matrix's size: the
 /// bialternate product's entries are products of DM's); it is divided by the largest
