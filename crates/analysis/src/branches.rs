@@ -27,6 +27,47 @@ pub fn bogie_surfaces(eta: f64) -> Vec<GrazingSurface> {
         .collect()
 }
 
+/// The arclength scales of a branch's unknowns (the state on sigma_t less y_t) at the orbit
+/// through `x0` (on sigma_t): each coordinate's amplitude over one period, max |x_i| at the
+/// integrator's steps until the orbit returns to sigma_t (at most 10 s).
+///
+/// The orbit's own size in each coordinate, not the value at the section point: a coordinate
+/// near zero there (a yaw rate crossing zero) with a large amplitude would otherwise count its
+/// changes relative to a floor, and cut every step to a fraction of what the orbit allows.
+pub fn orbit_scale(b: &Bogie, x0: &[f64]) -> Result<Vec<f64>, AnalysisError> {
+    let mut st = Dop853::new(b.clone(), 0.0, x0, ORBIT_SCALE_T_MAX, Settings::default())?
+        .with_sections(vec![Section::new(Y_T, 0.0, Direction::Rising)])?;
+    let mut amp: Vec<f64> = x0.iter().map(|v| v.abs()).collect();
+    let mut visit = |x: &[f64]| {
+        for (a, v) in amp.iter_mut().zip(x) {
+            *a = a.max(v.abs());
+        }
+    };
+    loop {
+        let reason = st.step()?;
+        if reason == huntmap_ode::StopReason::Done {
+            break;
+        }
+        visit(st.state());
+        // The return (a crossing at the start itself is not one).
+        if matches!(reason, huntmap_ode::StopReason::Event { t, .. } if t > ORBIT_SCALE_T_MIN) {
+            break;
+        }
+    }
+    Ok(sigma_t()
+        .reduce(&amp)
+        .into_iter()
+        .map(|a| a.max(ORBIT_SCALE_FLOOR))
+        .collect())
+}
+
+/// The longest integration of [`orbit_scale`] [s] (hunting periods are 0.2-1 s).
+const ORBIT_SCALE_T_MAX: f64 = 10.0;
+/// Crossings of sigma_t before this time [s] are the start's own, not the return.
+const ORBIT_SCALE_T_MIN: f64 = 1e-3;
+/// The smallest scale of [`orbit_scale`] (a coordinate the orbit does not move).
+const ORBIT_SCALE_FLOOR: f64 = 1e-9;
+
 /// A start orbit: shot from a simulated state.
 #[derive(Clone, Debug)]
 pub struct Start {
@@ -164,11 +205,7 @@ pub fn follow_from(
     let sec = sigma_t();
     let ss = ShootingSettings::default();
     let (u0, scale) = match begin {
-        Begin::At(st) => {
-            let u0 = sec.reduce(&st.orbit.x0);
-            let scale: Vec<f64> = u0.iter().map(|v| v.abs().max(1e-3)).collect();
-            (u0, scale)
-        }
+        Begin::At(st) => (sec.reduce(&st.orbit.x0), orbit_scale(&b, &st.orbit.x0)?),
         Begin::Switch { x_b, scale, .. } => (sec.reduce(x_b), scale.clone()),
     };
     let p_scale = p0.abs().max(1e-6);

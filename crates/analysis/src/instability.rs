@@ -94,7 +94,10 @@ pub struct OtherFamily {
     pub symmetric: bool,
     /// The orbit's period where it was found [s].
     pub period: f64,
-    /// Its stable interval [m/s] and how it ends at each side (a kind, or "range").
+    /// Its stable interval [m/s] and how it ends at each side: a bifurcation's kind (at its
+    /// located speed), "grazing", "range" (the end of the window), "rejoins-symmetric" (an
+    /// asymmetric orbit that meets the symmetric family), "step-limit" (the branch's 2000
+    /// points) or "continuation-failed" (at the last stable point).
     pub stable_from: f64,
     pub from_kind: String,
     pub stable_to: f64,
@@ -173,10 +176,17 @@ enum Followed {
     /// The continuation failed (Newton diverged, the step underflowed) after this stable
     /// point: a classified end, not an error.
     Failed(OrbitPoint, String),
+    /// The branch's step limit came before the end of the range, at this stable point (the
+    /// family goes on, from here).
+    StepLimit(OrbitPoint),
 }
 
 /// First step of a branch switched at a pitchfork (scaled arclength: relative to the orbit).
 const SWITCH_STEP: f64 = 2e-4;
+
+/// Retries of a switched branch whose continuation fails at its start, each from 4 times
+/// farther out.
+const SWITCH_RETRIES: usize = 2;
 
 /// Unstable points a switched branch may start with before it counts as born unstable (at
 /// the bogie's pitchforks the asymmetric branch can first turn at a small fold, with a
@@ -232,6 +242,9 @@ fn until_unstable(
         },
     );
     match (r, last_stable) {
+        (Ok(br), Some(o)) if br.end == End::MaxSteps && matches!(end, Followed::Stable) => {
+            Ok((br, Followed::StepLimit(o)))
+        }
         (Ok(br), _) => Ok((br, end)),
         // A failure after stable points ends the branch there (classified), before any it
         // is an error of the start.
@@ -249,6 +262,14 @@ fn until_unstable(
     }
 }
 
+/// The bifurcation of a step's special points nearest its last stable point `a` (a step may
+/// hold several; grazings are not bifurcations).
+fn nearest_bifurcation<'a>(sp: &'a [SpecialPoint], a: &OrbitPoint) -> Option<&'a SpecialPoint> {
+    sp.iter()
+        .filter(|p| p.kind != Kind::Grazing)
+        .min_by(|x, y| (x.param - a.p).abs().total_cmp(&(y.param - a.p).abs()))
+}
+
 /// The special point that explains a loss of stability (kind, speed, precision, state on
 /// sigma_t, the point itself), or one read off the multipliers.
 fn explain(
@@ -257,12 +278,7 @@ fn explain(
     b: &OrbitPoint,
     notes: &mut Vec<String>,
 ) -> (Kind, f64, f64, Vec<f64>, Option<SpecialPoint>) {
-    // The bifurcation nearest the last stable point (a step may hold several special points).
-    let nearest = sp
-        .iter()
-        .filter(|p| p.kind != Kind::Grazing)
-        .min_by(|x, y| (x.param - a.p).abs().total_cmp(&(y.param - a.p).abs()));
-    if let Some(p) = nearest {
+    if let Some(p) = nearest_bifurcation(sp, a) {
         return (
             p.kind,
             p.param,
@@ -658,13 +674,10 @@ fn other_families(
         let ((up, end_up), (down, end_down)) = (up?, down?);
         let edge = |br: &OrbitBranch, end: &Followed, dir: f64| -> (f64, String) {
             match end {
-                Followed::Lost(sp, a, _) => {
-                    let k = sp
-                        .iter()
-                        .find(|p| p.kind != Kind::Grazing)
-                        .map_or("grazing".to_string(), |p| kind_name(p.kind));
-                    (a.p, k)
-                }
+                // Where the located bifurcation is (the last stable point can lie a whole
+                // step before it); at a grazing-induced loss, the last stable point.
+                Followed::Lost(sp, a, _) => nearest_bifurcation(sp, a)
+                    .map_or((a.p, "grazing".to_string()), |p| (p.param, kind_name(p.kind))),
                 _ => {
                     let p = br.points.iter().map(|o| o.p).fold(v, |m, q| {
                         if dir > 0.0 {
@@ -673,7 +686,13 @@ fn other_families(
                             m.min(q)
                         }
                     });
-                    (p, "range".into())
+                    let why = match end {
+                        Followed::StepLimit(_) => "step-limit",
+                        Followed::Failed(..) => "continuation-failed",
+                        Followed::Rejoined(_) => "rejoins-symmetric",
+                        _ => "range",
+                    };
+                    (p, why.into())
                 }
             }
         };
@@ -762,7 +781,19 @@ fn chase(
     let way = if dir > 0.0 { "up" } else { "down" };
     let mut last_loss: Option<(String, f64, f64)> = None;
     for jump in 0..8 {
-        let (br, end) = match until_unstable(base, &current, form, dir, s) {
+        // A switched branch whose first corrections fail next to the singular branch point is
+        // tried again from farther out (4 and 16 times the first step).
+        let mut retries = 0;
+        let followed = loop {
+            match (until_unstable(base, &current, form, dir, s), &mut current) {
+                (Err(_), Begin::Switch { eps, .. }) if retries < SWITCH_RETRIES => {
+                    retries += 1;
+                    *eps *= 4.0;
+                }
+                (r, _) => break r,
+            }
+        };
+        let (br, end) = match followed {
             Ok(r) => r,
             Err(e) => {
                 // The family followed on from the last loss cannot be continued: that loss
@@ -787,15 +818,22 @@ fn chase(
         out.branches.push((format!("{way}-{jump}-{name}"), br));
         let (sp, a, b) = match end {
             Followed::Stable => return Ok(None),
-            Followed::Rejoined(o) => {
+            Followed::Rejoined(ref o) | Followed::StepLimit(ref o) => {
                 // Back on the symmetric family: on the half-period map from here (cheaper,
-                // and regular at its pitchforks).
+                // and regular at its pitchforks). At the step limit: on from the last point.
                 let b = bogie_at(base, o.p)?;
                 let st = start_orbit(&b, &o.x, o.p)?;
-                out.notes.push(format!(
-                    "at {:.6} m/s ({way}) the asymmetric orbit rejoins the symmetric family, followed on",
-                    o.p
-                ));
+                out.notes.push(if matches!(end, Followed::StepLimit(_)) {
+                    format!(
+                        "at {:.6} m/s ({way}) the branch reached its step limit while stable, followed on from there",
+                        o.p
+                    )
+                } else {
+                    format!(
+                        "at {:.6} m/s ({way}) the asymmetric orbit rejoins the symmetric family, followed on",
+                        o.p
+                    )
+                });
                 form = if st.symmetric {
                     Formulation::Symmetric
                 } else {

@@ -129,13 +129,13 @@ fn begin_at<P: Problem>(
     problem: impl FnOnce(ReturnMap<Bogie>) -> P,
 ) -> Switched {
     let b = bogie_at(base, axis, sp.param)?;
+    let scale = crate::branches::orbit_scale(&b, &sigma_t().embed(&sp.u))?;
     let map = ReturnMap::new(b, section, &ShootingSettings::default())?;
     let (mu, w) = branch_direction(&mut problem(map), &sp.u, sp.param, -1.0)?;
-    Ok((switch_at(sp, w, eps), mu))
+    Ok((switch_at(sp, w, eps, scale), mu))
 }
 
-fn switch_at(sp: &SpecialPoint, w: Vec<f64>, eps: f64) -> Begin {
-    let scale: Vec<f64> = sp.u.iter().map(|v| v.abs().max(SMALL)).collect();
+fn switch_at(sp: &SpecialPoint, w: Vec<f64>, eps: f64, scale: Vec<f64>) -> Begin {
     Begin::Switch {
         p: sp.param,
         x_b: sigma_t().embed(&sp.u),

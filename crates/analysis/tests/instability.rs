@@ -83,3 +83,97 @@ fn ramp_check_agrees_for_new_wheels() {
     let c = ramp_check(&p, &r, 0.1).unwrap();
     assert!(c.agree, "{c:?} vs {r:?}");
 }
+
+/// A worn-wheel design whose period-1 family the continuation once crawled along (its scale
+/// was the orbit's section point, where the yaw rates cross zero: 2000 points from 73.5 to
+/// 88.3 m/s, then reported stable to v_max = 400 m/s). Followed at the orbit's own scale, the
+/// family loses stability at a located bifurcation, and simulations on both sides agree.
+#[test]
+fn worn_design_loses_period_one_at_a_located_bifurcation() {
+    let mut p = Params::preset(huntmap_model::Preset::Worn);
+    p.set(huntmap_model::Param::K_px, 2.263157894736842e7).unwrap();
+    p.set(huntmap_model::Param::K_py, 3.2631578947368423e6).unwrap();
+    let s = InstabilitySettings {
+        down: false,
+        ..InstabilitySettings::default()
+    };
+    let r = instability(&p, &s).unwrap();
+    let vi = r.v_instability.unwrap();
+    let kind = r.instability_kind.clone().unwrap();
+    assert!(
+        ["period-doubling", "neimark-sacker", "fold", "pitchfork"].contains(&kind.as_str()),
+        "{kind} at {vi}: {:?}",
+        r.notes
+    );
+    assert!(vi < 150.0 && r.precision < 1e-5, "{vi} ± {}", r.precision);
+    let followed: usize = r.branches.iter().map(|(_, b)| b.points.len()).sum();
+    assert!(followed < 500, "{followed} points");
+    // Period 1 just below, on the family's last point; not period 1 just above.
+    let last = r.branches.last().unwrap().1.points.last().unwrap();
+    let x0: [f64; DIM] = last.x.clone().try_into().unwrap();
+    let sim = |v: f64| {
+        let mut q = p.clone();
+        q.v = v;
+        let s = SimSettings {
+            transient: 80.0,
+            record: 20.0,
+            lyapunov: false,
+            ..SimSettings::default()
+        };
+        attractor_at(&Bogie::new(q), &x0, &s, &ClassifySettings::default())
+            .unwrap()
+            .0
+    };
+    let below = sim(vi - 0.5);
+    assert_eq!(below.n, Some(1), "{below:?}");
+    let above = sim(vi + 0.5);
+    assert_ne!(
+        (above.kind, above.n),
+        (Kind::Periodic, Some(1)),
+        "{above:?}"
+    );
+}
+
+/// The arclength scale of a branch is each coordinate's amplitude over the orbit: against the
+/// state sampled at 1000 evenly spaced times of one period (the criterion orbit at 112 m/s).
+#[test]
+fn orbit_scale_is_the_orbits_amplitude_per_coordinate() {
+    use huntmap_analysis::branches::{orbit_scale, section_point, sigma_t};
+    let mut p = Params::criterion();
+    p.v = 112.0;
+    let b = Bogie::new(p);
+    let mut x0 = [0.0; DIM];
+    x0[y_w(0)] = 0.005;
+    let guess = section_point(&b, &x0, 40.0).unwrap();
+    let st = huntmap_analysis::start_orbit(&b, &guess, 112.0).unwrap();
+    let scale = orbit_scale(&b, &st.orbit.x0).unwrap();
+    let period = st.orbit.period;
+    let mut amp = vec![0.0_f64; DIM];
+    let mut run = huntmap_ode::Dop853::new(
+        b.clone(),
+        0.0,
+        &st.orbit.x0,
+        period,
+        huntmap_ode::Settings::default(),
+    )
+    .unwrap();
+    for k in 1..=1000 {
+        run.set_t_end(period * k as f64 / 1000.0).unwrap();
+        run.run_to_end().unwrap();
+        for (a, x) in amp.iter_mut().zip(run.state()) {
+            *a = a.max(x.abs());
+        }
+    }
+    let amp = sigma_t().reduce(&amp);
+    let u0 = sigma_t().reduce(&st.orbit.x0);
+    assert_eq!(scale.len(), amp.len());
+    for i in 0..amp.len() {
+        assert!(
+            (scale[i] - amp[i]).abs() <= 0.03 * amp[i] && scale[i] >= u0[i].abs(),
+            "coordinate {i}: scale {} against the amplitude {} (|u0| {})",
+            scale[i],
+            amp[i],
+            u0[i].abs()
+        );
+    }
+}

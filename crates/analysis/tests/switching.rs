@@ -74,7 +74,8 @@ fn hopf_branch_meets_the_simulated_family_and_the_doubled_branch_is_the_period_2
     let pd = specials(asym, Kind::PeriodDoubling)[0].clone();
     let vi = r.v_instability.unwrap();
     assert!((pd.param - vi).abs() < 1e-5);
-    let (begin, mu) = doubling_begin(&base, Param::v, &pd, 0.01).unwrap();
+    // The first step, 0.2 % of the orbit's amplitude (the scale of every coordinate).
+    let (begin, mu) = doubling_begin(&base, Param::v, &pd, 2e-3).unwrap();
     assert!((mu + 1.0).abs() < 1e-4, "multiplier {mu}");
     let v_end = pd.param + 0.4;
     let doubled = follow_from(
@@ -90,6 +91,13 @@ fn hopf_branch_meets_the_simulated_family_and_the_doubled_branch_is_the_period_2
         &mut all,
     )
     .unwrap();
+    let first = &doubled.points[0];
+    assert!(
+        (first.p - pd.param).abs() < 0.05,
+        "first doubled orbit at {} (doubling at {})",
+        first.p,
+        pd.param
+    );
     let last = doubled.points.last().unwrap();
     assert!(
         (last.p - v_end).abs() < 1e-9,
