@@ -119,25 +119,31 @@ impl<P: Problem> Palc<P> {
         let mut seed = vec![0.0; n + 1];
         seed[n] = settings.direction;
         let (tangent, jac) = tangent(&mut problem, &u, p0, &u_scale, settings.p_scale, &seed)?;
+        let current = Point {
+            p: p0,
+            u,
+            tangent,
+            ds: 0.0,
+            iterations,
+            jac,
+            chord: false,
+        };
+        Ok(Palc::starting_at(problem, settings, u_scale, current))
+    }
+
+    /// A branch at `current`, no step taken yet: the next step is `ds0` long.
+    fn starting_at(problem: P, settings: ContSettings, u_scale: Vec<f64>, current: Point) -> Self {
         let ds = settings.ds0;
-        Ok(Palc {
+        Palc {
             problem,
             settings,
             u_scale,
-            current: Point {
-                p: p0,
-                u,
-                tangent,
-                ds: 0.0,
-                iterations,
-                jac,
-                chord: false,
-            },
+            current,
             ds,
             steps: 0,
             done: None,
             chord_only: false,
-        })
+        }
     }
 
     /// Branch switching: starts the branch that leaves the point (u_b, p_b) of another branch
@@ -183,17 +189,7 @@ impl<P: Problem> Palc<P> {
             jac: vec![],
             chord: false,
         };
-        let ds = settings.ds0;
-        let mut palc = Palc {
-            problem,
-            settings,
-            u_scale,
-            current: from.clone(),
-            ds,
-            steps: 0,
-            done: None,
-            chord_only: false,
-        };
+        let mut palc = Palc::starting_at(problem, settings, u_scale, from.clone());
         let first = palc.correct_from(&from, eps)?;
         // The first point must lie near the prediction (not on some other branch far away).
         let moved = palc.correction(&first);
