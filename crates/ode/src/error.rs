@@ -1,5 +1,6 @@
 //! The failures of an integration, as values: every way a step can go wrong is an [`OdeError`]
-//! variant carrying the numbers that locate it (time, step, component, setting).
+//! variant carrying the numbers that locate it (time, step, component, setting). The refusals
+//! of a user's input, [`InvalidSetting`] and [`DimensionMismatch`], are shooting's too.
 
 use thiserror::Error;
 
@@ -36,21 +37,56 @@ pub enum OdeError {
         steps: u64,
     },
     /// A setting (or a section definition, or an initial condition) is out of range.
-    #[error("invalid setting {field} = {value}: {reason}")]
-    InvalidSetting {
-        /// Name of the offending field.
-        field: &'static str,
-        /// Its value (indices are given as f64).
-        value: f64,
-        /// What it must be.
-        reason: &'static str,
-    },
+    #[error(transparent)]
+    InvalidSetting(#[from] InvalidSetting),
     /// A state vector has the wrong length.
-    #[error("dimension mismatch: expected {expected}, found {found}")]
-    DimensionMismatch {
-        /// The field's dimension.
-        expected: usize,
-        /// The length given.
-        found: usize,
-    },
+    #[error(transparent)]
+    DimensionMismatch(#[from] DimensionMismatch),
+}
+
+/// A setting, or another argument given by the user, out of range: the integrator's
+/// [`OdeError::InvalidSetting`] and shooting's alike.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[error("invalid setting {field} = {value}: {reason}")]
+pub struct InvalidSetting {
+    /// Name of the offending field.
+    pub field: &'static str,
+    /// Its value (counts and indices given as f64).
+    pub value: f64,
+    /// What it must be.
+    pub reason: &'static str,
+}
+
+impl InvalidSetting {
+    /// `field` = `value` refused: it `reason`.
+    pub fn new(field: &'static str, value: f64, reason: &'static str) -> Self {
+        InvalidSetting {
+            field,
+            value,
+            reason,
+        }
+    }
+}
+
+/// A vector or matrix of the wrong length: the integrator's [`OdeError::DimensionMismatch`]
+/// and shooting's alike.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error)]
+#[error("dimension mismatch: expected {expected}, found {found}")]
+pub struct DimensionMismatch {
+    /// The length required.
+    pub expected: usize,
+    /// The length given.
+    pub found: usize,
+}
+
+impl DimensionMismatch {
+    /// Refuses a length `found` other than `expected`.
+    #[inline]
+    pub fn check(expected: usize, found: usize) -> Result<(), DimensionMismatch> {
+        if found == expected {
+            Ok(())
+        } else {
+            Err(DimensionMismatch { expected, found })
+        }
+    }
 }

@@ -70,20 +70,18 @@ impl Section {
     /// Checks that the section fits a field of dimension n: its index below n, its value
     /// finite.
     pub fn check(&self, n: usize) -> Result<(), crate::OdeError> {
-        let invalid = |field, value, reason| crate::OdeError::InvalidSetting {
-            field,
-            value,
-            reason,
-        };
         if self.index >= n {
-            return Err(invalid(
+            return Err(crate::InvalidSetting::new(
                 "section.index",
                 self.index as f64,
                 "must be below the field's dimension",
-            ));
+            )
+            .into());
         }
         if !self.value.is_finite() {
-            return Err(invalid("section.value", self.value, "must be finite"));
+            return Err(
+                crate::InvalidSetting::new("section.value", self.value, "must be finite").into(),
+            );
         }
         Ok(())
     }

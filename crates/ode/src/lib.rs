@@ -91,7 +91,7 @@ pub mod variational;
 pub mod work;
 
 pub use dop853::{Dop853, Stats, StopReason};
-pub use error::OdeError;
+pub use error::{DimensionMismatch, InvalidSetting, OdeError};
 pub use events::{Direction, Section};
 pub use settings::Settings;
 pub use variational::Tangent;

@@ -1,7 +1,8 @@
 //! Tolerances and limits of the integrator ([`Settings`]) and their validation: each setting
-//! out of range is reported as [`OdeError::InvalidSetting`] naming the field and its value.
+//! out of range is reported as [`OdeError::InvalidSetting`] naming the field and its value; the
+//! checks that shooting's settings share with these are public.
 
-use crate::OdeError;
+use crate::{InvalidSetting, OdeError};
 
 /// Tolerances and limits of [`crate::Dop853`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,11 +76,56 @@ impl Default for Settings {
 }
 
 fn invalid(field: &'static str, value: f64, reason: &'static str) -> OdeError {
-    OdeError::InvalidSetting {
-        field,
-        value,
-        reason,
+    InvalidSetting::new(field, value, reason).into()
+}
+
+/// Refuses `value` for `field` unless it is positive and finite.
+pub fn positive_finite(field: &'static str, value: f64) -> Result<(), InvalidSetting> {
+    if value > 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(InvalidSetting::new(
+            field,
+            value,
+            "must be positive and finite",
+        ))
     }
+}
+
+/// Refuses `value` for `field` unless it is positive (infinity allowed: no limit).
+pub fn positive_or_infinite(field: &'static str, value: f64) -> Result<(), InvalidSetting> {
+    if value.is_nan() || value <= 0.0 {
+        Err(InvalidSetting::new(
+            field,
+            value,
+            "must be positive (may be infinite)",
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// Refuses a count of 0 for `field`.
+pub fn at_least_one(field: &'static str, count: u64) -> Result<(), InvalidSetting> {
+    if count == 0 {
+        Err(InvalidSetting::new(field, 0.0, "must be at least 1"))
+    } else {
+        Ok(())
+    }
+}
+
+/// Refuses a relative tolerance `rtol` that is not positive and finite, or below what double
+/// precision resolves (1e-15).
+pub fn relative_tolerance(rtol: f64) -> Result<(), InvalidSetting> {
+    positive_finite("rtol", rtol)?;
+    if rtol < 1e-15 {
+        return Err(InvalidSetting::new(
+            "rtol",
+            rtol,
+            "must be at least 1e-15 (double precision)",
+        ));
+    }
+    Ok(())
 }
 
 impl Settings {
@@ -104,19 +150,8 @@ impl Settings {
     /// Checks every field; the first one out of range is returned as
     /// [`OdeError::InvalidSetting`], e.g. `rtol = -1: must be positive and finite`.
     pub fn validate(&self) -> Result<(), OdeError> {
-        if !(self.rtol > 0.0 && self.rtol.is_finite()) {
-            return Err(invalid("rtol", self.rtol, "must be positive and finite"));
-        }
-        if self.rtol < 1e-15 {
-            return Err(invalid(
-                "rtol",
-                self.rtol,
-                "must be at least 1e-15 (double precision)",
-            ));
-        }
-        if !(self.atol > 0.0 && self.atol.is_finite()) {
-            return Err(invalid("atol", self.atol, "must be positive and finite"));
-        }
+        relative_tolerance(self.rtol)?;
+        positive_finite("atol", self.atol)?;
         if !(self.h_init >= 0.0 && self.h_init.is_finite()) {
             return Err(invalid(
                 "h_init",
@@ -131,13 +166,7 @@ impl Settings {
                 "must be positive when fixed_step is set",
             ));
         }
-        if self.h_max.is_nan() || self.h_max <= 0.0 {
-            return Err(invalid(
-                "h_max",
-                self.h_max,
-                "must be positive (may be infinite)",
-            ));
-        }
+        positive_or_infinite("h_max", self.h_max)?;
         if !(self.h_min >= 0.0 && self.h_min.is_finite()) {
             return Err(invalid(
                 "h_min",
@@ -148,23 +177,9 @@ impl Settings {
         if self.h_min > self.h_max {
             return Err(invalid("h_min", self.h_min, "must not exceed h_max"));
         }
-        if self.max_steps == 0 {
-            return Err(invalid("max_steps", 0.0, "must be at least 1"));
-        }
-        if !(self.event_tol > 0.0 && self.event_tol.is_finite()) {
-            return Err(invalid(
-                "event_tol",
-                self.event_tol,
-                "must be positive and finite",
-            ));
-        }
-        if self.blowup.is_nan() || self.blowup <= 0.0 {
-            return Err(invalid(
-                "blowup",
-                self.blowup,
-                "must be positive (may be infinite)",
-            ));
-        }
+        at_least_one("max_steps", self.max_steps)?;
+        positive_finite("event_tol", self.event_tol)?;
+        positive_or_infinite("blowup", self.blowup)?;
         if self.tail_tol_factor.is_nan() || self.tail_tol_factor < 1.0 {
             return Err(invalid(
                 "tail_tol_factor",
@@ -195,11 +210,11 @@ mod tests {
         let e = s.validate().unwrap_err();
         assert_eq!(
             e,
-            OdeError::InvalidSetting {
+            OdeError::InvalidSetting(InvalidSetting {
                 field: "rtol",
                 value: -1.0,
                 reason: "must be positive and finite"
-            }
+            })
         );
         assert_eq!(
             e.to_string(),
@@ -255,7 +270,9 @@ mod tests {
         ];
         for (s, name) in cases {
             match s.validate() {
-                Err(OdeError::InvalidSetting { field, .. }) => assert_eq!(field, name),
+                Err(OdeError::InvalidSetting(InvalidSetting { field, .. })) => {
+                    assert_eq!(field, name)
+                }
                 other => panic!("{name}: {other:?}"),
             }
         }

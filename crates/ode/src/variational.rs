@@ -6,7 +6,7 @@
 //! that the switch tests interpolate only those): the field being continuous across them, the
 //! saltation matrix is the identity and V needs no jump when the mode flips.
 
-use crate::OdeError;
+use crate::{DimensionMismatch, OdeError};
 use huntmap_system::{Linearize, Mode, VectorField};
 
 /// The variational extension of a field: state `[x; V]` with V n×m stored row-major
@@ -59,18 +59,8 @@ impl<F: Linearize> Tangent<F> {
     /// Writes [x0; I] (the first m columns of the n×n identity) into `out`.
     pub fn initial_state_into(&self, x0: &[f64], out: &mut [f64]) -> Result<(), OdeError> {
         let (n, m) = (self.n, self.m);
-        if x0.len() != n {
-            return Err(OdeError::DimensionMismatch {
-                expected: n,
-                found: x0.len(),
-            });
-        }
-        if out.len() != n + n * m {
-            return Err(OdeError::DimensionMismatch {
-                expected: n + n * m,
-                found: out.len(),
-            });
-        }
+        DimensionMismatch::check(n, x0.len())?;
+        DimensionMismatch::check(n + n * m, out.len())?;
         out[..n].copy_from_slice(x0);
         let v = &mut out[n..];
         v.fill(0.0);
@@ -90,18 +80,8 @@ impl<F: Linearize> Tangent<F> {
     /// [x0; V0] with V0 given n×m row-major.
     pub fn state_with(&self, x0: &[f64], v0: &[f64]) -> Result<Vec<f64>, OdeError> {
         let (n, m) = (self.n, self.m);
-        if x0.len() != n {
-            return Err(OdeError::DimensionMismatch {
-                expected: n,
-                found: x0.len(),
-            });
-        }
-        if v0.len() != n * m {
-            return Err(OdeError::DimensionMismatch {
-                expected: n * m,
-                found: v0.len(),
-            });
-        }
+        DimensionMismatch::check(n, x0.len())?;
+        DimensionMismatch::check(n * m, v0.len())?;
         let mut out = Vec::with_capacity(n + n * m);
         out.extend_from_slice(x0);
         out.extend_from_slice(v0);

@@ -3,7 +3,9 @@
 mod common;
 
 use common::{Harmonic, SqrtSink, Square};
-use huntmap_ode::{Direction, Dop853, OdeError, Section, Settings, StopReason};
+use huntmap_ode::{
+    DimensionMismatch, Direction, Dop853, InvalidSetting, OdeError, Section, Settings, StopReason,
+};
 
 #[test]
 fn invalid_settings_are_named() {
@@ -12,7 +14,7 @@ fn invalid_settings_are_named() {
         ..Settings::default()
     };
     match Dop853::new(Harmonic, 0.0, &[1.0, 0.0], 1.0, s) {
-        Err(e @ OdeError::InvalidSetting { field: "rtol", .. }) => {
+        Err(e @ OdeError::InvalidSetting(InvalidSetting { field: "rtol", .. })) => {
             assert_eq!(
                 e.to_string(),
                 "invalid setting rtol = -1: must be positive and finite"
@@ -26,19 +28,26 @@ fn invalid_settings_are_named() {
     };
     assert!(matches!(
         Dop853::new(Harmonic, 0.0, &[1.0, 0.0], 1.0, s),
-        Err(OdeError::InvalidSetting {
+        Err(OdeError::InvalidSetting(InvalidSetting {
             field: "event_tol",
             ..
-        })
+        }))
     ));
     assert!(matches!(
         Dop853::new(Harmonic, 0.0, &[1.0, 0.0], f64::NAN, Settings::default()),
-        Err(OdeError::InvalidSetting { field: "t_end", .. })
+        Err(OdeError::InvalidSetting(InvalidSetting {
+            field: "t_end",
+            ..
+        }))
     ));
     let ode = Dop853::new(Harmonic, 0.0, &[1.0, 0.0], 1.0, Settings::default()).unwrap();
     assert!(matches!(
         ode.with_sections(vec![Section::new(2, 0.0, Direction::Both)]),
-        Err(OdeError::InvalidSetting { field: "section.index", value, .. }) if value == 2.0
+        Err(OdeError::InvalidSetting(InvalidSetting {
+            field: "section.index",
+            value,
+            ..
+        })) if value == 2.0
     ));
 }
 
@@ -46,18 +55,18 @@ fn invalid_settings_are_named() {
 fn dimension_mismatch() {
     assert_eq!(
         Dop853::new(Harmonic, 0.0, &[1.0], 1.0, Settings::default()).err(),
-        Some(OdeError::DimensionMismatch {
+        Some(OdeError::DimensionMismatch(DimensionMismatch {
             expected: 2,
             found: 1
-        })
+        }))
     );
     let mut ode = Dop853::new(Harmonic, 0.0, &[1.0, 0.0], 1.0, Settings::default()).unwrap();
     assert!(matches!(
         ode.reset(0.0, &[1.0, 2.0, 3.0]),
-        Err(OdeError::DimensionMismatch {
+        Err(OdeError::DimensionMismatch(DimensionMismatch {
             expected: 2,
             found: 3
-        })
+        }))
     ));
 }
 

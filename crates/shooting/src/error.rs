@@ -1,8 +1,9 @@
 //! The failures of shooting, as values: every way a periodic-orbit computation can go wrong is
 //! a [`ShootingError`] variant carrying the numbers that locate it (iteration, residual, time,
-//! setting). Nothing in this crate panics on a user's input.
+//! setting). Nothing in this crate panics on a user's input, which it refuses with the
+//! integrator's [`InvalidSetting`] and [`DimensionMismatch`].
 
-use huntmap_ode::OdeError;
+use huntmap_ode::{DimensionMismatch, InvalidSetting, OdeError};
 use thiserror::Error;
 
 /// Why a periodic orbit could not be computed.
@@ -63,23 +64,11 @@ pub enum ShootingError {
         motion: f64,
     },
     /// A setting (or an argument such as a section index or a time) is out of range.
-    #[error("invalid setting {field} = {value}: {reason}")]
-    InvalidSetting {
-        /// Name of the offending field.
-        field: &'static str,
-        /// Its value (counts and indices given as f64).
-        value: f64,
-        /// What it must be.
-        reason: &'static str,
-    },
+    #[error(transparent)]
+    InvalidSetting(#[from] InvalidSetting),
     /// A state vector or matrix has the wrong length.
-    #[error("dimension mismatch: expected {expected}, found {found}")]
-    DimensionMismatch {
-        /// The length required.
-        expected: usize,
-        /// The length given.
-        found: usize,
-    },
+    #[error(transparent)]
+    DimensionMismatch(#[from] DimensionMismatch),
     /// The eigenvalue solver did not converge on an n×n matrix (or it held non-finite
     /// entries).
     #[error("eigenvalue computation failed on a {n}×{n} matrix")]
@@ -98,18 +87,8 @@ impl ShootingError {
     /// it to shooting); any other integrator error as [`ShootingError::Integration`].
     pub fn from_setting(e: OdeError) -> Self {
         match e {
-            OdeError::InvalidSetting {
-                field,
-                value,
-                reason,
-            } => ShootingError::InvalidSetting {
-                field,
-                value,
-                reason,
-            },
-            OdeError::DimensionMismatch { expected, found } => {
-                ShootingError::DimensionMismatch { expected, found }
-            }
+            OdeError::InvalidSetting(e) => ShootingError::InvalidSetting(e),
+            OdeError::DimensionMismatch(e) => ShootingError::DimensionMismatch(e),
             e => ShootingError::Integration(e),
         }
     }

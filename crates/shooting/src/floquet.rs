@@ -104,6 +104,7 @@ pub fn attach_half_period<F: Linearize + Symmetric>(
 mod tests {
     use super::*;
     use crate::Complex;
+    use huntmap_ode::DimensionMismatch;
 
     #[test]
     fn sorted_by_modulus_largest_first() {
@@ -129,10 +130,10 @@ mod tests {
         );
         assert_eq!(
             multipliers(&[1.0; 3], 2),
-            Err(ShootingError::DimensionMismatch {
+            Err(ShootingError::DimensionMismatch(DimensionMismatch {
                 expected: 4,
                 found: 3
-            })
+            }))
         );
         let a = [Complex::new(1.0, 0.0), Complex::new(0.0, 2.0)];
         let b = [Complex::new(0.0, 2.0), Complex::new(1.0, 1e-3)];

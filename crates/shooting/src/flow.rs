@@ -10,7 +10,8 @@
 //! exact (to the integration tolerance) across them.
 
 use crate::{PoincareSection, ShootingError, ShootingSettings};
-use huntmap_ode::{Dop853, Stats, Tangent};
+use huntmap_ode::settings::at_least_one;
+use huntmap_ode::{DimensionMismatch, Dop853, InvalidSetting, Stats, Tangent};
 use huntmap_system::Linearize;
 
 /// A point of the flow with its fundamental matrix.
@@ -42,11 +43,9 @@ impl<F: Linearize> Flow<F> {
         settings.validate()?;
         let n = field.dim();
         if n == 0 {
-            return Err(ShootingError::InvalidSetting {
-                field: "dim",
-                value: 0.0,
-                reason: "the field must have at least one state",
-            });
+            return Err(
+                InvalidSetting::new("dim", 0.0, "the field must have at least one state").into(),
+            );
         }
         let tangent = Tangent::full(field);
         let z0 = tangent.initial_state(&vec![0.0; n])?;
@@ -90,12 +89,7 @@ impl<F: Linearize> Flow<F> {
     }
 
     fn start(&mut self, x0: &[f64], t_end: f64) -> Result<(), ShootingError> {
-        if x0.len() != self.n {
-            return Err(ShootingError::DimensionMismatch {
-                expected: self.n,
-                found: x0.len(),
-            });
-        }
+        DimensionMismatch::check(self.n, x0.len())?;
         self.z0[..self.n].copy_from_slice(x0);
         // [x0; I]: the identity block is never overwritten.
         self.ode.set_t_end(t_end)?;
@@ -123,11 +117,9 @@ impl<F: Linearize> Flow<F> {
     /// φ_t(x0) and Φ(t) over the fixed time t ≥ 0.
     pub fn flow(&mut self, x0: &[f64], t: f64) -> Result<FlowPoint, ShootingError> {
         if !(t >= 0.0 && t.is_finite()) {
-            return Err(ShootingError::InvalidSetting {
-                field: "t",
-                value: t,
-                reason: "flow time must be finite and non-negative",
-            });
+            return Err(
+                InvalidSetting::new("t", t, "flow time must be finite and non-negative").into(),
+            );
         }
         self.start(x0, t)?;
         self.ode.set_sections(Vec::new())?;
@@ -148,13 +140,7 @@ impl<F: Linearize> Flow<F> {
         n_returns: usize,
     ) -> Result<FlowPoint, ShootingError> {
         section.check(self.n)?;
-        if n_returns == 0 {
-            return Err(ShootingError::InvalidSetting {
-                field: "n_returns",
-                value: 0.0,
-                reason: "must be at least 1",
-            });
-        }
+        at_least_one("n_returns", n_returns as u64)?;
         self.start(x0, self.t_max)?;
         self.ode.set_sections(vec![section.terminal()])?;
         let mut t = 0.0;

@@ -71,7 +71,7 @@ pub mod spectrum;
 
 pub use error::ShootingError;
 pub use flow::{Flow, FlowPoint};
-pub use huntmap_ode::Direction;
+pub use huntmap_ode::{DimensionMismatch, Direction, InvalidSetting};
 pub use multiple::MultipleShooting;
 pub use newton::SingleShooting;
 pub use orbit::{HalfPeriod, PeriodicOrbit};

@@ -16,6 +16,8 @@
 use crate::flow::{Flow, FlowPoint};
 use crate::newton::{damped_newton, Linearized};
 use crate::{PeriodicOrbit, PoincareSection, ShootingError, ShootingSettings};
+use huntmap_ode::settings::positive_finite;
+use huntmap_ode::DimensionMismatch;
 use huntmap_system::{Linearize, Symmetric};
 
 /// Multiple shooting with `settings.segments` segments per period (module docs).
@@ -115,25 +117,11 @@ impl<F: Linearize> MultipleShooting<F> {
     ) -> Result<PeriodicOrbit, ShootingError> {
         let n = self.flow.dim();
         let m = self.settings.segments;
-        if points.len() != m {
-            return Err(ShootingError::DimensionMismatch {
-                expected: m,
-                found: points.len(),
-            });
+        DimensionMismatch::check(m, points.len())?;
+        for p in points {
+            DimensionMismatch::check(n, p.len())?;
         }
-        if let Some(p) = points.iter().find(|p| p.len() != n) {
-            return Err(ShootingError::DimensionMismatch {
-                expected: n,
-                found: p.len(),
-            });
-        }
-        if !(period > 0.0 && period.is_finite()) {
-            return Err(ShootingError::InvalidSetting {
-                field: "period",
-                value: period,
-                reason: "must be positive and finite",
-            });
-        }
+        positive_finite("period", period)?;
         let big = n * m + 1;
         let mut u0: Vec<f64> = points.concat();
         u0.push(period);
@@ -141,13 +129,7 @@ impl<F: Linearize> MultipleShooting<F> {
         let flow = &mut self.flow;
         let sol = damped_newton(u0, &self.settings, |u| {
             let t = u[n * m];
-            if !(t > 0.0 && t.is_finite()) {
-                return Err(ShootingError::InvalidSetting {
-                    field: "period",
-                    value: t,
-                    reason: "must be positive and finite",
-                });
-            }
+            positive_finite("period", t)?;
             let h = t / m as f64;
             let mut segs: Vec<FlowPoint> = Vec::with_capacity(m);
             for i in 0..m {

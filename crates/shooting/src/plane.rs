@@ -3,7 +3,7 @@
 //! below the flow and the return maps.
 
 use crate::ShootingError;
-use huntmap_ode::{Direction, Section};
+use huntmap_ode::{DimensionMismatch, Direction, Section};
 
 /// The Poincaré section `x[index]` = value, counted when crossed in `direction`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,12 +56,7 @@ impl PoincareSection {
     /// A guess of dimension n put on the section (its x_k replaced by c); a guess of another
     /// length is refused.
     pub fn put_on(&self, guess: &[f64], n: usize) -> Result<Vec<f64>, ShootingError> {
-        if guess.len() != n {
-            return Err(ShootingError::DimensionMismatch {
-                expected: n,
-                found: guess.len(),
-            });
-        }
+        DimensionMismatch::check(n, guess.len())?;
         let mut x = guess.to_vec();
         x[self.index] = self.value;
         Ok(x)

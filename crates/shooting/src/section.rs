@@ -100,6 +100,7 @@ impl<F: Linearize> ReturnMap<F> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use huntmap_ode::InvalidSetting;
 
     #[test]
     fn reduce_and_embed_are_inverse() {
@@ -133,10 +134,10 @@ mod tests {
         assert!(s.check(3).is_ok());
         assert!(matches!(
             s.check(0),
-            Err(ShootingError::InvalidSetting {
+            Err(ShootingError::InvalidSetting(InvalidSetting {
                 field: "section.index",
                 ..
-            })
+            }))
         ));
     }
 }

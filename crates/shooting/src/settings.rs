@@ -3,7 +3,10 @@
 //! value, e.g. `newton_tol = -1: must be positive and finite`.
 
 use crate::ShootingError;
-use huntmap_ode::Settings;
+use huntmap_ode::settings::{
+    at_least_one, positive_finite, positive_or_infinite, relative_tolerance,
+};
+use huntmap_ode::{InvalidSetting, Settings};
 
 /// Tolerances and limits of [`crate::SingleShooting`] and [`crate::MultipleShooting`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -63,68 +66,24 @@ impl Default for ShootingSettings {
     }
 }
 
-fn invalid(field: &'static str, value: f64, reason: &'static str) -> ShootingError {
-    ShootingError::InvalidSetting {
-        field,
-        value,
-        reason,
-    }
-}
-
-fn positive_finite(field: &'static str, value: f64) -> Result<(), ShootingError> {
-    if value > 0.0 && value.is_finite() {
-        Ok(())
-    } else {
-        Err(invalid(field, value, "must be positive and finite"))
-    }
-}
-
 impl ShootingSettings {
     /// Checks every field; the first one out of range is returned as
     /// [`ShootingError::InvalidSetting`] with its name and value.
     pub fn validate(&self) -> Result<(), ShootingError> {
-        positive_finite("rtol", self.rtol)?;
-        if self.rtol < 1e-15 {
-            return Err(invalid(
-                "rtol",
-                self.rtol,
-                "must be at least 1e-15 (double precision)",
-            ));
-        }
+        relative_tolerance(self.rtol)?;
         positive_finite("atol", self.atol)?;
         positive_finite("event_tol", self.event_tol)?;
         positive_finite("newton_tol", self.newton_tol)?;
-        if self.max_iter == 0 {
-            return Err(invalid("max_iter", 0.0, "must be at least 1"));
-        }
+        at_least_one("max_iter", self.max_iter as u64)?;
         if !(self.min_damping > 0.0 && self.min_damping <= 1.0) {
-            return Err(invalid(
-                "min_damping",
-                self.min_damping,
-                "must lie in (0, 1]",
-            ));
+            let reason = "must lie in (0, 1]";
+            return Err(InvalidSetting::new("min_damping", self.min_damping, reason).into());
         }
         positive_finite("t_max", self.t_max)?;
-        if self.segments == 0 {
-            return Err(invalid("segments", 0.0, "must be at least 1"));
-        }
-        if self.max_steps == 0 {
-            return Err(invalid("max_steps", 0.0, "must be at least 1"));
-        }
-        if self.blowup.is_nan() || self.blowup <= 0.0 {
-            return Err(invalid(
-                "blowup",
-                self.blowup,
-                "must be positive (may be infinite)",
-            ));
-        }
-        if self.trivial_tol.is_nan() || self.trivial_tol <= 0.0 {
-            return Err(invalid(
-                "trivial_tol",
-                self.trivial_tol,
-                "must be positive (may be infinite)",
-            ));
-        }
+        at_least_one("segments", self.segments as u64)?;
+        at_least_one("max_steps", self.max_steps)?;
+        positive_or_infinite("blowup", self.blowup)?;
+        positive_or_infinite("trivial_tol", self.trivial_tol)?;
         positive_finite("symmetry_tol", self.symmetry_tol)?;
         Ok(())
     }
@@ -171,11 +130,11 @@ mod tests {
         let e = s.validate().unwrap_err();
         assert_eq!(
             e,
-            ShootingError::InvalidSetting {
+            ShootingError::InvalidSetting(InvalidSetting {
                 field: "newton_tol",
                 value: -1.0,
                 reason: "must be positive and finite"
-            }
+            })
         );
         assert_eq!(
             e.to_string(),
@@ -245,7 +204,9 @@ mod tests {
         ];
         for (s, name) in cases {
             match s.validate() {
-                Err(ShootingError::InvalidSetting { field, .. }) => assert_eq!(field, name),
+                Err(ShootingError::InvalidSetting(InvalidSetting { field, .. })) => {
+                    assert_eq!(field, name)
+                }
                 other => panic!("{name}: {other:?}"),
             }
         }

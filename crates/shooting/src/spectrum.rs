@@ -7,6 +7,7 @@
 
 use crate::ShootingError;
 use faer::Mat;
+use huntmap_ode::DimensionMismatch;
 use serde::{Deserialize, Serialize};
 
 /// A complex number, stored (and serialized) as the pair (re, im).
@@ -79,12 +80,7 @@ pub fn sort_by_modulus(z: &mut [Complex]) {
 
 /// Eigenvalues of the n×n row-major matrix m, sorted by modulus, largest first.
 pub fn multipliers(m: &[f64], n: usize) -> Result<Vec<Complex>, ShootingError> {
-    if m.len() != n * n {
-        return Err(ShootingError::DimensionMismatch {
-            expected: n * n,
-            found: m.len(),
-        });
-    }
+    DimensionMismatch::check(n * n, m.len())?;
     if m.iter().any(|v| !v.is_finite()) {
         return Err(ShootingError::Eigenvalues { n });
     }

@@ -3,7 +3,7 @@
 mod common;
 
 use common::*;
-use huntmap_ode::{Dop853, Settings};
+use huntmap_ode::{DimensionMismatch, Dop853, InvalidSetting, Settings};
 use huntmap_shooting::{
     floquet, shoot, Complex, MultipleShooting, PoincareSection, ReturnMap, ShootingError,
     ShootingSettings, SingleShooting,
@@ -303,34 +303,34 @@ fn errors_are_values() {
     .unwrap_err();
     assert!(matches!(
         e,
-        ShootingError::InvalidSetting {
+        ShootingError::InvalidSetting(InvalidSetting {
             field: "segments",
             ..
-        }
+        })
     ));
     // Section off the state, wrong guess length, zero returns.
     assert!(matches!(
         SingleShooting::new(Harmonic, PoincareSection::rising(2, 0.0), settings()),
-        Err(ShootingError::InvalidSetting {
+        Err(ShootingError::InvalidSetting(InvalidSetting {
             field: "section.index",
             value,
             ..
-        }) if value == 2.0
+        })) if value == 2.0
     ));
     let mut sh = vdp1(settings());
     assert_eq!(
         sh.solve(&[0.0], 1).unwrap_err(),
-        ShootingError::DimensionMismatch {
+        ShootingError::DimensionMismatch(DimensionMismatch {
             expected: 2,
             found: 1
-        }
+        })
     );
     assert!(matches!(
         sh.solve(&[0.0, 1.0], 0),
-        Err(ShootingError::InvalidSetting {
+        Err(ShootingError::InvalidSetting(InvalidSetting {
             field: "n_returns",
             ..
-        })
+        }))
     ));
     // No cycle (Stuart–Landau below its Hopf point, a stable focus at 0): Newton converges
     // to the equilibrium on the section, which has no multiplier 1.

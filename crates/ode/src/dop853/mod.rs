@@ -47,7 +47,7 @@ pub use stats::Stats;
 
 use crate::events::{Pending, PendingKind, Queue, Section, GRID};
 use crate::tableau as tb;
-use crate::{OdeError, Settings};
+use crate::{DimensionMismatch, InvalidSetting, OdeError, Settings};
 use dense::dense_state;
 use huntmap_system::{Mode, VectorField, MAX_SWITCH};
 use rk::{check_blowup, ENTRY_SLOTS, NO_ENTRY};
@@ -170,18 +170,15 @@ impl<F: VectorField> Dop853<F> {
         let n = field.dim();
         let n_switch = field.n_switch();
         if n_switch > MAX_SWITCH {
-            return Err(OdeError::InvalidSetting {
-                field: "n_switch",
-                value: n_switch as f64,
-                reason: "at most 64 switching functions",
-            });
+            return Err(InvalidSetting::new(
+                "n_switch",
+                n_switch as f64,
+                "at most 64 switching functions",
+            )
+            .into());
         }
         if t_end.is_nan() {
-            return Err(OdeError::InvalidSetting {
-                field: "t_end",
-                value: t_end,
-                reason: "must not be NaN",
-            });
+            return Err(InvalidSetting::new("t_end", t_end, "must not be NaN").into());
         }
         let columns = field.tangent_columns();
         let mut s = Dop853 {
@@ -233,18 +230,9 @@ impl<F: VectorField> Dop853<F> {
     /// integration is a function of (t, x) alone, not of history) and the section signs;
     /// drops queued reports. Statistics are kept.
     pub fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), OdeError> {
-        if x.len() != self.n {
-            return Err(OdeError::DimensionMismatch {
-                expected: self.n,
-                found: x.len(),
-            });
-        }
+        DimensionMismatch::check(self.n, x.len())?;
         if !t.is_finite() {
-            return Err(OdeError::InvalidSetting {
-                field: "t0",
-                value: t,
-                reason: "must be finite",
-            });
+            return Err(InvalidSetting::new("t0", t, "must be finite").into());
         }
         check_blowup(x, f64::INFINITY, 0, t)?;
         self.x.copy_from_slice(x);
@@ -338,11 +326,7 @@ impl<F: VectorField> Dop853<F> {
     /// `max_steps` budget. A `Done` still queued is dropped.
     pub fn set_t_end(&mut self, t_end: f64) -> Result<(), OdeError> {
         if t_end.is_nan() {
-            return Err(OdeError::InvalidSetting {
-                field: "t_end",
-                value: t_end,
-                reason: "must not be NaN",
-            });
+            return Err(InvalidSetting::new("t_end", t_end, "must not be NaN").into());
         }
         self.t_end = t_end;
         let dir = if t_end >= self.t { 1.0 } else { -1.0 };
