@@ -105,6 +105,19 @@ pub fn positive_or_infinite(field: &'static str, value: f64) -> Result<(), Inval
     }
 }
 
+/// Refuses `value` for `field`, saying it `reason`, unless it is finite and non-negative.
+pub fn finite_non_negative(
+    field: &'static str,
+    value: f64,
+    reason: &'static str,
+) -> Result<(), InvalidSetting> {
+    if value >= 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(InvalidSetting::new(field, value, reason))
+    }
+}
+
 /// Refuses a count of 0 for `field`.
 pub fn at_least_one(field: &'static str, count: u64) -> Result<(), InvalidSetting> {
     if count == 0 {
@@ -152,13 +165,11 @@ impl Settings {
     pub fn validate(&self) -> Result<(), OdeError> {
         relative_tolerance(self.rtol)?;
         positive_finite("atol", self.atol)?;
-        if !(self.h_init >= 0.0 && self.h_init.is_finite()) {
-            return Err(invalid(
-                "h_init",
-                self.h_init,
-                "must be finite and non-negative (0 = automatic)",
-            ));
-        }
+        finite_non_negative(
+            "h_init",
+            self.h_init,
+            "must be finite and non-negative (0 = automatic)",
+        )?;
         if self.fixed_step && self.h_init <= 0.0 {
             return Err(invalid(
                 "h_init",
@@ -167,13 +178,7 @@ impl Settings {
             ));
         }
         positive_or_infinite("h_max", self.h_max)?;
-        if !(self.h_min >= 0.0 && self.h_min.is_finite()) {
-            return Err(invalid(
-                "h_min",
-                self.h_min,
-                "must be finite and non-negative",
-            ));
-        }
+        finite_non_negative("h_min", self.h_min, "must be finite and non-negative")?;
         if self.h_min > self.h_max {
             return Err(invalid("h_min", self.h_min, "must not exceed h_max"));
         }

@@ -10,7 +10,7 @@
 //! exact (to the integration tolerance) across them.
 
 use crate::{PoincareSection, ShootingError, ShootingSettings};
-use huntmap_ode::settings::at_least_one;
+use huntmap_ode::settings::{at_least_one, finite_non_negative};
 use huntmap_ode::{DimensionMismatch, Dop853, InvalidSetting, Stats, Tangent};
 use huntmap_system::Linearize;
 
@@ -116,11 +116,7 @@ impl<F: Linearize> Flow<F> {
 
     /// φ_t(x0) and Φ(t) over the fixed time t ≥ 0.
     pub fn flow(&mut self, x0: &[f64], t: f64) -> Result<FlowPoint, ShootingError> {
-        if !(t >= 0.0 && t.is_finite()) {
-            return Err(
-                InvalidSetting::new("t", t, "flow time must be finite and non-negative").into(),
-            );
-        }
+        finite_non_negative("t", t, "flow time must be finite and non-negative")?;
         self.start(x0, t)?;
         self.ode.set_sections(Vec::new())?;
         if t > 0.0 {

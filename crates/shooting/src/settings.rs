@@ -76,8 +76,9 @@ impl ShootingSettings {
         positive_finite("newton_tol", self.newton_tol)?;
         at_least_one("max_iter", self.max_iter as u64)?;
         if !(self.min_damping > 0.0 && self.min_damping <= 1.0) {
-            let reason = "must lie in (0, 1]";
-            return Err(InvalidSetting::new("min_damping", self.min_damping, reason).into());
+            return Err(
+                InvalidSetting::new("min_damping", self.min_damping, "must lie in (0, 1]").into(),
+            );
         }
         positive_finite("t_max", self.t_max)?;
         at_least_one("segments", self.segments as u64)?;
