@@ -145,6 +145,26 @@ def _suspect(g0, g1, d0, d1, atol):
 
 
 @numba.njit(cache=True)
+def _surface(pc, side, eta, h, y0, y1, v0, v1, atol):
+    """The switching surface y_wi = side * eta of a wheelset in flange piece pc, over a step of
+    size h on which y_wi goes from y0 to y1 and ydot_wi from v0 to v1: (c, level, g0, g1, d0,
+    d1), with g = c (y_wi - level) positive inside the piece, g0 and g1 its values at the
+    step's ends and d0 and d1 its slopes there times h; c = 0 where the surface does not bound
+    the piece or the step can neither cross nor graze it (`_suspect`)."""
+    if pc != 0 and pc != side:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    c = float(-side if pc == 0 else side)
+    level = side * eta
+    g0 = c * (y0 - level)
+    g1 = c * (y1 - level)
+    d0 = c * h * v0
+    d1 = c * h * v1
+    if not _suspect(g0, g1, d0, d1, atol):
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    return c, level, g0, g1, d0, d1
+
+
+@numba.njit(cache=True)
 def _gval(F, y_old, j, c, level, x):
     return c * (_interp(F, y_old, x, j) - level)
 
@@ -326,22 +346,16 @@ def integrate(P, x0, t0, t1, rtol, atol, rec, derail, h0,
         wside = 0
         dense = False
         for i in range(3):
-            pc = pieces[i]
             for side in (1, -1):
-                if pc != 0 and pc != side:
-                    continue
-                c = float(-side if pc == 0 else side)
-                level = side * eta
-                g0 = c * (y[9 + i] - level)
-                g1 = c * (ynew[9 + i] - level)
-                if not _suspect(g0, g1, c * h * y[i], c * h * ynew[i], atol):
+                c, level, g0, g1, d0, d1 = _surface(pieces[i], side, eta, h, y[9 + i],
+                                                    ynew[9 + i], y[i], ynew[i], atol)
+                if c == 0.0:
                     continue
                 if not dense:
                     _dense(P, pieces, t, h, y, ynew, K, F, tmp)
                     nfev += 3
                     dense = True
-                xr = _crossing(F, y, 9 + i, c, level, g0, g1, c * h * y[i], c * h * ynew[i],
-                               atol, gs)
+                xr = _crossing(F, y, 9 + i, c, level, g0, g1, d0, d1, atol, gs)
                 if xr < xs:
                     xs, wi, wside = xr, i, side
         xend = 1.0 if wi < 0 else xs

@@ -6,7 +6,7 @@ flange piece; a step that crosses it, or grazes it (across and back within the s
 solve_ivp's sign test at the step's ends would miss), is cut at the crossing (located on the
 dense output), the state there is put on the surface, the piece flips and a new stepper starts
 from that point with the step size proposed before (so no step integrates across the kink).
-The crossing search is the compiled code of peer (b) (nbdop._suspect / nbdop._crossing), so
+The crossing search is the compiled code of peer (b) (nbdop._surface / nbdop._crossing), so
 both peers handle events identically; only the integrator differs (scipy's Python stepper
 against the numba port). Poincaré sections: y_t = 0 (rising = sigma_t, falling kept for the
 symmetry test) and ydot_wi = 0 (extrema of y_wi, for max |y_wi|), sign changes at the step's
@@ -59,7 +59,7 @@ def integrate(P, x0, t0, t1, rtol, atol, rec=None, derail=0.1, h0=None):
     eta = P[model.eta]
     pieces = np.array([piece_of(x0[9 + i], eta) for i in range(3)], dtype=np.int64)
     rhs = model.rhs
-    suspect, crossing, root = nbdop._suspect, nbdop._crossing, nbdop._root
+    surface, crossing, root = nbdop._surface, nbdop._crossing, nbdop._root
     gs = np.empty(nbdop.NG + 1)
 
     def f(t, x):
@@ -84,17 +84,10 @@ def integrate(P, x0, t0, t1, rtol, atol, rec=None, derail=0.1, h0=None):
         # the earliest switching-surface crossing in the step
         xs, wi, wside = 2.0, -1, 0
         for i in range(3):
-            pc = pieces[i]
             for side in (1, -1):
-                if pc != 0 and pc != side:
-                    continue
-                c = float(-side if pc == 0 else side)
-                level = side * eta
-                g0 = c * (y_old[9 + i] - level)
-                g1 = c * (y_new[9 + i] - level)
-                d0 = c * h * y_old[i]
-                d1 = c * h * y_new[i]
-                if not suspect(g0, g1, d0, d1, atol):
+                c, level, g0, g1, d0, d1 = surface(pieces[i], side, eta, h, y_old[9 + i],
+                                                   y_new[9 + i], y_old[i], y_new[i], atol)
+                if c == 0.0:
                     continue
                 if sol is None:
                     sol = solver.dense_output()
