@@ -7,7 +7,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{decode_png, lab, TempDir};
+use common::{check_outputs, decode_png, lab, TempDir};
 use huntmap_plot::*;
 
 /// The folders of these tests' pictures: `huntmap-plot-heatmap-<pid>-<name>-<n>`.
@@ -165,17 +165,9 @@ fn scalar_map_writes_png_and_svg_of_the_fixed_size() {
     let base = dir.path("vcrit");
     let map = full_map();
     let files = save_scalar_map(&map, &base).unwrap();
-    assert_eq!(
-        files,
-        vec![base.with_extension("png"), base.with_extension("svg")]
-    );
-    assert_eq!(png_size(&files[0]), (1200, 800));
+    let svg = check_outputs(&files, &base, (1200, 800), &[]);
     assert_eq!((SCALAR_MAP_WIDTH, SCALAR_MAP_HEIGHT), (1200, 800));
-
-    let svg = std::fs::read_to_string(&files[1]).unwrap();
-    assert!(
-        svg.starts_with("<svg") && svg.contains("width=\"1200\"") && svg.contains("height=\"800\"")
-    );
+    assert!(svg.contains("width=\"1200\"") && svg.contains("height=\"800\""));
     // Title, caption and every legend entry are written.
     let texts = svg_texts(&svg);
     for text in [

@@ -7,7 +7,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{decode_png, lab, TempDir};
+use common::{check_outputs, decode_png, lab, TempDir};
 use huntmap_plot::*;
 
 /// The folders of these tests' pictures: `huntmap-plot-test-<pid>-<name>-<n>`.
@@ -20,25 +20,6 @@ fn count_color(img: &(u32, u32, usize, Vec<u8>), c: (u8, u8, u8), tol: u8) -> us
             p[0].abs_diff(c.0) <= tol && p[1].abs_diff(c.1) <= tol && p[2].abs_diff(c.2) <= tol
         })
         .count()
-}
-
-fn check_outputs(paths: &[PathBuf], base: &Path, size: (u32, u32), texts: &[&str]) -> String {
-    assert_eq!(paths.len(), 2);
-    assert_eq!(paths[0], base.with_extension("png"));
-    assert_eq!(paths[1], base.with_extension("svg"));
-    let img = decode_png(&paths[0]);
-    assert_eq!((img.0, img.1), size, "PNG size");
-    let svg = std::fs::read_to_string(&paths[1]).unwrap();
-    assert!(
-        svg.starts_with("<svg"),
-        "SVG header: {}",
-        &svg[..svg.len().min(80)]
-    );
-    assert!(svg.trim_end().ends_with("</svg>"));
-    for t in texts {
-        assert!(svg.contains(t), "SVG lacks {t:?}");
-    }
-    svg
 }
 
 fn sine(n: usize) -> Vec<(f64, f64)> {

@@ -59,6 +59,27 @@ pub fn decode_png(path: &Path) -> (u32, u32, usize, Vec<u8>) {
     (info.width, info.height, bpp, buf)
 }
 
+/// Checks the two files a save wrote for `base`: `base.png` of `size` pixels and a whole
+/// `base.svg` holding every one of `texts`; returns the SVG.
+pub fn check_outputs(paths: &[PathBuf], base: &Path, size: (u32, u32), texts: &[&str]) -> String {
+    assert_eq!(paths.len(), 2);
+    assert_eq!(paths[0], base.with_extension("png"));
+    assert_eq!(paths[1], base.with_extension("svg"));
+    let img = decode_png(&paths[0]);
+    assert_eq!((img.0, img.1), size, "PNG size");
+    let svg = std::fs::read_to_string(&paths[1]).unwrap();
+    assert!(
+        svg.starts_with("<svg"),
+        "SVG header: {}",
+        &svg[..svg.len().min(80)]
+    );
+    assert!(svg.trim_end().ends_with("</svg>"));
+    for t in texts {
+        assert!(svg.contains(t), "SVG lacks {t:?}");
+    }
+    svg
+}
+
 /// CIELAB (D65) of an sRGB colour, computed here independently of the crate.
 pub fn lab(c: (u8, u8, u8)) -> (f64, f64, f64) {
     let lin = |v: u8| {
