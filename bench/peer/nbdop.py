@@ -145,23 +145,35 @@ def _suspect(g0, g1, d0, d1, atol):
 
 
 @numba.njit(cache=True)
-def _surface(pc, side, eta, h, y0, y1, v0, v1, atol):
-    """The switching surface y_wi = side * eta of a wheelset in flange piece pc, over a step of
-    size h on which y_wi goes from y0 to y1 and ydot_wi from v0 to v1: (c, level, g0, g1, d0,
-    d1), with g = c (y_wi - level) positive inside the piece, g0 and g1 its values at the
-    step's ends and d0 and d1 its slopes there times h; c = 0 where the surface does not bound
-    the piece or the step can neither cross nor graze it (`_suspect`)."""
-    if pc != 0 and pc != side:
-        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    c = float(-side if pc == 0 else side)
-    level = side * eta
-    g0 = c * (y0 - level)
-    g1 = c * (y1 - level)
-    d0 = c * h * v0
-    d1 = c * h * v1
-    if not _suspect(g0, g1, d0, d1, atol):
-        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    return c, level, g0, g1, d0, d1
+def _suspects(pieces, eta, h, y_old, y_new, atol, out):
+    """The switching surfaces y_wi = side * eta bounding the current flange pieces that a step
+    of size h from y_old to y_new may cross or graze (`_suspect`), wheelset by wheelset, side
+    +1 before -1: out[k] = (i, side, c, level, g0, g1, d0, d1), with g = c (y_wi - level)
+    positive inside the piece, g0 and g1 its values at the step's ends and d0 and d1 its
+    slopes there times h. Returns how many."""
+    n = 0
+    for i in range(3):
+        pc = pieces[i]
+        for side in (1, -1):
+            if pc != 0 and pc != side:
+                continue
+            c = float(-side if pc == 0 else side)
+            level = side * eta
+            g0 = c * (y_old[9 + i] - level)
+            g1 = c * (y_new[9 + i] - level)
+            d0 = c * h * y_old[i]
+            d1 = c * h * y_new[i]
+            if _suspect(g0, g1, d0, d1, atol):
+                out[n, 0] = i
+                out[n, 1] = side
+                out[n, 2] = c
+                out[n, 3] = level
+                out[n, 4] = g0
+                out[n, 5] = g1
+                out[n, 6] = d0
+                out[n, 7] = d1
+                n += 1
+    return n
 
 
 @numba.njit(cache=True)
@@ -285,6 +297,7 @@ def integrate(P, x0, t0, t1, rtol, atol, rec, derail, h0,
     f = np.empty(18)
     fnew = np.empty(18)
     gs = np.empty(NG + 1)
+    sus = np.empty((6, 8))
     rhs(y, pieces, P, f)
     nfev = 1
     t = t0
@@ -344,20 +357,17 @@ def integrate(P, x0, t0, t1, rtol, atol, rec, derail, h0,
         xs = 2.0
         wi = -1
         wside = 0
-        dense = False
-        for i in range(3):
-            for side in (1, -1):
-                c, level, g0, g1, d0, d1 = _surface(pieces[i], side, eta, h, y[9 + i],
-                                                    ynew[9 + i], y[i], ynew[i], atol)
-                if c == 0.0:
-                    continue
-                if not dense:
-                    _dense(P, pieces, t, h, y, ynew, K, F, tmp)
-                    nfev += 3
-                    dense = True
-                xr = _crossing(F, y, 9 + i, c, level, g0, g1, d0, d1, atol, gs)
-                if xr < xs:
-                    xs, wi, wside = xr, i, side
+        n = _suspects(pieces, eta, h, y, ynew, atol, sus)
+        dense = n > 0
+        if dense:
+            _dense(P, pieces, t, h, y, ynew, K, F, tmp)
+            nfev += 3
+        for k in range(n):
+            i, side = int(sus[k, 0]), int(sus[k, 1])
+            c, level, g0, g1, d0, d1 = sus[k, 2:]
+            xr = _crossing(F, y, 9 + i, c, level, g0, g1, d0, d1, atol, gs)
+            if xr < xs:
+                xs, wi, wside = xr, i, side
         xend = 1.0 if wi < 0 else xs
         if rec:
             # sections on [0, xend]

@@ -6,7 +6,7 @@ flange piece; a step that crosses it, or grazes it (across and back within the s
 solve_ivp's sign test at the step's ends would miss), is cut at the crossing (located on the
 dense output), the state there is put on the surface, the piece flips and a new stepper starts
 from that point with the step size proposed before (so no step integrates across the kink).
-The crossing search is the compiled code of peer (b) (nbdop._surface / nbdop._crossing), so
+The crossing search is the compiled code of peer (b) (nbdop._suspects / nbdop._crossing), so
 both peers handle events identically; only the integrator differs (scipy's Python stepper
 against the numba port). Poincaré sections: y_t = 0 (rising = sigma_t, falling kept for the
 symmetry test) and ydot_wi = 0 (extrema of y_wi, for max |y_wi|), sign changes at the step's
@@ -59,8 +59,9 @@ def integrate(P, x0, t0, t1, rtol, atol, rec=None, derail=0.1, h0=None):
     eta = P[model.eta]
     pieces = np.array([piece_of(x0[9 + i], eta) for i in range(3)], dtype=np.int64)
     rhs = model.rhs
-    surface, crossing, root = nbdop._surface, nbdop._crossing, nbdop._root
+    suspects, crossing, root = nbdop._suspects, nbdop._crossing, nbdop._root
     gs = np.empty(nbdop.NG + 1)
+    sus = np.empty((6, 8))
 
     def f(t, x):
         return rhs(x, pieces, P, np.empty(DIM))
@@ -83,17 +84,15 @@ def integrate(P, x0, t0, t1, rtol, atol, rec=None, derail=0.1, h0=None):
         sol = None
         # the earliest switching-surface crossing in the step
         xs, wi, wside = 2.0, -1, 0
-        for i in range(3):
-            for side in (1, -1):
-                c, level, g0, g1, d0, d1 = surface(pieces[i], side, eta, h, y_old[9 + i],
-                                                   y_new[9 + i], y_old[i], y_new[i], atol)
-                if c == 0.0:
-                    continue
-                if sol is None:
-                    sol = solver.dense_output()
-                xr = crossing(sol.F, y_old, 9 + i, c, level, g0, g1, d0, d1, atol, gs)
-                if xr < xs:
-                    xs, wi, wside = xr, i, side
+        n = suspects(pieces, eta, h, y_old, y_new, atol, sus)
+        if n > 0:
+            sol = solver.dense_output()
+        for k in range(n):
+            i, side = int(sus[k, 0]), int(sus[k, 1])
+            c, level, g0, g1, d0, d1 = sus[k, 2:]
+            xr = crossing(sol.F, y_old, 9 + i, c, level, g0, g1, d0, d1, atol, gs)
+            if xr < xs:
+                xs, wi, wside = xr, i, side
         xend = 1.0 if wi < 0 else xs
         x_end = y_new if wi < 0 else None
         if wi >= 0:
