@@ -98,18 +98,10 @@ pub fn run(a: &DisturbanceArgs) -> Result<(), String> {
     }
     let v = a.v.ok_or("give --v (one speed) or --axis v --from --to")?;
     check_speed(a, "--v", v)?;
-    let claim = match &a.curve.out {
-        Some(out) => Some(crate::output::claim(
-            out,
-            "disturbance",
-            crate::output::LOCK_FILE,
-            a.curve.force,
-        )?),
-        None => None,
-    };
+    let claim = a.curve.output.claim("disturbance")?;
     let b = band(&p, v)?;
     let r = disturbance_at(&p, &b, v, &family, &s)?;
-    if let Some(out) = &a.curve.out {
+    if let Some((out, _)) = &claim {
         let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
         crate::output::write_atomic(&out.join("disturbance.json"), text.as_bytes())?;
         separatrix_picture(out, &p, &family, &r)?;
@@ -247,12 +239,9 @@ fn curve(
     family: &Family,
     s: &DisturbanceSettings,
 ) -> Result<(), String> {
-    let (from, to) = match (a.curve.from, a.curve.to) {
-        (Some(x), Some(y)) => (x, y),
-        _ => return Err("--axis v needs --from and --to".into()),
-    };
-    check_speed(a, "--from", from)?;
-    check_speed(a, "--to", to)?;
+    let (from, to) = a
+        .curve
+        .range("--axis v", |flag, v| check_speed(a, flag, v))?;
     if to <= from {
         return Err(format!(
             "--to = {} must exceed --from = {}",

@@ -184,14 +184,9 @@ fn curve(
             "--axis v: the instability speed is a speed; trace it along another parameter".into(),
         );
     }
-    let (from, to) = match (a.curve.from, a.curve.to) {
-        (Some(x), Some(y)) => (x, y),
-        _ => return Err("--axis needs --from and --to".into()),
-    };
-    a.params
-        .check(axis, from)
-        .map_err(|e| format!("--from: {e}"))?;
-    a.params.check(axis, to).map_err(|e| format!("--to: {e}"))?;
+    let (from, to) = a.curve.range("--axis", |flag, x| {
+        a.params.check(axis, x).map_err(|e| format!("{flag}: {e}"))
+    })?;
     if (to - from).abs() <= 1e-9 * from.abs().max(to.abs()) {
         return Err(format!(
             "--to = {} is too close to --from = {} (the range must exceed 1e-9 of the values)",

@@ -30,6 +30,27 @@ impl OutDir {
     }
 }
 
+/// `--out DIR` and `--force` of a command that writes a folder only when asked (`simulate`,
+/// `trace`, and through [`AxisCurve`] `instability` and `disturbance`). Each command gives the
+/// flags their help texts (`#[command(mut_arg(..))]`), since what the folder holds differs.
+#[derive(clap::Args, Debug)]
+pub struct OptionalOutDir {
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    #[arg(long)]
+    pub force: bool,
+}
+
+impl OptionalOutDir {
+    /// The --out folder, claimed for `command` (see [`claim`]); `None` without --out.
+    pub fn claim(&self, command: &str) -> Result<Option<(&Path, Claim)>, String> {
+        match self.out.as_deref() {
+            Some(out) => Ok(Some((out, claim(out, command, LOCK_FILE, self.force)?))),
+            None => Ok(None),
+        }
+    }
+}
+
 /// `--axis`, `--from`, `--to`, `--points`, `--out` and `--force` of a command that also traces
 /// its result along one parameter (`instability`, `disturbance`). Each command gives the
 /// flags their help texts and `--points` its default (`#[command(mut_arg(..))]`), since what
@@ -44,13 +65,26 @@ pub struct AxisCurve {
     pub to: Option<f64>,
     #[arg(long)]
     pub points: usize,
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub output: OptionalOutDir,
 }
 
 impl AxisCurve {
+    /// --from and --to, each checked by `check(flag, value)` (refused: either left out, with
+    /// `axis` the --axis named in the message, e.g. "--axis v").
+    pub fn range(
+        &self,
+        axis: &str,
+        check: impl Fn(&str, f64) -> Result<(), String>,
+    ) -> Result<(f64, f64), String> {
+        let (Some(from), Some(to)) = (self.from, self.to) else {
+            return Err(format!("{axis} needs --from and --to"));
+        };
+        check("--from", from)?;
+        check("--to", to)?;
+        Ok((from, to))
+    }
+
     /// The --points values, evenly from `from` to `to`, and the --out folder, claimed for
     /// `command` (refused: fewer than 2 or more than 1000 points, no --out).
     pub fn values_into(
@@ -62,8 +96,10 @@ impl AxisCurve {
         if !(2..=1000).contains(&n) {
             return Err(format!("--points = {n}: must lie in [2, 1000]"));
         }
-        let out = self.out.as_deref().ok_or("--axis needs --out DIR")?;
-        let claim = claim(out, command, LOCK_FILE, self.force)?;
+        let (out, claim) = self
+            .output
+            .claim(command)?
+            .ok_or("--axis needs --out DIR")?;
         let values = (0..n)
             .map(|i| from + (to - from) * i as f64 / (n - 1) as f64)
             .collect();

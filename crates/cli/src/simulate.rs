@@ -1,6 +1,6 @@
 //! `huntmap simulate`: one attractor at one speed, classified per wheelset.
 
-use crate::output::{claim, ensure_dir, f, staged, write_atomic, Csv, LOCK_FILE};
+use crate::output::{ensure_dir, f, staged, write_atomic, Csv, OptionalOutDir};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_model::state::{self, DIM};
@@ -8,10 +8,15 @@ use huntmap_model::{Bogie, Param};
 use huntmap_plot::{save_panels, Figure, Series};
 use huntmap_scan::diagram::attractor_split;
 use huntmap_scan::{Attractor, ClassifySettings, Outcome, SimSettings};
-use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
+#[command(mut_arg("out", |a| {
+    a.help("Write the time series (CSV) and phase portraits (PNG, SVG) here")
+}))]
+#[command(mut_arg("force", |a| {
+    a.help("Replace the results of another command (a diagram, a scan) in --out")
+}))]
 pub struct SimulateArgs {
     /// Forward speed [m/s].
     #[arg(long)]
@@ -41,12 +46,8 @@ pub struct SimulateArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
-    /// Write the time series (CSV) and phase portraits (PNG, SVG) here.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Replace the results of another command (a diagram, a scan) in --out.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub output: OptionalOutDir,
 }
 
 /// Parses `--init`: comma-separated NAME=VALUE over the default y_w1 = 5 mm.
@@ -120,15 +121,12 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         rtol: a.rtol,
         atol: a.atol,
         lyapunov: !a.no_lyapunov,
-        sample_dt: if a.out.is_some() { 0.002 } else { 0.0 },
+        sample_dt: if a.output.out.is_some() { 0.002 } else { 0.0 },
         ..SimSettings::default()
     };
     sim.validate().map_err(flag_error)?;
     // Held until the outputs are written: another command's folder, or a second run, refused.
-    let _claim = match &a.out {
-        Some(dir) => Some(claim(dir, "simulate", LOCK_FILE, a.force)?),
-        None => None,
-    };
+    let claim = a.output.claim("simulate")?;
     let bogie = Bogie::new(p);
     let w0 = huntmap_ode::work();
     let (att, outcome) = attractor_split(
@@ -139,7 +137,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         !a.no_lyapunov,
     )
     .map_err(|e| e.to_string())?;
-    if let Some(dir) = &a.out {
+    if let Some((dir, _)) = &claim {
         write_outputs(dir, a.v, bogie.params.eta, &att, &outcome)?;
     }
     let note = unresolved_note(&att, a.record, a.no_lyapunov);

@@ -5,7 +5,7 @@
 //! search. `--from results/<scan>` seeds the curves from a scan's boundaries instead
 //! (`trace_scan`).
 
-use crate::output::{f, Csv};
+use crate::output::{f, Csv, OptionalOutDir};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::curves::{
@@ -18,6 +18,18 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
+#[command(mut_arg("out", |a| {
+    a.help(
+        "Output directory (curves.csv, curve.png/svg); with --from a scan it defaults to the \
+         scan's directory",
+    )
+}))]
+#[command(mut_arg("force", |a| {
+    a.help(
+        "Replace the results of another command (a scan, a diagram) in --out (not needed for \
+         --from, whose curves are drawn beside the scan's own maps)",
+    )
+}))]
 pub struct TraceArgs {
     /// The curve's kind: hopf (the Hopf curve of the centred equilibrium in (axis, v)),
     /// grazing (where a wheelset's flange contacts change on the period-1 family, in (v, axis)),
@@ -68,14 +80,8 @@ pub struct TraceArgs {
     /// Print the curve as JSON.
     #[arg(long)]
     pub json: bool,
-    /// Output directory (curves.csv, curve.png/svg); with --from a scan it defaults to the
-    /// scan's directory.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Replace the results of another command (a scan, a diagram) in --out (not needed for
-    /// --from, whose curves are drawn beside the scan's own maps).
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub output: OptionalOutDir,
 }
 
 /// The traced range of --axis: --from's number and --to.
@@ -150,7 +156,7 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
                     axis: a.axis.as_deref(),
                     kind: a.kind.as_deref(),
                     wheelset: a.wheelset,
-                    out: a.out.as_deref(),
+                    out: a.output.out.as_deref(),
                     max_curves: a.max_curves,
                 },
                 dir,
@@ -189,16 +195,15 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
     if from == to {
         return Err(format!("--to = {to} equals --from: nothing to trace"));
     }
-    let out = a
-        .out
-        .clone()
+    let (out, _claim) = a
+        .output
+        .claim("trace")?
         .ok_or("--out: required (the output directory)")?;
-    let _claim = crate::output::claim(&out, "trace", crate::output::LOCK_FILE, a.force)?;
     let r = Range {
         axis,
         from,
         to,
-        out,
+        out: out.to_path_buf(),
         v_seed: hand.map(|h| h.1),
     };
     if kind == "grazing" {
