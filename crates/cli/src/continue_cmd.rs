@@ -125,7 +125,9 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
         .map(|s| serde_json::json!({ "kind": s.kind.name(), "param": s.param, "precision": s.precision, "wheelset": s.wheelset.map(|w| w + 1), "jump": s.jump, "multipliers": s.spectrum.iter().take(4).collect::<Vec<_>>() }))
         .collect();
     if a.json {
-        crate::say!("{}", serde_json::to_string_pretty(&serde_json::json!({ "axis": axis.name(), "start": origin, "returns": n_returns, "points": br.points.len(), "end": br.end, "special": specials })).map_err(|e| e.to_string())?);
+        crate::output::print_json(
+            &serde_json::json!({ "axis": axis.name(), "start": origin, "returns": n_returns, "points": br.points.len(), "end": br.end, "special": specials }),
+        )?;
     } else {
         crate::say!(
             "{} points from {origin} in {:.1} s ({}{}), ended: {}",

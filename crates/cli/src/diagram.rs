@@ -1,7 +1,7 @@
 //! `huntmap diagram`: brute-force bifurcation diagram by ramping one parameter (the paper's
 //! Fig. 3 and its kin), in either or both directions.
 
-use crate::output::{claim, f, f7, opt, staged, write_atomic, Csv, LOCK_FILE};
+use crate::output::{claim, f, f7, opt, staged, write_json, Csv, LOCK_FILE};
 use crate::params::ParamArgs;
 use crate::simulate::parse_init;
 use clap::Args;
@@ -253,12 +253,7 @@ pub fn run(args: &DiagramArgs) -> Result<(), String> {
     staged(&a.out, |dir| {
         let mut files = write_outputs(dir, axis, &ramps)?;
         let path = dir.join("meta.json");
-        write_atomic(
-            &path,
-            serde_json::to_string_pretty(&meta)
-                .map_err(|e| e.to_string())?
-                .as_bytes(),
-        )?;
+        write_json(&path, &meta)?;
         files.push(path);
         Ok(files)
     })?;

@@ -102,17 +102,13 @@ pub fn run(a: &DisturbanceArgs) -> Result<(), String> {
     let b = band(&p, v)?;
     let r = disturbance_at(&p, &b, v, &family, &s)?;
     if let Some((out, _)) = &claim {
-        let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
-        crate::output::write_atomic(&out.join("disturbance.json"), text.as_bytes())?;
+        crate::output::write_json(&out.join("disturbance.json"), &r)?;
         separatrix_picture(out, &p, &family, &r)?;
         crate::output::write_run_meta(out, "disturbance")?;
     }
     drop(claim);
     if a.json {
-        crate::say!(
-            "{}",
-            serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?
-        );
+        crate::output::print_json(&r)?;
     } else {
         print_one(&r);
     }
@@ -313,19 +309,11 @@ fn curve(
         "v_fold": b.v_fold,
         "speeds": rows,
     });
-    crate::output::write_atomic(
-        &out.join("disturbance.json"),
-        serde_json::to_string_pretty(&json)
-            .map_err(|e| e.to_string())?
-            .as_bytes(),
-    )?;
+    crate::output::write_json(&out.join("disturbance.json"), &json)?;
     plot(out, family, &b, &speeds, &results)?;
     crate::output::write_run_meta(out, "disturbance")?;
     if a.json {
-        crate::say!(
-            "{}",
-            serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?
-        );
+        crate::output::print_json(&json)?;
     } else {
         for r in &results {
             match r {

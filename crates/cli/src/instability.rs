@@ -101,10 +101,7 @@ pub fn run(a: &InstabilityArgs) -> Result<(), String> {
         if let Some(c) = &check {
             j["check"] = serde_json::to_value(c).map_err(|e| e.to_string())?;
         }
-        crate::say!(
-            "{}",
-            serde_json::to_string_pretty(&j).map_err(|e| e.to_string())?
-        );
+        crate::output::print_json(&j)?;
         return Ok(());
     }
     let f = |v: Option<f64>| {
@@ -268,10 +265,7 @@ fn curve(
     }
     save_figure(&fig, &out.join("curve")).map_err(|e| e.to_string())?;
     if a.json {
-        crate::say!(
-            "{}",
-            serde_json::to_string_pretty(&pts).map_err(|e| e.to_string())?
-        );
+        crate::output::print_json(&pts)?;
     } else {
         for c in &pts {
             crate::say!(

@@ -379,19 +379,11 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         "grid_wall_time_s": grid_wall,
         "wall_time_s": started.elapsed().as_secs_f64(),
     });
-    write_atomic(
-        &a.output.out.join("match.json"),
-        serde_json::to_string_pretty(&json)
-            .map_err(|e| e.to_string())?
-            .as_bytes(),
-    )?;
+    crate::output::write_json(&a.output.out.join("match.json"), &json)?;
     draw(a, &names, &grids, &designs, &optimum, &r1)?;
     crate::output::write_run_meta(&a.output.out, "match")?;
     if a.json {
-        crate::say!(
-            "{}",
-            serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?
-        );
+        crate::output::print_json(&json)?;
         return Ok(());
     }
     let per = |d: &Design| -> String {

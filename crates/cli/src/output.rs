@@ -270,6 +270,22 @@ impl Csv {
     }
 }
 
+/// `value` as pretty-printed JSON.
+fn json_text(value: &impl serde::Serialize) -> Result<String, String> {
+    serde_json::to_string_pretty(value).map_err(|e| e.to_string())
+}
+
+/// Prints `value` as pretty-printed JSON.
+pub fn print_json(value: &impl serde::Serialize) -> Result<(), String> {
+    crate::say!("{}", json_text(value)?);
+    Ok(())
+}
+
+/// Writes `value` as pretty-printed JSON to `path` (see [`write_atomic`]).
+pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), String> {
+    write_atomic(path, json_text(value)?.as_bytes())
+}
+
 /// Full-precision float for CSV (round-trips).
 pub fn f(v: f64) -> String {
     format!("{v:e}")
@@ -295,12 +311,7 @@ pub fn write_run_meta(dir: &Path, command: &str) -> Result<(), String> {
         "huntmap_version": env!("CARGO_PKG_VERSION"),
         "git_commit": git_commit(),
     });
-    write_atomic(
-        &dir.join("meta.json"),
-        serde_json::to_string_pretty(&meta)
-            .map_err(|e| e.to_string())?
-            .as_bytes(),
-    )
+    write_json(&dir.join("meta.json"), &meta)
 }
 
 /// The commit of the working tree the command runs in (recorded in meta.json).

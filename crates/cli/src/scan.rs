@@ -2,7 +2,7 @@
 //! in parallel, each finished line is checkpointed in `map.bin`; a stopped scan rerun with the
 //! same command resumes and ends with the same bytes as an uninterrupted one.
 
-use crate::output::{claim, f, f7, git_commit, opt, staged, write_atomic, Csv};
+use crate::output::{claim, f, f7, git_commit, opt, staged, write_json, Csv};
 use clap::Args;
 use huntmap_scan::grid::{evaluations, run_lines_with, Control};
 use huntmap_scan::scanfile::parse;
@@ -469,12 +469,7 @@ fn write_meta(
     if let (Some(all), serde_json::Value::Object(own)) = (meta.as_object_mut(), own) {
         all.extend(own);
     }
-    write_atomic(
-        &out.join("meta.json"),
-        serde_json::to_string_pretty(&meta)
-            .map_err(|e| e.to_string())?
-            .as_bytes(),
-    )
+    write_json(&out.join("meta.json"), &meta)
 }
 
 /// The outputs of a finished scan with a scalar objective: values.csv, lines.csv, the colour

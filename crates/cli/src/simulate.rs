@@ -1,6 +1,6 @@
 //! `huntmap simulate`: one attractor at one speed, classified per wheelset.
 
-use crate::output::{ensure_dir, f, staged, write_atomic, Csv, OptionalOutDir};
+use crate::output::{ensure_dir, f, staged, write_json, Csv, OptionalOutDir};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_model::state::{self, DIM};
@@ -149,10 +149,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), String> {
         // The work of the simulation and classification: right-hand-side evaluations.
         j["rhs_evaluations"] =
             serde_json::to_value(huntmap_ode::work().since(w0)).map_err(|e| e.to_string())?;
-        crate::say!(
-            "{}",
-            serde_json::to_string_pretty(&j).map_err(|e| e.to_string())?
-        );
+        crate::output::print_json(&j)?;
     } else {
         print_human(a.v, &att);
         if let Some(n) = &note {
@@ -258,8 +255,7 @@ fn write_outputs(
         ]);
     }
     sec.write(&dir.join("sections.csv"))?;
-    let json = serde_json::to_string_pretty(&attractor_json(v, a)).map_err(|e| e.to_string())?;
-    write_atomic(&dir.join("attractor.json"), json.as_bytes())?;
+    write_json(&dir.join("attractor.json"), &attractor_json(v, a))?;
     let names = ["leading", "middle", "trailing"];
     let figs: Vec<Figure> = (0..3)
         .map(|i| {

@@ -238,10 +238,7 @@ pub fn run(a: &TraceArgs) -> Result<(), String> {
     );
     save_figure(&fig, &r.out.join("curve")).map_err(|e| e.to_string())?;
     if a.json {
-        crate::say!(
-            "{}",
-            serde_json::to_string_pretty(&c).map_err(|e| e.to_string())?
-        );
+        crate::output::print_json(&c)?;
     } else {
         crate::say!(
             "Hopf curve: {} points, {name} = {} .. {} in {:.2} s, ended: {}",
@@ -361,11 +358,9 @@ fn write_v_curve(
     );
     save_figure(&fig, &r.out.join("curve")).map_err(|e| e.to_string())?;
     if a.json {
-        crate::say!(
-            "{}",
-            serde_json::to_string_pretty(&serde_json::json!({ "kind": what, "seed_v": v_seed, "points": pts.iter().map(|&(v, p)| serde_json::json!({"v": v, name: p})).collect::<Vec<_>>(), "end": end }))
-                .map_err(|e| e.to_string())?
-        );
+        crate::output::print_json(
+            &serde_json::json!({ "kind": what, "seed_v": v_seed, "points": pts.iter().map(|&(v, p)| serde_json::json!({"v": v, name: p})).collect::<Vec<_>>(), "end": end }),
+        )?;
     } else {
         crate::say!(
             "{what} (seed v = {v_seed:.6} at {name} = {}): {} points to {name} = {} in {:.1} s, ended: {end}",
