@@ -52,7 +52,7 @@ use crate::regions::{
     draw_curve_sample, draw_curves, paint_fill, MapCurve, Pattern, REGION_MAP_HEIGHT,
     REGION_MAP_WIDTH,
 };
-use crate::{de, save_both, Area, Painter, PlotError, Target};
+use crate::{check_grid_len, de, save_both, Area, Painter, PlotError, Target};
 
 /// Width in pixels of a scalar map drawn by [`save_scalar_map`] (that of a
 /// region map).
@@ -631,18 +631,8 @@ impl<'a> Prepared<'a> {
     fn new(map: &'a ScalarMap) -> Result<Self, PlotError> {
         let x_edges = edges(&map.x, "x")?;
         let y_edges = edges(&map.y, "y")?;
-        let want = map.x.len() * map.y.len();
-        if map.values.len() != want {
-            return Err(PlotError::Invalid {
-                what: "scalar map values".into(),
-                reason: format!(
-                    "{} values for a {} x {} grid (expected {want})",
-                    map.values.len(),
-                    map.x.len(),
-                    map.y.len()
-                ),
-            });
-        }
+        let grid = (map.x.len(), map.y.len());
+        check_grid_len("scalar map", "values", map.values.len(), grid)?;
         let range = map.color_range()?;
         let (levels, step) = map.contour_levels()?;
         let lines = levels

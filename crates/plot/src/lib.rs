@@ -127,6 +127,24 @@ pub enum PlotError {
     Font { reason: String },
 }
 
+/// Refuses `n` entries (`noun`, e.g. "cells") of a `what` (e.g. "region map") over an `nx` x
+/// `ny` grid, unless `n` is `nx * ny`.
+pub(crate) fn check_grid_len(
+    what: &str,
+    noun: &str,
+    n: usize,
+    (nx, ny): (usize, usize),
+) -> Result<(), PlotError> {
+    let want = nx * ny;
+    if n != want {
+        return Err(PlotError::Invalid {
+            what: format!("{what} {noun}"),
+            reason: format!("{n} {noun} for a {nx} x {ny} grid (expected {want})"),
+        });
+    }
+    Ok(())
+}
+
 /// The two files written for `base`: `[base.png, base.svg]`.
 ///
 /// If `base` already ends in `.png` or `.svg` (any case) that extension is

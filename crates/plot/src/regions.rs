@@ -43,7 +43,7 @@ use crate::figure::{
 };
 use crate::font::FONT_FAMILY;
 use crate::palette::{class_color, class_fill, ClassFill, Rgb};
-use crate::{de, save_both, Area, Painter, PlotError, Target};
+use crate::{check_grid_len, de, save_both, Area, Painter, PlotError, Target};
 
 /// Width in pixels of a region map drawn by [`save_region_map`].
 pub const REGION_MAP_WIDTH: u32 = 1200;
@@ -308,18 +308,8 @@ impl Grid {
     fn new(map: &RegionMap) -> Result<Grid, PlotError> {
         let (x_order, x_edges) = edges(&map.x, "x")?;
         let (y_order, y_edges) = edges(&map.y, "y")?;
-        let want = map.x.len() * map.y.len();
-        if map.cells.len() != want {
-            return Err(PlotError::Invalid {
-                what: "region map cells".into(),
-                reason: format!(
-                    "{} cells for a {} x {} grid (expected {want})",
-                    map.cells.len(),
-                    map.x.len(),
-                    map.y.len()
-                ),
-            });
-        }
+        let grid = (map.x.len(), map.y.len());
+        check_grid_len("region map", "cells", map.cells.len(), grid)?;
         Ok(Grid {
             x_order,
             x_edges,
