@@ -145,6 +145,38 @@ def _suspect(g0, g1, d0, d1, atol):
 
 
 @numba.njit(cache=True)
+def _suspects(pieces, eta, h, y_old, y_new, atol, out):
+    """The switching surfaces y_wi = side * eta bounding the current flange pieces that a step
+    of size h from y_old to y_new may cross or graze (`_suspect`), wheelset by wheelset, side
+    +1 before -1: out[k] = (i, side, c, level, g0, g1, d0, d1), with g = c (y_wi - level)
+    positive inside the piece, g0 and g1 its values at the step's ends and d0 and d1 its
+    slopes there times h. Returns how many."""
+    n = 0
+    for i in range(3):
+        pc = pieces[i]
+        for side in (1, -1):
+            if pc != 0 and pc != side:
+                continue
+            c = float(-side if pc == 0 else side)
+            level = side * eta
+            g0 = c * (y_old[9 + i] - level)
+            g1 = c * (y_new[9 + i] - level)
+            d0 = c * h * y_old[i]
+            d1 = c * h * y_new[i]
+            if _suspect(g0, g1, d0, d1, atol):
+                out[n, 0] = i
+                out[n, 1] = side
+                out[n, 2] = c
+                out[n, 3] = level
+                out[n, 4] = g0
+                out[n, 5] = g1
+                out[n, 6] = d0
+                out[n, 7] = d1
+                n += 1
+    return n
+
+
+@numba.njit(cache=True)
 def _gval(F, y_old, j, c, level, x):
     return c * (_interp(F, y_old, x, j) - level)
 
@@ -265,6 +297,7 @@ def integrate(P, x0, t0, t1, rtol, atol, rec, derail, h0,
     f = np.empty(18)
     fnew = np.empty(18)
     gs = np.empty(NG + 1)
+    sus = np.empty((6, 8))
     rhs(y, pieces, P, f)
     nfev = 1
     t = t0
@@ -324,26 +357,17 @@ def integrate(P, x0, t0, t1, rtol, atol, rec, derail, h0,
         xs = 2.0
         wi = -1
         wside = 0
-        dense = False
-        for i in range(3):
-            pc = pieces[i]
-            for side in (1, -1):
-                if pc != 0 and pc != side:
-                    continue
-                c = float(-side if pc == 0 else side)
-                level = side * eta
-                g0 = c * (y[9 + i] - level)
-                g1 = c * (ynew[9 + i] - level)
-                if not _suspect(g0, g1, c * h * y[i], c * h * ynew[i], atol):
-                    continue
-                if not dense:
-                    _dense(P, pieces, t, h, y, ynew, K, F, tmp)
-                    nfev += 3
-                    dense = True
-                xr = _crossing(F, y, 9 + i, c, level, g0, g1, c * h * y[i], c * h * ynew[i],
-                               atol, gs)
-                if xr < xs:
-                    xs, wi, wside = xr, i, side
+        n = _suspects(pieces, eta, h, y, ynew, atol, sus)
+        dense = n > 0
+        if dense:
+            _dense(P, pieces, t, h, y, ynew, K, F, tmp)
+            nfev += 3
+        for k in range(n):
+            i, side = int(sus[k, 0]), int(sus[k, 1])
+            c, level, g0, g1, d0, d1 = sus[k, 2:]
+            xr = _crossing(F, y, 9 + i, c, level, g0, g1, d0, d1, atol, gs)
+            if xr < xs:
+                xs, wi, wside = xr, i, side
         xend = 1.0 if wi < 0 else xs
         if rec:
             # sections on [0, xend]

@@ -98,29 +98,17 @@ pub fn run(a: &DisturbanceArgs) -> Result<(), String> {
     }
     let v = a.v.ok_or("give --v (one speed) or --axis v --from --to")?;
     check_speed(a, "--v", v)?;
-    let claim = match &a.curve.out {
-        Some(out) => Some(crate::output::claim(
-            out,
-            "disturbance",
-            crate::output::LOCK_FILE,
-            a.curve.force,
-        )?),
-        None => None,
-    };
+    let claim = a.curve.output.claim("disturbance")?;
     let b = band(&p, v)?;
     let r = disturbance_at(&p, &b, v, &family, &s)?;
-    if let Some(out) = &a.curve.out {
-        let text = serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?;
-        crate::output::write_atomic(&out.join("disturbance.json"), text.as_bytes())?;
+    if let Some((out, _)) = &claim {
+        crate::output::write_json(&out.join("disturbance.json"), &r)?;
         separatrix_picture(out, &p, &family, &r)?;
         crate::output::write_run_meta(out, "disturbance")?;
     }
     drop(claim);
     if a.json {
-        crate::say!(
-            "{}",
-            serde_json::to_string_pretty(&r).map_err(|e| e.to_string())?
-        );
+        crate::output::print_json(&r)?;
     } else {
         print_one(&r);
     }
@@ -247,12 +235,9 @@ fn curve(
     family: &Family,
     s: &DisturbanceSettings,
 ) -> Result<(), String> {
-    let (from, to) = match (a.curve.from, a.curve.to) {
-        (Some(x), Some(y)) => (x, y),
-        _ => return Err("--axis v needs --from and --to".into()),
-    };
-    check_speed(a, "--from", from)?;
-    check_speed(a, "--to", to)?;
+    let (from, to) = a
+        .curve
+        .range("--axis v", |flag, v| check_speed(a, flag, v))?;
     if to <= from {
         return Err(format!(
             "--to = {} must exceed --from = {}",
@@ -324,19 +309,11 @@ fn curve(
         "v_fold": b.v_fold,
         "speeds": rows,
     });
-    crate::output::write_atomic(
-        &out.join("disturbance.json"),
-        serde_json::to_string_pretty(&json)
-            .map_err(|e| e.to_string())?
-            .as_bytes(),
-    )?;
+    crate::output::write_json(&out.join("disturbance.json"), &json)?;
     plot(out, family, &b, &speeds, &results)?;
     crate::output::write_run_meta(out, "disturbance")?;
     if a.json {
-        crate::say!(
-            "{}",
-            serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?
-        );
+        crate::output::print_json(&json)?;
     } else {
         for r in &results {
             match r {

@@ -101,10 +101,7 @@ pub fn run(a: &InstabilityArgs) -> Result<(), String> {
         if let Some(c) = &check {
             j["check"] = serde_json::to_value(c).map_err(|e| e.to_string())?;
         }
-        crate::say!(
-            "{}",
-            serde_json::to_string_pretty(&j).map_err(|e| e.to_string())?
-        );
+        crate::output::print_json(&j)?;
         return Ok(());
     }
     let f = |v: Option<f64>| {
@@ -184,14 +181,9 @@ fn curve(
             "--axis v: the instability speed is a speed; trace it along another parameter".into(),
         );
     }
-    let (from, to) = match (a.curve.from, a.curve.to) {
-        (Some(x), Some(y)) => (x, y),
-        _ => return Err("--axis needs --from and --to".into()),
-    };
-    a.params
-        .check(axis, from)
-        .map_err(|e| format!("--from: {e}"))?;
-    a.params.check(axis, to).map_err(|e| format!("--to: {e}"))?;
+    let (from, to) = a.curve.range("--axis", |flag, x| {
+        a.params.check(axis, x).map_err(|e| format!("{flag}: {e}"))
+    })?;
     if (to - from).abs() <= 1e-9 * from.abs().max(to.abs()) {
         return Err(format!(
             "--to = {} is too close to --from = {} (the range must exceed 1e-9 of the values)",
@@ -273,10 +265,7 @@ fn curve(
     }
     save_figure(&fig, &out.join("curve")).map_err(|e| e.to_string())?;
     if a.json {
-        crate::say!(
-            "{}",
-            serde_json::to_string_pretty(&pts).map_err(|e| e.to_string())?
-        );
+        crate::output::print_json(&pts)?;
     } else {
         for c in &pts {
             crate::say!(
