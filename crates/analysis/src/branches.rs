@@ -190,9 +190,33 @@ pub fn follow_from(
     formulation: Formulation,
     n_returns: usize,
     direction: f64,
+    range: (f64, f64),
+    surfaces: Vec<GrazingSurface>,
+    only: Option<Vec<huntmap_detect::Kind>>,
+    on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
+) -> Result<OrbitBranch, AnalysisError> {
+    follow_in_steps(
+        base, axis, begin, formulation, n_returns, direction, range, surfaces, only, 1.0,
+        on_point,
+    )
+}
+
+/// [`follow_from`] with its first and largest steps `steps` times the usual (0.005 and 0.03
+/// of the scaled arclength): a branch whose corrector jumped onto a neighbouring one (an
+/// asymmetric orbit next to its pitchfork, onto the symmetric family) is followed again in
+/// shorter steps.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn follow_in_steps(
+    base: &Params,
+    axis: Param,
+    begin: &Begin,
+    formulation: Formulation,
+    n_returns: usize,
+    direction: f64,
     (p_min, p_max): (f64, f64),
     surfaces: Vec<GrazingSurface>,
     only: Option<Vec<huntmap_detect::Kind>>,
+    steps: f64,
     on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
 ) -> Result<OrbitBranch, AnalysisError> {
     let p0 = match begin {
@@ -211,9 +235,9 @@ pub fn follow_from(
     let p_scale = p0.abs().max(1e-6);
     let s = OrbitSettings {
         cont: ContSettings {
-            ds0: 0.005,
+            ds0: 0.005 * steps,
             ds_min: 1e-9,
-            ds_max: 0.03,
+            ds_max: 0.03 * steps,
             p_min,
             p_max,
             p_scale,

@@ -202,12 +202,37 @@ fn until_unstable(
     dir: f64,
     s: &InstabilitySettings,
 ) -> Result<(OrbitBranch, Followed), AnalysisError> {
+    let p0 = match begin {
+        Begin::At(st) => st.p,
+        Begin::Switch { p, .. } => *p,
+    };
+    let r = until_unstable_in_steps(base, begin, f, dir, s, 1.0)?;
+    match &r.1 {
+        // Back on the symmetric family no farther than the start: the corrector jumped there
+        // from the asymmetric orbit next to its pitchfork (a real return lies ahead); again
+        // in steps 10 times shorter.
+        Followed::Rejoined(o) if (o.p - p0) * dir <= 0.0 => {
+            until_unstable_in_steps(base, begin, f, dir, s, 0.1)
+        }
+        _ => Ok(r),
+    }
+}
+
+/// [`until_unstable`] in steps `steps` times the usual ([`crate::branches::follow_in_steps`]).
+fn until_unstable_in_steps(
+    base: &Params,
+    begin: &Begin,
+    f: Formulation,
+    dir: f64,
+    s: &InstabilitySettings,
+    steps: f64,
+) -> Result<(OrbitBranch, Followed), AnalysisError> {
     let mut last_stable: Option<OrbitPoint> = None;
     let mut end = Followed::Stable;
     let switched = matches!(begin, Begin::Switch { .. });
     let mut unstable_start = 0;
     let mut was_asymmetric = false;
-    let r = follow_from(
+    let r = crate::branches::follow_in_steps(
         base,
         Param::v,
         begin,
@@ -217,6 +242,7 @@ fn until_unstable(
         (s.v_min, s.v_max),
         vec![],
         None,
+        steps,
         &mut |o, sp| {
             if f == Formulation::Full {
                 if !o.symmetric {

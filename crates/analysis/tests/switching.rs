@@ -91,13 +91,9 @@ fn hopf_branch_meets_the_simulated_family_and_the_doubled_branch_is_the_period_2
         &mut all,
     )
     .unwrap();
-    let first = &doubled.points[0];
-    assert!(
-        (first.p - pd.param).abs() < 0.05,
-        "first doubled orbit at {} (doubling at {})",
-        first.p,
-        pd.param
-    );
+    // The switched branch starts next to its doubling (a first step 0.2 % of the orbit).
+    let gap = doubled.points[0].p - pd.param;
+    assert!(gap.abs() < 0.05, "first doubled orbit {gap} m/s from the doubling");
     let last = doubled.points.last().unwrap();
     assert!(
         (last.p - v_end).abs() < 1e-9,
