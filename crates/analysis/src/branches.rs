@@ -175,38 +175,22 @@ pub fn follow(
         range,
         surfaces,
         only,
+        STEPS,
         on_point,
     )
 }
+
+/// The usual steps of [`follow_from`]: the first 0.005 and the largest 0.03 of the scaled
+/// arclength.
+pub const STEPS: f64 = 1.0;
 
 /// [`follow`] from a [`Begin`], for orbits of `n_returns` returns to sigma_t (the full map;
 /// the symmetric formulation is for period 1). A switched branch leaves the switching point
-/// along dir (`direction` is then ignored).
+/// along dir (`direction` is then ignored). The first and largest steps are `steps` times the
+/// usual ([`STEPS`]): a branch whose corrector jumped onto a neighbouring one (an asymmetric
+/// orbit next to its pitchfork, onto the symmetric family) is followed again in shorter steps.
 #[allow(clippy::too_many_arguments)]
 pub fn follow_from(
-    base: &Params,
-    axis: Param,
-    begin: &Begin,
-    formulation: Formulation,
-    n_returns: usize,
-    direction: f64,
-    range: (f64, f64),
-    surfaces: Vec<GrazingSurface>,
-    only: Option<Vec<huntmap_detect::Kind>>,
-    on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
-) -> Result<OrbitBranch, AnalysisError> {
-    follow_in_steps(
-        base, axis, begin, formulation, n_returns, direction, range, surfaces, only, 1.0,
-        on_point,
-    )
-}
-
-/// [`follow_from`] with its first and largest steps `steps` times the usual (0.005 and 0.03
-/// of the scaled arclength): a branch whose corrector jumped onto a neighbouring one (an
-/// asymmetric orbit next to its pitchfork, onto the symmetric family) is followed again in
-/// shorter steps.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn follow_in_steps(
     base: &Params,
     axis: Param,
     begin: &Begin,

@@ -465,6 +465,7 @@ pub fn band(base: &Params, v_top: f64) -> Result<Band, AnalysisError> {
         (5.0, top),
         bogie_surfaces(base.eta),
         Some(vec![SpecialKind::Fold]),
+        crate::branches::STEPS,
         &mut |o, _| {
             if o.p < lowest {
                 lowest = o.p;

@@ -218,7 +218,7 @@ fn until_unstable(
     }
 }
 
-/// [`until_unstable`] in steps `steps` times the usual ([`crate::branches::follow_in_steps`]).
+/// [`until_unstable`] in steps `steps` times the usual (see [`follow_from`]).
 fn until_unstable_in_steps(
     base: &Params,
     begin: &Begin,
@@ -232,7 +232,7 @@ fn until_unstable_in_steps(
     let switched = matches!(begin, Begin::Switch { .. });
     let mut unstable_start = 0;
     let mut was_asymmetric = false;
-    let r = crate::branches::follow_in_steps(
+    let r = follow_from(
         base,
         Param::v,
         begin,
@@ -761,6 +761,7 @@ fn down_to_fold(
         (s.v_min, s.v_max),
         vec![],
         Some(vec![Kind::Fold]),
+        crate::branches::STEPS,
         &mut |o, sp| {
             if let Some(f) = sp
                 .iter()

@@ -34,6 +34,7 @@ fn hopf_branch_meets_the_simulated_family_and_the_doubled_branch_is_the_period_2
         (85.0, 116.0),
         vec![],
         None,
+        huntmap_analysis::branches::STEPS,
         &mut all,
     )
     .unwrap();
@@ -88,6 +89,7 @@ fn hopf_branch_meets_the_simulated_family_and_the_doubled_branch_is_the_period_2
         (pd.param - 1.0, v_end),
         vec![],
         None,
+        huntmap_analysis::branches::STEPS,
         &mut all,
     )
     .unwrap();

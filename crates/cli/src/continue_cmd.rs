@@ -110,6 +110,7 @@ pub fn run(a: &ContinueArgs) -> Result<(), String> {
         range,
         bogie_surfaces(base.eta),
         None,
+        huntmap_analysis::branches::STEPS,
         &mut |o, _| {
             count += 1;
             eprint!("\r{} = {:.6}  ({count} points)   ", axis.name(), o.p);
