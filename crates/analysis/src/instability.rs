@@ -703,7 +703,9 @@ fn other_families(
                 // Where the located bifurcation is (the last stable point can lie a whole
                 // step before it); at a grazing-induced loss, the last stable point.
                 Followed::Lost(sp, a, _) => nearest_bifurcation(sp, a)
-                    .map_or((a.p, "grazing".to_string()), |p| (p.param, kind_name(p.kind))),
+                    .map_or((a.p, "grazing".to_string()), |p| {
+                        (p.param, kind_name(p.kind))
+                    }),
                 _ => {
                     let p = br.points.iter().map(|o| o.p).fold(v, |m, q| {
                         if dir > 0.0 {

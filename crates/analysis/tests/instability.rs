@@ -91,8 +91,10 @@ fn ramp_check_agrees_for_new_wheels() {
 #[test]
 fn worn_design_loses_period_one_at_a_located_bifurcation() {
     let mut p = Params::preset(huntmap_model::Preset::Worn);
-    p.set(huntmap_model::Param::K_px, 2.263157894736842e7).unwrap();
-    p.set(huntmap_model::Param::K_py, 3.2631578947368423e6).unwrap();
+    p.set(huntmap_model::Param::K_px, 2.263157894736842e7)
+        .unwrap();
+    p.set(huntmap_model::Param::K_py, 3.2631578947368423e6)
+        .unwrap();
     let s = InstabilitySettings {
         down: false,
         ..InstabilitySettings::default()

@@ -95,7 +95,10 @@ fn hopf_branch_meets_the_simulated_family_and_the_doubled_branch_is_the_period_2
     .unwrap();
     // The switched branch starts next to its doubling (a first step 0.2 % of the orbit).
     let gap = doubled.points[0].p - pd.param;
-    assert!(gap.abs() < 0.05, "first doubled orbit {gap} m/s from the doubling");
+    assert!(
+        gap.abs() < 0.05,
+        "first doubled orbit {gap} m/s from the doubling"
+    );
     let last = doubled.points.last().unwrap();
     assert!(
         (last.p - v_end).abs() < 1e-9,
