@@ -151,6 +151,16 @@ pub enum Begin {
     },
 }
 
+impl Begin {
+    /// The parameter value the branch begins at.
+    pub fn p(&self) -> f64 {
+        match self {
+            Begin::At(st) => st.p,
+            Begin::Switch { p, .. } => *p,
+        }
+    }
+}
+
 /// Follows the branch through `start` in `axis` within [p_min, p_max] in `direction` (+1/-1),
 /// locating the special points of the kinds in `only` (None: all).
 #[allow(clippy::too_many_arguments)]
@@ -203,10 +213,7 @@ pub fn follow_from(
     steps: f64,
     on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
 ) -> Result<OrbitBranch, AnalysisError> {
-    let p0 = match begin {
-        Begin::At(st) => st.p,
-        Begin::Switch { p, .. } => *p,
-    };
+    let p0 = begin.p();
     let mut params = base.clone();
     params.set(axis, p0)?;
     let b = Bogie::new(params);

@@ -202,11 +202,8 @@ fn until_unstable(
     dir: f64,
     s: &InstabilitySettings,
 ) -> Result<(OrbitBranch, Followed), AnalysisError> {
-    let p0 = match begin {
-        Begin::At(st) => st.p,
-        Begin::Switch { p, .. } => *p,
-    };
-    let r = until_unstable_in_steps(base, begin, f, dir, s, 1.0)?;
+    let p0 = begin.p();
+    let r = until_unstable_in_steps(base, begin, f, dir, s, crate::branches::STEPS)?;
     match &r.1 {
         // Back on the symmetric family no farther than the start: the corrector jumped there
         // from the asymmetric orbit next to its pitchfork (a real return lies ahead); again
