@@ -378,35 +378,36 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
         }
     };
     out.v_linear = v_linear;
-    // The other families' start candidates (simulations from several starts) are independent
-    // of the family used: found on the other core meanwhile.
-    let (main, candidates) = rayon::join(
-        || {
-            let mut o = out.clone();
-            up_ramp_family(base, v_linear, s, &mut o).map(|_| o)
-        },
-        || {
-            if s.families {
-                family_candidates(base, v_linear, s)
-            } else {
-                Ok(vec![])
-            }
-        },
-    );
-    let mut out = main?;
+    // The family used is chased up and down from its start while the other families' start
+    // candidates (simulations from several starts, independent of the family used) are
+    // found: the two chases first, as the long sequential chains, the candidates on what
+    // time the cores have left.
+    let candidates = || {
+        if s.families {
+            family_candidates(base, v_linear, s)
+        } else {
+            Ok(vec![])
+        }
+    };
+    let candidates = match family_start(base, v_linear, s, &mut out)? {
+        Some(start) => both_ways(base, &start, s, &mut out, candidates)?,
+        None => candidates(),
+    };
     if s.families {
         other_families(base, &candidates?, s, &mut out)?;
     }
     Ok(out)
 }
 
-/// The family used and its instability speed (see [`instability`]), into `out`.
-fn up_ramp_family(
+/// The start of the family used (see [`instability`]): the period-1 orbit reached at the
+/// onset, or found by simulation at `v_start`; None where the onset is not period 1 (the
+/// result is then set in `out`).
+fn family_start(
     base: &Params,
     v_linear: f64,
     s: &InstabilitySettings,
     out: &mut Instability,
-) -> Result<(), AnalysisError> {
+) -> Result<Option<Start>, AnalysisError> {
     let start = match s.v_start {
         Some(v) => {
             out.family_used = Some(format!(
@@ -440,13 +441,27 @@ fn up_ramp_family(
                         o.v,
                         o.classes.join(" / ")
                     ));
-                    return Ok(());
+                    return Ok(None);
                 }
             }
         }
     };
     out.v_start = start.p;
     out.start_symmetric = start.symmetric;
+    Ok(Some(start))
+}
+
+/// The family used from its start (see [`instability`]), into `out`: chased up to its
+/// instability speed and, with `s.down`, down to the nonlinear critical speed, the two ways
+/// in parallel, with `side` (work of the lowest priority) beside them; returns `side`'s
+/// result.
+fn both_ways<R: Send>(
+    base: &Params,
+    start: &Start,
+    s: &InstabilitySettings,
+    out: &mut Instability,
+    side: impl FnOnce() -> R + Send,
+) -> Result<R, AnalysisError> {
     let form = if start.symmetric {
         Formulation::Symmetric
     } else {
@@ -460,14 +475,21 @@ fn up_ramp_family(
     let mut precision: f64 = 0.0;
     let n0 = out.notes.len();
     let mut out_down = out.clone();
-    let (up, down) = rayon::join(
-        || chase(base, &start, form, 1.0, s, out),
+    // A worker that steals the second half runs the way down first and `side` after it
+    // (rayon runs a join's own second half last).
+    let (up, (down, side)) = rayon::join(
+        || chase(base, start, form, 1.0, s, out),
         || {
-            if s.down {
-                down_to_fold(base, &start, form, s, &mut out_down).map(Some)
-            } else {
-                Ok(None)
-            }
+            rayon::join(
+                || {
+                    if s.down {
+                        down_to_fold(base, start, form, s, &mut out_down).map(Some)
+                    } else {
+                        Ok(None)
+                    }
+                },
+                side,
+            )
         },
     );
     match up? {
@@ -512,7 +534,7 @@ fn up_ramp_family(
         out.branches.extend(out_down.branches);
     }
     out.precision = precision;
-    Ok(())
+    Ok(side)
 }
 
 /// The onset attractor: the motion 0.5 % (at least 0.3 m/s) above v_L from 1 mm along the
@@ -594,6 +616,8 @@ type Candidate = (f64, f64, Start);
 
 /// The starts of the other families: simulations from y_w1 = 5 and 9 mm at 0.97-1.4 v_L
 /// (within the window), in parallel, each shot; the stable period-1 orbits in that order.
+/// Where both starts at one speed settle on the same point of sigma_t (the same period-1
+/// orbit), it is shot once.
 fn family_candidates(
     base: &Params,
     v_linear: f64,
@@ -606,29 +630,59 @@ fn family_candidates(
         .filter(|v| *v >= s.v_min && *v <= s.v_max)
         .flat_map(|v| [(v, HUNTING_START_Y_W1), (v, 0.009)])
         .collect();
-    tries
+    // Where each start settles (a speed the parameters refuse is an error; a start that
+    // finds no period-1 orbit is not).
+    let settled = tries
         .par_iter()
         .map(|&(v, y0)| {
-            // A speed the parameters refuse is an error; a start that finds no period-1
-            // orbit is not.
             let b = bogie_at(base, v)?;
             let mut x0 = [0.0; DIM];
             x0[y_w(0)] = y0;
-            let Some(g) = settled_section_point(&b, &x0)? else {
-                return Ok(None);
-            };
-            let Ok(st) = start_orbit(&b, &g, v) else {
-                return Ok(None);
-            };
-            Ok(st
-                .orbit
-                .multipliers
-                .iter()
-                .all(|z| z.norm() <= 1.0 + 1e-6)
-                .then_some((v, y0, st)))
+            let g = settled_section_point(&b, &x0)?;
+            Ok((b, g))
         })
-        .collect::<Result<Vec<_>, AnalysisError>>()
-        .map(|c| c.into_iter().flatten().collect())
+        .collect::<Result<Vec<_>, AnalysisError>>()?;
+    // The first try that settled at the same speed on the same section point.
+    let same_as = |i: usize| -> Option<usize> {
+        let g = settled[i].1.as_ref()?;
+        (0..i).find(|&j| {
+            tries[j].0 == tries[i].0
+                && settled[j]
+                    .1
+                    .as_ref()
+                    .is_some_and(|h| relative_distance(g, h) < SAME_SETTLED_POINT)
+        })
+    };
+    let shots: Vec<Option<Start>> = (0..tries.len())
+        .into_par_iter()
+        .map(|i| {
+            let (b, g) = &settled[i];
+            match (same_as(i), g) {
+                (None, Some(g)) => start_orbit(b, g, tries[i].0).ok(),
+                _ => None,
+            }
+        })
+        .collect();
+    Ok((0..tries.len())
+        .filter_map(|i| {
+            let st = shots[same_as(i).unwrap_or(i)].clone()?;
+            let stable = st.orbit.multipliers.iter().all(|z| z.norm() <= 1.0 + 1e-6);
+            stable.then_some((tries[i].0, tries[i].1, st))
+        })
+        .collect())
+}
+
+/// Two settled section points closer than this (relative to the orbit's size, see
+/// [`relative_distance`]) are the same period-1 orbit (they repeat to 1e-6 each).
+const SAME_SETTLED_POINT: f64 = 1e-4;
+
+/// max_i |a_i - b_i| / max(max_i |b_i|, 1e-6): the measure of [`off_branch`].
+fn relative_distance(a: &[f64], b: &[f64]) -> f64 {
+    let size = b.iter().fold(1e-6_f64, |m, v| m.max(v.abs()));
+    a.iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
+        / size
 }
 
 /// Where the motion from `x0` settles, on sigma_t: the simulation stops as soon as its sigma_t
@@ -653,27 +707,80 @@ fn settled_section_point(b: &Bogie, x0: &[f64; DIM]) -> Result<Option<Vec<f64>>,
     Ok(section_point(b, &rec.final_state, 0.01).ok())
 }
 
-/// Other stable period-1 families of the window, from the [`family_candidates`]: each stable
-/// period-1 orbit not on a branch already followed is followed up and down while stable (the
-/// two ways in parallel), and listed (at most 4).
+/// A candidate's family followed up and down while stable: the two branches and their ends.
+type Followed2 = ((OrbitBranch, Followed), (OrbitBranch, Followed));
+
+/// Other stable period-1 families of the window, from the [`family_candidates`], in their
+/// order: each stable period-1 orbit not on a branch already followed (the family used's, or
+/// an earlier listed family's), nor the mirror image of a listed one, is followed up and down
+/// while stable, and listed (at most 4).
+///
+/// The candidates off the family used's branches are followed beforehand, all in parallel
+/// (both ways of each), bar the same orbit or its mirror image found again at one speed;
+/// the listing then applies the rule above in order, and follows a candidate left out
+/// beforehand only if the rule lists it.
 fn other_families(
     base: &Params,
     candidates: &[Candidate],
     s: &InstabilitySettings,
     out: &mut Instability,
 ) -> Result<(), AnalysisError> {
+    use rayon::prelude::*;
+    let on_used = |v: f64, st: &Start| {
+        out.branches
+            .iter()
+            .any(|(_, br)| off_branch(br, v, &st.orbit.x0) < KNOWN)
+    };
+    let is_mirror = |a: &Start, b: &Start| {
+        !a.symmetric
+            && !b.symmetric
+            && (a.orbit.period - b.orbit.period).abs() < 1e-6 * a.orbit.period
+    };
+    // Which candidates to follow beforehand.
+    let mut ahead: Vec<usize> = vec![];
+    for (i, (v, _, st)) in candidates.iter().enumerate() {
+        let again = ahead.iter().any(|&j| {
+            let (vj, _, sj) = &candidates[j];
+            *vj == *v
+                && (relative_distance(&sj.orbit.x0, &st.orbit.x0) < KNOWN || is_mirror(sj, st))
+        });
+        if !again && !on_used(*v, st) {
+            ahead.push(i);
+        }
+    }
+    let follow = |i: usize, dir: f64| {
+        let (_, _, st) = &candidates[i];
+        let form = if st.symmetric {
+            Formulation::Symmetric
+        } else {
+            Formulation::Full
+        };
+        until_unstable(base, &Begin::At(st.clone()), form, dir, s)
+    };
+    let mut followed: Vec<Option<Result<Followed2, AnalysisError>>> =
+        (0..candidates.len()).map(|_| None).collect();
+    let ways: Vec<Result<(OrbitBranch, Followed), AnalysisError>> = ahead
+        .par_iter()
+        .flat_map(|&i| [(i, 1.0), (i, -1.0)])
+        .map(|(i, dir)| follow(i, dir))
+        .collect();
+    let mut ways = ways.into_iter();
+    for &i in &ahead {
+        let (up, down) = (ways.next(), ways.next());
+        if let (Some(up), Some(down)) = (up, down) {
+            followed[i] = Some(up.and_then(|u| down.map(|d| (u, d))));
+        }
+    }
     let mut found: Vec<OrbitBranch> = vec![];
-    for (v, y0, st) in candidates {
+    for (i, (v, y0, st)) in candidates.iter().enumerate() {
         let (v, y0) = (*v, *y0);
         if out.other_families.len() >= 4 {
             return Ok(());
         }
-        let known = out
-            .branches
-            .iter()
-            .map(|(_, br)| br)
-            .chain(&found)
-            .any(|br| off_branch(br, v, &st.orbit.x0) < 1e-3);
+        let known = on_used(v, st)
+            || found
+                .iter()
+                .any(|br| off_branch(br, v, &st.orbit.x0) < KNOWN);
         // An asymmetric orbit's mirror image has the same period at the same speed.
         let mirror = out.other_families.iter().any(|o| {
             !o.symmetric
@@ -684,17 +791,13 @@ fn other_families(
         if known || mirror {
             continue;
         }
-        let form = if st.symmetric {
-            Formulation::Symmetric
-        } else {
-            Formulation::Full
+        let ((up, end_up), (down, end_down)) = match followed[i].take() {
+            Some(r) => r?,
+            None => {
+                let (up, down) = rayon::join(|| follow(i, 1.0), || follow(i, -1.0));
+                (up?, down?)
+            }
         };
-        let begin = Begin::At(st.clone());
-        let (up, down) = rayon::join(
-            || until_unstable(base, &begin, form, 1.0, s),
-            || until_unstable(base, &begin, form, -1.0, s),
-        );
-        let ((up, end_up), (down, end_down)) = (up?, down?);
         let edge = |br: &OrbitBranch, end: &Followed, dir: f64| -> (f64, String) {
             match end {
                 // Where the located bifurcation is (the last stable point can lie a whole
@@ -738,6 +841,9 @@ fn other_families(
     }
     Ok(())
 }
+
+/// A candidate closer than this to a followed branch (see [`off_branch`]) lies on it.
+const KNOWN: f64 = 1e-3;
 
 /// The family from `start` down to its fold, locating folds only: (fold, speed, precision)
 /// when the orbit is stable just above the fold; else the chase down.

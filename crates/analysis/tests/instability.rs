@@ -179,3 +179,66 @@ fn orbit_scale_is_the_orbits_amplitude_per_coordinate() {
         );
     }
 }
+
+/// The other period-1 families of the criterion window: each listed once (a mirror image or
+/// a second start on the same orbit is not listed again), each stable interval around the
+/// speed it was found at, each confirmed by an independent simulation from its start there
+/// (period 1, the same symmetry and period), and the listing the same with 1 and 2 threads
+/// (the candidates are followed in parallel, and listed in their order).
+#[test]
+fn other_families_are_listed_once_confirmed_and_independent_of_threads() {
+    let s = InstabilitySettings {
+        families: true,
+        ..InstabilitySettings::default()
+    };
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| instability(&Params::criterion(), &s).unwrap())
+    };
+    let (one, two) = (run(1), run(2));
+    let key = |r: &huntmap_analysis::Instability| -> Vec<String> {
+        r.other_families.iter().map(|o| format!("{o:?}")).collect()
+    };
+    assert_eq!(key(&one), key(&two));
+    assert_eq!(one.v_instability, two.v_instability);
+    let fams = &one.other_families;
+    eprintln!("{fams:#?}");
+    assert!(
+        fams.iter().any(|o| o.symmetric) && fams.iter().any(|o| !o.symmetric),
+        "a symmetric and an asymmetric family beside the one used: {fams:?}"
+    );
+    for (i, o) in fams.iter().enumerate() {
+        assert!(
+            o.stable_from <= o.found_at && o.found_at <= o.stable_to,
+            "{o:?}"
+        );
+        // Not the family used: that one is unstable above its period doubling.
+        assert!(
+            o.found_at > one.v_instability.unwrap() || o.stable_to < one.v_start,
+            "{o:?}"
+        );
+        for q in &fams[..i] {
+            assert!(
+                q.found_at != o.found_at || (q.period - o.period).abs() > 1e-6 * o.period,
+                "listed twice (a mirror image or the same orbit): {q:?} {o:?}"
+            );
+        }
+        let mut x0 = [0.0; DIM];
+        x0[y_w(0)] = if o.found_from == "y_w1 = 5 mm" {
+            0.005
+        } else {
+            0.009
+        };
+        let a = attractor(o.found_at, &x0, 80.0);
+        assert_eq!(
+            (a.n, a.symmetric),
+            (Some(1), Some(o.symmetric)),
+            "{o:?}: {a:?}"
+        );
+        let t = a.period.unwrap();
+        assert!((t - o.period).abs() < 1e-5 * o.period, "{o:?}: period {t}");
+    }
+}
