@@ -325,7 +325,51 @@ impl<P: Problem> Palc<P> {
         self.correct(from, ds, false)
     }
 
+    /// [`Palc::correct_from`] (`with_tangent`) or [`Palc::correct_point_from`] at `ds`, with
+    /// Newton started from the interpolation, at `ds`, of two points of the branch that lie
+    /// on the hyperplanes of `from` at `lo.1` and `hi.1` (points corrected from `from`, or
+    /// `from` itself at 0): the interpolation lies on the hyperplane at `ds`, and near it the
+    /// corrector needs fewer iterations than from the tangent's prediction (a special point's
+    /// location, where the bracket narrows). The point reached is the same.
+    pub fn correct_between(
+        &mut self,
+        from: &Point,
+        ds: f64,
+        lo: (&Point, f64),
+        hi: (&Point, f64),
+        with_tangent: bool,
+    ) -> Result<Point, ContError> {
+        let t = if hi.1 != lo.1 {
+            (ds - lo.1) / (hi.1 - lo.1)
+        } else {
+            0.0
+        };
+        let sp = self.settings.p_scale;
+        let w = |pt: &Point| -> Vec<f64> {
+            pt.u.iter()
+                .zip(&self.u_scale)
+                .map(|(u, s)| u / s)
+                .chain(std::iter::once(pt.p / sp))
+                .collect()
+        };
+        let (a, b) = (w(lo.0), w(hi.0));
+        let start: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
+        self.correct_starting(from, ds, with_tangent, Some(&start))
+    }
+
     fn correct(&mut self, from: &Point, ds: f64, with_tangent: bool) -> Result<Point, ContError> {
+        self.correct_starting(from, ds, with_tangent, None)
+    }
+
+    /// Corrects on the hyperplane of `from` at `ds`; Newton starts at `start` (scaled, on
+    /// that hyperplane), or at the tangent's prediction.
+    fn correct_starting(
+        &mut self,
+        from: &Point,
+        ds: f64,
+        with_tangent: bool,
+        start: Option<&[f64]>,
+    ) -> Result<Point, ContError> {
         let n = self.problem.dim();
         let sp = self.settings.p_scale;
         let tau = from.tangent.clone();
@@ -336,10 +380,11 @@ impl<P: Problem> Palc<P> {
         for (wi, ti) in w_pred.iter_mut().zip(&tau) {
             *wi += ds * ti;
         }
+        let w0 = start.unwrap_or(&w_pred).to_vec();
         if from.jac.len() == n * (n + 1) {
             let mut a = from.jac.clone();
             a.extend_from_slice(&tau);
-            match self.newton(&w_pred, &tau, ds, Some(&a), with_tangent) {
+            match self.newton(&w_pred, &w0, &tau, ds, Some(&a), with_tangent) {
                 Ok(Some(pt)) => return Ok(pt),
                 Ok(None) if self.chord_only => {
                     let (u, p) = self.unscale(&w_pred);
@@ -356,7 +401,7 @@ impl<P: Problem> Palc<P> {
                 _ => {}
             }
         }
-        match self.newton(&w_pred, &tau, ds, None, with_tangent)? {
+        match self.newton(&w_pred, &w0, &tau, ds, None, with_tangent)? {
             Some(pt) => Ok(pt),
             None => {
                 let (u, p) = self.unscale(&w_pred);
@@ -437,12 +482,14 @@ impl<P: Problem> Palc<P> {
         )
     }
 
-    /// Newton on [F(w) = 0; tau·(w - w_pred) = 0] from w_pred: with the fixed bordered matrix
+    /// Newton on [F(w) = 0; tau·(w - w_pred) = 0] from w0: with the fixed bordered matrix
     /// `chord` when given, else with the Jacobian at each iterate. Ok(None) when it does not
     /// converge in `max_newton` iterations.
+    #[allow(clippy::too_many_arguments)]
     fn newton(
         &mut self,
         w_pred: &[f64],
+        w0: &[f64],
         tau: &[f64],
         ds: f64,
         chord: Option<&[f64]>,
@@ -451,7 +498,7 @@ impl<P: Problem> Palc<P> {
         let n = self.problem.dim();
         let sp = self.settings.p_scale;
         let tol = self.settings.newton_tol;
-        let mut w = w_pred.to_vec();
+        let mut w = w0.to_vec();
         let mut lin = Linearization::new(n);
         // Chord mode starts from the given bordered matrix and improves it by Broyden's (good)
         // rank-one update of its F rows after each iteration (the constraint row is exact).
@@ -699,6 +746,41 @@ mod tests {
             .filter(|w| w[0].tangent[1] * w[1].tangent[1] < 0.0)
             .count();
         assert!(flips >= 1);
+    }
+
+    /// On the circle: the point `correct_between` reaches at arclength s from a branch point
+    /// is the one `correct_from` reaches (the same hyperplane), in fewer iterations when the
+    /// two points it interpolates between lie close on either side.
+    #[test]
+    fn correct_between_reaches_the_point_of_correct_from_sooner() {
+        let s = ContSettings {
+            ds0: 0.05,
+            ds_max: 0.3,
+            ..ContSettings::default()
+        };
+        let mut c = Palc::new(Circle, &[0.9], 0.0, &[], s).unwrap();
+        let from = c.current().clone();
+        let (lo, hi) = (
+            c.correct_from(&from, 0.19).unwrap(),
+            c.correct_from(&from, 0.21).unwrap(),
+        );
+        let direct = c.correct_point_from(&from, 0.2).unwrap();
+        let between = c
+            .correct_between(&from, 0.2, (&lo, 0.19), (&hi, 0.21), false)
+            .unwrap();
+        assert!((direct.u[0] - between.u[0]).abs() < 1e-10 && (direct.p - between.p).abs() < 1e-10);
+        assert!((between.u[0].powi(2) + between.p.powi(2) - 1.0).abs() < 1e-10);
+        assert!(
+            between.iterations < direct.iterations,
+            "{} vs {}",
+            between.iterations,
+            direct.iterations
+        );
+        // With the tangent, as a fold's location needs it.
+        let t = c
+            .correct_between(&from, 0.2, (&from, 0.0), (&hi, 0.21), true)
+            .unwrap();
+        assert!((t.p - direct.p).abs() < 1e-10 && t.tangent.len() == 2);
     }
 
     #[test]

@@ -1,7 +1,8 @@
 //! Location of a special point between two consecutive branch points: the test function
 //! changes sign between them; the arclength step from the first point is bisected (Illinois
-//! regula falsi on the test value), each trial point corrected onto the branch, until the
-//! bracket is narrower than `tol` in the parameter (and in the arclength, scaled like p).
+//! regula falsi on the test value), each trial point corrected onto the branch (Newton from
+//! the interpolation between the bracket's ends), until the bracket is narrower than `tol` in
+//! the parameter (and in the arclength, scaled like p).
 
 use huntmap_continuation::{ContError, Palc, Point, Problem};
 
@@ -29,6 +30,8 @@ pub fn locate<P: Problem>(
     let mut pa = from.p;
     let mut best = to.clone();
     let mut pb = best.p;
+    // The branch points at the bracket's ends (arclengths a and b from `from`).
+    let (mut at_a, mut at_b) = (from.clone(), to.clone());
     let mut side = 0i8;
     // The bracket must be narrow in the arclength too, not only in p: near a fold p hardly
     // changes along the branch while the orbit (and a grazing distance) still does.
@@ -46,11 +49,7 @@ pub fn locate<P: Problem>(
         if !(s > a.min(b) && s < a.max(b)) {
             s = 0.5 * (a + b);
         }
-        let pt = if needs_tangent {
-            palc.correct_from(from, s)?
-        } else {
-            palc.correct_point_from(from, s)?
-        };
+        let pt = palc.correct_between(from, s, (&at_a, a), (&at_b, b), needs_tangent)?;
         let fs = test(&mut palc.problem, &pt)?;
         if fs == 0.0 {
             return Ok((pt, 0.0));
@@ -59,6 +58,7 @@ pub fn locate<P: Problem>(
             b = s;
             fb = fs;
             pb = pt.p;
+            at_b = pt.clone();
             best = pt;
             if side == 1 {
                 fa *= 0.5;
@@ -68,6 +68,7 @@ pub fn locate<P: Problem>(
             a = s;
             fa = fs;
             pa = pt.p;
+            at_a = pt.clone();
             best = pt;
             if side == -1 {
                 fb *= 0.5;
