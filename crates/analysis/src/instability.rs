@@ -378,23 +378,27 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
         }
     };
     out.v_linear = v_linear;
-    // The family used is chased up and down from its start while the other families' start
-    // candidates (simulations from several starts, independent of the family used) are
-    // found: the two chases first, as the long sequential chains, the candidates on what
-    // time the cores have left.
-    let candidates = || {
-        if s.families {
-            family_candidates(base, v_linear, s)
-        } else {
-            Ok(vec![])
-        }
-    };
-    let candidates = match family_start(base, v_linear, s, &mut out)? {
+    // The other families' start candidates (simulations from several starts, each shot)
+    // are independent of the family used: the simulations run beside the onset, the shots
+    // beside the chases of the family used up and down (the long sequential chains, first).
+    let (start, settled) = rayon::join(
+        || family_start(base, v_linear, s, &mut out),
+        || {
+            if s.families {
+                settle_tries(base, v_linear, s)
+            } else {
+                Ok(Settled::default())
+            }
+        },
+    );
+    let (start, settled) = (start?, settled?);
+    let candidates = || family_candidates(&settled);
+    let candidates = match start {
         Some(start) => both_ways(base, &start, s, &mut out, candidates)?,
         None => candidates(),
     };
     if s.families {
-        other_families(base, &candidates?, s, &mut out)?;
+        other_families(base, &candidates, s, &mut out)?;
     }
     Ok(out)
 }
@@ -614,15 +618,22 @@ fn off_branch(br: &OrbitBranch, p: f64, x: &[f64]) -> f64 {
 /// A stable period-1 orbit found by simulation: the speed, the start's y_w1 and the orbit.
 type Candidate = (f64, f64, Start);
 
-/// The starts of the other families: simulations from y_w1 = 5 and 9 mm at 0.97-1.4 v_L
-/// (within the window), in parallel, each shot; the stable period-1 orbits in that order.
-/// Where both starts at one speed settle on the same point of sigma_t (the same period-1
-/// orbit), it is shot once.
-fn family_candidates(
+/// The tries of [`family_candidates`]: (speed, start's y_w1), the bogie at that speed, and
+/// where the motion from that start settles on sigma_t (see [`settled_section_point`]).
+#[derive(Default)]
+struct Settled {
+    tries: Vec<(f64, f64)>,
+    at: Vec<(Bogie, Option<Vec<f64>>)>,
+}
+
+/// The simulations of [`family_candidates`]: from y_w1 = 5 and 9 mm at 0.97-1.4 v_L (within
+/// the window), in parallel (a speed the parameters refuse is an error; a start that finds no
+/// period-1 orbit is not).
+fn settle_tries(
     base: &Params,
     v_linear: f64,
     s: &InstabilitySettings,
-) -> Result<Vec<Candidate>, AnalysisError> {
+) -> Result<Settled, AnalysisError> {
     use rayon::prelude::*;
     let tries: Vec<(f64, f64)> = [1.04, 1.15, 1.25, 1.4, 0.97]
         .iter()
@@ -630,9 +641,7 @@ fn family_candidates(
         .filter(|v| *v >= s.v_min && *v <= s.v_max)
         .flat_map(|v| [(v, HUNTING_START_Y_W1), (v, 0.009)])
         .collect();
-    // Where each start settles (a speed the parameters refuse is an error; a start that
-    // finds no period-1 orbit is not).
-    let settled = tries
+    let at = tries
         .par_iter()
         .map(|&(v, y0)| {
             let b = bogie_at(base, v)?;
@@ -642,12 +651,21 @@ fn family_candidates(
             Ok((b, g))
         })
         .collect::<Result<Vec<_>, AnalysisError>>()?;
+    Ok(Settled { tries, at })
+}
+
+/// The starts of the other families: the [`settle_tries`] shot, in parallel; the stable
+/// period-1 orbits in the tries' order. Where both starts at one speed settle on the same
+/// point of sigma_t (the same period-1 orbit), it is shot once.
+fn family_candidates(settled: &Settled) -> Vec<Candidate> {
+    use rayon::prelude::*;
+    let Settled { tries, at } = settled;
     // The first try that settled at the same speed on the same section point.
     let same_as = |i: usize| -> Option<usize> {
-        let g = settled[i].1.as_ref()?;
+        let g = at[i].1.as_ref()?;
         (0..i).find(|&j| {
             tries[j].0 == tries[i].0
-                && settled[j]
+                && at[j]
                     .1
                     .as_ref()
                     .is_some_and(|h| relative_distance(g, h) < SAME_SETTLED_POINT)
@@ -656,20 +674,20 @@ fn family_candidates(
     let shots: Vec<Option<Start>> = (0..tries.len())
         .into_par_iter()
         .map(|i| {
-            let (b, g) = &settled[i];
+            let (b, g) = &at[i];
             match (same_as(i), g) {
                 (None, Some(g)) => start_orbit(b, g, tries[i].0).ok(),
                 _ => None,
             }
         })
         .collect();
-    Ok((0..tries.len())
+    (0..tries.len())
         .filter_map(|i| {
             let st = shots[same_as(i).unwrap_or(i)].clone()?;
             let stable = st.orbit.multipliers.iter().all(|z| z.norm() <= 1.0 + 1e-6);
             stable.then_some((tries[i].0, tries[i].1, st))
         })
-        .collect())
+        .collect()
 }
 
 /// Two settled section points closer than this (relative to the orbit's size, see
