@@ -76,6 +76,18 @@ pub struct Start {
     pub p: f64,
 }
 
+impl Start {
+    /// The map the orbit's branch is continued on: the half-period map for a symmetric orbit
+    /// (regular at its pitchforks), else the full return map.
+    pub fn formulation(&self) -> Formulation {
+        if self.symmetric {
+            Formulation::Symmetric
+        } else {
+            Formulation::Full
+        }
+    }
+}
+
 /// Integrates `t` seconds from x0 and returns the state at the next sigma_t crossing.
 pub fn section_point(b: &Bogie, x0: &[f64], t: f64) -> Result<Vec<f64>, AnalysisError> {
     section_point_with(b, x0, t, Settings::default())

@@ -3,7 +3,7 @@
 //! attractor the scan found next to it, located on its family by one-parameter continuation in
 //! v; and, once a curve is traced, its distance from the scan's boundaries of the same kind.
 
-use crate::branches::{bogie_surfaces, follow, section_point, start_orbit, Formulation};
+use crate::branches::{bogie_surfaces, follow, section_point, start_orbit};
 use crate::error::AnalysisError;
 use huntmap_detect::{Kind, SpecialPoint};
 use huntmap_model::state::DIM;
@@ -254,11 +254,7 @@ pub fn locate_on_family(
     let guess =
         section_point(&b, x0, 60.0).map_err(|e| format!("no hunting at v = {v_start}: {e}"))?;
     let start = start_orbit(&b, &guess, v_start)?;
-    let form = if start.symmetric {
-        Formulation::Symmetric
-    } else {
-        Formulation::Full
-    };
+    let form = start.formulation();
     let mut seed: Option<SpecialPoint> = None;
     let br = follow(
         base,

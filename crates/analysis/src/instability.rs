@@ -85,6 +85,17 @@ pub struct Instability {
     pub branches: Vec<(String, OrbitBranch)>,
 }
 
+impl Instability {
+    /// The first branch followed whose name ("up-0-symmetric", "up-1-asymmetric", "down",
+    /// ...) contains `part`.
+    pub fn branch(&self, part: &str) -> Option<&OrbitBranch> {
+        self.branches
+            .iter()
+            .find(|(n, _)| n.contains(part))
+            .map(|(_, b)| b)
+    }
+}
+
 /// A stable period-1 family other than the one used.
 #[derive(Clone, Debug, Serialize)]
 pub struct OtherFamily {
@@ -179,6 +190,12 @@ enum Followed {
     /// The branch's step limit came before the end of the range, at this stable point (the
     /// family goes on, from here).
     StepLimit(OrbitPoint),
+    /// An asymmetric branch (on the full map) turned back in v at this located point and
+    /// stayed stable through the turn, after the last stable point before it: not a fold
+    /// (which exchanges stability) but the far end of a bubble of asymmetric orbits, where
+    /// the pair meets the symmetric family again at a pitchfork and the continuation goes on
+    /// along the mirror image, back the way it came.
+    Vertex(SpecialPoint, OrbitPoint),
 }
 
 /// First step of a branch switched at a pitchfork (scaled arclength: relative to the orbit).
@@ -247,6 +264,12 @@ fn until_unstable_in_steps(
                 } else if was_asymmetric && o.stable {
                     end = Followed::Rejoined(o.clone());
                     return false;
+                }
+                if let (true, true, Some(prev)) = (was_asymmetric, o.stable, &last_stable) {
+                    if let Some(turn) = sp.iter().find(|p| p.kind == Kind::Fold) {
+                        end = Followed::Vertex(turn.clone(), prev.clone());
+                        return false;
+                    }
                 }
             }
             if o.stable {
@@ -466,11 +489,7 @@ fn both_ways<R: Send>(
     out: &mut Instability,
     side: impl FnOnce() -> R + Send,
 ) -> Result<R, AnalysisError> {
-    let form = if start.symmetric {
-        Formulation::Symmetric
-    } else {
-        Formulation::Full
-    };
+    let form = start.formulation();
     // Up to the instability speed (chase). Down to the nonlinear critical speed: the lowest
     // speed at which period-1 hunting exists, the fold where the family turns back, if the
     // orbit is stable just above it (the family may be unstable on stretches above: a ramp
@@ -768,11 +787,7 @@ fn other_families(
     }
     let follow = |i: usize, dir: f64| {
         let (_, _, st) = &candidates[i];
-        let form = if st.symmetric {
-            Formulation::Symmetric
-        } else {
-            Formulation::Full
-        };
+        let form = st.formulation();
         until_unstable(base, &Begin::At(st.clone()), form, dir, s)
     };
     let mut followed: Vec<Option<Result<Followed2, AnalysisError>>> =
@@ -824,6 +839,8 @@ fn other_families(
                     .map_or((a.p, "grazing".to_string()), |p| {
                         (p.param, kind_name(p.kind))
                     }),
+                // The far pitchfork of a bubble of asymmetric orbits.
+                Followed::Vertex(turn, _) => (turn.param, "rejoins-symmetric".to_string()),
                 _ => {
                     let p = br.points.iter().map(|o| o.p).fold(v, |m, q| {
                         if dir > 0.0 {
@@ -984,13 +1001,33 @@ fn chase(
                         o.p
                     )
                 });
-                form = if st.symmetric {
-                    Formulation::Symmetric
-                } else {
-                    Formulation::Full
-                };
+                form = st.formulation();
                 current = Begin::At(st);
                 continue;
+            }
+            Followed::Vertex(turn, prev) => {
+                // Beyond the far pitchfork of a bubble, the way the branch went into it: the
+                // orbit there (symmetric again, where the symmetric family restabilises).
+                let way_in = (turn.param - prev.p).signum();
+                match beyond_vertex(base, &turn, way_in) {
+                    Ok(st) => {
+                        out.notes.push(format!(
+                            "at {:.6} m/s ({way}) the asymmetric orbits turn back stable, where they meet the symmetric family again (the far pitchfork of their bubble): followed on to the {} period-1 orbit beyond",
+                            turn.param,
+                            if st.symmetric { "symmetric" } else { "asymmetric" }
+                        ));
+                        form = st.formulation();
+                        current = Begin::At(st);
+                        continue;
+                    }
+                    Err(e) => {
+                        out.notes.push(format!(
+                            "at {:.6} m/s ({way}) the asymmetric orbits turn back, and no stable period-1 orbit lies beyond ({e})",
+                            turn.param
+                        ));
+                        return Ok(Some((kind_name(Kind::Fold), turn.param, turn.precision)));
+                    }
+                }
             }
             Followed::NeverStable => {
                 // A switched branch born unstable (a subcritical pitchfork): the loss stands.
@@ -1032,11 +1069,7 @@ fn chase(
             (Some(pf), Kind::Pitchfork, Err(_)) => pitchfork_begin(base, Param::v, pf, SWITCH_STEP)
                 .map(|(b, _)| (b, Formulation::Full, "asymmetric, by branch switching")),
             _ => jumped.map(|st| {
-                let f = if st.symmetric {
-                    Formulation::Symmetric
-                } else {
-                    Formulation::Full
-                };
+                let f = st.formulation();
                 let what = if st.symmetric {
                     "symmetric"
                 } else {
@@ -1067,6 +1100,21 @@ fn chase(
         "more than 8 period-1 families followed {way}; stopped"
     ));
     Ok(last_loss)
+}
+
+/// The stable period-1 orbit just beyond the turn `turn` of an asymmetric branch (see
+/// [`Followed::Vertex`]), in direction `dir` (the way the branch went into the turn): shot
+/// from the turn's orbit (beyond the far pitchfork of a bubble only the symmetric orbit lies
+/// near it), else where a simulation from there settles ([`jump_beyond`]).
+fn beyond_vertex(base: &Params, turn: &SpecialPoint, dir: f64) -> Result<Start, AnalysisError> {
+    let x = crate::branches::sigma_t().embed(&turn.u);
+    let delta = (2.0 * turn.precision).max(5e-4 * turn.param.abs().max(1.0));
+    let v = turn.param + dir * delta;
+    let stable = |st: &Start| st.orbit.multipliers.iter().all(|z| z.norm() <= 1.0 + 1e-6);
+    match start_orbit(&bogie_at(base, v)?, &x, v) {
+        Ok(st) if stable(&st) => Ok(st),
+        _ => jump_beyond(base, &x, turn.param, turn.precision, dir),
+    }
 }
 
 /// Beyond a loss of stability at `v_loss`: simulate from the (now unstable) orbit, slightly

@@ -8,7 +8,12 @@ use huntmap_scan::diagram::attractor_at;
 use huntmap_scan::{Attractor, ClassifySettings, Kind, SimSettings};
 
 fn attractor(v: f64, x0: &[f64; DIM], transient: f64) -> Attractor {
-    let mut p = Params::criterion();
+    attractor_of(&Params::criterion(), v, x0, transient)
+}
+
+/// The attractor of `p` at speed v from x0, after `transient` s, from a 20 s record.
+fn attractor_of(p: &Params, v: f64, x0: &[f64], transient: f64) -> Attractor {
+    let mut p = p.clone();
     p.v = v;
     let s = SimSettings {
         transient,
@@ -16,7 +21,8 @@ fn attractor(v: f64, x0: &[f64; DIM], transient: f64) -> Attractor {
         lyapunov: false,
         ..SimSettings::default()
     };
-    attractor_at(&Bogie::new(p), x0, &s, &ClassifySettings::default())
+    let x0: [f64; DIM] = x0.to_vec().try_into().unwrap();
+    attractor_at(&Bogie::new(p), &x0, &s, &ClassifySettings::default())
         .unwrap()
         .0
 }
@@ -112,20 +118,7 @@ fn worn_design_loses_period_one_at_a_located_bifurcation() {
     assert!(followed < 500, "{followed} points");
     // Period 1 just below, on the family's last point; not period 1 just above.
     let last = r.branches.last().unwrap().1.points.last().unwrap();
-    let x0: [f64; DIM] = last.x.clone().try_into().unwrap();
-    let sim = |v: f64| {
-        let mut q = p.clone();
-        q.v = v;
-        let s = SimSettings {
-            transient: 80.0,
-            record: 20.0,
-            lyapunov: false,
-            ..SimSettings::default()
-        };
-        attractor_at(&Bogie::new(q), &x0, &s, &ClassifySettings::default())
-            .unwrap()
-            .0
-    };
+    let sim = |v: f64| attractor_of(&p, v, &last.x, 80.0);
     let below = sim(vi - 0.5);
     assert_eq!(below.n, Some(1), "{below:?}");
     let above = sim(vi + 0.5);
@@ -133,6 +126,62 @@ fn worn_design_loses_period_one_at_a_located_bifurcation() {
         (above.kind, above.n),
         (Kind::Periodic, Some(1)),
         "{above:?}"
+    );
+}
+
+/// A bubble of asymmetric orbits (worn wheels, K_px = 17.47, K_py = 6.21 MN/m): the
+/// symmetric family loses stability at a pitchfork near 125.1 m/s, the asymmetric pair born
+/// there stays stable up to about 133.2 m/s, where it meets the symmetric family again at a
+/// second pitchfork and turns back (stable through the turn, on the mirror image). The chase
+/// must leave the bubble there onto the restabilised symmetric orbit, as an up-ramp does,
+/// instead of going round the bubble (the former result: v_instability = the first
+/// pitchfork, after 2000 points around the loop). Simulations check each stretch.
+#[test]
+fn bubble_of_asymmetric_orbits_is_left_on_the_symmetric_family() {
+    let mut p = Params::preset(huntmap_model::Preset::Worn);
+    p.set(huntmap_model::Param::K_px, 1.747e7).unwrap();
+    p.set(huntmap_model::Param::K_py, 6.21e6).unwrap();
+    let s = InstabilitySettings {
+        down: false,
+        ..InstabilitySettings::default()
+    };
+    let r = instability(&p, &s).unwrap();
+    let vi = r.v_instability.unwrap();
+    let vsb = r.v_symmetry_breaking.unwrap();
+    assert!((vsb - 125.126).abs() < 0.01, "{vsb}");
+    assert!(vi > 140.0, "{vi} {:?}: {:?}", r.instability_kind, r.notes);
+    let asym = r.branch("asymmetric").expect("the asymmetric branch");
+    let turn = asym.points.iter().map(|o| o.p).fold(0.0, f64::max);
+    assert!((turn - 133.23).abs() < 0.1, "turns at {turn}");
+    // Loops no more: the asymmetric branch goes up once.
+    assert!(asym.points.len() < 200, "{} points", asym.points.len());
+    let after = &r
+        .branches
+        .iter()
+        .skip_while(|(n, _)| !n.ends_with("asymmetric"))
+        .nth(1)
+        .expect("a branch after the bubble")
+        .1;
+    assert!(after.points[0].symmetric && after.points[0].p > turn);
+    let sim = |v: f64, x0: &[f64]| attractor_of(&p, v, x0, 80.0);
+    // Inside the bubble the motion is asymmetric period 1; beyond it, from the orbit where
+    // the chase went on, symmetric period 1 with that orbit's period.
+    let inside = sim(0.5 * (vsb + turn), &asym.points[asym.points.len() / 2].x);
+    assert_eq!(
+        (inside.n, inside.symmetric),
+        (Some(1), Some(false)),
+        "{inside:?}"
+    );
+    let o = &after.points[after.points.len().min(3) - 1];
+    let beyond = sim(o.p, &o.x);
+    assert_eq!(
+        (beyond.n, beyond.symmetric),
+        (Some(1), Some(true)),
+        "{beyond:?}"
+    );
+    assert!(
+        (beyond.period.unwrap() - o.period).abs() < 1e-4 * o.period,
+        "{beyond:?}"
     );
 }
 

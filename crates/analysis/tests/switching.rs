@@ -66,12 +66,7 @@ fn hopf_branch_meets_the_simulated_family_and_the_doubled_branch_is_the_period_2
     );
 
     // The doubled branch at the period doubling of the asymmetric orbit, to v = PD + 0.4.
-    let asym = &r
-        .branches
-        .iter()
-        .find(|(n, _)| n.contains("asymmetric"))
-        .expect("the asymmetric branch")
-        .1;
+    let asym = r.branch("asymmetric").expect("the asymmetric branch");
     let pd = specials(asym, Kind::PeriodDoubling)[0].clone();
     let vi = r.v_instability.unwrap();
     assert!((pd.param - vi).abs() < 1e-5);
