@@ -190,8 +190,9 @@ enum Followed {
     /// The branch's step limit came before the end of the range, at this stable point (the
     /// family goes on, from here).
     StepLimit(OrbitPoint),
-    /// An asymmetric branch (on the full map) turned back in v at this located point and
-    /// stayed stable through the turn, after the last stable point before it: not a fold
+    /// An asymmetric branch (on the full map) going the chase's way turned back in v at this
+    /// located point and stayed stable through the turn, after the last stable point before
+    /// it: not a fold
     /// (which exchanges stability) but the far end of a bubble of asymmetric orbits, where
     /// the pair meets the symmetric family again at a pitchfork and the continuation goes on
     /// along the mirror image, back the way it came.
@@ -265,8 +266,13 @@ fn until_unstable_in_steps(
                     end = Followed::Rejoined(o.clone());
                     return false;
                 }
+                // A stable turn reached going the chase's way (one reached going back, as a
+                // switched branch's first small turn next to its pitchfork, is passed).
                 if let (true, true, Some(prev)) = (was_asymmetric, o.stable, &last_stable) {
-                    if let Some(turn) = sp.iter().find(|p| p.kind == Kind::Fold) {
+                    if let Some(turn) = sp
+                        .iter()
+                        .find(|p| p.kind == Kind::Fold && (p.param - prev.p) * dir > 0.0)
+                    {
                         end = Followed::Vertex(turn.clone(), prev.clone());
                         return false;
                     }

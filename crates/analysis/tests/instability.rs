@@ -185,6 +185,33 @@ fn bubble_of_asymmetric_orbits_is_left_on_the_symmetric_family() {
     );
 }
 
+/// A turn the branch reaches going back is no bubble's end (worn wheels, K_px = 2, K_py =
+/// 3.26 MN/m): the asymmetric branch switched at the pitchfork near 72.94 m/s first turns at
+/// a small fold just below it, then goes up, stable, to a fold at 74.35 m/s. Read as a
+/// bubble's end, the chase went back onto the symmetric orbit below the pitchfork and stopped
+/// there (v_instability = the pitchfork); simulations show asymmetric period 1 up to the fold.
+#[test]
+fn a_turn_reached_going_back_is_passed() {
+    let mut p = Params::preset(huntmap_model::Preset::Worn);
+    p.set(huntmap_model::Param::K_px, 2e6).unwrap();
+    p.set(huntmap_model::Param::K_py, 3.2631578947368423e6)
+        .unwrap();
+    let s = InstabilitySettings {
+        down: false,
+        ..InstabilitySettings::default()
+    };
+    let r = instability(&p, &s).unwrap();
+    let vi = r.v_instability.unwrap();
+    assert_eq!(r.instability_kind.as_deref(), Some("fold"), "{:?}", r.notes);
+    assert!((vi - 74.3477).abs() < 1e-3, "{vi}");
+    let mut x0 = [0.0; DIM];
+    x0[y_w(0)] = 0.005;
+    for v in [73.5, vi - 0.15] {
+        let a = attractor_of(&p, v, &x0, 100.0);
+        assert_eq!((a.n, a.symmetric), (Some(1), Some(false)), "{v}: {a:?}");
+    }
+}
+
 /// The arclength scale of a branch is each coordinate's amplitude over the orbit: against the
 /// state sampled at 1000 evenly spaced times of one period (the criterion orbit at 112 m/s).
 #[test]
