@@ -11,6 +11,20 @@ fn attractor(v: f64, x0: &[f64; DIM], transient: f64) -> Attractor {
     attractor_of(&Params::criterion(), v, x0, transient)
 }
 
+/// Worn wheels at (K_px, K_py) and their instability speed (the match's settings: no way
+/// down, the library's default of no family listing).
+fn worn_design(k_px: f64, k_py: f64) -> (Params, huntmap_analysis::Instability) {
+    let mut p = Params::preset(huntmap_model::Preset::Worn);
+    p.set(huntmap_model::Param::K_px, k_px).unwrap();
+    p.set(huntmap_model::Param::K_py, k_py).unwrap();
+    let s = InstabilitySettings {
+        down: false,
+        ..InstabilitySettings::default()
+    };
+    let r = instability(&p, &s).unwrap();
+    (p, r)
+}
+
 /// The attractor of `p` at speed v from x0, after `transient` s, from a 20 s record.
 fn attractor_of(p: &Params, v: f64, x0: &[f64], transient: f64) -> Attractor {
     let mut p = p.clone();
@@ -96,16 +110,7 @@ fn ramp_check_agrees_for_new_wheels() {
 /// family loses stability at a located bifurcation, and simulations on both sides agree.
 #[test]
 fn worn_design_loses_period_one_at_a_located_bifurcation() {
-    let mut p = Params::preset(huntmap_model::Preset::Worn);
-    p.set(huntmap_model::Param::K_px, 2.263157894736842e7)
-        .unwrap();
-    p.set(huntmap_model::Param::K_py, 3.2631578947368423e6)
-        .unwrap();
-    let s = InstabilitySettings {
-        down: false,
-        ..InstabilitySettings::default()
-    };
-    let r = instability(&p, &s).unwrap();
+    let (p, r) = worn_design(2.263157894736842e7, 3.2631578947368423e6);
     let vi = r.v_instability.unwrap();
     let kind = r.instability_kind.clone().unwrap();
     assert!(
@@ -138,14 +143,7 @@ fn worn_design_loses_period_one_at_a_located_bifurcation() {
 /// pitchfork, after 2000 points around the loop). Simulations check each stretch.
 #[test]
 fn bubble_of_asymmetric_orbits_is_left_on_the_symmetric_family() {
-    let mut p = Params::preset(huntmap_model::Preset::Worn);
-    p.set(huntmap_model::Param::K_px, 1.747e7).unwrap();
-    p.set(huntmap_model::Param::K_py, 6.21e6).unwrap();
-    let s = InstabilitySettings {
-        down: false,
-        ..InstabilitySettings::default()
-    };
-    let r = instability(&p, &s).unwrap();
+    let (p, r) = worn_design(1.747e7, 6.21e6);
     let vi = r.v_instability.unwrap();
     let vsb = r.v_symmetry_breaking.unwrap();
     assert!((vsb - 125.126).abs() < 0.01, "{vsb}");
@@ -192,15 +190,7 @@ fn bubble_of_asymmetric_orbits_is_left_on_the_symmetric_family() {
 /// there (v_instability = the pitchfork); simulations show asymmetric period 1 up to the fold.
 #[test]
 fn a_turn_reached_going_back_is_passed() {
-    let mut p = Params::preset(huntmap_model::Preset::Worn);
-    p.set(huntmap_model::Param::K_px, 2e6).unwrap();
-    p.set(huntmap_model::Param::K_py, 3.2631578947368423e6)
-        .unwrap();
-    let s = InstabilitySettings {
-        down: false,
-        ..InstabilitySettings::default()
-    };
-    let r = instability(&p, &s).unwrap();
+    let (p, r) = worn_design(2e6, 3.2631578947368423e6);
     let vi = r.v_instability.unwrap();
     assert_eq!(r.instability_kind.as_deref(), Some("fold"), "{:?}", r.notes);
     assert!((vi - 74.3477).abs() < 1e-3, "{vi}");
