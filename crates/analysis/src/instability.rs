@@ -192,10 +192,9 @@ enum Followed {
     StepLimit(OrbitPoint),
     /// An asymmetric branch (on the full map) going the chase's way turned back in v at this
     /// located point and stayed stable through the turn, after the last stable point before
-    /// it: not a fold
-    /// (which exchanges stability) but the far end of a bubble of asymmetric orbits, where
-    /// the pair meets the symmetric family again at a pitchfork and the continuation goes on
-    /// along the mirror image, back the way it came.
+    /// it: not a fold (which exchanges stability) but the far end of a bubble of asymmetric
+    /// orbits, where the pair meets the symmetric family again at a pitchfork and the
+    /// continuation goes on along the mirror image, back the way it came.
     Vertex(SpecialPoint, OrbitPoint),
 }
 
