@@ -722,15 +722,21 @@ mod tests {
         }
     }
 
-    #[test]
-    fn goes_round_the_folds_of_a_circle() {
+    /// The branch of the circle through (u, p) = (0.9, 0), first step 0.05, steps of at most
+    /// `ds_max`, 200 at most.
+    fn on_circle(ds_max: f64) -> Palc<Circle> {
         let s = ContSettings {
             ds0: 0.05,
-            ds_max: 0.1,
+            ds_max,
             max_steps: 200,
             ..ContSettings::default()
         };
-        let mut c = Palc::new(Circle, &[0.9], 0.0, &[], s).unwrap();
+        Palc::new(Circle, &[0.9], 0.0, &[], s).unwrap()
+    }
+
+    #[test]
+    fn goes_round_the_folds_of_a_circle() {
+        let mut c = on_circle(0.1);
         let mut pts = vec![];
         while let Step::Point(pt) = c.step().unwrap() {
             assert!((pt.u[0].powi(2) + pt.p.powi(2) - 1.0).abs() < 1e-9);
@@ -753,12 +759,7 @@ mod tests {
     /// two points it interpolates between lie close on either side.
     #[test]
     fn correct_between_reaches_the_point_of_correct_from_sooner() {
-        let s = ContSettings {
-            ds0: 0.05,
-            ds_max: 0.3,
-            ..ContSettings::default()
-        };
-        let mut c = Palc::new(Circle, &[0.9], 0.0, &[], s).unwrap();
+        let mut c = on_circle(0.3);
         let from = c.current().clone();
         let (lo, hi) = (
             c.correct_from(&from, 0.19).unwrap(),
