@@ -14,37 +14,49 @@ static REJECTED: AtomicU64 = AtomicU64::new(0);
 static REDOS: AtomicU64 = AtomicU64::new(0);
 static DENSE: AtomicU64 = AtomicU64::new(0);
 
-/// Right-hand-side evaluations so far.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
-pub struct Work {
-    /// Of plain fields (one evaluation of f).
-    pub plain: u64,
-    /// Of tangent fields (one evaluation of f and J·V).
-    pub tangent: u64,
-    /// Tangent columns carried, summed over the tangent evaluations (J·v products).
-    pub tangent_columns: u64,
-    /// Accepted steps, of either kind of field.
-    pub steps: u64,
-    /// Rejected step attempts.
-    pub rejected: u64,
-    /// Steps redone to land on a switching surface or a terminal section.
-    pub redos: u64,
-    /// Steps with the 7th-order dense output (3 of the evaluations each).
-    pub dense: u64,
+/// Defines a struct of `u64` counts (all fields public) and its `since`, the counts made
+/// since an earlier reading, field by field.
+macro_rules! counters {
+    (
+        $(#[$meta:meta])*
+        struct $name:ident, $vis:vis fn since (#[doc = $since_doc:literal]) {
+            $($(#[$field_meta:meta])* $field:ident,)*
+        }
+    ) => {
+        $(#[$meta])*
+        pub struct $name {
+            $($(#[$field_meta])* pub $field: u64,)*
+        }
+
+        impl $name {
+            #[doc = $since_doc]
+            $vis fn since(self, earlier: $name) -> $name {
+                $name {
+                    $($field: self.$field - earlier.$field,)*
+                }
+            }
+        }
+    };
 }
 
-impl Work {
-    /// The work done since `earlier`.
-    pub fn since(self, earlier: Work) -> Work {
-        Work {
-            plain: self.plain - earlier.plain,
-            tangent: self.tangent - earlier.tangent,
-            tangent_columns: self.tangent_columns - earlier.tangent_columns,
-            steps: self.steps - earlier.steps,
-            rejected: self.rejected - earlier.rejected,
-            redos: self.redos - earlier.redos,
-            dense: self.dense - earlier.dense,
-        }
+counters! {
+    /// Right-hand-side evaluations so far.
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+    struct Work, pub fn since (#[doc = "The work done since `earlier`."]) {
+        /// Of plain fields (one evaluation of f).
+        plain,
+        /// Of tangent fields (one evaluation of f and J·V).
+        tangent,
+        /// Tangent columns carried, summed over the tangent evaluations (J·v products).
+        tangent_columns,
+        /// Accepted steps, of either kind of field.
+        steps,
+        /// Rejected step attempts.
+        rejected,
+        /// Steps redone to land on a switching surface or a terminal section.
+        redos,
+        /// Steps with the 7th-order dense output (3 of the evaluations each).
+        dense,
     }
 }
 
@@ -61,34 +73,22 @@ pub fn work() -> Work {
     }
 }
 
-/// Work counters, cumulative over the stepper's life (see `Dop853::reset_stats`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Stats {
-    /// Accepted steps (including those cut at a switch or a terminal section).
-    pub accepted: u64,
-    /// Rejected step attempts.
-    pub rejected: u64,
-    /// Evaluations of the right-hand side.
-    pub rhs_evals: u64,
-    /// Steps redone to land on a switching surface or a terminal section.
-    pub redos: u64,
-    /// Steps whose 7th-order dense output was computed (3 evaluations each).
-    pub dense: u64,
-    /// Steps put onto a switching surface by an Euler step instead of a further redo.
-    pub euler: u64,
-}
-
-impl Stats {
-    /// The counts since `earlier`.
-    pub(crate) fn since(self, earlier: Stats) -> Stats {
-        Stats {
-            accepted: self.accepted - earlier.accepted,
-            rejected: self.rejected - earlier.rejected,
-            rhs_evals: self.rhs_evals - earlier.rhs_evals,
-            redos: self.redos - earlier.redos,
-            dense: self.dense - earlier.dense,
-            euler: self.euler - earlier.euler,
-        }
+counters! {
+    /// Work counters, cumulative over the stepper's life (see `Dop853::reset_stats`).
+    #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+    struct Stats, pub(crate) fn since (#[doc = "The counts since `earlier`."]) {
+        /// Accepted steps (including those cut at a switch or a terminal section).
+        accepted,
+        /// Rejected step attempts.
+        rejected,
+        /// Evaluations of the right-hand side.
+        rhs_evals,
+        /// Steps redone to land on a switching surface or a terminal section.
+        redos,
+        /// Steps whose 7th-order dense output was computed (3 evaluations each).
+        dense,
+        /// Steps put onto a switching surface by an Euler step instead of a further redo.
+        euler,
     }
 }
 
