@@ -100,6 +100,27 @@ pub fn attach_half_period<F: Linearize + Symmetric>(
     Ok(symmetric)
 }
 
+/// Defines `solve_with_half_period` on a shooting solver (`$solver<F>`, with `solve`,
+/// `flow_mut` and `settings`): its `solve`, then [`attach_half_period`] with the settings'
+/// `symmetry_tol`. One body for [`crate::SingleShooting`] and [`crate::MultipleShooting`].
+macro_rules! solve_with_half_period {
+    ($solver:ident, $(#[$doc:meta])*) => {
+        impl<F: Linearize + Symmetric> $solver<F> {
+            $(#[$doc])*
+            pub fn solve_with_half_period(
+                &mut self,
+                guess: &[f64],
+                n_returns: usize,
+            ) -> Result<PeriodicOrbit, ShootingError> {
+                let mut orbit = self.solve(guess, n_returns)?;
+                let tol = self.settings.symmetry_tol;
+                crate::floquet::attach_half_period(self.flow_mut(), &mut orbit, tol)?;
+                Ok(orbit)
+            }
+        }
+    };
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

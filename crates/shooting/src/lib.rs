@@ -59,6 +59,7 @@
 //! ```
 
 pub mod error;
+#[macro_use]
 pub mod floquet;
 pub mod flow;
 pub mod multiple;

@@ -195,20 +195,11 @@ impl<F: Linearize> MultipleShooting<F> {
     }
 }
 
-impl<F: Linearize + Symmetric> MultipleShooting<F> {
+solve_with_half_period!(
+    MultipleShooting,
     /// [`MultipleShooting::solve`], then the half-period map when the orbit is symmetric to
     /// `symmetry_tol` (see [`crate::SingleShooting::solve_with_half_period`]).
-    pub fn solve_with_half_period(
-        &mut self,
-        guess: &[f64],
-        n_returns: usize,
-    ) -> Result<PeriodicOrbit, ShootingError> {
-        let mut orbit = self.solve(guess, n_returns)?;
-        let tol = self.settings.symmetry_tol;
-        crate::floquet::attach_half_period(&mut self.flow, &mut orbit, tol)?;
-        Ok(orbit)
-    }
-}
+);
 
 #[cfg(test)]
 mod tests {

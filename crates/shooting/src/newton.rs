@@ -203,21 +203,12 @@ impl<F: Linearize> SingleShooting<F> {
     }
 }
 
-impl<F: Linearize + Symmetric> SingleShooting<F> {
+solve_with_half_period!(
+    SingleShooting,
     /// [`SingleShooting::solve`], then the half-period map H = S Φ(T/2) when the orbit is
     /// symmetric to `symmetry_tol` (`half_period` stays `None` otherwise); one more
     /// integration over T/2.
-    pub fn solve_with_half_period(
-        &mut self,
-        guess: &[f64],
-        n_returns: usize,
-    ) -> Result<PeriodicOrbit, ShootingError> {
-        let mut orbit = self.solve(guess, n_returns)?;
-        let tol = self.settings.symmetry_tol;
-        crate::floquet::attach_half_period(self.map.flow_mut(), &mut orbit, tol)?;
-        Ok(orbit)
-    }
-}
+);
 
 #[cfg(test)]
 mod tests {
