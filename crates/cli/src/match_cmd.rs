@@ -12,7 +12,7 @@ use crate::scalar_out::{field, scalar_map, Field};
 use clap::Args;
 use huntmap_analysis::matching::{evaluate, jumps, nelder_mead, Design, Jump};
 use huntmap_model::{Param, Params, Preset};
-use huntmap_plot::{contour_lines, save_scalar_map, Marker, ScalarMap};
+use huntmap_plot::{contour_lines, save_scalar_map, MapAxes, Marker, ScalarMap};
 use huntmap_scan::{store, LineResult, ScanSpec};
 
 #[derive(Args, Debug)]
@@ -504,7 +504,7 @@ fn draw(
     };
     for (g, name) in grids.iter().zip(names) {
         let mut m = scalar_map(&g.spec, &g.lines)?;
-        m.title = format!("Instability speed, {name} wheels");
+        m.axes.title = format!("Instability speed, {name} wheels");
         save_scalar_map(&decorate(m), &a.output.out.join(format!("surface_{name}")))
             .map_err(|e| e.to_string())?;
     }
@@ -516,14 +516,16 @@ fn draw(
         .map(|d| Marker::new(d.k_px * sx, d.k_py * sy))
         .collect();
     let m = ScalarMap::new(
-        format!(
-            "Instability speed, the smaller of {} wheels",
-            names.join(" and ")
+        MapAxes::new(
+            format!(
+                "Instability speed, the smaller of {} wheels",
+                names.join(" and ")
+            ),
+            "K_px [MN/m]",
+            "K_py [MN/m]",
+            f0.x.clone(),
+            f0.y.clone(),
         ),
-        "K_px [MN/m]",
-        "K_py [MN/m]",
-        f0.x.clone(),
-        f0.y.clone(),
         values,
         "v_instability [m/s]",
     )

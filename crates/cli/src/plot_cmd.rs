@@ -4,7 +4,7 @@
 use clap::Args;
 use huntmap_analysis::critical_curves::{critical_curves, hopf_samples, CriticalCurves};
 use huntmap_model::Param;
-use huntmap_plot::{save_region_map, ClassStyle, MapCurve, RegionMap};
+use huntmap_plot::{save_region_map, ClassStyle, MapAxes, MapCurve, RegionMap};
 use huntmap_scan::scanfile::{parse, Which};
 use huntmap_scan::{region_label, set_label, store, Boundary, LineResult, ScanSpec};
 use std::path::{Path, PathBuf};
@@ -208,16 +208,18 @@ pub fn region_map(
         MapKind::Coexist => "coexisting attractors",
     };
     let mut map = RegionMap::new(
-        format!(
-            "{}: {} wheelset (w{}), {what}",
-            spec.name,
-            WHEELSET[w],
-            w + 1
+        MapAxes::new(
+            format!(
+                "{}: {} wheelset (w{}), {what}",
+                spec.name,
+                WHEELSET[w],
+                w + 1
+            ),
+            format!("{} [{ux}]", spec.x.param.name()),
+            format!("{} [{uy}]", spec.y.param.name()),
+            xs,
+            ys,
         ),
-        format!("{} [{ux}]", spec.x.param.name()),
-        format!("{} [{uy}]", spec.y.param.name()),
-        xs,
-        ys,
         cells,
         classes,
     );

@@ -9,7 +9,7 @@
 
 use crate::output::{f, opt, Csv};
 use huntmap_model::Param;
-use huntmap_plot::{save_scalar_map, MapCurve, Marker, ScalarMap};
+use huntmap_plot::{save_scalar_map, MapAxes, MapCurve, Marker, ScalarMap};
 use huntmap_scan::objective::{Objective, ScalarCell};
 use huntmap_scan::{LineResult, ScanSpec};
 use std::path::{Path, PathBuf};
@@ -158,11 +158,13 @@ pub fn scalar_map(spec: &ScanSpec, lines: &[Option<LineResult>]) -> Result<Scala
         Objective::Instability(_) => {
             let fl = field(spec, lines, 1.0);
             let mut map = ScalarMap::new(
-                &format!("{}: instability speed of period-1 hunting", spec.name),
-                &x_label,
-                &y_label,
-                fl.x.clone(),
-                fl.y.clone(),
+                MapAxes::new(
+                    &format!("{}: instability speed of period-1 hunting", spec.name),
+                    &x_label,
+                    &y_label,
+                    fl.x.clone(),
+                    fl.y.clone(),
+                ),
                 fl.values.clone(),
                 "v_instability [m/s]",
             )
@@ -189,15 +191,17 @@ pub fn scalar_map(spec: &ScanSpec, lines: &[Option<LineResult>]) -> Result<Scala
             let family =
                 huntmap_analysis::disturbance::Family::parse(&o.family, o.direction.as_deref())?;
             let mut map = ScalarMap::new(
-                &format!(
-                    "{}: smallest {} that starts hunting",
-                    spec.name,
-                    family.describe()
+                MapAxes::new(
+                    &format!(
+                        "{}: smallest {} that starts hunting",
+                        spec.name,
+                        family.describe()
+                    ),
+                    &x_label,
+                    &y_label,
+                    fl.x.clone(),
+                    fl.y.clone(),
                 ),
-                &x_label,
-                &y_label,
-                fl.x.clone(),
-                fl.y.clone(),
                 fl.values.clone(),
                 unit,
             );

@@ -69,11 +69,13 @@ fn main() -> Result<(), PlotError> {
         .collect();
     let ks: Vec<f64> = (0..=100).map(|i| 1.8 + 0.104 * i as f64).collect();
     let map = RegionMap::new(
-        "demo: leading wheelset (w1), coexistence",
-        "v [m/s]",
-        "K_py [MN/m]",
-        x,
-        y,
+        MapAxes::new(
+            "demo: leading wheelset (w1), coexistence",
+            "v [m/s]",
+            "K_py [MN/m]",
+            x,
+            y,
+        ),
         cells,
         classes,
     )

@@ -10,7 +10,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::font::FONT_FAMILY;
-use crate::{de, save_both, Area, Painter, PlotError, Target, SVG_MAX_POINT_ELEMENTS};
+use crate::{de, save_both, Area, MapAxes, Painter, PlotError, Target, SVG_MAX_POINT_ELEMENTS};
 
 /// Default picture width in pixels.
 pub const DEFAULT_WIDTH: u32 = 1000;
@@ -297,6 +297,18 @@ pub(crate) fn draw_axes<DB: DrawingBackend>(
         mesh.disable_mesh();
     }
     mesh.draw().map_err(de)
+}
+
+/// The axes of a map's `chart` over `xr` x `yr` at drawing scale `s`, described by the map's
+/// axis labels, without a grid, and the frame round its plot.
+pub(crate) fn draw_map_axes<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    axes: &MapAxes,
+    ranges: ((f64, f64), (f64, f64)),
+    s: f64,
+) -> Result<(), String> {
+    draw_axes(chart, (&axes.x_label, &axes.y_label), ranges, s, false)?;
+    draw_frame(chart)
 }
 
 /// The black frame around `chart`'s plot area.

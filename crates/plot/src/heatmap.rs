@@ -19,9 +19,9 @@
 //!
 //! # Cells
 //!
-//! `x` and `y` are cell centres, strictly ascending (not necessarily
-//! uniform); each cell spans halfway to its neighbours (the outer cells
-//! extend by half their neighbour spacing). A cell without a value (`None`,
+//! The cell centres, `x` and `y` of the map's [`MapAxes`], are strictly
+//! ascending (not necessarily uniform); each cell spans halfway to its
+//! neighbours (the outer cells extend by half their neighbour spacing). A cell without a value (`None`,
 //! or a non-finite value) is drawn light gray and hatched. Values outside an
 //! explicit colour range get the colour of the nearer end.
 //!
@@ -43,16 +43,14 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::FontTransform;
 
-use crate::figure::{
-    draw_axes, draw_frame, draw_title, map_chart, polyline_pixels, rgb, scale_for,
-};
+use crate::figure::{draw_map_axes, draw_title, map_chart, polyline_pixels, rgb, scale_for};
 use crate::font::FONT_FAMILY;
 use crate::palette::{ClassFill, Rgb};
 use crate::regions::{
     draw_curve_sample, draw_curves, paint_fill, MapCurve, Pattern, REGION_MAP_HEIGHT,
     REGION_MAP_WIDTH,
 };
-use crate::{check_grid_len, de, save_both, Area, Painter, PlotError, Target};
+use crate::{check_grid_len, de, save_both, Area, MapAxes, Painter, PlotError, Target};
 
 /// Width in pixels of a scalar map drawn by [`save_scalar_map`] (that of a
 /// region map).
@@ -161,13 +159,8 @@ pub type LabelledBox = (String, (f64, f64), (f64, f64));
 /// A map of a scalar over a 2-D parameter grid, see the [module](self) docs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScalarMap {
-    pub title: String,
-    pub x_label: String,
-    pub y_label: String,
-    /// Cell centres, strictly ascending, finite.
-    pub x: Vec<f64>,
-    /// Cell centres, strictly ascending, finite.
-    pub y: Vec<f64>,
+    /// Title, axis labels and cell centres (`x` and `y` strictly ascending, finite).
+    pub axes: MapAxes,
     /// Row-major: `values[j * x.len() + i]` is the value at `(x[i], y[j])`;
     /// `None` (or a non-finite value) = no value.
     pub values: Vec<Option<f64>>,
@@ -200,21 +193,9 @@ pub struct ScalarMap {
 impl ScalarMap {
     /// A map with viridis, the automatic colour range and contour step, no
     /// overlays and the no-value label [`NO_VALUE_LABEL`].
-    pub fn new(
-        title: impl Into<String>,
-        x_label: impl Into<String>,
-        y_label: impl Into<String>,
-        x: Vec<f64>,
-        y: Vec<f64>,
-        values: Vec<Option<f64>>,
-        unit: impl Into<String>,
-    ) -> Self {
+    pub fn new(axes: MapAxes, values: Vec<Option<f64>>, unit: impl Into<String>) -> Self {
         ScalarMap {
-            title: title.into(),
-            x_label: x_label.into(),
-            y_label: y_label.into(),
-            x,
-            y,
+            axes,
             values,
             unit: unit.into(),
             colormap: Colormap::Viridis,
@@ -297,7 +278,7 @@ impl ScalarMap {
     /// The value of cell `(i, j)`, if it has a finite one.
     fn value(&self, i: usize, j: usize) -> Option<f64> {
         self.values
-            .get(j * self.x.len() + i)
+            .get(j * self.axes.x.len() + i)
             .copied()
             .flatten()
             .filter(|v| v.is_finite())
@@ -629,15 +610,14 @@ struct Prepared<'a> {
 
 impl<'a> Prepared<'a> {
     fn new(map: &'a ScalarMap) -> Result<Self, PlotError> {
-        let x_edges = edges(&map.x, "x")?;
-        let y_edges = edges(&map.y, "y")?;
-        let grid = (map.x.len(), map.y.len());
-        check_grid_len("scalar map", "values", map.values.len(), grid)?;
+        let x_edges = edges(&map.axes.x, "x")?;
+        let y_edges = edges(&map.axes.y, "y")?;
+        check_grid_len("scalar map", "values", map.values.len(), map.axes.grid())?;
         let range = map.color_range()?;
         let (levels, step) = map.contour_levels()?;
         let lines = levels
             .iter()
-            .map(|&l| contour_lines(&map.x, &map.y, &map.values, l))
+            .map(|&l| contour_lines(&map.axes.x, &map.axes.y, &map.values, l))
             .collect();
         Ok(Prepared {
             map,
@@ -987,7 +967,7 @@ impl Painter for Prepared<'_> {
         let margin = px(14.0);
 
         // Title over the whole picture (smaller when it would not fit).
-        let title_h = draw_title(area, &map.title, w, margin, s)?;
+        let title_h = draw_title(area, &map.axes.title, w, margin, s)?;
         let body = area.split_vertically(title_h).1;
 
         // Colour bar ticks: the contour levels, else the single value.
@@ -1005,7 +985,7 @@ impl Painter for Prepared<'_> {
         };
 
         // Legend items, in the documented order.
-        let nx = map.x.len();
+        let nx = map.axes.x.len();
         let any_missing = (0..map.values.len()).any(|k| self.map.value(k % nx, k / nx).is_none());
         let mut items: Vec<(Item, String)> = Vec::new();
         items.extend(
@@ -1064,7 +1044,7 @@ impl Painter for Prepared<'_> {
             hatch_gap: px(7.0).max(4),
             hatch_w: px(1.5).max(1),
         };
-        for j in 0..map.y.len() {
+        for j in 0..map.axes.y.len() {
             let (y_lo, y_hi) = (self.y_edges[j], self.y_edges[j + 1]);
             let mut i = 0;
             while i < nx {
@@ -1277,8 +1257,7 @@ impl Painter for Prepared<'_> {
         }
 
         // Axes and frame.
-        draw_axes(&mut chart, (&map.x_label, &map.y_label), (xr, yr), s, false)?;
-        draw_frame(&chart)?;
+        draw_map_axes(&mut chart, &map.axes, (xr, yr), s)?;
 
         // Colour bar over the plot's height.
         let (bx0, bx1) = (lay.bar_x, lay.bar_x + lay.bar_w);
@@ -1618,7 +1597,11 @@ mod tests {
 
     /// A map of two cells side by side, without labels.
     fn two_cells(a: Option<f64>, b: Option<f64>) -> ScalarMap {
-        ScalarMap::new("", "", "", vec![0.0, 1.0], vec![0.0], vec![a, b], "")
+        ScalarMap::new(
+            MapAxes::new("", "", "", vec![0.0, 1.0], vec![0.0]),
+            vec![a, b],
+            "",
+        )
     }
 
     #[test]

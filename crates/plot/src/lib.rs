@@ -39,6 +39,9 @@
 //!
 //! # Region maps
 //!
+//! Both kinds of map below are drawn over a 2-D parameter grid framed by a
+//! [`MapAxes`]: the title, the axis labels and the cell centres.
+//!
 //! [`save_region_map`] draws a [`RegionMap`] at a fixed size
 //! ([`REGION_MAP_WIDTH`] × [`REGION_MAP_HEIGHT`]) with a close-to-square plot
 //! area and a legend that adapts (cell counts, columns, a smaller font, the
@@ -72,8 +75,8 @@
 //! let files = save_figure(&fig, Path::new("out/bifurcation"))?; // out/bifurcation.{png,svg}
 //!
 //! let classes = vec![ClassStyle::auto("SHM and 1-0-0"), ClassStyle::auto("1-1-1")];
-//! let map = RegionMap::new("Regions", "v [m/s]", "mu", vec![50.0, 60.0], vec![0.1],
-//!                          vec![0, 1], classes);
+//! let axes = MapAxes::new("Regions", "v [m/s]", "mu", vec![50.0, 60.0], vec![0.1]);
+//! let map = RegionMap::new(axes, vec![0, 1], classes);
 //! save_region_map(&map, Path::new("out/regions"))?;
 //! # Ok::<(), PlotError>(())
 //! ```
@@ -125,6 +128,41 @@ pub enum PlotError {
     /// The embedded font could not be registered.
     #[error("font error: {reason}")]
     Font { reason: String },
+}
+
+/// The frame of a map over a 2-D parameter grid, shared by [`RegionMap`] and
+/// [`ScalarMap`]: the title, the axis labels and the cell centres `x` and `y`
+/// (in the order each map accepts, see there).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapAxes {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+}
+
+impl MapAxes {
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+        x: Vec<f64>,
+        y: Vec<f64>,
+    ) -> Self {
+        MapAxes {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            x,
+            y,
+        }
+    }
+
+    /// The grid's size, `(x.len(), y.len())`.
+    pub(crate) fn grid(&self) -> (usize, usize) {
+        (self.x.len(), self.y.len())
+    }
 }
 
 /// Refuses `n` entries (`noun`, e.g. "cells") of a `what` (e.g. "region map") over an `nx` x

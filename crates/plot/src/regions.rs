@@ -38,12 +38,10 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::figure::{
-    draw_axes, draw_frame, draw_title, map_chart, polyline_pixels, rgb, scale_for,
-};
+use crate::figure::{draw_map_axes, draw_title, map_chart, polyline_pixels, rgb, scale_for};
 use crate::font::FONT_FAMILY;
 use crate::palette::{class_color, class_fill, ClassFill, Rgb};
-use crate::{check_grid_len, de, save_both, Area, Painter, PlotError, Target};
+use crate::{check_grid_len, de, save_both, Area, MapAxes, Painter, PlotError, Target};
 
 /// Width in pixels of a region map drawn by [`save_region_map`].
 pub const REGION_MAP_WIDTH: u32 = 1200;
@@ -104,18 +102,16 @@ impl ClassStyle {
 
 /// A map of classes over a 2-D parameter grid.
 ///
-/// `x` and `y` are cell centres (any order, finite, no duplicates; cell edges
-/// are the midpoints between neighbours, the outer cells extend by half their
-/// neighbour spacing). `cells[j * x.len() + i]` is the index into `classes`
-/// of the cell at `(x[i], y[j])`; an index `>= classes.len()` (e.g.
-/// `usize::MAX` for "not computed") leaves the cell blank (white).
+/// `x` and `y`, the map's [`MapAxes`], are cell centres (any order, finite,
+/// no duplicates; cell edges are the midpoints between neighbours, the outer
+/// cells extend by half their neighbour spacing). `cells[j * x.len() + i]` is
+/// the index into `classes` of the cell at `(x[i], y[j])`; an index
+/// `>= classes.len()` (e.g. `usize::MAX` for "not computed") leaves the cell
+/// blank (white).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RegionMap {
-    pub title: String,
-    pub x_label: String,
-    pub y_label: String,
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
+    /// Title, axis labels and cell centres.
+    pub axes: MapAxes,
     pub cells: Vec<usize>,
     /// The classes, in legend order (the legend lists those with cells).
     pub classes: Vec<ClassStyle>,
@@ -169,21 +165,9 @@ impl MapCurve {
 }
 
 impl RegionMap {
-    pub fn new(
-        title: impl Into<String>,
-        x_label: impl Into<String>,
-        y_label: impl Into<String>,
-        x: Vec<f64>,
-        y: Vec<f64>,
-        cells: Vec<usize>,
-        classes: Vec<ClassStyle>,
-    ) -> Self {
+    pub fn new(axes: MapAxes, cells: Vec<usize>, classes: Vec<ClassStyle>) -> Self {
         RegionMap {
-            title: title.into(),
-            x_label: x_label.into(),
-            y_label: y_label.into(),
-            x,
-            y,
+            axes,
             cells,
             classes,
             boundaries: Vec::new(),
@@ -306,9 +290,9 @@ fn edges(v: &[f64], what: &str) -> Result<(Vec<usize>, Vec<f64>), PlotError> {
 
 impl Grid {
     fn new(map: &RegionMap) -> Result<Grid, PlotError> {
-        let (x_order, x_edges) = edges(&map.x, "x")?;
-        let (y_order, y_edges) = edges(&map.y, "y")?;
-        let grid = (map.x.len(), map.y.len());
+        let (x_order, x_edges) = edges(&map.axes.x, "x")?;
+        let (y_order, y_edges) = edges(&map.axes.y, "y")?;
+        let grid = map.axes.grid();
         check_grid_len("region map", "cells", map.cells.len(), grid)?;
         Ok(Grid {
             x_order,
@@ -784,7 +768,7 @@ impl Painter for Prepared<'_> {
         let (x_area, y_area) = (px(60.0), px(90.0));
 
         // Title over the whole picture (smaller when it would not fit).
-        let title_h = draw_title(area, &map.title, w, margin, s)?;
+        let title_h = draw_title(area, &map.axes.title, w, margin, s)?;
         let body = area.split_vertically(title_h).1;
         let bh = h - title_h;
         let plot_h = (bh - 2 * margin - x_area).max(10);
@@ -869,7 +853,7 @@ impl Painter for Prepared<'_> {
         };
 
         // Cells, merged into horizontal runs of equal class.
-        let nx = map.x.len();
+        let nx = map.axes.x.len();
         for (jj, &j) in g.y_order.iter().enumerate() {
             let (y_lo, y_hi) = (g.y_edges[jj], g.y_edges[jj + 1]);
             let mut ii = 0;
@@ -901,8 +885,7 @@ impl Painter for Prepared<'_> {
         }
         draw_curves(&screen, &map.curves, s, pixels)?;
 
-        draw_axes(&mut chart, (&map.x_label, &map.y_label), (xr, yr), s, false)?;
-        draw_frame(&chart)?;
+        draw_map_axes(&mut chart, &map.axes, (xr, yr), s)?;
 
         // Legend right of the plot, top-aligned with it.
         let x0 = chart_w + legend_gap;

@@ -138,11 +138,7 @@ fn full_map() -> ScalarMap {
         }
     }
     ScalarMap::new(
-        "Instability speed",
-        "K_px [MN/m]",
-        "K_py [MN/m]",
-        x,
-        y,
+        MapAxes::new("Instability speed", "K_px [MN/m]", "K_py [MN/m]", x, y),
         values,
         "v_crit [m/s]",
     )
@@ -222,7 +218,7 @@ fn cividis_and_explicit_range_and_step() {
     let x: Vec<f64> = (0..10).map(f64::from).collect();
     let y = x.clone();
     let values: Vec<Option<f64>> = (0..100).map(|k| Some(f64::from(k % 10))).collect();
-    let map = ScalarMap::new("", "x", "y", x, y, values, "A_min [mm]")
+    let map = ScalarMap::new(MapAxes::new("", "x", "y", x, y), values, "A_min [mm]")
         .with_colormap(Colormap::Cividis)
         .with_range(2.0, 6.0)
         .with_contour_step(1.0);
@@ -247,11 +243,7 @@ fn constant_and_empty_maps_still_draw() {
     let x = vec![1.0, 2.0, 3.0];
     let y = vec![10.0, 20.0];
     let constant = ScalarMap::new(
-        "flat",
-        "x",
-        "y",
-        x.clone(),
-        y.clone(),
+        MapAxes::new("flat", "x", "y", x.clone(), y.clone()),
         vec![Some(57.3); 6],
         "v [m/s]",
     );
@@ -275,11 +267,7 @@ fn constant_and_empty_maps_still_draw() {
     assert!(!texts.iter().any(|t| t == NO_VALUE_LABEL));
 
     let empty = ScalarMap::new(
-        "nothing",
-        "x",
-        "y",
-        x.clone(),
-        y.clone(),
+        MapAxes::new("nothing", "x", "y", x.clone(), y.clone()),
         vec![None; 6],
         "v [m/s]",
     )
@@ -291,7 +279,11 @@ fn constant_and_empty_maps_still_draw() {
     assert_eq!(count(&pixels(&files[0]), mid), 0);
 
     // One cell.
-    let one = ScalarMap::new("", "", "", vec![0.0], vec![5.0], vec![Some(-1.0)], "");
+    let one = ScalarMap::new(
+        MapAxes::new("", "", "", vec![0.0], vec![5.0]),
+        vec![Some(-1.0)],
+        "",
+    );
     save_scalar_map(&one, &dir.path("one")).unwrap();
 }
 
@@ -300,11 +292,7 @@ fn scalar_map_refuses_bad_input_naming_the_field() {
     let dir = TempDir::new("bad");
     let ok = || {
         ScalarMap::new(
-            "",
-            "",
-            "",
-            vec![0.0, 1.0, 2.0],
-            vec![0.0, 1.0],
+            MapAxes::new("", "", "", vec![0.0, 1.0, 2.0], vec![0.0, 1.0]),
             vec![Some(1.0); 6],
             "",
         )
@@ -319,21 +307,30 @@ fn scalar_map_refuses_bad_input_naming_the_field() {
         ),
         (
             ScalarMap {
-                x: vec![0.0, 2.0, 1.0],
+                axes: MapAxes {
+                    x: vec![0.0, 2.0, 1.0],
+                    ..ok().axes
+                },
                 ..ok()
             },
             "x",
         ),
         (
             ScalarMap {
-                y: vec![0.0, f64::NAN],
+                axes: MapAxes {
+                    y: vec![0.0, f64::NAN],
+                    ..ok().axes
+                },
                 ..ok()
             },
             "y",
         ),
         (
             ScalarMap {
-                y: vec![1.0, 1.0],
+                axes: MapAxes {
+                    y: vec![1.0, 1.0],
+                    ..ok().axes
+                },
                 ..ok()
             },
             "y",
@@ -368,7 +365,10 @@ fn scalar_map_refuses_bad_input_naming_the_field() {
         "invalid scalar map values: 5 values for a 3 x 2 grid (expected 6)"
     );
     let empty = ScalarMap {
-        x: Vec::new(),
+        axes: MapAxes {
+            x: Vec::new(),
+            ..ok().axes
+        },
         values: Vec::new(),
         ..ok()
     };

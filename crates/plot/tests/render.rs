@@ -283,11 +283,13 @@ fn three_class_map() -> RegionMap {
         ClassStyle::auto("chaotic"),
     ];
     RegionMap::new(
-        "Hunting regions",
-        "speed v [m/s]",
-        "wheel-rail friction",
-        x,
-        y,
+        MapAxes::new(
+            "Hunting regions",
+            "speed v [m/s]",
+            "wheel-rail friction",
+            x,
+            y,
+        ),
         cells,
         classes,
     )
@@ -373,11 +375,7 @@ fn region_map_unsorted_axes_blank_cells_and_errors() {
     let base = dir.path("unsorted");
     // Descending x, a single y row, an unknown class index.
     let map = RegionMap::new(
-        "Unsorted",
-        "x",
-        "y",
-        vec![3.0, 2.0, 1.0],
-        vec![5.0],
+        MapAxes::new("Unsorted", "x", "y", vec![3.0, 2.0, 1.0], vec![5.0]),
         vec![0, usize::MAX, 1],
         vec![
             ClassStyle::new("a", (10, 200, 10)),
@@ -397,19 +395,19 @@ fn region_map_unsorted_axes_blank_cells_and_errors() {
         Err(PlotError::Invalid { .. })
     ));
     let mut bad = map.clone();
-    bad.x = vec![1.0, 1.0, 2.0];
+    bad.axes.x = vec![1.0, 1.0, 2.0];
     assert!(matches!(
         save_region_map(&bad, &base),
         Err(PlotError::Invalid { .. })
     ));
     let mut bad = map.clone();
-    bad.x = vec![1.0, f64::NAN, 2.0];
+    bad.axes.x = vec![1.0, f64::NAN, 2.0];
     assert!(matches!(
         save_region_map(&bad, &base),
         Err(PlotError::Invalid { .. })
     ));
     let mut bad = map;
-    bad.x.clear();
+    bad.axes.x.clear();
     bad.cells.clear();
     assert!(matches!(
         save_region_map(&bad, &base),
@@ -503,20 +501,12 @@ fn same_label_same_colour_in_maps_with_different_class_sets() {
     let dir = TempDir::new("same-colour");
     // Two maps: "1-2-2" is the 2nd class of one and the 5th of the other.
     let a = RegionMap::new(
-        "a",
-        "x",
-        "y",
-        vec![1.0, 2.0],
-        vec![1.0],
+        MapAxes::new("a", "x", "y", vec![1.0, 2.0], vec![1.0]),
         vec![0, 1],
         vec![ClassStyle::auto("SHM and 1-0-0"), ClassStyle::auto("1-2-2")],
     );
     let b = RegionMap::new(
-        "b",
-        "x",
-        "y",
-        vec![1.0, 2.0, 3.0, 4.0, 5.0],
-        vec![1.0],
+        MapAxes::new("b", "x", "y", vec![1.0, 2.0, 3.0, 4.0, 5.0], vec![1.0]),
         vec![0, 1, 2, 3, 4],
         ["chaotic", "2-4-4", "1-1-1 AS", "3-3-3", "1-2-2"]
             .iter()
@@ -547,11 +537,7 @@ fn coexistence_cells_are_striped_in_member_colours() {
     );
     // Three cells side by side; the set's cell in the middle.
     let map = RegionMap::new(
-        "coexistence",
-        "v",
-        "k",
-        vec![1.0, 2.0, 3.0],
-        vec![1.0],
+        MapAxes::new("coexistence", "v", "k", vec![1.0, 2.0, 3.0], vec![1.0]),
         vec![0, 1, 2],
         classes,
     );
@@ -625,11 +611,7 @@ fn legend_with_many_classes_fits_a_fixed_picture() {
         .map(|i| (60.0 + i as f64, 2.0 + i as f64 * 0.2))
         .collect();
     let map = RegionMap::new(
-        "many classes",
-        "v [m/s]",
-        "K_py [MN/m]",
-        x,
-        y,
+        MapAxes::new("many classes", "v [m/s]", "K_py [MN/m]", x, y),
         cells,
         classes,
     )
@@ -709,7 +691,11 @@ fn hopf_and_fold_curves_stay_visible_over_dark_cells() {
     // Dark cells only: chaotic and diverged.
     let cells = (0..200).map(|k| usize::from(k % 20 >= 10)).collect();
     let classes = vec![ClassStyle::auto("chaotic"), ClassStyle::auto("diverged")];
-    let plain = RegionMap::new("halo", "v [m/s]", "K_py [MN/m]", x, y, cells, classes);
+    let plain = RegionMap::new(
+        MapAxes::new("halo", "v [m/s]", "K_py [MN/m]", x, y),
+        cells,
+        classes,
+    );
     let k: Vec<f64> = (0..=40).map(|i| 1.5 + i as f64 * 0.25).collect();
     let map = plain
         .clone()
