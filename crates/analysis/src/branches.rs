@@ -242,25 +242,15 @@ pub fn follow_from(
         ..OrbitSettings::default()
     };
     let set = axis;
-    fn go<P: huntmap_detect::orbits::OrbitProblem>(
-        problem: P,
-        begin: &Begin,
-        u0: &[f64],
-        scale: &[f64],
-        s: &OrbitSettings,
-        on_point: &mut dyn FnMut(&OrbitPoint, &[SpecialPoint]) -> bool,
-    ) -> Result<OrbitBranch, huntmap_continuation::ContError> {
-        let start = match begin {
-            Begin::At(st) => huntmap_continuation::Start::At { u0, p0: st.p },
-            Begin::Switch { p, dir, eps, .. } => huntmap_continuation::Start::Switch {
-                u_b: u0,
-                p_b: *p,
-                dir,
-                eps: *eps,
-            },
-        };
-        continue_orbit(problem, start, scale, s, on_point)
-    }
+    let start = match begin {
+        Begin::At(st) => huntmap_continuation::Start::At { u0: &u0, p0: st.p },
+        Begin::Switch { p, dir, eps, .. } => huntmap_continuation::Start::Switch {
+            u_b: &u0,
+            p_b: *p,
+            dir,
+            eps: *eps,
+        },
+    };
     let r = match formulation {
         Formulation::Symmetric => {
             if n_returns != 1 {
@@ -270,25 +260,13 @@ pub fn follow_from(
                 .into());
             }
             let map = ReturnMap::new(b, PoincareSection::falling(Y_T, 0.0), &ss)?;
-            go(
-                HalfPeriodProblem::new(map, set, sec),
-                begin,
-                &u0,
-                &scale,
-                &s,
-                on_point,
-            )
+            let problem = HalfPeriodProblem::new(map, set, sec);
+            continue_orbit(problem, start, &scale, &s, on_point)
         }
         Formulation::Full => {
             let map = ReturnMap::new(b, sec, &ss)?;
-            go(
-                PeriodicProblem::new(map, set, n_returns),
-                begin,
-                &u0,
-                &scale,
-                &s,
-                on_point,
-            )
+            let problem = PeriodicProblem::new(map, set, n_returns);
+            continue_orbit(problem, start, &scale, &s, on_point)
         }
     };
     r.map_err(AnalysisError::from)
