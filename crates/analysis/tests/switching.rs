@@ -118,7 +118,7 @@ fn hopf_branch_meets_the_simulated_family_and_the_doubled_branch_is_the_period_2
     let x_sim = section_point(&b, &sigma_t().embed(&pd.u), 150.0).unwrap();
     let ss = ShootingSettings::default();
     let mut map = ReturnMap::new(b, sigma_t(), &ss).unwrap();
-    let image = map.eval(&last.x, 1).unwrap().x;
+    let image = map.eval(&last.x, 1).unwrap().point.x;
     let d = huntmap_testkit::distance_to_nearest(&x_sim, &[&last.x, &image]);
     assert!(
         d < 1e-6,

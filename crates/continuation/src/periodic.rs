@@ -121,7 +121,7 @@ impl<F: Linearize + Clone, S: Lens<F>> Core<F, S> {
     fn plain(&mut self, x0: &[f64], p: f64) -> Result<(Vec<f64>, f64), ContError> {
         self.at(p)?;
         if let Some(r) = self.cached(x0, p) {
-            return Ok((r.x.clone(), r.time));
+            return Ok((r.point.x.clone(), r.point.t));
         }
         let field = self.map.flow().field().clone();
         let section = *self.map.section();
@@ -338,10 +338,10 @@ impl<F: Linearize + Symmetric + Clone, S: Lens<F>> HalfPeriodProblem<F, S> {
         let n = x0.len();
         let r = self.core.variational(&x0, p)?.clone();
         Ok((
-            self.mirror(&r.x),
+            self.mirror(&r.point.x),
             self.mirror_columns(&r.jacobian, n),
-            r.time,
-            self.mirror_columns(&r.fundamental, n),
+            r.point.t,
+            self.mirror_columns(&r.point.fundamental, n),
         ))
     }
 

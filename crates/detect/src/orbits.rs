@@ -234,9 +234,9 @@ impl<F: Linearize + Symmetric + Clone, S: Lens<F>> OrbitProblem for PeriodicProb
         })?;
         let orbit = PeriodicOrbit::from_monodromy(
             x0.clone(),
-            r.time,
+            r.point.t,
             self.n_returns(),
-            r.fundamental.clone(),
+            r.point.fundamental.clone(),
             0,
             0.0,
         )
@@ -244,7 +244,7 @@ impl<F: Linearize + Symmetric + Clone, S: Lens<F>> OrbitProblem for PeriodicProb
         // Symmetric? A plain integration over T/2 tells; only a symmetric orbit needs the
         // half-period map's multipliers (a variational integration).
         let clearly_asymmetric =
-            plain_symmetry_defect(self.field(), &x0, 0.5 * r.time, p)? > 100.0 * symmetry_tol;
+            plain_symmetry_defect(self.field(), &x0, 0.5 * r.point.t, p)? > 100.0 * symmetry_tol;
         let (symmetric, h_multipliers) = if clearly_asymmetric {
             (false, None)
         } else {
@@ -255,7 +255,7 @@ impl<F: Linearize + Symmetric + Clone, S: Lens<F>> OrbitProblem for PeriodicProb
         };
         Ok(OrbitInfo {
             x0,
-            period: r.time,
+            period: r.point.t,
             multipliers,
             h_multipliers,
             symmetric,

@@ -462,7 +462,7 @@ fn rossler_doubled_branch_switched_at_the_period_doubling_is_the_simulated_perio
         &ss,
     )
     .unwrap();
-    let image = map.eval(&last.x, 1).unwrap().x;
+    let image = map.eval(&last.x, 1).unwrap().point.x;
     let d = huntmap_testkit::distance_to_nearest(&x_sim, &[&last.x, &image]);
     assert!(
         d < 1e-6,

@@ -174,7 +174,7 @@ impl<F: Linearize> SingleShooting<F> {
         let sol = damped_newton(section.reduce(&guess), &self.settings, |u| {
             let x = section.embed(u);
             let ret: Return = map.eval(&x, n_returns)?;
-            let pu = section.reduce(&ret.x);
+            let pu = section.reduce(&ret.point.x);
             let residual: Vec<f64> = pu.iter().zip(u).map(|(p, u)| p - u).collect();
             let scale: Vec<f64> = u.iter().map(|u| 1.0 + u.abs()).collect();
             let mut jacobian = section.reduce_matrix(&ret.jacobian, n);
@@ -193,9 +193,9 @@ impl<F: Linearize> SingleShooting<F> {
         let (x0, ret) = sol.aux;
         PeriodicOrbit::from_monodromy(
             x0,
-            ret.time,
+            ret.point.t,
             n_returns,
-            ret.fundamental,
+            ret.point.fundamental,
             sol.iterations,
             sol.residual,
         )?

@@ -20,14 +20,10 @@ use huntmap_system::Linearize;
 /// One evaluation of the n-th return map with its Jacobian.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Return {
-    /// P^n(x0), on the section.
-    pub x: Vec<f64>,
-    /// The return time τ_n(x0).
-    pub time: f64,
-    /// Φ(τ_n), n×n row-major: the monodromy matrix when x0 is on a periodic orbit.
-    pub fundamental: Vec<f64>,
-    /// f(P^n(x0)).
-    pub field: Vec<f64>,
+    /// The flow at the n-th return: `x` = P^n(x0), on the section; `t` = τ_n(x0), the return
+    /// time; `fundamental` = Φ(τ_n), the monodromy matrix when x0 is on a periodic orbit;
+    /// `field` = f(P^n(x0)).
+    pub point: FlowPoint,
     /// DP^n = (I − f e_kᵀ / f_k) Φ, n×n row-major.
     pub jacobian: Vec<f64>,
 }
@@ -35,13 +31,7 @@ pub struct Return {
 impl Return {
     fn new(p: FlowPoint, section: &PoincareSection) -> Self {
         let jacobian = section.return_jacobian(&p.fundamental, &p.field);
-        Return {
-            x: p.x,
-            time: p.t,
-            fundamental: p.fundamental,
-            field: p.field,
-            jacobian,
-        }
+        Return { point: p, jacobian }
     }
 }
 

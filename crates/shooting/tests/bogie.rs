@@ -170,7 +170,7 @@ fn bogie_newton_from_the_transient_and_finite_differences() {
         xm[j] -= h;
         let (pp, pm) = (map.eval(&xp, 1).unwrap(), map.eval(&xm, 1).unwrap());
         for i in 0..n {
-            let fd = (pp.x[i] - pm.x[i]) / (2.0 * h);
+            let fd = (pp.point.x[i] - pm.point.x[i]) / (2.0 * h);
             worst = worst.max((fd - r.jacobian[i * n + j]).abs());
         }
     }

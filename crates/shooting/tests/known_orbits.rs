@@ -89,17 +89,17 @@ fn harmonic_oscillator_monodromy_is_identity() {
     // v = 0 falling: from (1, 0) the first return is after one full period.
     let mut map = ReturnMap::new(Harmonic, PoincareSection::falling(1, 0.0), &settings()).unwrap();
     let r = map.eval(&[1.0, 0.0], 1).unwrap();
-    assert!((r.time - 2.0 * PI).abs() < 1e-10, "T = {}", r.time);
-    assert!((r.x[0] - 1.0).abs() < 1e-10 && r.x[1] == 0.0);
+    assert!((r.point.t - 2.0 * PI).abs() < 1e-10, "T = {}", r.point.t);
+    assert!((r.point.x[0] - 1.0).abs() < 1e-10 && r.point.x[1] == 0.0);
     let eye = [1.0, 0.0, 0.0, 1.0];
-    let err = max_abs_diff(&r.fundamental, &eye);
+    let err = max_abs_diff(&r.point.fundamental, &eye);
     assert!(err < 1e-9, "|Φ − I| = {err:e}");
     // DP = (I − f e_1ᵀ/f_1) Φ with f = (0, −1): diag(1, 0).
     let dp_err = max_abs_diff(&r.jacobian, &[1.0, 0.0, 0.0, 0.0]);
     assert!(dp_err < 1e-9);
     // Two returns: 4π, still the identity.
     let r2 = map.eval(&[2.0, 0.0], 2).unwrap();
-    assert!((r2.time - 4.0 * PI).abs() < 1e-9 && (r2.x[0] - 2.0).abs() < 1e-9);
+    assert!((r2.point.t - 4.0 * PI).abs() < 1e-9 && (r2.point.x[0] - 2.0).abs() < 1e-9);
     // The orbits form a family (multiplier 1 twice): Newton accepts a guess that is already
     // a solution, at iteration 0.
     let o = shoot(
@@ -152,7 +152,7 @@ fn dead_band_through_switching_surfaces() {
         xm[j] -= h;
         let (pp, pm) = (map.eval(&xp, 1).unwrap(), map.eval(&xm, 1).unwrap());
         for i in 0..3 {
-            let fd = (pp.x[i] - pm.x[i]) / (2.0 * h);
+            let fd = (pp.point.x[i] - pm.point.x[i]) / (2.0 * h);
             worst = worst.max((fd - r.jacobian[i * 3 + j]).abs());
         }
     }
