@@ -174,7 +174,7 @@ impl<F: Linearize> SingleShooting<F> {
         let sol = damped_newton(section.reduce(&guess), &self.settings, |u| {
             let x = section.embed(u);
             let ret: Return = map.eval(&x, n_returns)?;
-            let pu = section.reduce(&ret.x);
+            let pu = section.reduce(&ret.point.x);
             let residual: Vec<f64> = pu.iter().zip(u).map(|(p, u)| p - u).collect();
             let scale: Vec<f64> = u.iter().map(|u| 1.0 + u.abs()).collect();
             let mut jacobian = section.reduce_matrix(&ret.jacobian, n);
@@ -193,9 +193,9 @@ impl<F: Linearize> SingleShooting<F> {
         let (x0, ret) = sol.aux;
         PeriodicOrbit::from_monodromy(
             x0,
-            ret.time,
+            ret.point.t,
             n_returns,
-            ret.fundamental,
+            ret.point.fundamental,
             sol.iterations,
             sol.residual,
         )?
@@ -203,21 +203,12 @@ impl<F: Linearize> SingleShooting<F> {
     }
 }
 
-impl<F: Linearize + Symmetric> SingleShooting<F> {
+solve_with_half_period!(
+    SingleShooting,
     /// [`SingleShooting::solve`], then the half-period map H = S Φ(T/2) when the orbit is
     /// symmetric to `symmetry_tol` (`half_period` stays `None` otherwise); one more
     /// integration over T/2.
-    pub fn solve_with_half_period(
-        &mut self,
-        guess: &[f64],
-        n_returns: usize,
-    ) -> Result<PeriodicOrbit, ShootingError> {
-        let mut orbit = self.solve(guess, n_returns)?;
-        let tol = self.settings.symmetry_tol;
-        crate::floquet::attach_half_period(self.map.flow_mut(), &mut orbit, tol)?;
-        Ok(orbit)
-    }
-}
+);
 
 #[cfg(test)]
 mod tests {
