@@ -104,17 +104,7 @@ impl<P: Problem> Palc<P> {
         u_scale: &[f64],
         settings: ContSettings,
     ) -> Result<Self, ContError> {
-        let (n, u_scale) = checked_scales(&problem, u_scale, &settings)?;
-        if u0.len() != n
-            || u_scale.len() != n
-            || u_scale.iter().any(|s| !(s.is_finite() && *s > 0.0))
-        {
-            return Err(ContError::InvalidSetting {
-                field: "u0/u_scale",
-                value: u0.len() as f64,
-                reason: "must have the problem's dimension and positive scales",
-            });
-        }
+        let (n, u_scale) = checked_scales(&problem, u_scale, &settings, "u0/u_scale", &[u0])?;
         let (u, iterations) = newton_fixed_p(&mut problem, u0, p0, &settings)?;
         let mut seed = vec![0.0; n + 1];
         seed[n] = settings.direction;
@@ -161,14 +151,8 @@ impl<P: Problem> Palc<P> {
         u_scale: &[f64],
         settings: ContSettings,
     ) -> Result<Self, ContError> {
-        let (n, u_scale) = checked_scales(&problem, u_scale, &settings)?;
-        if u_b.len() != n || dir.len() != n || u_scale.len() != n {
-            return Err(ContError::InvalidSetting {
-                field: "u_b/dir/u_scale",
-                value: dir.len() as f64,
-                reason: "must have the problem's dimension",
-            });
-        }
+        let (n, u_scale) =
+            checked_scales(&problem, u_scale, &settings, "u_b/dir/u_scale", &[dir, u_b])?;
         let mut tau: Vec<f64> = (0..n).map(|i| dir[i] / u_scale[i]).collect();
         tau.push(0.0);
         let len = norm(&tau);
@@ -604,11 +588,14 @@ impl<P: Problem> Palc<P> {
 }
 
 /// The settings checked, and the problem's dimension n with the unknowns' scales: `u_scale`,
-/// or ones where it is empty.
+/// or ones where it is empty. Each vector of `given` and the scales must have length n and
+/// the scales must be positive, else an error names `field` (with the first given length).
 fn checked_scales<P: Problem>(
     problem: &P,
     u_scale: &[f64],
     settings: &ContSettings,
+    field: &'static str,
+    given: &[&[f64]],
 ) -> Result<(usize, Vec<f64>), ContError> {
     settings.validate()?;
     let n = problem.dim();
@@ -617,6 +604,16 @@ fn checked_scales<P: Problem>(
     } else {
         u_scale.to_vec()
     };
+    if given.iter().any(|v| v.len() != n)
+        || scales.len() != n
+        || scales.iter().any(|s| !(s.is_finite() && *s > 0.0))
+    {
+        return Err(ContError::InvalidSetting {
+            field,
+            value: given.first().map_or(0, |v| v.len()) as f64,
+            reason: "must have the problem's dimension and positive scales",
+        });
+    }
     Ok((n, scales))
 }
 
@@ -786,32 +783,28 @@ mod tests {
 
     #[test]
     fn bad_settings_are_named() {
-        let e = Palc::new(
-            Circle,
-            &[0.9],
-            0.0,
-            &[],
-            ContSettings {
-                ds0: -1.0,
-                ..ContSettings::default()
-            },
-        )
-        .err()
-        .unwrap();
+        let refused = |s: ContSettings| Palc::new(Circle, &[0.9], 0.0, &[], s).err().unwrap();
+        let e = refused(ContSettings {
+            ds0: -1.0,
+            ..ContSettings::default()
+        });
         assert!(e.to_string().contains("ds0"));
-        let e = Palc::new(
-            Circle,
-            &[0.9],
-            0.0,
-            &[],
-            ContSettings {
-                p_min: 2.0,
-                p_max: 1.0,
-                ..ContSettings::default()
-            },
-        )
-        .err()
-        .unwrap();
+        let e = refused(ContSettings {
+            p_min: 2.0,
+            p_max: 1.0,
+            ..ContSettings::default()
+        });
         assert!(e.to_string().contains("p_max"));
+        // A switch checks its scales as a start does: lengths and positive values.
+        let s = ContSettings::default();
+        for (u_b, dir, scale) in [
+            (&[0.9][..], &[1.0][..], &[0.0][..]),
+            (&[0.9], &[1.0, 0.0], &[]),
+        ] {
+            let e = Palc::switch(Circle, u_b, 0.0, dir, 0.01, scale, s.clone())
+                .err()
+                .unwrap();
+            assert!(e.to_string().contains("u_b/dir/u_scale"), "{e}");
+        }
     }
 }
