@@ -77,6 +77,23 @@ pub struct Start {
 }
 
 impl Start {
+    /// Whether the orbit is stable: no multiplier outside the unit circle (to 1e-6).
+    pub fn is_stable(&self) -> bool {
+        self.orbit
+            .multipliers
+            .iter()
+            .all(|z| z.norm() <= 1.0 + 1e-6)
+    }
+
+    /// "symmetric" or "asymmetric", as the notes say it.
+    pub fn symmetry_name(&self) -> &'static str {
+        if self.symmetric {
+            "symmetric"
+        } else {
+            "asymmetric"
+        }
+    }
+
     /// The map the orbit's branch is continued on: the half-period map for a symmetric orbit
     /// (regular at its pitchforks), else the full return map.
     pub fn formulation(&self) -> Formulation {

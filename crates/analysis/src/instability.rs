@@ -132,16 +132,7 @@ fn find_start(base: &Params, candidates: &[f64]) -> Result<Start, AnalysisError>
             }
         };
         match start_orbit(&b, &guess, v) {
-            Ok(s)
-                if s.orbit
-                    .multipliers
-                    .iter()
-                    .filter(|z| z.norm() > 1.0 + 1e-6)
-                    .count()
-                    == 0 =>
-            {
-                return Ok(s)
-            }
+            Ok(s) if s.is_stable() => return Ok(s),
             Ok(_) => why.push(format!(
                 "{v:.2} m/s: the orbit near the attractor is unstable (not period 1)"
             )),
@@ -455,11 +446,7 @@ fn family_start(
                 Some(st) => {
                     out.family_used = Some(format!(
                         "the {} period-1 orbit reached at the onset ({:.4} m/s, {})",
-                        if st.symmetric {
-                            "symmetric"
-                        } else {
-                            "asymmetric"
-                        },
+                        st.symmetry_name(),
                         o.v,
                         o.classes.join(" / ")
                     ));
@@ -610,7 +597,7 @@ fn onset(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Result<Onset,
         if let Outcome::Finished(rec) = &o {
             if let Ok(g) = section_point(&b, &rec.final_state, 0.1) {
                 if let Ok(st) = start_orbit(&b, &g, v) {
-                    if st.orbit.multipliers.iter().all(|z| z.norm() <= 1.0 + 1e-6) {
+                    if st.is_stable() {
                         start = Some(st);
                     }
                 }
@@ -623,18 +610,18 @@ fn onset(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Result<Onset,
 /// Distance of `x` at speed `p` from a followed branch (interpolated at p), scaled by the
 /// orbit's size; infinite if the branch does not pass p.
 fn off_branch(br: &OrbitBranch, p: f64, x: &[f64]) -> f64 {
-    let size = x.iter().fold(1e-6_f64, |m, v| m.max(v.abs()));
     br.points
         .windows(2)
         .filter(|w| (w[0].p - p) * (w[1].p - p) <= 0.0 && w[0].p != w[1].p)
         .map(|w| {
             let t = (p - w[0].p) / (w[1].p - w[0].p);
-            w[0].x
+            let at: Vec<f64> = w[0]
+                .x
                 .iter()
                 .zip(&w[1].x)
-                .zip(x)
-                .fold(0.0_f64, |m, ((a, b), c)| m.max((a + t * (b - a) - c).abs()))
-                / size
+                .map(|(a, b)| a + t * (b - a))
+                .collect();
+            relative_distance(&at, x)
         })
         .fold(f64::INFINITY, f64::min)
 }
@@ -695,11 +682,12 @@ fn family_candidates(settled: &Settled) -> Vec<Candidate> {
                     .is_some_and(|h| relative_distance(g, h) < SAME_SETTLED_POINT)
         })
     };
+    let same: Vec<Option<usize>> = (0..tries.len()).map(same_as).collect();
     let shots: Vec<Option<Start>> = (0..tries.len())
         .into_par_iter()
         .map(|i| {
             let (b, g) = &at[i];
-            match (same_as(i), g) {
+            match (same[i], g) {
                 (None, Some(g)) => start_orbit(b, g, tries[i].0).ok(),
                 _ => None,
             }
@@ -707,9 +695,8 @@ fn family_candidates(settled: &Settled) -> Vec<Candidate> {
         .collect();
     (0..tries.len())
         .filter_map(|i| {
-            let st = shots[same_as(i).unwrap_or(i)].clone()?;
-            let stable = st.orbit.multipliers.iter().all(|z| z.norm() <= 1.0 + 1e-6);
-            stable.then_some((tries[i].0, tries[i].1, st))
+            let st = shots[same[i].unwrap_or(i)].clone()?;
+            st.is_stable().then_some((tries[i].0, tries[i].1, st))
         })
         .collect()
 }
@@ -718,7 +705,8 @@ fn family_candidates(settled: &Settled) -> Vec<Candidate> {
 /// [`relative_distance`]) are the same period-1 orbit (they repeat to 1e-6 each).
 const SAME_SETTLED_POINT: f64 = 1e-4;
 
-/// max_i |a_i - b_i| / max(max_i |b_i|, 1e-6): the measure of [`off_branch`].
+/// max_i |a_i - b_i| / max(max_i |b_i|, 1e-6): how far a state is from the orbit through b,
+/// relative to that orbit's size (the measure of [`off_branch`]).
 fn relative_distance(a: &[f64], b: &[f64]) -> f64 {
     let size = b.iter().fold(1e-6_f64, |m, v| m.max(v.abs()));
     a.iter()
@@ -773,18 +761,14 @@ fn other_families(
             .iter()
             .any(|(_, br)| off_branch(br, v, &st.orbit.x0) < KNOWN)
     };
-    let is_mirror = |a: &Start, b: &Start| {
-        !a.symmetric
-            && !b.symmetric
-            && (a.orbit.period - b.orbit.period).abs() < 1e-6 * a.orbit.period
-    };
     // Which candidates to follow beforehand.
     let mut ahead: Vec<usize> = vec![];
     for (i, (v, _, st)) in candidates.iter().enumerate() {
         let again = ahead.iter().any(|&j| {
             let (vj, _, sj) = &candidates[j];
             *vj == *v
-                && (relative_distance(&sj.orbit.x0, &st.orbit.x0) < KNOWN || is_mirror(sj, st))
+                && (relative_distance(&sj.orbit.x0, &st.orbit.x0) < KNOWN
+                    || mirror_images((sj.symmetric, sj.orbit.period), st))
         });
         if !again && !on_used(*v, st) {
             ahead.push(i);
@@ -795,19 +779,15 @@ fn other_families(
         let form = st.formulation();
         until_unstable(base, &Begin::At(st.clone()), form, dir, s)
     };
+    let both = |i: usize| -> Result<Followed2, AnalysisError> {
+        let (up, down) = rayon::join(|| follow(i, 1.0), || follow(i, -1.0));
+        Ok((up?, down?))
+    };
     let mut followed: Vec<Option<Result<Followed2, AnalysisError>>> =
         (0..candidates.len()).map(|_| None).collect();
-    let ways: Vec<Result<(OrbitBranch, Followed), AnalysisError>> = ahead
-        .par_iter()
-        .flat_map(|&i| [(i, 1.0), (i, -1.0)])
-        .map(|(i, dir)| follow(i, dir))
-        .collect();
-    let mut ways = ways.into_iter();
-    for &i in &ahead {
-        let (up, down) = (ways.next(), ways.next());
-        if let (Some(up), Some(down)) = (up, down) {
-            followed[i] = Some(up.and_then(|u| down.map(|d| (u, d))));
-        }
+    let ahead_followed: Vec<_> = ahead.par_iter().map(|&i| both(i)).collect();
+    for (&i, r) in ahead.iter().zip(ahead_followed) {
+        followed[i] = Some(r);
     }
     let mut found: Vec<OrbitBranch> = vec![];
     for (i, (v, y0, st)) in candidates.iter().enumerate() {
@@ -819,23 +799,14 @@ fn other_families(
             || found
                 .iter()
                 .any(|br| off_branch(br, v, &st.orbit.x0) < KNOWN);
-        // An asymmetric orbit's mirror image has the same period at the same speed.
-        let mirror = out.other_families.iter().any(|o| {
-            !o.symmetric
-                && !st.symmetric
-                && o.found_at == v
-                && (o.period - st.orbit.period).abs() < 1e-6 * o.period
-        });
+        let mirror = out
+            .other_families
+            .iter()
+            .any(|o| o.found_at == v && mirror_images((o.symmetric, o.period), st));
         if known || mirror {
             continue;
         }
-        let ((up, end_up), (down, end_down)) = match followed[i].take() {
-            Some(r) => r?,
-            None => {
-                let (up, down) = rayon::join(|| follow(i, 1.0), || follow(i, -1.0));
-                (up?, down?)
-            }
-        };
+        let ((up, end_up), (down, end_down)) = followed[i].take().unwrap_or_else(|| both(i))?;
         let edge = |br: &OrbitBranch, end: &Followed, dir: f64| -> (f64, String) {
             match end {
                 // Where the located bifurcation is (the last stable point can lie a whole
@@ -880,6 +851,12 @@ fn other_families(
         found.push(down);
     }
     Ok(())
+}
+
+/// Whether an orbit (symmetric?, period) and the candidate `st` found at the same speed are
+/// mirror images of each other: both asymmetric, with the same period (to 1e-6).
+fn mirror_images((symmetric, period): (bool, f64), st: &Start) -> bool {
+    !symmetric && !st.symmetric && (period - st.orbit.period).abs() < 1e-6 * period
 }
 
 /// A candidate closer than this to a followed branch (see [`off_branch`]) lies on it.
@@ -1019,7 +996,7 @@ fn chase(
                         out.notes.push(format!(
                             "at {:.6} m/s ({way}) the asymmetric orbits turn back stable, where they meet the symmetric family again (the far pitchfork of their bubble): followed on to the {} period-1 orbit beyond",
                             turn.param,
-                            if st.symmetric { "symmetric" } else { "asymmetric" }
+                            st.symmetry_name()
                         ));
                         form = st.formulation();
                         current = Begin::At(st);
@@ -1074,12 +1051,7 @@ fn chase(
             (Some(pf), Kind::Pitchfork, Err(_)) => pitchfork_begin(base, Param::v, pf, SWITCH_STEP)
                 .map(|(b, _)| (b, Formulation::Full, "asymmetric, by branch switching")),
             _ => jumped.map(|st| {
-                let f = st.formulation();
-                let what = if st.symmetric {
-                    "symmetric"
-                } else {
-                    "asymmetric"
-                };
+                let (f, what) = (st.formulation(), st.symmetry_name());
                 (Begin::At(st), f, what)
             }),
         };
@@ -1113,13 +1085,17 @@ fn chase(
 /// near it), else where a simulation from there settles ([`jump_beyond`]).
 fn beyond_vertex(base: &Params, turn: &SpecialPoint, dir: f64) -> Result<Start, AnalysisError> {
     let x = crate::branches::sigma_t().embed(&turn.u);
-    let delta = (2.0 * turn.precision).max(5e-4 * turn.param.abs().max(1.0));
-    let v = turn.param + dir * delta;
-    let stable = |st: &Start| st.orbit.multipliers.iter().all(|z| z.norm() <= 1.0 + 1e-6);
+    let v = just_beyond(turn.param, turn.precision, dir);
     match start_orbit(&bogie_at(base, v)?, &x, v) {
-        Ok(st) if stable(&st) => Ok(st),
+        Ok(st) if st.is_stable() => Ok(st),
         _ => jump_beyond(base, &x, turn.param, turn.precision, dir),
     }
+}
+
+/// A speed just beyond the located point `v` (of precision `precision`) in direction `dir`:
+/// twice the precision, at least 0.05 % of v, farther.
+fn just_beyond(v: f64, precision: f64, dir: f64) -> f64 {
+    v + dir * (2.0 * precision).max(5e-4 * v.abs().max(1.0))
 }
 
 /// Beyond a loss of stability at `v_loss`: simulate from the (now unstable) orbit, slightly
@@ -1132,8 +1108,7 @@ fn jump_beyond(
     precision: f64,
     dir: f64,
 ) -> Result<Start, AnalysisError> {
-    let delta = (2.0 * precision).max(5e-4 * v_loss.abs().max(1.0));
-    let v = v_loss + dir * delta;
+    let v = just_beyond(v_loss, precision, dir);
     let b = bogie_at(base, v)?;
     let mut x = x_at.to_vec();
     x[y_w(0)] += 1e-5;
@@ -1146,7 +1121,7 @@ fn jump_beyond(
     };
     let guess = crate::branches::section_point_with(&b, &x, 40.0, settings)?;
     let st = start_orbit(&b, &guess, v)?;
-    if st.orbit.multipliers.iter().any(|z| z.norm() > 1.0 + 1e-6) {
+    if !st.is_stable() {
         return Err(format!(
             "the orbit near the attractor at {v:.4} m/s is unstable (not period 1)"
         )
