@@ -328,15 +328,7 @@ impl<P: Problem> Palc<P> {
         } else {
             0.0
         };
-        let sp = self.settings.p_scale;
-        let w = |pt: &Point| -> Vec<f64> {
-            pt.u.iter()
-                .zip(&self.u_scale)
-                .map(|(u, s)| u / s)
-                .chain(std::iter::once(pt.p / sp))
-                .collect()
-        };
-        let (a, b) = (w(lo.0), w(hi.0));
+        let (a, b) = (self.scaled(lo.0), self.scaled(hi.0));
         let start: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
         self.correct_starting(from, ds, with_tangent, Some(&start))
     }
@@ -355,12 +347,8 @@ impl<P: Problem> Palc<P> {
         start: Option<&[f64]>,
     ) -> Result<Point, ContError> {
         let n = self.problem.dim();
-        let sp = self.settings.p_scale;
         let tau = from.tangent.clone();
-        let mut w_pred: Vec<f64> = (0..n)
-            .map(|i| from.u[i] / self.u_scale[i])
-            .chain(std::iter::once(from.p / sp))
-            .collect();
+        let mut w_pred = self.scaled(from);
         for (wi, ti) in w_pred.iter_mut().zip(&tau) {
             *wi += ds * ti;
         }
@@ -441,21 +429,25 @@ impl<P: Problem> Palc<P> {
 
     /// Scaled distance of a point reached from `current` by its step from the prediction.
     fn correction(&self, pt: &Point) -> f64 {
-        let n = self.problem.dim();
-        let sp = self.settings.p_scale;
         let c = &self.current;
-        let d2: f64 = (0..=n)
+        let (w, w0) = (self.scaled(pt), self.scaled(c));
+        let d2: f64 = (0..w.len())
             .map(|i| {
-                let (w, w0) = if i < n {
-                    (pt.u[i] / self.u_scale[i], c.u[i] / self.u_scale[i])
-                } else {
-                    (pt.p / sp, c.p / sp)
-                };
-                let d = w - (w0 + pt.ds * c.tangent[i]);
+                let d = w[i] - (w0[i] + pt.ds * c.tangent[i]);
                 d * d
             })
             .sum();
         d2.sqrt()
+    }
+
+    /// A point's scaled unknowns and parameter, w = (u / u_scale, p / p_scale): the space of
+    /// the arclength (the inverse of [`Palc::unscale`]).
+    fn scaled(&self, pt: &Point) -> Vec<f64> {
+        pt.u.iter()
+            .zip(&self.u_scale)
+            .map(|(u, s)| u / s)
+            .chain(std::iter::once(pt.p / self.settings.p_scale))
+            .collect()
     }
 
     fn unscale(&self, w: &[f64]) -> (Vec<f64>, f64) {
