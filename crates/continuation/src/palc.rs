@@ -225,7 +225,9 @@ impl<P: Problem> Palc<P> {
         loop {
             self.chord_only = attempt < 2;
             attempt += 1;
-            let r = self.correct_from(&self.current.clone(), self.ds);
+            // The point first, its tangent (a variational integration) only once the point
+            // is kept.
+            let r = self.correct(&self.current.clone(), self.ds, false);
             self.chord_only = false;
             match r {
                 // A corrector that went farther from the prediction than the step is long
@@ -240,6 +242,16 @@ impl<P: Problem> Palc<P> {
                     }
                 }
                 Ok(pt) => {
+                    let pt = match self.with_tangent(pt) {
+                        Ok(pt) => pt,
+                        Err(e) => {
+                            self.ds *= 0.5;
+                            if self.ds < self.settings.ds_min {
+                                return Err(step_failure(e, self.current.p, self.settings.ds_min));
+                            }
+                            continue;
+                        }
+                    };
                     self.steps += 1;
                     // Grow the step when Newton was quick, shrink when it was slow.
                     let (quick, fair) = if pt.chord { (5, 9) } else { (2, 4) };
@@ -276,15 +288,7 @@ impl<P: Problem> Palc<P> {
                 Err(e) => {
                     self.ds *= 0.5;
                     if self.ds < self.settings.ds_min {
-                        return Err(match e {
-                            ContError::NewtonDiverged { .. } | ContError::Singular { .. } => {
-                                ContError::StepTooSmall {
-                                    p: self.current.p,
-                                    ds_min: self.settings.ds_min,
-                                }
-                            }
-                            other => other,
-                        });
+                        return Err(step_failure(e, self.current.p, self.settings.ds_min));
                     }
                 }
             }
@@ -425,6 +429,22 @@ impl<P: Problem> Palc<P> {
             jac,
             chord: false,
         })
+    }
+
+    /// A point corrected without its tangent ([`Palc::correct_point_from`]) with its tangent
+    /// and Jacobian there, oriented along the tangent it was corrected along: the point
+    /// [`Palc::correct_from`] gives.
+    fn with_tangent(&mut self, pt: Point) -> Result<Point, ContError> {
+        let sp = self.settings.p_scale;
+        let (tangent, jac) = tangent(
+            &mut self.problem,
+            &pt.u,
+            pt.p,
+            &self.u_scale,
+            sp,
+            &pt.tangent,
+        )?;
+        Ok(Point { tangent, jac, ..pt })
     }
 
     /// Scaled distance of a point reached from `current` by its step from the prediction.
@@ -576,6 +596,17 @@ impl<P: Problem> Palc<P> {
             }
         }
         Ok(None)
+    }
+}
+
+/// The error of a step that failed at its shortest length: a corrector that diverged or met a
+/// singular matrix is a step too small at `p`; any other error (an integration's) is itself.
+fn step_failure(e: ContError, p: f64, ds_min: f64) -> ContError {
+    match e {
+        ContError::NewtonDiverged { .. } | ContError::Singular { .. } => {
+            ContError::StepTooSmall { p, ds_min }
+        }
+        other => other,
     }
 }
 
