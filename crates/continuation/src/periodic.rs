@@ -56,7 +56,7 @@ fn plain_return<F: Linearize + Clone>(
 }
 
 /// What both problems share: the variational return map of one section, the parameter lens,
-/// the plain-flow settings and a cache of the last variational evaluation, keyed on the state,
+/// the plain-flow settings and a cache of the last two variational evaluations, keyed on the state,
 /// the parameter and the lens' context (a codim-2 problem's second parameter).
 struct Core<F: Linearize, S> {
     map: ReturnMap<F>,
@@ -65,8 +65,13 @@ struct Core<F: Linearize, S> {
     dp_rel: f64,
     plain: Settings,
     t_max: f64,
-    cache: Option<(Vec<f64>, f64, f64, Return)>,
+    /// The last two variational returns, the newer first: a special point's location
+    /// ends on its best trial, not always its last.
+    cache: [Option<Cached>; 2],
 }
+
+/// A cached variational return: the state, parameter and lens context it was taken at.
+type Cached = (Vec<f64>, f64, f64, Return);
 
 impl<F: Linearize + Clone, S: Lens<F>> Core<F, S> {
     fn new(map: ReturnMap<F>, set: S, n_returns: usize) -> Self {
@@ -82,7 +87,7 @@ impl<F: Linearize + Clone, S: Lens<F>> Core<F, S> {
                 ..Settings::default()
             },
             t_max: 1e4,
-            cache: None,
+            cache: [None, None],
         }
     }
 
@@ -95,26 +100,37 @@ impl<F: Linearize + Clone, S: Lens<F>> Core<F, S> {
     /// The cached variational return when it was taken from x0 at p in the lens' present
     /// context.
     fn cached(&self, x0: &[f64], p: f64) -> Option<&Return> {
-        let context = self.set.context();
-        match &self.cache {
-            Some((cx, cp, cc, r)) if cx.as_slice() == x0 && *cp == p && *cc == context => Some(r),
-            _ => None,
-        }
+        self.slot(x0, p)
+            .and_then(|k| self.cache[k].as_ref())
+            .map(|c| &c.3)
     }
 
-    /// Variational return from x0 at p (cached for the last (x0, p, context)).
+    /// The cache slot holding the variational return from x0 at p in the lens' present context.
+    fn slot(&self, x0: &[f64], p: f64) -> Option<usize> {
+        let context = self.set.context();
+        self.cache.iter().position(|c| {
+            matches!(c, Some((cx, cp, cc, _)) if cx.as_slice() == x0 && *cp == p && *cc == context)
+        })
+    }
+
+    /// Variational return from x0 at p (cached for the last two (x0, p, context)).
     fn variational(&mut self, x0: &[f64], p: f64) -> Result<&Return, ContError> {
-        let hit = self.cached(x0, p).is_some();
+        let hit = self.slot(x0, p);
         // The field is set to p on a hit too: callers read `field()` after this.
         self.at(p)?;
-        if !hit {
-            let r = self
-                .map
-                .eval(x0, self.n_returns)
-                .map_err(|source| ContError::Shooting { p, source })?;
-            self.cache = Some((x0.to_vec(), p, self.set.context(), r));
-        }
-        Ok(&self.cache.as_ref().expect("cached").3)
+        let k = match hit {
+            Some(k) => k,
+            None => {
+                let r = self
+                    .map
+                    .eval(x0, self.n_returns)
+                    .map_err(|source| ContError::Shooting { p, source })?;
+                self.cache.swap(0, 1);
+                self.cache[0] = Some((x0.to_vec(), p, self.set.context(), r));
+                0
+            }
+        };
+        Ok(&self.cache[k].as_ref().expect("cached").3)
     }
 
     /// Plain return from x0 at p: (state, time).
