@@ -510,7 +510,7 @@ impl<P: Problem> Palc<P> {
             self.settings.max_newton
         };
         let mut last_step = f64::INFINITY;
-        let (mut prev_fnorm, mut stalls) = (f64::INFINITY, 0);
+        let (mut best_fnorm, mut stalls) = (f64::INFINITY, 0);
         for it in 1..=max_it + 1 {
             let (u, p) = self.unscale(&w);
             match chord {
@@ -570,9 +570,10 @@ impl<P: Problem> Palc<P> {
                 break;
             }
             // Give up early when the residual stops contracting (two iterations in a row
-            // without a 10 % decrease): the caller halves the step anyway, and a full Newton
-            // iteration costs a variational integration.
-            if it >= 3 && fnorm > 0.9 * prev_fnorm {
+            // without a 10 % decrease below the least residual so far, so that a residual
+            // oscillating between two levels counts too): the caller halves the step anyway,
+            // and a full Newton iteration costs a variational integration.
+            if it >= 3 && fnorm > 0.9 * best_fnorm {
                 stalls += 1;
                 if stalls >= 2 {
                     break;
@@ -580,7 +581,7 @@ impl<P: Problem> Palc<P> {
             } else {
                 stalls = 0;
             }
-            prev_fnorm = fnorm;
+            best_fnorm = best_fnorm.min(fnorm);
             let mut rhs: Vec<f64> = lin.f.iter().map(|v| -v).collect();
             rhs.push(-constraint);
             let delta = solve(&a, &rhs).ok_or(ContError::Singular { p })?;
