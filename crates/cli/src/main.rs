@@ -76,7 +76,22 @@ enum Command {
     Slurm(slurm::SlurmArgs),
 }
 
+/// A binary built for x86-64-v3 (.cargo/config.toml) on a CPU without AVX2/FMA: one line and
+/// exit 2, before any vector instruction of its own runs.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+#[inline(never)]
+fn check_cpu() {
+    if !(std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")) {
+        eprintln!("error: this huntmap was built for x86-64-v3 (AVX2, FMA) and this CPU lacks them: rebuild with RUSTFLAGS=\"-C target-cpu=x86-64\"");
+        std::process::exit(2);
+    }
+}
+
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx2")))]
+fn check_cpu() {}
+
 fn main() {
+    check_cpu();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) if e.use_stderr() => {
