@@ -194,25 +194,26 @@ fn field_is_odd_under_reflection() {
         .all(|v| v.abs() < 1e-12));
 }
 
+/// The criterion parameters with those named in `off` set to zero, then `set` applied.
+fn criterion_with(off: &[&str], set: &[(&str, f64)]) -> Params {
+    let mut p = Params::criterion();
+    for &name in off {
+        p.set_named(name, 0.0).unwrap();
+    }
+    for &(name, v) in set {
+        p.set_named(name, v).unwrap();
+    }
+    p
+}
+
 /// Mass, damping and stiffness matrices of the suspension alone, read off the linearisation:
 /// J = [[-M^-1 C, -M^-1 K], [I, 0]] in the state order of Eq.(13).
 fn suspension_matrices(equations: Equations) -> (Vec<f64>, Vec<f64>) {
-    let mut p = Params::criterion();
     // Creep, flange, kinematic roll coupling and gravitational stiffness off.
-    for (name, v) in [
-        ("f11", 0.0),
-        ("f22", 0.0),
-        ("f23", 0.0),
-        ("f33", 0.0),
-        ("sigma", 0.0),
-        ("delta0", 0.0),
-        ("eps0", 0.0),
-        ("C_px", 3e4),
-        ("C_py", 2e4),
-        ("d_e", 0.3),
-    ] {
-        p.set_named(name, v).unwrap();
-    }
+    let p = criterion_with(
+        &["f11", "f22", "f23", "f33", "sigma", "delta0", "eps0"],
+        &[("C_px", 3e4), ("C_py", 2e4), ("d_e", 0.3)],
+    );
     let masses = {
         let mut m = [0.0; DOF];
         for i in 0..3 {
@@ -298,21 +299,12 @@ fn low_speed_is_stable_and_printed_yaw_sign_is_not() {
 /// runs a kinematic oscillation of wavelength 2 pi sqrt(r0 b / lambda) at low speed.
 #[test]
 fn free_wheelset_has_klingel_wavelength() {
-    let mut p = Params::criterion();
-    for (name, v) in [
-        ("K_px", 0.0),
-        ("K_py", 0.0),
-        ("K_pz", 0.0),
-        ("C_pz", 0.0),
-        ("sigma", 0.0),
-        ("delta0", 0.0),
-        ("eps0", 0.0),
-        ("f23", 0.0),
-        ("f33", 0.0),
-        ("v", 2.0),
-    ] {
-        p.set_named(name, v).unwrap();
-    }
+    let p = criterion_with(
+        &[
+            "K_px", "K_py", "K_pz", "C_pz", "sigma", "delta0", "eps0", "f23", "f33",
+        ],
+        &[("v", 2.0)],
+    );
     let klingel = 2.0 * std::f64::consts::PI * (p.r0 * p.b / p.lambda).sqrt();
     let ev = centred_eigenvalues(&p).unwrap();
     // The kinematic mode: the complex pair whose wavelength is nearest Klingel's.
