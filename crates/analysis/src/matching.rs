@@ -294,18 +294,21 @@ mod tests {
         assert!(e.len() <= 200);
     }
 
+    /// The search in the box [2, 10] x [2, 10] to a tolerance of 1e-9, in at most `max_evals`
+    /// evaluations.
+    fn in_square(
+        f: &dyn Fn(f64, f64) -> Design,
+        start: [(f64, f64); 3],
+        max_evals: usize,
+    ) -> Vec<Design> {
+        nelder_mead(f, start, (2.0, 10.0), (2.0, 10.0), max_evals, 1e-9)
+    }
+
     #[test]
     fn nelder_mead_stays_in_the_box_and_within_its_budget() {
         // The top lies outside the box: the search ends on its edge, never beyond.
         let f = |x: f64, y: f64| design(x, y, Some(x + y));
-        let e = nelder_mead(
-            &f,
-            [(5.0, 5.0), (6.0, 5.0), (5.0, 6.0)],
-            (2.0, 10.0),
-            (2.0, 10.0),
-            25,
-            1e-9,
-        );
+        let e = in_square(&f, [(5.0, 5.0), (6.0, 5.0), (5.0, 6.0)], 25);
         assert_eq!(e.len(), 25);
         assert!(e
             .iter()
@@ -314,14 +317,7 @@ mod tests {
         assert!(best > 19.0, "{best}");
         // Points without a value are never chosen over points with one.
         let g = |x: f64, y: f64| design(x, y, (x < 5.0).then_some(1.0 + y));
-        let e = nelder_mead(
-            &g,
-            [(4.0, 4.0), (6.0, 4.0), (4.0, 6.0)],
-            (2.0, 10.0),
-            (2.0, 10.0),
-            40,
-            1e-9,
-        );
+        let e = in_square(&g, [(4.0, 4.0), (6.0, 4.0), (4.0, 6.0)], 40);
         let top = e
             .iter()
             .filter_map(|d| d.objective.map(|o| (o, d.k_px)))
