@@ -910,8 +910,7 @@ pub fn disturbance(
     s: &DisturbanceSettings,
 ) -> Result<Disturbance, AnalysisError> {
     s.validate()?;
-    let b = band(base, v)?;
-    disturbance_at(base, &b, v, family, s)
+    disturbance_at(base, &band(base, v)?, v, family, s)
 }
 
 /// The settings and family of a scan's `[disturbance]` table.
