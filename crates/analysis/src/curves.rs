@@ -38,13 +38,9 @@ pub fn bogie_hopf_curve(
         ds0: 0.01,
         ds_min: 1e-9,
         ds_max: 0.05,
-        p_min: from.min(to),
-        p_max: from.max(to),
-        p_scale: from.abs().max(to.abs()).max(1e-12),
         newton_tol: 1e-9,
-        direction: if to >= from { 1.0 } else { -1.0 },
         max_steps: 5000,
-        ..ContSettings::default()
+        ..traced_range(from, to)
     };
     hopf_curve(
         Bogie::new(seed),
@@ -58,19 +54,27 @@ pub fn bogie_hopf_curve(
     .map_err(AnalysisError::from)
 }
 
+/// Continuation settings of a curve traced in its parameter from `from` to `to`: the range,
+/// its scale and the direction (the steps and the tolerance are the caller's).
+fn traced_range(from: f64, to: f64) -> ContSettings {
+    ContSettings {
+        p_min: from.min(to),
+        p_max: from.max(to),
+        p_scale: from.abs().max(to.abs()).max(1e-12),
+        direction: if to >= from { 1.0 } else { -1.0 },
+        ..ContSettings::default()
+    }
+}
+
 /// Continuation settings of an orbit curve traced in the second parameter from `a0` to `to`.
 fn orbit_curve_settings(a0: f64, to: f64, max_steps: usize) -> ContSettings {
     ContSettings {
         ds0: 0.005,
         ds_min: 1e-9,
         ds_max: 0.03,
-        p_min: a0.min(to),
-        p_max: a0.max(to),
-        p_scale: a0.abs().max(to.abs()).max(1e-12),
         newton_tol: 1e-10,
-        direction: if to >= a0 { 1.0 } else { -1.0 },
         max_steps,
-        ..ContSettings::default()
+        ..traced_range(a0, to)
     }
 }
 
