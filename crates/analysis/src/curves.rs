@@ -207,45 +207,50 @@ impl Singular {
     }
 }
 
-/// The curve (v, axis) of the first fold, pitchfork or period doubling on the period-1 family
-/// through the attractor at the base speed (simulated from y_w1 = 5 mm), followed in v in
-/// `v_dir` (+1/-1) within `v_range`: the seed by hand, instead of the instability search's
-/// point. Returns the seed's speed and the curve (p1 = v, p2 = axis).
-pub fn bogie_singular_curve_from(
-    base: &Params,
-    axis: Param,
-    to: f64,
-    kind: Singular,
-    v_dir: f64,
-    v_range: (f64, f64),
-) -> Result<(f64, SingularCurve), AnalysisError> {
-    orbit_axis(axis)?;
-    let want = kind.kind();
-    let (sp, symmetric) = locate_on_family(
-        base,
-        &hunting_start(),
-        (want, v_dir),
-        v_range,
-        &|_| true,
-        &format!("no {}", want.name()),
-    )?;
-    let c = singular_curve_through(base, axis, to, (&sp, symmetric), want, v_range)?;
-    Ok((sp.param, c))
+/// Where a fold, pitchfork or period-doubling curve is seeded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SingularSeed {
+    /// The instability search's point at the base parameters (its fold is the nonlinear
+    /// critical speed, its pitchfork the symmetry-breaking speed, its period doubling the
+    /// instability speed).
+    Instability,
+    /// The seed by hand: the first such point on the period-1 family through the attractor at
+    /// the base speed (simulated from y_w1 = 5 mm), followed in v in this direction (+1/-1).
+    Family(f64),
 }
 
-/// The curve (v, axis) of the instability search's fold (nonlinear critical speed), pitchfork
-/// (symmetry breaking) or period doubling (instability speed), seeded by `instability` at the
-/// base parameters and traced in `axis` towards `to` by the minimally augmented system on the
-/// map the point was found on (the half-period map for symmetric orbits). Returns the seed's
-/// speed and the curve (p1 = v, p2 = axis).
+/// The curve (v, axis) of a fold, pitchfork or period doubling seeded at the base parameters
+/// by `seed` within `v_range` and traced in `axis` towards `to` by the minimally augmented
+/// system on the map the point was found on (the half-period map for symmetric orbits).
+/// Returns the seed's speed and the curve (p1 = v, p2 = axis).
 pub fn bogie_singular_curve(
     base: &Params,
     axis: Param,
     to: f64,
     kind: Singular,
+    seed: SingularSeed,
     v_range: (f64, f64),
 ) -> Result<(f64, SingularCurve), AnalysisError> {
     orbit_axis(axis)?;
+    let want = kind.kind();
+    let (sp, symmetric) = match seed {
+        SingularSeed::Family(v_dir) => locate_on_family(
+            base,
+            &hunting_start(),
+            (want, v_dir),
+            v_range,
+            &|_| true,
+            &format!("no {}", want.name()),
+        )?,
+        SingularSeed::Instability => instability_point(base, kind)?,
+    };
+    let c = singular_curve_through(base, axis, to, (&sp, symmetric), want, v_range)?;
+    Ok((sp.param, c))
+}
+
+/// The special point of `kind` that the instability search at `base` found, with whether it
+/// lies on a symmetric orbit's branch (found on the half-period map).
+fn instability_point(base: &Params, kind: Singular) -> Result<(SpecialPoint, bool), AnalysisError> {
     let r = crate::instability(base, &crate::InstabilitySettings::default())?;
     let want = kind.kind();
     let v = match kind {
@@ -254,7 +259,7 @@ pub fn bogie_singular_curve(
         Singular::PeriodDoubling => r.v_instability,
     };
     let v = v.ok_or_else(|| format!("the instability search found no {} speed", want.name()))?;
-    let (sp, symmetric) = r
+    let found = r
         .branches
         .iter()
         .flat_map(|(_, b)| {
@@ -272,8 +277,7 @@ pub fn bogie_singular_curve(
                 want.name()
             )
         })?;
-    let c = singular_curve_through(base, axis, to, (&sp, symmetric), want, v_range)?;
-    Ok((sp.param, c))
+    Ok(found)
 }
 
 /// The Neimark-Sacker curve (v, axis) through `seed` (a Neimark-Sacker point of a period-1

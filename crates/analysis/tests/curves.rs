@@ -103,7 +103,7 @@ fn grazing_curve_equals_one_parameter_location() {
 /// location) at the curves' ends.
 #[test]
 fn fold_and_period_doubling_curves_equal_one_parameter_location() {
-    use huntmap_analysis::curves::{bogie_singular_curve, Singular};
+    use huntmap_analysis::curves::{bogie_singular_curve, Singular, SingularSeed};
     use huntmap_analysis::{instability, InstabilitySettings};
     let base = Params::criterion();
     let k0 = base.get(Param::K_py);
@@ -111,8 +111,9 @@ fn fold_and_period_doubling_curves_equal_one_parameter_location() {
         (Singular::Fold, k0 + 0.3e6),
         (Singular::PeriodDoubling, k0 - 0.2e6),
     ] {
+        let seed = SingularSeed::Instability;
         let (v_seed, c) =
-            bogie_singular_curve(&base, Param::K_py, k1, kind, (60.0, 160.0)).unwrap();
+            bogie_singular_curve(&base, Param::K_py, k1, kind, seed, (60.0, 160.0)).unwrap();
         assert!(c.points.len() >= 3, "{kind:?}: {c:?}");
         let last = c.points.last().unwrap();
         assert!(

@@ -10,7 +10,7 @@ use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::curves::{
     bogie_grazing_curve, bogie_hopf_curve, bogie_ns_curve, bogie_ns_seed, bogie_singular_curve,
-    bogie_singular_curve_from, Singular,
+    Singular, SingularSeed,
 };
 use huntmap_model::Param;
 use huntmap_plot::{save_figure, Figure, Series};
@@ -305,13 +305,14 @@ fn singular_curve(
     base.set(r.axis, r.from)
         .map_err(|e| format!("--from: {e}"))?;
     let started = std::time::Instant::now();
-    let (v_seed, c) = match r.v_seed {
-        None => bogie_singular_curve(&base, r.axis, r.to, kind, v_range)?,
+    let seed = match r.v_seed {
+        None => SingularSeed::Instability,
         Some(v) => {
             base.set(Param::v, v).map_err(|e| format!("--seed: {e}"))?;
-            bogie_singular_curve_from(&base, r.axis, r.to, kind, v_direction(&a.v_dir)?, v_range)?
+            SingularSeed::Family(v_direction(&a.v_dir)?)
         }
     };
+    let (v_seed, c) = bogie_singular_curve(&base, r.axis, r.to, kind, seed, v_range)?;
     let pts: Vec<(f64, f64)> = c.points.iter().map(|q| (q.p1, q.p2)).collect();
     let what = a.kind.clone().unwrap_or_default();
     write_v_curve(a, r, &what, v_seed, &pts, &c.end, started)
