@@ -205,13 +205,14 @@ fn curve(
         "error",
     ]);
     for c in &pts {
+        let sp = &c.speeds;
         csv.row([
             f(c.value),
-            opt(c.v_instability),
-            c.instability_kind.clone().unwrap_or_default(),
-            opt(c.v_symmetry_breaking),
-            opt(c.v_nonlinear_critical),
-            opt(c.v_linear),
+            opt(sp.v_instability),
+            sp.instability_kind.clone().unwrap_or_default(),
+            opt(sp.v_symmetry_breaking),
+            opt(sp.v_nonlinear_critical),
+            opt(sp.v_linear),
             c.error.clone().unwrap_or_default().replace(',', ";"),
         ]);
     }
@@ -225,36 +226,36 @@ fn curve(
     );
     // A speed: its value at a point, a solid line (or dashed), its label and colour.
     type Speed = (
-        fn(&huntmap_analysis::sweep::CurvePoint) -> Option<f64>,
+        fn(&huntmap_analysis::sweep::Speeds) -> Option<f64>,
         bool,
         &'static str,
         (u8, u8, u8),
     );
     let speeds: [Speed; 4] = [
         (
-            |c| c.v_instability,
+            |s| s.v_instability,
             true,
             "instability speed",
             (200, 40, 40),
         ),
         (
-            |c| c.v_symmetry_breaking,
+            |s| s.v_symmetry_breaking,
             true,
             "symmetry breaking",
             (120, 60, 160),
         ),
         (
-            |c| c.v_nonlinear_critical,
+            |s| s.v_nonlinear_critical,
             true,
             "nonlinear critical (fold)",
             (20, 120, 40),
         ),
-        (|c| c.v_linear, false, "linear critical v_L", (20, 60, 200)),
+        (|s| s.v_linear, false, "linear critical v_L", (20, 60, 200)),
     ];
     for (get, solid, label, color) in speeds {
         let points: Vec<(f64, f64)> = pts
             .iter()
-            .filter_map(|c| get(c).map(|v| (c.value * scale, v)))
+            .filter_map(|c| get(&c.speeds).map(|v| (c.value * scale, v)))
             .collect();
         let line = if solid {
             Series::line(points)
@@ -271,10 +272,10 @@ fn curve(
             crate::say!(
                 "{name} = {:.6e}: instability {} ({}), nonlinear critical {}, v_L {}{}",
                 c.value,
-                opt(c.v_instability.map(|v| format!("{v:.4}"))),
-                c.instability_kind.as_deref().unwrap_or("-"),
-                opt(c.v_nonlinear_critical.map(|v| format!("{v:.4}"))),
-                opt(c.v_linear.map(|v| format!("{v:.4}"))),
+                opt(c.speeds.v_instability.map(|v| format!("{v:.4}"))),
+                c.speeds.instability_kind.as_deref().unwrap_or("-"),
+                opt(c.speeds.v_nonlinear_critical.map(|v| format!("{v:.4}"))),
+                opt(c.speeds.v_linear.map(|v| format!("{v:.4}"))),
                 c.error
                     .as_ref()
                     .map(|e| format!("  [{e}]"))
