@@ -169,9 +169,11 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         let text = scan_text(a, &base, name, kpx, kpy);
         write_atomic(&file, text.as_bytes())?;
         crate::scan::run(&crate::scan::ScanArgs {
-            file: file.clone(),
             threads: a.threads,
-            out: Some(dir.clone()),
+            scan: crate::scan::ScanFile {
+                file: file.clone(),
+                out: Some(dir.clone()),
+            },
             fresh: a.fresh,
             force: a.output.force,
             max_lines: a.max_lines,

@@ -14,16 +14,41 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
 
+/// The scan file and the output directory of a command that runs a scan (`scan`, and `slurm`,
+/// whose jobs run it as shards).
 #[derive(Args, Debug)]
-pub struct ScanArgs {
+pub struct ScanFile {
     /// The scan file (TOML), e.g. scans/quick-vkpy.toml.
     pub file: PathBuf,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
-    pub threads: Option<usize>,
     /// Output directory (default: results/<name>).
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+impl ScanFile {
+    /// The scan file's text and its parse (the error names the file).
+    pub fn read(&self) -> Result<(String, ScanSpec), String> {
+        let text = std::fs::read_to_string(&self.file)
+            .map_err(|e| format!("scan file {}: {e}", self.file.display()))?;
+        let spec = parse(&text).map_err(|e| format!("scan file {}: {e}", self.file.display()))?;
+        Ok((text, spec))
+    }
+
+    /// --out, or `results/<name>` of the scan `spec`.
+    pub fn out_dir(&self, spec: &ScanSpec) -> PathBuf {
+        self.out
+            .clone()
+            .unwrap_or_else(|| Path::new("results").join(&spec.name))
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct ScanArgs {
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub scan: ScanFile,
     /// Ignore a checkpoint in the output directory and start afresh.
     #[arg(long)]
     pub fresh: bool,
@@ -93,9 +118,7 @@ fn check_size(spec: &ScanSpec, lines: usize, threads: usize, yes: bool) -> Resul
 }
 
 pub fn run(a: &ScanArgs) -> Result<(), String> {
-    let text = std::fs::read_to_string(&a.file)
-        .map_err(|e| format!("scan file {}: {e}", a.file.display()))?;
-    let spec = parse(&text).map_err(|e| format!("scan file {}: {e}", a.file.display()))?;
+    let (text, spec) = a.scan.read()?;
     if a.threads == Some(0) {
         return Err("--threads 0: must be at least 1".into());
     }
@@ -117,10 +140,7 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
         shard_id.map_or(n_lines, |id| (n_lines + id.count - 1 - id.index) / id.count);
     let threads_est = a.threads.unwrap_or_else(|| rayon::current_num_threads());
     check_size(&spec, n_owned_lines, threads_est, a.yes)?;
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("results").join(&spec.name));
+    let out = a.scan.out_dir(&spec);
     // Held until the scan returns: a second run into the same folder is refused.
     let lock = shard_id.map_or(crate::output::LOCK_FILE.to_string(), |id| {
         format!(".{}.lock", id.file_name())
@@ -243,7 +263,7 @@ pub fn run(a: &ScanArgs) -> Result<(), String> {
     );
     bar.set_position((resumed * cells_per_line) as u64);
     bar.reset_eta();
-    let scan_file = a.file.display().to_string();
+    let scan_file = a.scan.file.display().to_string();
     let save = |m: &StoredMap| -> Result<(), StoreError> {
         match shard_id {
             None => store::save(&map_path, m),

@@ -5,15 +5,13 @@
 //! fails or is pre-empted and rerun by Slurm (`--requeue`) resumes from its shard's checkpoint.
 
 use crate::output::{ensure_dir, write_atomic};
+use crate::scan::ScanFile;
 use clap::Args;
-use huntmap_scan::scanfile::parse;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 #[derive(Args, Debug)]
 pub struct SlurmArgs {
-    /// The scan file (TOML).
-    pub file: PathBuf,
     /// Array tasks (shards), at least 1.
     #[arg(long, value_name = "N")]
     pub tasks: usize,
@@ -26,9 +24,8 @@ pub struct SlurmArgs {
     /// Cores per task (sbatch --cpus-per-task; the scan's --threads).
     #[arg(long, default_value_t = 1)]
     pub cpus_per_task: usize,
-    /// Output directory (default: results/<name>).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub scan: ScanFile,
     /// The huntmap binary the jobs run (default: this one); it must be reachable from the nodes.
     #[arg(long)]
     pub huntmap: Option<PathBuf>,
@@ -95,9 +92,7 @@ pub fn run(a: &SlurmArgs) -> Result<(), String> {
             ));
         }
     }
-    let text = std::fs::read_to_string(&a.file)
-        .map_err(|e| format!("scan file {}: {e}", a.file.display()))?;
-    let spec = parse(&text).map_err(|e| format!("scan file {}: {e}", a.file.display()))?;
+    let (_, spec) = a.scan.read()?;
     let lines = spec.axes().1.points;
     if a.tasks > lines {
         return Err(format!(
@@ -105,13 +100,10 @@ pub fn run(a: &SlurmArgs) -> Result<(), String> {
             a.tasks
         ));
     }
-    let out = abs(&a
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("results").join(&spec.name)))?;
+    let out = abs(&a.scan.out_dir(&spec))?;
     let dir = out.join("slurm");
     ensure_dir(&dir)?;
-    let file = abs(&a.file)?;
+    let file = abs(&a.scan.file)?;
     let exe = match &a.huntmap {
         Some(p) => abs(p)?,
         None => std::env::current_exe().map_err(|e| format!("path of huntmap: {e}"))?,
