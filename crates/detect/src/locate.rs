@@ -131,46 +131,46 @@ impl End {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use huntmap_continuation::{ContSettings, Linearization, Step};
+    use huntmap_continuation::{ContSettings, Equilibrium, Step};
+    use huntmap_testkit::SaddleNode;
 
-    /// F(u, p) = u - sin(p): the branch u = sin p.
-    struct Sine;
-    impl Problem for Sine {
-        fn dim(&self) -> usize {
-            1
-        }
-        fn residual(&mut self, u: &[f64], p: f64, f: &mut [f64]) -> Result<(), ContError> {
-            f[0] = u[0] - p.sin();
-            Ok(())
-        }
-        fn jacobian(
-            &mut self,
-            u: &[f64],
-            p: f64,
-            out: &mut Linearization,
-        ) -> Result<(), ContError> {
-            self.residual(u, p, &mut out.f)?;
-            out.ju[0] = 1.0;
-            out.jp[0] = -p.cos();
-            Ok(())
-        }
-    }
+    type Branch = Palc<Equilibrium<SaddleNode, fn(&mut SaddleNode, f64) -> Result<(), String>>>;
 
-    /// One step of 0.3 along u = sin p from p = 0.4; the zero of `test` is located in it with
-    /// tolerance `tol`: (point, bracket width, trials).
-    fn locate_on_sine(test: fn(&Point) -> f64, tol: f64) -> (Point, f64, usize, (f64, f64)) {
+    /// The upper branch x = sqrt(mu) of the fold normal form from x = x0, one step of `ds` in
+    /// the direction of decreasing mu: (branch, the step's two ends).
+    fn one_step(x0: f64, ds: f64) -> (Branch, Point, Point) {
+        let set: fn(&mut SaddleNode, f64) -> Result<(), String> = |f, mu| {
+            f.mu = mu;
+            Ok(())
+        };
         let s = ContSettings {
-            ds0: 0.3,
-            ds_max: 0.3,
+            ds0: ds,
+            ds_max: ds,
+            direction: -1.0,
             ..ContSettings::default()
         };
-        let mut palc = Palc::new(Sine, &[0.4_f64.sin()], 0.4, &[], s).unwrap();
+        let problem = Equilibrium::new(SaddleNode { mu: x0 * x0 }, set);
+        let mut palc = Palc::new(problem, &[x0], x0 * x0, &[], s).unwrap();
         let from = palc.current().clone();
         let Step::Point(to) = palc.step().unwrap() else {
             panic!("no step")
         };
+        (palc, from, to)
+    }
+
+    /// Locates the zero of `test` in the step of [`one_step`] to tolerance 1e-6: (point,
+    /// bracket width, trials).
+    fn located(
+        x0: f64,
+        ds: f64,
+        test: fn(&Point) -> f64,
+        needs_tangent: bool,
+    ) -> (Point, f64, usize) {
+        let (mut palc, from, to) = one_step(x0, ds);
+        let (t_from, t_to) = (test(&from), test(&to));
+        assert!(t_from * t_to < 0.0, "no sign change: {t_from} {t_to}");
         let mut trials = 0;
-        let mut f = |_: &mut Sine, pt: &Point| {
+        let mut f = |_: &mut _, pt: &Point| {
             trials += 1;
             Ok(test(pt))
         };
@@ -178,37 +178,51 @@ mod tests {
             &mut palc,
             &from,
             &to,
-            test(&from),
-            test(&to),
+            t_from,
+            t_to,
             &mut f,
-            tol,
-            false,
+            1e-6,
+            needs_tangent,
         )
         .unwrap();
-        (at, width, trials, (from.p, to.p))
+        (at, width, trials)
     }
 
-    /// The zero of u - 0.5 on u = sin p (p = pi/6), curved along the step: located well
-    /// inside the tolerance, in a quarter of the trials bisection needs (4 measured).
+    /// x = 0.5 (mu = 0.25) on the branch, curved along the step: located well inside the
+    /// tolerance, in a quarter of the trials bisection needs (4 measured).
     #[test]
     fn locates_a_smooth_zero_within_a_fraction_of_the_tolerance_in_few_trials() {
-        let root = std::f64::consts::FRAC_PI_6;
-        let (at, width, trials, (p0, p1)) = locate_on_sine(|pt| pt.u[0] - 0.5, 1e-6);
-        assert!(p0 < root && root < p1, "bracket {p0} .. {p1}");
+        let (at, width, trials) = located(0.7, 0.4, |pt| pt.u[0] - 0.5, false);
         assert!(width <= 1e-6, "{width}");
-        assert!((at.p - root).abs() < 1e-8, "{} vs {root}", at.p);
-        assert!((at.u[0] - 0.5).abs() < 1e-8);
-        // Bisection from a bracket of about 0.3 in p to 1e-6 takes 19 halvings.
+        assert!((at.p - 0.25).abs() < 1e-8, "{}", at.p);
+        assert!((at.u[0] - 0.5).abs() < 1e-8, "{}", at.u[0]);
+        // Bisection from a bracket of about 0.3 in mu to 1e-6 takes 19 halvings.
         assert!(trials <= 5, "{trials} trials");
+    }
+
+    /// The fold mu = 0 (the tangent's mu component changes sign), located on the tangents
+    /// of the trial points.
+    #[test]
+    fn locates_the_fold_of_the_normal_form() {
+        let (at, width, trials) = located(0.2, 0.4, |pt| pt.tangent[1], true);
+        assert!(width <= 1e-6, "{width}");
+        assert!(
+            at.p.abs() < 1e-8 && at.u[0].abs() < 1e-4,
+            "{} {}",
+            at.p,
+            at.u[0]
+        );
+        assert!(trials <= 6, "{trials} trials (5 measured)");
     }
 
     /// A test with a jump (a sign function, as a multiplier jumping across the circle at a
     /// grazing): still bracketed to the tolerance, by bisection steps, within the trial bound.
     #[test]
     fn brackets_a_jump_to_the_tolerance() {
-        let (at, width, trials, _) = locate_on_sine(|pt| (pt.p - 0.55).signum(), 1e-6);
+        let (at, width, trials) = located(0.7, 0.4, |pt| (pt.u[0] - 0.55).signum(), false);
         assert!(width <= 1e-6, "{width}");
-        assert!((at.p - 0.55).abs() <= 1e-6, "{}", at.p);
-        assert!(trials < MAX_TRIALS, "{trials}");
+        assert!((at.u[0] - 0.55).abs() <= 2e-6, "{}", at.u[0]);
+        // Bisection's 25 halvings at the most (24 measured), well inside the bound.
+        assert!(trials <= 25, "{trials}");
     }
 }

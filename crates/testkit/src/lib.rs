@@ -26,5 +26,5 @@ pub use check::{distance_to_nearest, max_abs_diff, panic_message};
 pub use rng::{SplitMix64, XorShift};
 pub use systems::{
     apply, band_edge, AttractingDeadBand, DeadBand, DeadBandExact, Drift, Focus, Harmonic,
-    StuartLandau, TwinCycles, VanDerPol, VanDerPolDivergence, VDP1_PERIOD,
+    SaddleNode, StuartLandau, TwinCycles, VanDerPol, VanDerPolDivergence, VDP1_PERIOD,
 };

@@ -89,6 +89,29 @@ impl VectorField for Harmonic {
 }
 linearize_from_jac!(Harmonic, 2);
 
+/// The fold (saddle-node) normal form x' = mu − x²: the equilibria x = ±√mu meet at the fold
+/// mu = 0, x = 0; on the upper branch x = 0.5 at mu = 0.25.
+#[derive(Debug, Clone, Copy)]
+pub struct SaddleNode {
+    pub mu: f64,
+}
+
+impl SaddleNode {
+    fn jac(&self, x: &[f64], _mode: Mode) -> [f64; 1] {
+        [-2.0 * x[0]]
+    }
+}
+
+impl VectorField for SaddleNode {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, _t: f64, x: &[f64], _m: Mode, out: &mut [f64]) {
+        out[0] = self.mu - x[0] * x[0];
+    }
+}
+linearize_from_jac!(SaddleNode, 1);
+
 /// x' = (a − b²) x − y, y' = x + (a − b²) y: the equilibrium 0 has the eigenvalues a − b² ± i,
 /// its Hopf curve in the (b, a) plane is the parabola a = b², with frequency 1.
 #[derive(Debug, Clone, Copy)]
