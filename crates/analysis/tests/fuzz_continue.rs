@@ -26,7 +26,6 @@ use huntmap_analysis::branches::{follow, section_point, start_orbit};
 use huntmap_analysis::Formulation;
 use huntmap_detect::orbits::{OrbitBranch, OrbitPoint};
 use huntmap_detect::SpecialPoint;
-use huntmap_model::state::{y_w, DIM};
 use huntmap_model::{Bogie, Param, Params};
 use huntmap_testkit::panic_message;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -121,8 +120,7 @@ fn run_case(c: &Case, sim_time: f64) -> Ending {
         let mut params = c.params.clone();
         params.set(Param::v, c.v).map_err(|e| e.to_string())?;
         let b = Bogie::new(params);
-        let mut x0 = [0.0; DIM];
-        x0[y_w(0)] = 0.005;
+        let x0 = huntmap_model::state::hunting_start();
         let guess = section_point(&b, &x0, sim_time)?;
         let start = start_orbit(&b, &guess, c.v)?;
         let formulation = if start.symmetric {

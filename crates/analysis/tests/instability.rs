@@ -57,8 +57,7 @@ fn criterion_new_wheels_against_simulation() {
         r.v_linear
     );
     assert!(r.precision < 1e-5);
-    let mut x0 = [0.0; DIM];
-    x0[y_w(0)] = 0.005;
+    let x0 = huntmap_model::state::hunting_start();
     // Symmetric period 1 below the pitchfork, asymmetric period 1 between it and the period
     // doubling, period 2 above.
     let below = attractor(vsb - 0.3, &x0, 80.0);
@@ -194,8 +193,7 @@ fn a_turn_reached_going_back_is_passed() {
     let vi = r.v_instability.unwrap();
     assert_eq!(r.instability_kind.as_deref(), Some("fold"), "{:?}", r.notes);
     assert!((vi - 74.3477).abs() < 1e-3, "{vi}");
-    let mut x0 = [0.0; DIM];
-    x0[y_w(0)] = 0.005;
+    let x0 = huntmap_model::state::hunting_start();
     for v in [73.5, vi - 0.15] {
         let a = attractor_of(&p, v, &x0, 100.0);
         assert_eq!((a.n, a.symmetric), (Some(1), Some(false)), "{v}: {a:?}");
@@ -210,8 +208,7 @@ fn orbit_scale_is_the_orbits_amplitude_per_coordinate() {
     let mut p = Params::criterion();
     p.v = 112.0;
     let b = Bogie::new(p);
-    let mut x0 = [0.0; DIM];
-    x0[y_w(0)] = 0.005;
+    let x0 = huntmap_model::state::hunting_start();
     let guess = section_point(&b, &x0, 40.0).unwrap();
     let st = huntmap_analysis::start_orbit(&b, &guess, 112.0).unwrap();
     let scale = orbit_scale(&b, &st.orbit.x0).unwrap();

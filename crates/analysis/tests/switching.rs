@@ -135,8 +135,7 @@ fn hopf_branch_meets_the_simulated_family_and_the_doubled_branch_is_the_period_2
 fn decaying_motion_is_stationary_at_once() {
     let mut p = Params::criterion();
     p.v = 90.0;
-    let mut x0 = [0.0; huntmap_model::state::DIM];
-    x0[huntmap_model::state::y_w(0)] = 0.005;
+    let x0 = huntmap_model::state::hunting_start();
     let e = section_point(&Bogie::new(p), &x0, 60.0)
         .unwrap_err()
         .to_string();

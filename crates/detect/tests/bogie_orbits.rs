@@ -21,8 +21,7 @@ fn bogie(v: f64) -> Bogie {
 
 /// The sigma_t point after 60 s from y_w1 = 5 mm.
 fn attractor_point(b: &Bogie) -> Vec<f64> {
-    let mut x0 = [0.0; DIM];
-    x0[y_w(0)] = 0.005;
+    let x0 = huntmap_model::state::hunting_start();
     let mut st = Dop853::new(b.clone(), 0.0, &x0, 60.0, Settings::default())
         .unwrap()
         .with_sections(vec![Section::terminal(Y_T, 0.0, Direction::Rising)])

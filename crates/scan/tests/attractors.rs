@@ -14,9 +14,7 @@ fn bogie(v: f64) -> Bogie {
 }
 
 fn x0() -> [f64; DIM] {
-    let mut x = [0.0; DIM];
-    x[y_w(0)] = 0.005;
-    x
+    huntmap_model::state::hunting_start()
 }
 
 fn quick() -> SimSettings {

@@ -252,7 +252,7 @@ fn draw_state(rng: &mut Rng) -> ([f64; DIM], &'static str) {
             "huge"
         }
         8 => {
-            x[state::y_w(0)] = 0.005;
+            x = state::hunting_start();
             x[rng.below(DIM)] = rng.pick(&[f64::NAN, f64::INFINITY, f64::NEG_INFINITY]);
             "non-finite"
         }

@@ -18,8 +18,7 @@ fn bogie() -> Bogie {
 /// The centred state with the leading wheelset 5 mm aside, and the tight tolerances the tests
 /// simulate it with.
 fn displaced() -> ([f64; state::DIM], Settings) {
-    let mut x = [0.0; state::DIM];
-    x[state::y_w(0)] = 0.005;
+    let x = state::hunting_start();
     let sim = Settings {
         rtol: 1e-11,
         atol: 1e-13,
