@@ -226,13 +226,21 @@ impl<P: Problem> Palc<P> {
             self.chord_only = attempt < 2;
             attempt += 1;
             // The point first, its tangent (a variational integration) only once the point
-            // is kept.
-            let r = self.correct(&self.current.clone(), self.ds, false);
+            // is kept: None for a corrector that went farther from the prediction than the
+            // step is long, which has left the branch (jumped to another solution).
+            let r = self
+                .correct(&self.current.clone(), self.ds, false)
+                .and_then(|pt| {
+                    if self.correction(&pt) > self.ds.abs().max(1e-12) {
+                        Ok(None)
+                    } else {
+                        self.with_tangent(pt).map(Some)
+                    }
+                });
             self.chord_only = false;
             match r {
-                // A corrector that went farther from the prediction than the step is long
-                // has left the branch (jumped to another solution): a shorter step instead.
-                Ok(pt) if self.correction(&pt) > self.ds.abs().max(1e-12) => {
+                // A jump: a shorter step instead.
+                Ok(None) => {
                     self.ds *= 0.5;
                     if self.ds < self.settings.ds_min {
                         return Err(ContError::StepTooSmall {
@@ -241,17 +249,7 @@ impl<P: Problem> Palc<P> {
                         });
                     }
                 }
-                Ok(pt) => {
-                    let pt = match self.with_tangent(pt) {
-                        Ok(pt) => pt,
-                        Err(e) => {
-                            self.ds *= 0.5;
-                            if self.ds < self.settings.ds_min {
-                                return Err(step_failure(e, self.current.p, self.settings.ds_min));
-                            }
-                            continue;
-                        }
-                    };
+                Ok(Some(pt)) => {
                     self.steps += 1;
                     // Grow the step when Newton was quick, shrink when it was slow.
                     let (quick, fair) = if pt.chord { (5, 9) } else { (2, 4) };
@@ -431,9 +429,9 @@ impl<P: Problem> Palc<P> {
         })
     }
 
-    /// A point corrected without its tangent ([`Palc::correct_point_from`]) with its tangent
-    /// and Jacobian there, oriented along the tangent it was corrected along: the point
-    /// [`Palc::correct_from`] gives.
+    /// A corrected point whose `tangent` is still the one it was corrected along (and `jac`
+    /// empty, as [`Palc::correct_point_from`] gives it) with its own tangent and Jacobian,
+    /// the tangent oriented along the old one.
     fn with_tangent(&mut self, pt: Point) -> Result<Point, ContError> {
         let sp = self.settings.p_scale;
         let (tangent, jac) = tangent(
@@ -551,20 +549,20 @@ impl<P: Problem> Palc<P> {
             // converged as well: further iterations only chase noise.
             let at_noise_floor = fnorm <= 10.0 * tol && last_step <= NEGLIGIBLE_STEP;
             if (fnorm <= tol || at_noise_floor) && constraint.abs() <= tol {
-                let (tangent, jac) = if with_tangent {
-                    tangent(&mut self.problem, &u, p, &self.u_scale, sp, tau)?
-                } else {
-                    (tau.to_vec(), vec![])
-                };
-                return Ok(Some(Point {
+                let pt = Point {
                     p,
                     u,
-                    tangent,
+                    tangent: tau.to_vec(),
                     ds,
                     iterations: it - 1,
-                    jac,
+                    jac: vec![],
                     chord: chord.is_some(),
-                }));
+                };
+                return if with_tangent {
+                    self.with_tangent(pt).map(Some)
+                } else {
+                    Ok(Some(pt))
+                };
             }
             if it > max_it {
                 break;

@@ -34,6 +34,10 @@ pub fn locate<P: Problem>(
     // The bracket must be narrow in the arclength too, not only in p: near a fold p hardly
     // changes along the branch while the orbit (and a grazing distance) still does.
     let s_tol = tol / palc.settings().p_scale;
+    // No trial nearer the best point than NUDGE of the tolerance: a trial next to the root is
+    // followed by one just past it, which closes the bracket to a fraction of the tolerance (a
+    // point located to 1e-6 lies within about 1e-8 of the zero).
+    let step_tol = NUDGE * s_tol;
     // Brent's notation: b the best end (smallest |test|), c the other end of the bracket
     // [b, c], a the previous b; each with its arclength from `from`, test value and point.
     let mut b = End::new(to.ds, t_to, to.clone());
@@ -52,10 +56,6 @@ pub fn locate<P: Problem>(
             c = a.clone();
         }
         let m = 0.5 * (c.s - b.s);
-        // No trial nearer the best point than NUDGE of the tolerance: a trial next to the root
-        // is followed by one just past it, which closes the bracket to a fraction of the
-        // tolerance (a point located to 1e-6 lies within about 1e-8 of the zero).
-        let step_tol = NUDGE * s_tol;
         if b.f == 0.0 || (m.abs() <= step_tol && (b.pt.p - c.pt.p).abs() <= tol) {
             break;
         }
