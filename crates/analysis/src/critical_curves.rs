@@ -7,7 +7,7 @@
 
 use crate::from_scan::locate_on_family;
 use huntmap_detect::Kind as Special;
-use huntmap_model::linear::critical_speed;
+use huntmap_model::linear::linear_critical_speed;
 use huntmap_model::Param;
 use huntmap_scan::cell::params_at;
 use huntmap_scan::classify::Kind;
@@ -85,7 +85,7 @@ pub fn critical_curves(spec: &ScanSpec, lines: &[LineResult]) -> Option<Critical
             let base = params_at(spec, l.value, ramp.from).ok();
             let v_l = base
                 .as_ref()
-                .and_then(|p| critical_speed(p, 1.0, 500.0, 1.0, 1e-6).ok())
+                .and_then(|p| linear_critical_speed(p, 500.0).ok())
                 .map(|c| c.v_linear);
             let down: &[huntmap_scan::Cell] = if spec.both {
                 &l.down
@@ -161,7 +161,7 @@ pub fn hopf_samples(spec: &ScanSpec, n: usize) -> Option<Vec<(f64, f64)>> {
                 let v = p
                     .set(other.param, o)
                     .ok()
-                    .and_then(|_| critical_speed(&p, 1.0, 500.0, 1.0, 1e-4).ok())
+                    .and_then(|_| linear_critical_speed(&p, 500.0).ok())
                     .map_or(f64::NAN, |c| c.v_linear);
                 (o, v)
             })

@@ -38,7 +38,7 @@
 use crate::branches::at_speed;
 use crate::branches::{bogie_surfaces, follow_from, start_orbit, Formulation};
 use crate::error::AnalysisError;
-use crate::switching::{hopf_begin, hopf_point};
+use crate::switching::hopf_begin;
 use huntmap_detect::orbits::OrbitPoint;
 use huntmap_detect::Kind as SpecialKind;
 use huntmap_model::state::*;
@@ -450,7 +450,7 @@ fn point_amplitude(o: &OrbitPoint) -> f64 {
 /// fold and back up to `v_top` (at least v_L + 5 m/s).
 pub fn band(base: &Params, v_top: f64) -> Result<Band, AnalysisError> {
     base.validate()?;
-    let v_linear = hopf_point(base, Param::v, 5.0, 500.0, 1e-9)?;
+    let v_linear = huntmap_model::linear::linear_critical_speed(base, 500.0)?.v_linear;
     let begin = hopf_begin(base, Param::v, v_linear, 2e-4)?;
     let top = v_top.max(v_linear + 5.0);
     let mut lowest = f64::INFINITY;

@@ -13,7 +13,7 @@ use crate::switching::pitchfork_begin;
 use huntmap_continuation::End;
 use huntmap_detect::orbits::{OrbitBranch, OrbitPoint};
 use huntmap_detect::{Kind, SpecialPoint};
-use huntmap_model::linear::critical_speed;
+use huntmap_model::linear::linear_critical_speed;
 use huntmap_model::state::*;
 use huntmap_model::{Bogie, Param, Params};
 use serde::Serialize;
@@ -382,7 +382,7 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
         notes: vec![],
         branches: vec![],
     };
-    let v_linear = match critical_speed(base, 1.0, s.v_max, 1.0, 1e-6) {
+    let v_linear = match linear_critical_speed(base, s.v_max) {
         Ok(c) => c.v_linear,
         Err(e) => {
             let stable_at_top =

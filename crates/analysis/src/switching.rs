@@ -7,7 +7,7 @@ use crate::error::AnalysisError;
 use huntmap_continuation::{HalfPeriodProblem, PeriodicProblem, Problem};
 use huntmap_detect::switching::{branch_direction, hopf_direction};
 use huntmap_detect::SpecialPoint;
-use huntmap_model::linear::spectral_abscissa;
+use huntmap_model::linear::{hopf_root, linear_critical_speed, spectral_abscissa};
 use huntmap_model::state::{y_w, DIM, Y_T};
 use huntmap_model::{Bogie, Param, Params};
 use huntmap_shooting::{PoincareSection, ReturnMap, ShootingSettings};
@@ -17,7 +17,9 @@ fn bogie_at(base: &Params, axis: Param, p: f64) -> Result<Bogie, AnalysisError> 
 }
 
 /// The first Hopf point of the centred equilibrium in `axis` going from `a` to `b`: the
-/// spectral abscissa changes sign (scanned in 200 steps, then bisected to `tol`).
+/// spectral abscissa changes sign (scanned in 200 steps), then Newton on the Hopf condition
+/// to `tol` ([`hopf_root`]). In v, where v_L lies in the range, v_L itself as every command
+/// reports it ([`linear_critical_speed`]).
 pub fn hopf_point(
     base: &Params,
     axis: Param,
@@ -25,6 +27,13 @@ pub fn hopf_point(
     b: f64,
     tol: f64,
 ) -> Result<f64, AnalysisError> {
+    if axis == Param::v && a < b {
+        if let Ok(c) = linear_critical_speed(base, b) {
+            if c.v_linear >= a && c.v_linear <= b {
+                return Ok(c.v_linear);
+            }
+        }
+    }
     let abscissa = |p: f64| -> Result<f64, AnalysisError> {
         Ok(spectral_abscissa(&with_param(base, axis, p)?)?.0)
     };
@@ -34,21 +43,7 @@ pub fn hopf_point(
         let hi = a + (b - a) * k as f64 / steps as f64;
         let f_hi = abscissa(hi)?;
         if f_lo.signum() != f_hi.signum() {
-            let mut hi = hi;
-            // At most 64 halvings, none once the midpoint rounds onto an end (a tolerance
-            // below the float spacing is never met).
-            for _ in 0..64 {
-                let mid = 0.5 * (lo + hi);
-                if (hi - lo).abs() <= tol || mid == lo || mid == hi {
-                    break;
-                }
-                if abscissa(mid)?.signum() == f_lo.signum() {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            return Ok(0.5 * (lo + hi));
+            return hopf_root(&mut |p| abscissa(p), (lo, f_lo), (hi, f_hi), tol);
         }
         (lo, f_lo) = (hi, f_hi);
     }

@@ -21,8 +21,9 @@ pub struct CriticalArgs {
     /// Highest speed searched [m/s].
     #[arg(long, default_value_t = 500.0)]
     pub v_max: f64,
-    /// Bisection tolerance [m/s].
-    #[arg(long, default_value_t = 1e-4)]
+    /// Tolerance of the Newton iteration on the Hopf condition [m/s] (the default is the one
+    /// every command locates v_L to).
+    #[arg(long, default_value_t = huntmap_model::linear::V_LINEAR_TOL)]
     pub tol: f64,
     /// Print JSON: {"v_linear": .., "frequency_hz": ..}.
     #[arg(long)]
@@ -41,7 +42,7 @@ pub fn run(a: &CriticalArgs) -> Result<(), String> {
             .check(Param::v, v)
             .map_err(|e| format!("{name}: {e}"))?;
     }
-    // Bisection cannot resolve v more finely than the float spacing near --v-max.
+    // Newton cannot resolve v more finely than the float spacing near --v-max.
     let floor = RELATIVE_FLOOR * a.v_max;
     if a.tol < floor {
         return Err(format!(
