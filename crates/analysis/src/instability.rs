@@ -9,6 +9,10 @@ use crate::branches::{
     at_speed, follow_from, section_point, start_orbit, Begin, Formulation, Start,
 };
 use crate::error::AnalysisError;
+use crate::nonlinear_critical::{
+    lowest_stable, nonlinear_critical, ramp_from_above, LowerEnd, NonlinearCritical,
+    NonlinearCriticalKind,
+};
 use crate::switching::pitchfork_begin;
 use huntmap_continuation::End;
 use huntmap_detect::orbits::{OrbitBranch, OrbitPoint};
@@ -69,8 +73,14 @@ pub struct Instability {
     pub other_families: Vec<OtherFamily>,
     /// The symmetry-breaking pitchfork on the way [m/s], null if none.
     pub v_symmetry_breaking: Option<f64>,
-    /// The fold where the period-1 family turns back [m/s].
+    /// The nonlinear critical speed [m/s]: the lowest speed at which a stable hunting motion
+    /// exists, over every family found, confirmed by a down ramp (see
+    /// [`crate::nonlinear_critical`]); with `families` off, the family used's lowest end only.
     pub v_nonlinear_critical: Option<f64>,
+    /// What ends the lowest stable hunting there (fold, period-doubling, ..., hopf, ramp).
+    pub nonlinear_critical_kind: Option<NonlinearCriticalKind>,
+    /// How v_nc was found: the family, the precision, the down ramp's check.
+    pub nonlinear_critical: Option<NonlinearCritical>,
     /// The linear critical speed [m/s].
     pub v_linear: f64,
     /// The speed of the starting attractor [m/s].
@@ -83,6 +93,12 @@ pub struct Instability {
     /// The branches followed: (name, branch).
     #[serde(skip)]
     pub branches: Vec<(String, OrbitBranch)>,
+    /// The lower ends of stable hunting of the families followed (for v_nc).
+    #[serde(skip)]
+    pub lower_ends: Vec<LowerEnd>,
+    /// Where the onset simulation ended, if the motion there hunts (speed, state).
+    #[serde(skip)]
+    pub onset_state: Option<(f64, [f64; DIM])>,
 }
 
 impl Instability {
@@ -375,12 +391,16 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
         other_families: vec![],
         v_symmetry_breaking: None,
         v_nonlinear_critical: None,
+        nonlinear_critical_kind: None,
+        nonlinear_critical: None,
         v_linear: f64::NAN,
         v_start: f64::NAN,
         start_symmetric: false,
         precision: 0.0,
         notes: vec![],
         branches: vec![],
+        lower_ends: vec![],
+        onset_state: None,
     };
     let v_linear = match linear_critical_speed(base, s.v_max) {
         Ok(c) => c.v_linear,
@@ -397,11 +417,36 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
         }
     };
     out.v_linear = v_linear;
+    // The multi-start's last start, large-amplitude hunting ramped down from above, is
+    // independent of the rest: beside it.
+    let (rest, top) = rayon::join(
+        || search(base, v_linear, s, &mut out),
+        || {
+            (s.families && s.down).then(|| {
+                let refine = |v: f64, x: &[f64; DIM]| refine_on_family(base, s, v, x);
+                ramp_from_above(base, v_linear, (s.v_min, s.v_max), &refine)
+            })
+        },
+    );
+    rest?;
+    if s.down {
+        lowest_hunting(base, s, top.transpose()?, &mut out)?;
+    }
+    Ok(out)
+}
+
+/// The family used (onset, up, down) and, with `families`, the other families, into `out`.
+fn search(
+    base: &Params,
+    v_linear: f64,
+    s: &InstabilitySettings,
+    out: &mut Instability,
+) -> Result<(), AnalysisError> {
     // The other families' start candidates (simulations from several starts, each shot)
     // are independent of the family used: the simulations run beside the onset, the shots
     // beside the chases of the family used up and down (the long sequential chains, first).
     let (start, settled) = rayon::join(
-        || family_start(base, v_linear, s, &mut out),
+        || family_start(base, v_linear, s, out),
         || {
             if s.families {
                 settle_tries(base, v_linear, s)
@@ -413,13 +458,49 @@ pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability
     let (start, settled) = (start?, settled?);
     let candidates = || family_candidates(&settled);
     let candidates = match start {
-        Some(start) => both_ways(base, &start, s, &mut out, candidates)?,
+        Some(start) => both_ways(base, &start, s, out, candidates)?,
         None => candidates(),
     };
     if s.families {
-        other_families(base, &candidates, s, &mut out)?;
+        other_families(base, &candidates, s, out)?;
     }
-    Ok(out)
+    Ok(())
+}
+
+/// The nonlinear critical speed over every family followed (see [`crate::nonlinear_critical`]),
+/// into `out`; with `families` off, over the family used only, and said so.
+fn lowest_hunting(
+    base: &Params,
+    s: &InstabilitySettings,
+    top: Option<(Option<LowerEnd>, usize)>,
+    out: &mut Instability,
+) -> Result<(), AnalysisError> {
+    let refine = |v: f64, x: &[f64; DIM]| refine_on_family(base, s, v, x);
+    let mut sims = 0;
+    if let Some(top) = top {
+        out.lower_ends.extend(top.0);
+        sims = top.1;
+    }
+    let nc = nonlinear_critical(
+        base,
+        &out.lower_ends,
+        out.v_linear,
+        out.onset_state,
+        s.v_min,
+        &refine,
+        sims,
+    )?;
+    if !s.families {
+        out.notes.push("the nonlinear critical speed from the family used only (other families not searched): an upper bound".into());
+    }
+    if let Some(nc) = nc {
+        out.v_nonlinear_critical = Some(nc.v);
+        out.nonlinear_critical_kind = Some(nc.kind);
+        out.nonlinear_critical = Some(nc);
+    } else {
+        out.v_nonlinear_critical = None;
+    }
+    Ok(())
 }
 
 /// The start of the family used (see [`instability`]): the period-1 orbit reached at the
@@ -442,6 +523,7 @@ fn family_start(
             let o = onset(base, v_linear, s)?;
             out.v_onset = Some(o.v);
             out.onset_class = o.classes.clone();
+            out.onset_state = o.state.map(|x| (o.v, x));
             match o.start {
                 Some(st) => {
                     out.family_used = Some(format!(
@@ -523,6 +605,43 @@ fn both_ways<R: Send>(
         }
     }
     if let Some(down) = down? {
+        let down_points = || {
+            out_down
+                .branches
+                .iter()
+                .filter(|(n, _)| n.starts_with("down"))
+                .flat_map(|(_, b)| b.points.iter())
+        };
+        let lowest = lowest_stable(down_points());
+        let shrank = out_down
+            .branches
+            .iter()
+            .any(|(n, b)| n.starts_with("down") && matches!(b.end, End::Degenerate { .. }));
+        let family = "the family used".to_string();
+        out.lower_ends.push(match &down {
+            Some((kind, v, prec)) => LowerEnd {
+                v: *v,
+                kind: NonlinearCriticalKind::of_end(kind),
+                precision: *prec,
+                family,
+                lowest_stable: lowest,
+            },
+            // Stable down to where it shrinks onto the centred state: born stable at v_L.
+            None if shrank => LowerEnd {
+                v: out.v_linear,
+                kind: Some(NonlinearCriticalKind::Hopf),
+                precision: 0.0,
+                family,
+                lowest_stable: lowest,
+            },
+            None => LowerEnd {
+                v: lowest.as_ref().map_or(s.v_min, |l| l.0),
+                kind: Some(NonlinearCriticalKind::Range),
+                precision: 0.0,
+                family,
+                lowest_stable: lowest,
+            },
+        });
         match down {
             Some((kind, v, prec)) => {
                 if kind != kind_name(Kind::Fold) {
@@ -558,6 +677,8 @@ struct Onset {
     v: f64,
     classes: Vec<String>,
     start: Option<Start>,
+    /// Where the simulation ended, if the motion hunts (not the centred state).
+    state: Option<[f64; DIM]>,
 }
 
 fn onset(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Result<Onset, AnalysisError> {
@@ -604,7 +725,16 @@ fn onset(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Result<Onset,
             }
         }
     }
-    Ok(Onset { v, classes, start })
+    let state = match &o {
+        Outcome::Finished(rec) if a.kind != AKind::Stationary => Some(rec.final_state),
+        _ => None,
+    };
+    Ok(Onset {
+        v,
+        classes,
+        start,
+        state,
+    })
 }
 
 /// Distance of `x` at speed `p` from a followed branch (interpolated at p), scaled by the
@@ -807,36 +937,14 @@ fn other_families(
             continue;
         }
         let ((up, end_up), (down, end_down)) = followed[i].take().unwrap_or_else(|| both(i))?;
-        let edge = |br: &OrbitBranch, end: &Followed, dir: f64| -> (f64, String) {
-            match end {
-                // Where the located bifurcation is (the last stable point can lie a whole
-                // step before it); at a grazing-induced loss, the last stable point.
-                Followed::Lost(sp, a, _) => nearest_bifurcation(sp, a)
-                    .map_or((a.p, "grazing".to_string()), |p| {
-                        (p.param, kind_name(p.kind))
-                    }),
-                // The far pitchfork of a bubble of asymmetric orbits.
-                Followed::Vertex(turn, _) => (turn.param, "rejoins-symmetric".to_string()),
-                _ => {
-                    let p = br.points.iter().map(|o| o.p).fold(v, |m, q| {
-                        if dir > 0.0 {
-                            m.max(q)
-                        } else {
-                            m.min(q)
-                        }
-                    });
-                    let why = match end {
-                        Followed::StepLimit(_) => "step-limit",
-                        Followed::Failed(..) => "continuation-failed",
-                        Followed::Rejoined(_) => "rejoins-symmetric",
-                        _ => "range",
-                    };
-                    (p, why.into())
-                }
-            }
-        };
-        let (hi, hi_kind) = edge(&up, &end_up, 1.0);
-        let (lo, lo_kind) = edge(&down, &end_down, -1.0);
+        let (hi, hi_kind) = edge(&up, &end_up, 1.0, v);
+        let (lo, lo_kind) = edge(&down, &end_down, -1.0, v);
+        out.lower_ends.push(lower_end(
+            (&down, &end_down),
+            &up,
+            v,
+            format!("the {} family found at {v:.2} m/s", st.symmetry_name()),
+        ));
         out.other_families.push(OtherFamily {
             found_at: v,
             found_from: format!("y_w1 = {} mm", y0 * 1e3),
@@ -851,6 +959,99 @@ fn other_families(
         found.push(down);
     }
     Ok(())
+}
+
+/// Where a family followed from speed `v` in direction `dir` while stable ends, and how: at a
+/// located bifurcation (its kind; the last stable point can lie a whole step before it), at a
+/// grazing-induced loss (its last stable point), "rejoins-symmetric" (the far pitchfork of a
+/// bubble of asymmetric orbits, or an asymmetric orbit back on the symmetric family),
+/// "step-limit", "continuation-failed" or "range" (its farthest point).
+fn edge(br: &OrbitBranch, end: &Followed, dir: f64, v: f64) -> (f64, String) {
+    match end {
+        Followed::Lost(sp, a, _) => nearest_bifurcation(sp, a)
+            .map_or((a.p, "grazing".to_string()), |p| {
+                (p.param, kind_name(p.kind))
+            }),
+        Followed::Vertex(turn, _) => (turn.param, "rejoins-symmetric".to_string()),
+        _ => {
+            let p =
+                br.points.iter().map(|o| o.p).fold(
+                    v,
+                    |m, q| {
+                        if dir > 0.0 {
+                            m.max(q)
+                        } else {
+                            m.min(q)
+                        }
+                    },
+                );
+            let why = match end {
+                Followed::StepLimit(_) => "step-limit",
+                Followed::Failed(..) => "continuation-failed",
+                Followed::Rejoined(_) => "rejoins-symmetric",
+                _ => "range",
+            };
+            (p, why.into())
+        }
+    }
+}
+
+/// The lower end of stable hunting of a family followed down from `v` (the down branch and
+/// how it ended; `up`, the branch followed up, adds its stable points to the ramp's start).
+fn lower_end(
+    (down, end_down): (&OrbitBranch, &Followed),
+    up: &OrbitBranch,
+    v: f64,
+    family: String,
+) -> LowerEnd {
+    let (lo, lo_kind) = edge(down, end_down, -1.0, v);
+    let precision = match end_down {
+        Followed::Lost(sp, a, b) => {
+            nearest_bifurcation(sp, a).map_or((a.p - b.p).abs(), |p| p.precision)
+        }
+        Followed::Vertex(turn, _) => turn.precision,
+        _ => 0.0,
+    };
+    LowerEnd {
+        v: lo,
+        kind: NonlinearCriticalKind::of_end(&lo_kind),
+        precision,
+        family,
+        lowest_stable: lowest_stable(down.points.iter().chain(up.points.iter())),
+    }
+}
+
+/// The family through a period-1 hunting state (speed, state) found by a ramp, shot and
+/// followed down while stable, as a lower end; None where it is not a stable period-1 orbit
+/// after all or cannot be followed.
+fn refine_on_family(
+    base: &Params,
+    s: &InstabilitySettings,
+    v: f64,
+    x: &[f64; DIM],
+) -> Option<LowerEnd> {
+    let b = bogie_at(base, v).ok()?;
+    let g = section_point(&b, x, 0.1).ok()?;
+    let st = start_orbit(&b, &g, v).ok()?;
+    if !st.is_stable() {
+        return None;
+    }
+    let (down, end) =
+        until_unstable(base, &Begin::At(st.clone()), st.formulation(), -1.0, s).ok()?;
+    let up = OrbitBranch {
+        points: vec![],
+        special: vec![],
+        end: End::Open,
+    };
+    Some(lower_end(
+        (&down, &end),
+        &up,
+        v,
+        format!(
+            "the {} family the down ramp reaches at {v:.2} m/s",
+            st.symmetry_name()
+        ),
+    ))
 }
 
 /// Whether an orbit (symmetric?, period) and the candidate `st` found at the same speed are

@@ -16,6 +16,7 @@ pub mod error;
 pub mod from_scan;
 pub mod instability;
 pub mod matching;
+pub mod nonlinear_critical;
 pub mod scan_curves;
 pub mod sweep;
 pub mod switching;
