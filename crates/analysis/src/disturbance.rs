@@ -951,6 +951,7 @@ fn scalar_cell(
             reference: d.separatrix.map(|s| s.extent),
             simulations: d.simulations,
             error: None,
+            speeds: vec![],
         },
         Err(e) => ScalarCell::failed(value, e.to_string()),
     }

@@ -15,9 +15,11 @@ pub mod disturbance;
 pub mod error;
 pub mod from_scan;
 pub mod instability;
+pub mod match_report;
 pub mod matching;
 pub mod nonlinear_critical;
 pub mod scan_curves;
+pub mod speeds;
 pub mod sweep;
 pub mod switching;
 

@@ -1,39 +1,134 @@
-//! The paper's section-4 suspension matching: the (K_px, K_py) that maximises the instability
-//! speed of period-1 hunting (by the up-ramp rule of [`crate::instability`]) for the worst
-//! wheel state. The grid is a scan (objective = "instability", run by the scan engine); here:
-//! one design evaluated for every wheel state, the Nelder-Mead refinement from the grid's best
-//! cells, and the regions within a margin of the optimum as contours of the grid.
+//! The suspension match (the paper's section 4, made to answer a designer's question): the
+//! (K_px, K_py) that maximises a chosen speed ([`Speed`]: by default the nonlinear critical
+//! speed, below which every disturbance dies out; the paper's instability speed is kept) for
+//! the worst wheel state, subject to requirements on the others (`linear-critical>=120`).
+//! Every design carries every speed of every wheel state ([`StateSpeeds`]), so that a report
+//! shows what the chosen optimum costs elsewhere. The grid is a scan (objective =
+//! "instability", which stores every speed per cell); here: the objective, one design
+//! evaluated for every wheel state, the Nelder-Mead refinement from the grid's best cells, the
+//! jumps where families end.
 
-use crate::instability::{instability, InstabilitySettings};
+use crate::speeds::{design_speeds, Speed, StateSpeeds};
 use huntmap_model::{Param, Params};
 use rayon::prelude::*;
 use serde::Serialize;
 
-/// One design: per wheel state the instability speed and its kind; the objective is their
-/// minimum (None where a state has no value).
+/// A requirement on a design: `speed` at least `min` [m/s] for every wheel state.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Requirement {
+    pub speed: Speed,
+    pub min: f64,
+}
+
+impl Requirement {
+    /// `SPEED>=V`, e.g. `linear-critical>=120`; the error names what is wrong.
+    pub fn parse(s: &str) -> Result<Requirement, String> {
+        let (name, v) = s
+            .split_once(">=")
+            .ok_or_else(|| format!("{s:?}: expected SPEED>=V, e.g. linear-critical>=120"))?;
+        let speed = Speed::parse(name.trim()).ok_or_else(|| {
+            format!(
+                "{s:?}: unknown speed {:?} (expected {})",
+                name.trim(),
+                speed_names()
+            )
+        })?;
+        let min: f64 = v
+            .trim()
+            .parse()
+            .ok()
+            .filter(|m: &f64| m.is_finite() && *m > 0.0)
+            .ok_or_else(|| format!("{s:?}: {:?} is not a positive speed [m/s]", v.trim()))?;
+        Ok(Requirement { speed, min })
+    }
+
+    pub fn met_by(&self, states: &[StateSpeeds]) -> bool {
+        states
+            .iter()
+            .all(|s| s.get(self.speed).is_some_and(|v| v >= self.min))
+    }
+}
+
+/// The speeds' names, for messages.
+pub fn speed_names() -> String {
+    Speed::ALL.map(|s| s.name()).join(", ")
+}
+
+/// What the match maximises: the worst (smallest) of `speed` over the wheel states, among the
+/// designs that meet every requirement.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Objective {
+    pub speed: Speed,
+    pub require: Vec<Requirement>,
+}
+
+impl Default for Objective {
+    fn default() -> Self {
+        Objective {
+            speed: Speed::NonlinearCritical,
+            require: vec![],
+        }
+    }
+}
+
+impl Objective {
+    /// The objective's value of a design's states: the smallest of the speed over them; None
+    /// where a state has no value or a requirement is not met.
+    pub fn value(&self, states: &[StateSpeeds]) -> Option<f64> {
+        if states.is_empty() || !self.require.iter().all(|r| r.met_by(states)) {
+            return None;
+        }
+        states
+            .iter()
+            .map(|s| s.get(self.speed))
+            .collect::<Option<Vec<f64>>>()?
+            .into_iter()
+            .reduce(f64::min)
+    }
+}
+
+/// One design: per wheel state every speed with its kind, and the objective's value (None
+/// where a state has no value or a requirement fails).
 #[derive(Clone, Debug, Serialize)]
 pub struct Design {
     pub k_px: f64,
     pub k_py: f64,
-    pub v_instability: Vec<Option<f64>>,
-    pub kind: Vec<String>,
+    pub states: Vec<StateSpeeds>,
     pub objective: Option<f64>,
 }
 
-/// The settings of the objective: the up-ramp rule without the family listing or the way
-/// down (the match needs only v_instability).
-pub fn objective_settings() -> InstabilitySettings {
-    InstabilitySettings {
-        families: false,
-        down: false,
-        ..InstabilitySettings::default()
+impl Design {
+    pub fn new(k_px: f64, k_py: f64, states: Vec<StateSpeeds>, o: &Objective) -> Design {
+        let objective = o.value(&states);
+        Design {
+            k_px,
+            k_py,
+            states,
+            objective,
+        }
+    }
+
+    /// The worst (smallest) of a speed over the wheel states (None if a state has none).
+    pub fn worst(&self, s: Speed) -> Option<f64> {
+        self.states
+            .iter()
+            .map(|x| x.get(s))
+            .collect::<Option<Vec<f64>>>()?
+            .into_iter()
+            .reduce(f64::min)
     }
 }
 
-/// Evaluates the design (k_px, k_py) for each wheel state (in parallel).
-pub fn evaluate(states: &[Params], k_px: f64, k_py: f64) -> Design {
-    let s = objective_settings();
-    let r: Vec<(Option<f64>, String)> = states
+/// The settings of a design's speeds (the window of `huntmap instability`, with the family
+/// search and the way down).
+pub fn objective_settings() -> crate::InstabilitySettings {
+    let d = crate::InstabilitySettings::default();
+    crate::speeds::objective_settings(d.v_min, d.v_max)
+}
+
+/// Every speed of the design (k_px, k_py) for each wheel state (in parallel), valued by `o`.
+pub fn evaluate(states: &[Params], k_px: f64, k_py: f64, o: &Objective) -> Design {
+    let r: Vec<StateSpeeds> = states
         .par_iter()
         .map(|base| {
             let mut p = base.clone();
@@ -41,30 +136,16 @@ pub fn evaluate(states: &[Params], k_px: f64, k_py: f64) -> Design {
                 .set(Param::K_px, k_px)
                 .and_then(|_| p.set(Param::K_py, k_py))
             {
-                return (None, format!("error: {e}"));
+                return StateSpeeds::failed(format!("error: {e}"));
             }
-            match instability(&p, &s) {
-                Ok(r) => (r.v_instability, r.instability_kind.unwrap_or_default()),
-                Err(e) => (None, format!("error: {e}")),
-            }
+            design_speeds(&p).unwrap_or_else(|e| StateSpeeds::failed(format!("error: {e}")))
         })
         .collect();
-    let objective = if r.iter().all(|x| x.0.is_some()) {
-        r.iter().filter_map(|x| x.0).reduce(f64::min)
-    } else {
-        None
-    };
-    Design {
-        k_px,
-        k_py,
-        v_instability: r.iter().map(|x| x.0).collect(),
-        kind: r.into_iter().map(|x| x.1).collect(),
-        objective,
-    }
+    Design::new(k_px, k_py, r, o)
 }
 
 /// Where the surface jumps: two neighbouring designs of the grid (along K_px or K_py) whose
-/// instability speeds for one wheel state differ by more than the threshold. On a smooth part
+/// speeds (the objective's) for one wheel state differ by more than the threshold. On a smooth part
 /// of the surface neighbours lie on one family and differ little; a jump is where the family
 /// the up-ramp rule follows ends (or changes kind) and another takes over.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -90,12 +171,17 @@ impl Jump {
 /// The jumps of more than `threshold` [m/s] between neighbouring designs of an `nx` x `ny` grid
 /// (`designs` row by row, K_px fastest), per wheel state; designs without a value for the
 /// state are left out. Largest first.
-pub fn jumps(designs: &[Design], nx: usize, ny: usize, threshold: f64) -> Vec<Jump> {
+pub fn jumps(
+    designs: &[Design],
+    speed: Speed,
+    (nx, ny): (usize, usize),
+    threshold: f64,
+) -> Vec<Jump> {
     let mut out = Vec::new();
     if designs.len() != nx * ny {
         return out;
     }
-    let states = designs.first().map_or(0, |d| d.v_instability.len());
+    let states = designs.first().map_or(0, |d| d.states.len());
     for state in 0..states {
         for j in 0..ny {
             for i in 0..nx {
@@ -103,8 +189,8 @@ pub fn jumps(designs: &[Design], nx: usize, ny: usize, threshold: f64) -> Vec<Ju
                 let right = (i + 1 < nx).then(|| &designs[j * nx + i + 1]);
                 let up = (j + 1 < ny).then(|| &designs[(j + 1) * nx + i]);
                 for b in [right, up].into_iter().flatten() {
-                    let (Some(va), Some(vb)) = (a.v_instability[state], b.v_instability[state])
-                    else {
+                    let (sa, sb) = (&a.states[state], &b.states[state]);
+                    let (Some(va), Some(vb)) = (sa.get(speed), sb.get(speed)) else {
                         continue;
                     };
                     if (vb - va).abs() > threshold {
@@ -114,8 +200,8 @@ pub fn jumps(designs: &[Design], nx: usize, ny: usize, threshold: f64) -> Vec<Ju
                             to: (b.k_px, b.k_py),
                             v_from: va,
                             v_to: vb,
-                            kind_from: a.kind[state].clone(),
-                            kind_to: b.kind[state].clone(),
+                            kind_from: sa.kind(speed).to_string(),
+                            kind_to: sb.kind(speed).to_string(),
                         });
                     }
                 }
@@ -223,22 +309,73 @@ mod tests {
     use super::*;
 
     fn design(x: f64, y: f64, v: Option<f64>) -> Design {
+        graded(x, y, v, "")
+    }
+
+    fn graded(k_px: f64, k_py: f64, v: Option<f64>, kind: &str) -> Design {
+        let s = StateSpeeds {
+            v_instability: v,
+            instability_kind: kind.into(),
+            ..StateSpeeds::default()
+        };
         Design {
-            k_px: x,
-            k_py: y,
-            v_instability: vec![v],
-            kind: vec![],
+            k_px,
+            k_py,
+            states: vec![s],
             objective: v,
         }
     }
 
-    fn graded(k_px: f64, k_py: f64, v: Option<f64>, kind: &str) -> Design {
-        Design {
-            k_px,
-            k_py,
-            v_instability: vec![v],
-            kind: vec![kind.into()],
-            objective: v,
+    fn speeds(v_l: f64, v_nc: f64, v_i: f64) -> StateSpeeds {
+        StateSpeeds {
+            v_linear: Some(v_l),
+            v_nonlinear_critical: Some(v_nc),
+            v_instability: Some(v_i),
+            ..StateSpeeds::default()
+        }
+    }
+
+    #[test]
+    fn the_objective_is_the_worst_state_among_designs_that_meet_the_requirements() {
+        let new = speeds(107.0, 87.0, 116.0);
+        let worn = speeds(74.0, 51.0, 119.0);
+        let both = [new.clone(), worn.clone()];
+        let o = Objective::default();
+        assert_eq!(o.speed, Speed::NonlinearCritical);
+        assert_eq!(o.value(&both), Some(51.0));
+        let paper = Objective {
+            speed: Speed::Instability,
+            require: vec![],
+        };
+        assert_eq!(paper.value(&both), Some(116.0));
+        // A requirement that a state misses makes the design infeasible (no value) ...
+        let r = Requirement::parse("linear-critical>=80").unwrap();
+        assert_eq!((r.speed, r.min), (Speed::LinearCritical, 80.0));
+        let strict = Objective {
+            speed: Speed::Instability,
+            require: vec![r],
+        };
+        assert_eq!(strict.value(&both), None);
+        assert_eq!(strict.value(std::slice::from_ref(&new)), Some(116.0));
+        // ... and so does a state without the speed.
+        let mut none = worn.clone();
+        none.v_nonlinear_critical = None;
+        assert_eq!(o.value(&[new, none]), None);
+        assert_eq!(o.value(&[]), None);
+    }
+
+    #[test]
+    fn requirements_are_parsed_or_refused_with_the_reason() {
+        let r = Requirement::parse(" nonlinear-critical >= 95.5 ").unwrap();
+        assert_eq!((r.speed, r.min), (Speed::NonlinearCritical, 95.5));
+        for (bad, says) in [
+            ("linear-critical>120", "expected SPEED>=V"),
+            ("linear>=120", "unknown speed \"linear\""),
+            ("instability>=-3", "not a positive speed"),
+            ("instability>=nan", "not a positive speed"),
+        ] {
+            let e = Requirement::parse(bad).unwrap_err();
+            assert!(e.contains(says), "{bad}: {e}");
         }
     }
 
@@ -254,7 +391,7 @@ mod tests {
             graded(2.0, 2.0, Some(101.5), "fold"),
             graded(3.0, 2.0, None, "error: x"),
         ];
-        let j = jumps(&g, 3, 2, 5.0);
+        let j = jumps(&g, Speed::Instability, (3, 2), 5.0);
         assert_eq!(j.len(), 1, "{j:?}");
         assert_eq!((j[0].from, j[0].to), ((2.0, 1.0), (3.0, 1.0)));
         assert_eq!(
@@ -263,9 +400,9 @@ mod tests {
         );
         assert!((j[0].size() - 39.0).abs() < 1e-12);
         // Below the smooth steps every pair is a jump (the 5 pairs with values on both sides).
-        assert_eq!(jumps(&g, 3, 2, 0.1).len(), 5);
+        assert_eq!(jumps(&g, Speed::Instability, (3, 2), 0.1).len(), 5);
         // A grid that does not match its size gives nothing rather than a wrong pairing.
-        assert!(jumps(&g, 2, 2, 0.1).is_empty());
+        assert!(jumps(&g, Speed::Instability, (2, 2), 0.1).is_empty());
     }
 
     #[test]

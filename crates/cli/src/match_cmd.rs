@@ -1,28 +1,43 @@
-//! `huntmap match`: the paper's section-4 suspension matching. The instability speed of
-//! period-1 hunting (the up-ramp rule) over a (K_px, K_py) box is a scan per wheel state
-//! (objective = "instability", written to `<out>/<state>/scan.toml` and run by the scan
-//! engine: parallel, checkpointed, resumable; shardable on Slurm by `huntmap slurm` on that
-//! file). The objective is the smallest speed over the wheel states; Nelder-Mead refines the
-//! grid's best cell. Reported: the optimum, the regions within 1 and 5 m/s of it (contours of
-//! the grid), and the speeds at the paper's matched box (K_px 18-22 MN/m, K_py 6-6.5 MN/m).
+//! `huntmap match`: suspension matching over a (K_px, K_py) box. Every speed of every design
+//! (v_L, the nonlinear critical speed, the paper's instability speed, per wheel state) is a scan
+//! per wheel state (objective = "instability", which stores them all per cell, written to
+//! `<out>/<state>/scan.toml` and run by the scan engine: parallel, checkpointed, resumable;
+//! shardable on Slurm by `huntmap slurm` on that file). The objective (`--objective`, default the
+//! nonlinear critical speed) is the worst case over the wheel states among the designs that meet
+//! `--require`; Nelder-Mead refines the grid's best cell. Reported (match.json, summary.md): the
+//! optimum beside the paper's matched box (K_px 18-22 MN/m, K_py 6-6.5 MN/m), the criterion
+//! design and the best designs, with every speed and the margins; the regions within 1 and 5 m/s
+//! of the optimum (contours of the grid).
 
 use crate::output::{f, opt, write_atomic, Csv};
 use crate::params::ParamArgs;
-use crate::scalar_out::{field, scalar_map, Field};
+use crate::scalar_out::{field, Field};
 use clap::Args;
-use huntmap_analysis::matching::{evaluate, jumps, nelder_mead, Design, Jump};
+use huntmap_analysis::match_report::{best, margin, summary_markdown, Reported};
+use huntmap_analysis::matching::{
+    evaluate, jumps, nelder_mead, speed_names, Design, Jump, Objective, Requirement,
+};
+use huntmap_analysis::speeds::{Speed, StateSpeeds};
 use huntmap_model::{Param, Params, Preset};
 use huntmap_plot::{contour_lines, save_scalar_map, MapAxes, Marker, ScalarMap};
-use huntmap_scan::{store, LineResult, ScanSpec};
+use huntmap_scan::{store, ScanSpec};
 
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
 pub struct MatchArgs {
     #[command(flatten)]
     pub params: ParamArgs,
-    /// Wheel states: new, worn or both (the objective is the smallest instability speed).
+    /// Wheel states: new, worn or both (the objective is the worst case over them).
     #[arg(long, default_value = "both")]
     pub wheels: String,
+    /// The speed maximised (its worst case over the wheel states): nonlinear-critical (the
+    /// lowest speed with stable hunting), linear-critical (v_L) or instability (the paper's).
+    #[arg(long, default_value = "nonlinear-critical")]
+    pub objective: String,
+    /// A requirement every design must meet for every wheel state, SPEED>=V [m/s], e.g.
+    /// linear-critical>=120 (repeatable).
+    #[arg(long, value_name = "SPEED>=V")]
+    pub require: Vec<String>,
     /// K_px range [N/m], e.g. 2e6,100e6.
     #[arg(long, default_value = "2e6,100e6")]
     pub kpx: String,
@@ -45,8 +60,8 @@ pub struct MatchArgs {
     /// resumes).
     #[arg(long, value_name = "N")]
     pub max_lines: Option<usize>,
-    /// Where families end: neighbouring grid designs whose instability speeds (per wheel
-    /// state) differ by more than this [m/s] are listed in jumps.csv and match.json.
+    /// Where families end: neighbouring grid designs whose objective speeds (per wheel state)
+    /// differ by more than this [m/s] are listed in jumps.csv and match.json.
     #[arg(long, default_value_t = 10.0)]
     pub jump: f64,
     /// Print JSON.
@@ -102,9 +117,9 @@ fn scan_text(
         ""
     };
     format!(
-        "# Written by huntmap match: the instability speed over the (K_px, K_py) box, {state} wheels.\n\
+        "# Written by huntmap match: every speed over the (K_px, K_py) box, {state} wheels.\n\
          name = \"match-{state}\"\n\
-         description = \"instability speed of period-1 hunting over (K_px, K_py), {state} wheels\"\n\
+         description = \"every speed (v_L, nonlinear critical, instability) over (K_px, K_py), {state} wheels\"\n\
          preset = \"{state}\"\n\
          objective = \"instability\"\n{unchecked}\
          [params]\n{params}\
@@ -117,12 +132,37 @@ fn scan_text(
 /// One wheel state's finished grid.
 struct Grid {
     spec: ScanSpec,
-    lines: Vec<Option<LineResult>>,
     field: Field,
+}
+
+/// The objective of the flags: `--objective` and every `--require`.
+pub fn objective_of(a: &MatchArgs) -> Result<Objective, String> {
+    let speed = Speed::parse(&a.objective).ok_or_else(|| {
+        format!(
+            "--objective {:?}: expected one of {}",
+            a.objective,
+            speed_names()
+        )
+    })?;
+    let require = a
+        .require
+        .iter()
+        .map(|r| Requirement::parse(r).map_err(|e| format!("--require {e}")))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Objective { speed, require })
+}
+
+/// A wheel state's cell as the study's speeds.
+fn state_of(c: Option<&huntmap_scan::objective::ScalarCell>) -> StateSpeeds {
+    match c {
+        Some(c) => StateSpeeds::from_named(&c.speeds, c.error.clone()),
+        None => StateSpeeds::failed("missing".into()),
+    }
 }
 
 pub fn run(a: &MatchArgs) -> Result<(), String> {
     let base = a.params.resolve()?;
+    let objective = objective_of(a)?;
     let kpx = range("kpx", &a.kpx)?;
     let kpy = range("kpy", &a.kpy)?;
     for (name, (lo, hi)) in [("--kpx", kpx), ("--kpy", kpy)] {
@@ -193,38 +233,22 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
             return Ok(());
         }
         let fl = field(&spec, &map.lines, 1.0);
-        grids.push(Grid {
-            spec,
-            lines: map.lines,
-            field: fl,
-        });
+        grids.push(Grid { spec, field: fl });
     }
     let grid_wall = started.elapsed().as_secs_f64();
-    // The objective on the grid: the smallest speed over the states.
+    // The designs of the grid: every speed per state, valued by the objective.
     let xs = grids[0].spec.x.values();
     let ys = grids[0].spec.y.values();
     let (nx, ny) = (xs.len(), ys.len());
-    let cell = |g: &Grid, k: usize| g.field.cells[k].clone();
     let mut designs: Vec<Design> = Vec::with_capacity(nx * ny);
     for j in 0..ny {
         for i in 0..nx {
             let k = j * nx + i;
-            let per: Vec<(Option<f64>, String)> = grids
+            let per: Vec<StateSpeeds> = grids
                 .iter()
-                .map(|g| cell(g, k).map_or((None, "missing".into()), |c| (c.result, c.status)))
+                .map(|g| state_of(g.field.cells[k].as_ref()))
                 .collect();
-            let objective = if per.iter().all(|p| p.0.is_some()) {
-                per.iter().filter_map(|p| p.0).reduce(f64::min)
-            } else {
-                None
-            };
-            designs.push(Design {
-                k_px: xs[i],
-                k_py: ys[j],
-                v_instability: per.iter().map(|p| p.0).collect(),
-                kind: per.into_iter().map(|p| p.1).collect(),
-                objective,
-            });
+            designs.push(Design::new(xs[i], ys[j], per, &objective));
         }
     }
     let best_k = (0..designs.len())
@@ -235,7 +259,17 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
                 .unwrap_or(f64::NEG_INFINITY)
                 .total_cmp(&designs[q].objective.unwrap_or(f64::NEG_INFINITY))
         })
-        .ok_or("no design of the grid has an instability speed for every wheel state")?;
+        .ok_or_else(|| {
+            format!(
+                "no design of the grid has a {} for every wheel state{}",
+                objective.speed.name(),
+                if objective.require.is_empty() {
+                    ""
+                } else {
+                    " that meets every --require"
+                }
+            )
+        })?;
     // Nelder-Mead from the best cell and its neighbours on the grid.
     let refine_started = std::time::Instant::now();
     let (bi, bj) = (best_k % nx, best_k / nx);
@@ -247,7 +281,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
     ];
     let refined = if a.refine >= 3 {
         nelder_mead(
-            &|x, y| evaluate(&states, x, y),
+            &|x, y| evaluate(&states, x, y, &objective),
             simplex,
             kpx,
             kpy,
@@ -258,26 +292,18 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         vec![]
     };
     let refine_wall = refine_started.elapsed().as_secs_f64();
-    let optimum = designs
-        .iter()
-        .chain(&refined)
-        .filter(|d| d.objective.is_some())
-        .max_by(|p, q| {
-            p.objective
-                .unwrap_or(f64::NEG_INFINITY)
-                .total_cmp(&q.objective.unwrap_or(f64::NEG_INFINITY))
-        })
-        .cloned()
-        .expect("the grid has a best design");
+    let all: Vec<Design> = designs.iter().chain(&refined).cloned().collect();
+    let top = best(&all, 6);
+    let optimum = top.first().cloned().expect("the grid has a best design");
     let v_opt = optimum.objective.unwrap_or(f64::NAN);
     // Regions within 1 and 5 m/s of the optimum: contours of the grid's objective [MN/m].
     let (sx, _) = Param::K_px.display();
     let (sy, _) = Param::K_py.display();
     let gx: Vec<f64> = xs.iter().map(|x| x * sx).collect();
     let gy: Vec<f64> = ys.iter().map(|y| y * sy).collect();
-    let objective: Vec<Option<f64>> = designs.iter().map(|d| d.objective).collect();
+    let values: Vec<Option<f64>> = designs.iter().map(|d| d.objective).collect();
     let region = |margin: f64| {
-        let lines = contour_lines(&gx, &gy, &objective, v_opt - margin);
+        let lines = contour_lines(&gx, &gy, &values, v_opt - margin);
         let cells: Vec<(f64, f64)> = designs
             .iter()
             .filter(|d| d.objective.is_some_and(|o| o >= v_opt - margin))
@@ -287,7 +313,8 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
     };
     let (r1, c1) = region(1.0);
     let (r5, c5) = region(5.0);
-    // The paper's matched box: its centre and corners.
+    // The paper's matched box (centre and corners) and the criterion design (the parameters'
+    // own K_px, K_py), evaluated beside the grid.
     let corners = [
         (
             0.5 * (PAPER_KPX.0 + PAPER_KPX.1),
@@ -298,36 +325,73 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         (PAPER_KPX.0, PAPER_KPY.1),
         (PAPER_KPX.1, PAPER_KPY.1),
     ];
-    let paper: Vec<Design> = corners
+    let paper: Vec<Reported> = corners
         .iter()
-        .map(|&(x, y)| evaluate(&states, x, y))
+        .enumerate()
+        .map(|(k, &(x, y))| {
+            let label = if k == 0 {
+                "the paper's box centre".to_string()
+            } else {
+                format!("the paper's box corner ({:.0}, {:.1})", x * 1e-6, y * 1e-6)
+            };
+            Reported::new(label, evaluate(&states, x, y, &objective))
+        })
         .collect();
     let paper_worst = paper
         .iter()
-        .map(|d| d.objective.unwrap_or(f64::NEG_INFINITY))
+        .map(|d| d.design.objective.unwrap_or(f64::NEG_INFINITY))
         .fold(f64::INFINITY, f64::min);
+    let criterion = Reported::new(
+        "the criterion design",
+        evaluate(
+            &states,
+            base.get(Param::K_px),
+            base.get(Param::K_py),
+            &objective,
+        ),
+    );
+    let optimum_r = Reported::new("optimum", optimum.clone());
+    let margins = vec![
+        margin(&optimum_r, &paper[0]),
+        margin(&optimum_r, &criterion),
+    ];
+    let mut rows = vec![optimum_r.clone(), paper[0].clone(), criterion.clone()];
+    rows.extend(
+        top.iter()
+            .skip(1)
+            .enumerate()
+            .map(|(k, d)| Reported::new(format!("design {}", k + 2), d.clone())),
+    );
     // Outputs.
     let mut header = vec!["K_px".to_string(), "K_py".into(), "objective".into()];
     for n in &names {
-        header.push(format!("v_instability_{n}"));
-        header.push(format!("kind_{n}"));
+        for sp in Speed::ALL {
+            header.push(format!("{}_{n}", sp.symbol()));
+            if sp != Speed::LinearCritical {
+                header.push(format!("{}_kind_{n}", sp.symbol()));
+            }
+        }
     }
     let hdr: Vec<&str> = header.iter().map(String::as_str).collect();
-    let rows = |ds: &[Design]| {
+    let csv_rows = |ds: &[Design]| {
         let mut csv = Csv::new(&hdr);
         for d in ds {
             let mut row = vec![f(d.k_px), f(d.k_py), opt(d.objective.map(f))];
-            for (v, k) in d.v_instability.iter().zip(&d.kind) {
-                row.push(opt(v.map(f)));
-                row.push(k.clone());
+            for st in &d.states {
+                for sp in Speed::ALL {
+                    row.push(opt(st.get(sp).map(f)));
+                    if sp != Speed::LinearCritical {
+                        row.push(st.kind(sp).to_string());
+                    }
+                }
             }
             csv.row(row);
         }
         csv
     };
-    rows(&designs).write(&a.output.out.join("surface.csv"))?;
-    // Where families end: the jumps between neighbouring designs.
-    let family_ends = jumps(&designs, nx, ny, a.jump);
+    csv_rows(&designs).write(&a.output.out.join("surface.csv"))?;
+    // Where families end: the jumps of the objective's speed between neighbouring designs.
+    let family_ends = jumps(&designs, objective.speed, (nx, ny), a.jump);
     let mut jcsv = Csv::new(&[
         "state", "K_px_a", "K_py_a", "K_px_b", "K_py_b", "v_a", "kind_a", "v_b", "kind_b", "jump",
     ]);
@@ -360,53 +424,41 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
             )
         })
         .collect();
-    rows(&refined).write(&a.output.out.join("refine.csv"))?;
+    csv_rows(&refined).write(&a.output.out.join("refine.csv"))?;
     let polys = |ls: &[Vec<(f64, f64)>]| -> Vec<Vec<(f64, f64)>> {
         ls.iter()
             .map(|l| l.iter().map(|(x, y)| (x / sx, y / sy)).collect())
             .collect()
     };
     let json = serde_json::json!({
+        "objective": objective,
         "wheels": names,
         "k_px_box": kpx,
         "k_py_box": kpy,
         "grid": a.grid,
-        "optimum": optimum,
+        "optimum": optimum_r,
         "optimum_from": if designs.iter().any(|d| d.k_px == optimum.k_px && d.k_py == optimum.k_py) { "grid" } else { "refinement" },
+        "best_designs": rows.iter().skip(3).collect::<Vec<_>>(),
+        "criterion_design": criterion,
+        "margins": margins,
         "within_1_ms": { "contours_N_per_m": polys(&r1), "grid_cells": c1 },
         "within_5_ms": { "contours_N_per_m": polys(&r5), "grid_cells": c5 },
         "paper_box": { "k_px": PAPER_KPX, "k_py": PAPER_KPY, "centre_and_corners": paper, "worst": paper_worst },
-        "family_ends": { "threshold_m_s": a.jump, "neighbour_pairs": pairs, "per_state": ends_per_state },
+        "family_ends": { "speed": objective.speed, "threshold_m_s": a.jump, "neighbour_pairs": pairs, "per_state": ends_per_state },
         "refinement": { "evaluations": refined.len(), "wall_time_s": refine_wall },
         "grid_wall_time_s": grid_wall,
         "wall_time_s": started.elapsed().as_secs_f64(),
     });
     crate::output::write_json(&a.output.out.join("match.json"), &json)?;
-    draw(a, &names, &grids, &designs, &optimum, &r1)?;
+    let md = summary_markdown(&objective, &names, &rows, &margins);
+    write_atomic(&a.output.out.join("summary.md"), md.as_bytes())?;
+    draw(a, &names, &grids, &designs, &rows, &r1)?;
     crate::output::write_run_meta(&a.output.out, "match")?;
     if a.json {
         crate::output::print_json(&json)?;
         return Ok(());
     }
-    let per = |d: &Design| -> String {
-        names
-            .iter()
-            .zip(d.v_instability.iter().zip(&d.kind))
-            .map(|(n, (v, k))| {
-                format!(
-                    "{n} {} ({k})",
-                    v.map_or("-".to_string(), |v| format!("{v:.2}"))
-                )
-            })
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    crate::say!(
-        "optimum: K_px = {:.3} MN/m, K_py = {:.3} MN/m, instability speed {v_opt:.2} m/s ({})",
-        optimum.k_px * 1e-6,
-        optimum.k_py * 1e-6,
-        per(&optimum)
-    );
+    crate::say!("{md}");
     let span = |cells: &[(f64, f64)]| -> String {
         if cells.is_empty() {
             return "no grid cell".into();
@@ -432,11 +484,10 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
             y1 * 1e-6
         )
     };
-    crate::say!("within 1 m/s of it: {}", span(&c1));
-    crate::say!("within 5 m/s of it: {}", span(&c5));
+    crate::say!("within 1 m/s of the optimum: {}", span(&c1));
+    crate::say!("within 5 m/s of the optimum: {}", span(&c5));
     crate::say!(
-        "the paper's box (K_px 18-22, K_py 6-6.5 MN/m): centre {}; worst of centre and corners {paper_worst:.2} m/s",
-        per(&paper[0])
+        "the paper's box (K_px 18-22, K_py 6-6.5 MN/m): worst of centre and corners {paper_worst:.2} m/s"
     );
     for (n, mine) in names.iter().zip(&ends_of) {
         match mine.first() {
@@ -469,19 +520,31 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// Per wheel state and for the minimum: the colour map with contours every 5 m/s, the cells
-/// whose value is the onset (not period 1) marked, the optimum and the 1 m/s region, the
-/// paper's box.
+/// Per speed (v_L, v_nc, v_instability), per wheel state and for their minimum: the colour map
+/// (one colour scale for all of them) with contours every 5 m/s, the optimum, the criterion
+/// design and the paper's box marked, the 1 m/s region of the objective drawn; on the
+/// instability maps the cells whose value is an onset that is not period 1 marked.
 fn draw(
     a: &MatchArgs,
     names: &[&str],
     grids: &[Grid],
     designs: &[Design],
-    optimum: &Design,
+    rows: &[Reported],
     r1: &[Vec<(f64, f64)>],
 ) -> Result<(), String> {
     let (sx, _) = Param::K_px.display();
     let (sy, _) = Param::K_py.display();
+    let optimum = &rows[0].design;
+    let criterion = &rows[2].design;
+    // One colour scale across the panels.
+    let all: Vec<f64> = designs
+        .iter()
+        .flat_map(|d| d.states.iter())
+        .flat_map(|s| Speed::ALL.map(|sp| s.get(sp)))
+        .flatten()
+        .collect();
+    let lo = all.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let decorate = |m: ScalarMap| -> ScalarMap {
         let mut m = m
             .with_contour_step(5.0)
@@ -489,14 +552,21 @@ fn draw(
                 format!("optimum {:.1} m/s", optimum.objective.unwrap_or(f64::NAN)),
                 (optimum.k_px * sx, optimum.k_py * sy),
             )
+            .with_point(
+                "the criterion design",
+                (criterion.k_px * sx, criterion.k_py * sy),
+            )
             .with_box(
                 "the paper's matched box",
                 (PAPER_KPX.0 * sx, PAPER_KPX.1 * sx),
                 (PAPER_KPY.0 * sy, PAPER_KPY.1 * sy),
             );
+        if lo < hi {
+            m = m.with_range(lo, hi);
+        }
         for (k, l) in r1.iter().enumerate() {
             let label = if k == 0 {
-                "within 1 m/s of the optimum (min over the wheels)"
+                "within 1 m/s of the optimum (objective)"
             } else {
                 ""
             };
@@ -504,36 +574,74 @@ fn draw(
         }
         m
     };
-    for (g, name) in grids.iter().zip(names) {
-        let mut m = scalar_map(&g.spec, &g.lines)?;
-        m.axes.title = format!("Instability speed, {name} wheels");
-        save_scalar_map(&decorate(m), &a.output.out.join(format!("surface_{name}")))
-            .map_err(|e| e.to_string())?;
-    }
     let f0 = &grids[0].field;
-    let values: Vec<Option<f64>> = designs.iter().map(|d| d.objective).collect();
-    let markers: Vec<Marker> = designs
-        .iter()
-        .filter(|d| d.kind.iter().any(|k| k == "onset-not-period-1"))
-        .map(|d| Marker::new(d.k_px * sx, d.k_py * sy))
-        .collect();
-    let m = ScalarMap::new(
-        MapAxes::new(
-            format!(
-                "Instability speed, the smaller of {} wheels",
-                names.join(" and ")
-            ),
-            "K_px [MN/m]",
-            "K_py [MN/m]",
-            f0.x.clone(),
-            f0.y.clone(),
-        ),
-        values,
-        "v_instability [m/s]",
-    )
-    .with_markers(markers)
-    .with_marker_label("a wheel state's onset not period 1 (value = its v_L)")
-    .with_no_value_label("no value (error)");
-    save_scalar_map(&decorate(m), &a.output.out.join("surface_min")).map_err(|e| e.to_string())?;
+    for sp in Speed::ALL {
+        let map_of = |title: String, values: Vec<Option<f64>>, marked: Vec<Marker>| {
+            let m = ScalarMap::new(
+                MapAxes::new(
+                    title,
+                    "K_px [MN/m]",
+                    "K_py [MN/m]",
+                    f0.x.clone(),
+                    f0.y.clone(),
+                ),
+                values,
+                format!("{} [m/s]", sp.symbol()),
+            )
+            .with_no_value_label("no value");
+            let m = if sp == Speed::Instability && !marked.is_empty() {
+                m.with_markers(marked)
+                    .with_marker_label("onset not period 1 (value = its v_L)")
+            } else {
+                m
+            };
+            decorate(m)
+        };
+        let onset_not_p1 = |state: Option<usize>| -> Vec<Marker> {
+            designs
+                .iter()
+                .filter(|d| {
+                    d.states.iter().enumerate().any(|(k, s)| {
+                        state.is_none_or(|st| st == k) && s.instability_kind == "onset-not-period-1"
+                    })
+                })
+                .map(|d| Marker::new(d.k_px * sx, d.k_py * sy))
+                .collect()
+        };
+        for (k, name) in names.iter().enumerate() {
+            let values = designs.iter().map(|d| d.states[k].get(sp)).collect();
+            let m = map_of(
+                format!("{}, {name} wheels", capitalised(sp.meaning())),
+                values,
+                onset_not_p1(Some(k)),
+            );
+            save_scalar_map(
+                &m,
+                &a.output.out.join(format!("surface_{}_{name}", sp.name())),
+            )
+            .map_err(|e| e.to_string())?;
+        }
+        if names.len() > 1 {
+            let values = designs.iter().map(|d| d.worst(sp)).collect();
+            let m = map_of(
+                format!(
+                    "{}, the smaller of {} wheels",
+                    capitalised(sp.meaning()),
+                    names.join(" and ")
+                ),
+                values,
+                onset_not_p1(None),
+            );
+            save_scalar_map(&m, &a.output.out.join(format!("surface_{}_min", sp.name())))
+                .map_err(|e| e.to_string())?;
+        }
+    }
     Ok(())
+}
+
+fn capitalised(s: &str) -> String {
+    let mut c = s.chars();
+    c.next().map_or(String::new(), |f| {
+        f.to_uppercase().collect::<String>() + c.as_str()
+    })
 }

@@ -453,7 +453,7 @@ fn objective(spec: &ScanSpec) -> Option<&'static huntmap_scan::grid::LineObjecti
             Some(&huntmap_analysis::disturbance::scan_line)
         }
         huntmap_scan::objective::Objective::Instability(_) => {
-            Some(&huntmap_analysis::instability::scan_line)
+            Some(&huntmap_analysis::speeds::scan_line)
         }
     }
 }

@@ -85,6 +85,25 @@ pub struct ScalarCell {
     pub simulations: usize,
     /// Why the cell failed, if it did (a classified outcome, not a stop of the scan).
     pub error: Option<String>,
+    /// Every speed the cell's study located, by name (objective = "instability": v_L, the
+    /// nonlinear critical speed, the instability speed, ... with their kinds), so that a study
+    /// that ranks the cells by another speed re-reads the grid instead of recomputing it.
+    pub speeds: Vec<NamedSpeed>,
+}
+
+/// One named speed of a cell: its value (None where it does not exist) and its kind.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NamedSpeed {
+    pub name: String,
+    pub value: Option<f64>,
+    pub kind: String,
+}
+
+impl ScalarCell {
+    /// The speed named `name`, if the cell has it.
+    pub fn speed(&self, name: &str) -> Option<&NamedSpeed> {
+        self.speeds.iter().find(|s| s.name == name)
+    }
 }
 
 impl ScalarCell {
@@ -100,6 +119,7 @@ impl ScalarCell {
             reference: None,
             simulations: 0,
             error: Some(error),
+            speeds: vec![],
         }
     }
 }

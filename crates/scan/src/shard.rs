@@ -8,7 +8,7 @@ use crate::store::{self, StoreError, StoredMap};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-const SHARD_MAGIC: &[u8; 8] = b"HUNTSHD\x02";
+const SHARD_MAGIC: &[u8; 8] = b"HUNTSHD\x03";
 
 /// The huntmap version written into (and required of) every shard.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

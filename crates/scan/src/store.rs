@@ -1,7 +1,7 @@
 //! The stored map and checkpoint of a scan (`map.bin`): one file, written to a temporary name and
 //! renamed, so that a stopped scan never leaves half a file. Layout:
 //!
-//! `b"HUNTMAP\x02"` | payload length (u64 LE) | FNV-1a 64 of the payload (u64 LE) | payload,
+//! `b"HUNTMAP\x03"` | payload length (u64 LE) | FNV-1a 64 of the payload (u64 LE) | payload,
 //!
 //! where the payload is the bincode 2 (serde, standard configuration) encoding of [`StoredMap`].
 //! A truncated or corrupted file fails the length or checksum test and is reported, not trusted.
@@ -14,8 +14,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
-/// Version 2: lines may hold a scalar objective's cells.
-const MAGIC: &[u8; 8] = b"HUNTMAP\x02";
+/// Version 3: a scalar objective's cells hold every speed the study located (version 2: lines
+/// may hold a scalar objective's cells).
+const MAGIC: &[u8; 8] = b"HUNTMAP\x03";
 
 /// A scan's results so far: the scan file, its fingerprint and the finished lines.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -157,7 +158,7 @@ pub fn save(path: &Path, map: &StoredMap) -> Result<(), StoreError> {
     write_bytes(path, &encode(map))
 }
 
-const JOURNAL_MAGIC: &[u8; 8] = b"HUNTJRN\x02";
+const JOURNAL_MAGIC: &[u8; 8] = b"HUNTJRN\x03";
 
 /// One finished line, as appended to a checkpoint's journal.
 #[derive(Deserialize)]
