@@ -10,7 +10,7 @@ use std::sync::OnceLock;
 
 use plotters::style::FontStyle;
 
-use crate::PlotError;
+use crate::error::PlotError;
 
 /// The raw bytes of the embedded DejaVu Sans font.
 pub static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");

@@ -5,9 +5,11 @@ use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 
-use crate::figure::{draw_figure, scale_for, Figure};
+use crate::error::PlotError;
+use crate::figure::chrome::scale_for;
+use crate::figure::{draw_figure, Figure};
 use crate::font::FONT_FAMILY;
-use crate::{de, save_both, Area, Painter, PlotError, Target};
+use crate::save::{de, save_both, Area, Painter, Target};
 
 struct Panels<'a> {
     figs: &'a [Figure],
