@@ -646,43 +646,6 @@ fn legend_with_many_classes_fits_a_fixed_picture() {
     );
 }
 
-/// Timing check for a full-size bifurcation diagram (10^6 points); run with
-/// `cargo test --release -p huntmap-plot -- --ignored million --nocapture`.
-#[test]
-#[ignore]
-fn million_points_timing() {
-    let dir = TempDir::new("million");
-    let base = dir.path("million");
-    let n = 1_000_000;
-    // A logistic-map bifurcation diagram: realistic overlap structure.
-    let mut pts = Vec::with_capacity(n);
-    let steps = 2000;
-    for k in 0..steps {
-        let r = 2.8 + 1.2 * k as f64 / steps as f64;
-        let mut x = 0.5;
-        for _ in 0..200 {
-            x = r * x * (1.0 - x);
-        }
-        for _ in 0..n / steps {
-            x = r * x * (1.0 - x);
-            pts.push((r, x));
-        }
-    }
-    let fig = Figure::new("Logistic map", "r", "x").with_series(Series::points(pts.clone(), 1));
-    let t0 = std::time::Instant::now();
-    let paths = save_figure(&fig, &base).unwrap();
-    let dt = t0.elapsed();
-    let svg = std::fs::metadata(&paths[1]).unwrap().len();
-    eprintln!("1e6 points (size 1): {dt:?}, SVG {svg} bytes");
-
-    let fig = Figure::new("Logistic map", "r", "x").with_series(Series::points(pts, 2));
-    let t0 = std::time::Instant::now();
-    let paths = save_figure(&fig, &base).unwrap();
-    let dt = t0.elapsed();
-    let svg = std::fs::metadata(&paths[1]).unwrap().len();
-    eprintln!("1e6 points (size 2): {dt:?}, SVG {svg} bytes");
-}
-
 #[test]
 fn hopf_and_fold_curves_stay_visible_over_dark_cells() {
     let dir = TempDir::new("halo");
