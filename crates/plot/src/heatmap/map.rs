@@ -3,16 +3,11 @@
 use crate::error::PlotError;
 use crate::map_axes::MapAxes;
 use crate::palette::Rgb;
-use crate::regions::map::{MapCurve, REGION_MAP_HEIGHT, REGION_MAP_WIDTH};
+use crate::regions::map::MapCurve;
 
 use super::colormap::Colormap;
 use super::levels::{auto_levels, levels_inside};
 
-/// Width in pixels of a scalar map drawn by [`save_scalar_map`] (that of a
-/// region map).
-pub const SCALAR_MAP_WIDTH: u32 = REGION_MAP_WIDTH;
-/// Height in pixels of a scalar map drawn by [`save_scalar_map`].
-pub const SCALAR_MAP_HEIGHT: u32 = REGION_MAP_HEIGHT;
 /// Default legend text for cells without a value.
 pub const NO_VALUE_LABEL: &str = "no value";
 /// Legend text for the markers when [`ScalarMap::marker_label`] is `None`.

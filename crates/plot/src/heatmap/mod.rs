@@ -1,7 +1,7 @@
 //! Scalar maps: a grid of cells, each coloured by a continuous value through
 //! a perceptually uniform colormap ([`Colormap::Viridis`],
 //! [`Colormap::Cividis`]), with labelled contour lines, a colour bar and
-//! overlays (marked cells, [`MapCurve`]s, labelled boxes, outlines and
+//! overlays (marked cells, [`MapCurve`](crate::MapCurve)s, labelled boxes, outlines and
 //! points). For maps such as "the instability speed over (K_px, K_py)" or
 //! "the smallest disturbance amplitude that starts hunting over (v, K_py)".
 //!
@@ -19,7 +19,7 @@
 //!
 //! # Cells
 //!
-//! The cell centres, `x` and `y` of the map's [`MapAxes`], are strictly
+//! The cell centres, `x` and `y` of the map's [`MapAxes`](crate::MapAxes), are strictly
 //! ascending (not necessarily uniform); each cell spans halfway to its
 //! neighbours (the outer cells extend by half their neighbour spacing). A cell without a value (`None`,
 //! or a non-finite value) is drawn light gray and hatched. Values outside an
@@ -58,8 +58,5 @@ mod prepared;
 pub use colormap::{colormap_rgb, Colormap};
 pub use contour::contour_lines;
 pub use levels::nice_step;
-pub use map::{
-    LabelledBox, Marker, ScalarMap, MARKER_LABEL, MAX_CONTOUR_LEVELS, NO_VALUE_LABEL,
-    SCALAR_MAP_HEIGHT, SCALAR_MAP_WIDTH,
-};
-pub use prepared::{save_scalar_map, save_scalar_map_sized};
+pub use map::{LabelledBox, Marker, ScalarMap, MARKER_LABEL, MAX_CONTOUR_LEVELS, NO_VALUE_LABEL};
+pub use prepared::{save_scalar_map, save_scalar_map_sized, SCALAR_MAP_HEIGHT, SCALAR_MAP_WIDTH};

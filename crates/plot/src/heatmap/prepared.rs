@@ -5,10 +5,17 @@ use std::path::{Path, PathBuf};
 
 use crate::error::PlotError;
 use crate::map_axes::check_grid_len;
+use crate::regions::{REGION_MAP_HEIGHT, REGION_MAP_WIDTH};
 use crate::save::save_both;
 
 use super::contour::contour_lines;
-use super::map::{ScalarMap, SCALAR_MAP_HEIGHT, SCALAR_MAP_WIDTH};
+use super::map::ScalarMap;
+
+/// Width in pixels of a scalar map drawn by [`save_scalar_map`] (that of a
+/// region map).
+pub const SCALAR_MAP_WIDTH: u32 = REGION_MAP_WIDTH;
+/// Height in pixels of a scalar map drawn by [`save_scalar_map`].
+pub const SCALAR_MAP_HEIGHT: u32 = REGION_MAP_HEIGHT;
 
 /// Writes `base.png` and `base.svg` ([`SCALAR_MAP_WIDTH`] ×
 /// [`SCALAR_MAP_HEIGHT`] px) for `map`.

@@ -3,11 +3,6 @@
 use crate::map_axes::MapAxes;
 use crate::palette::{class_color, class_fill, ClassFill, Rgb};
 
-/// Width in pixels of a region map drawn by [`save_region_map`].
-pub const REGION_MAP_WIDTH: u32 = 1200;
-/// Height in pixels of a region map drawn by [`save_region_map`].
-pub const REGION_MAP_HEIGHT: u32 = 800;
-
 /// Label of the Hopf curve ([`MapCurve::hopf`]).
 pub const HOPF_LABEL: &str = "Hopf (v_L)";
 /// Label of the fold curve ([`MapCurve::fold`]).

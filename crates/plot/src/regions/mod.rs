@@ -46,7 +46,5 @@ mod legend;
 pub(crate) mod map;
 mod paint;
 
-pub use map::{
-    ClassStyle, MapCurve, RegionMap, FOLD_LABEL, HOPF_LABEL, REGION_MAP_HEIGHT, REGION_MAP_WIDTH,
-};
-pub use paint::{save_region_map, save_region_map_sized};
+pub use map::{ClassStyle, MapCurve, RegionMap, FOLD_LABEL, HOPF_LABEL};
+pub use paint::{save_region_map, save_region_map_sized, REGION_MAP_HEIGHT, REGION_MAP_WIDTH};

@@ -17,7 +17,12 @@ use super::curves::{draw_curve_sample, draw_curves};
 use super::fill::{paint_fill, Pattern};
 use super::grid::Grid;
 use super::legend::{layout_legend, EntryKind, Legend};
-use super::map::{RegionMap, REGION_MAP_HEIGHT, REGION_MAP_WIDTH};
+use super::map::RegionMap;
+
+/// Width in pixels of a region map drawn by [`save_region_map`].
+pub const REGION_MAP_WIDTH: u32 = 1200;
+/// Height in pixels of a region map drawn by [`save_region_map`].
+pub const REGION_MAP_HEIGHT: u32 = 800;
 
 /// Writes `base.png` and `base.svg` ([`REGION_MAP_WIDTH`] ×
 /// [`REGION_MAP_HEIGHT`] px, whatever the number of classes) for `map`.
