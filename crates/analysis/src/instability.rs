@@ -102,6 +102,30 @@ pub struct Instability {
 }
 
 impl Instability {
+    /// Nothing found yet.
+    fn empty() -> Instability {
+        Instability {
+            v_instability: None,
+            instability_kind: None,
+            v_onset: None,
+            onset_class: vec![],
+            family_used: None,
+            other_families: vec![],
+            v_symmetry_breaking: None,
+            v_nonlinear_critical: None,
+            nonlinear_critical_kind: None,
+            nonlinear_critical: None,
+            v_linear: f64::NAN,
+            v_start: f64::NAN,
+            start_symmetric: false,
+            precision: 0.0,
+            notes: vec![],
+            branches: vec![],
+            lower_ends: vec![],
+            onset_state: None,
+        }
+    }
+
     /// The first branch followed whose name ("up-0-symmetric", "up-1-asymmetric", "down",
     /// ...) contains `part`.
     pub fn branch(&self, part: &str) -> Option<&OrbitBranch> {
@@ -382,26 +406,7 @@ fn kind_name(k: Kind) -> String {
 /// intervals; with `down`, the family used is followed down to its fold.
 pub fn instability(base: &Params, s: &InstabilitySettings) -> Result<Instability, AnalysisError> {
     base.validate()?;
-    let mut out = Instability {
-        v_instability: None,
-        instability_kind: None,
-        v_onset: None,
-        onset_class: vec![],
-        family_used: None,
-        other_families: vec![],
-        v_symmetry_breaking: None,
-        v_nonlinear_critical: None,
-        nonlinear_critical_kind: None,
-        nonlinear_critical: None,
-        v_linear: f64::NAN,
-        v_start: f64::NAN,
-        start_symmetric: false,
-        precision: 0.0,
-        notes: vec![],
-        branches: vec![],
-        lower_ends: vec![],
-        onset_state: None,
-    };
+    let mut out = Instability::empty();
     let v_linear = match linear_critical_speed(base, s.v_max) {
         Ok(c) => c.v_linear,
         Err(e) => {
@@ -1036,22 +1041,31 @@ fn refine_on_family(
     if !st.is_stable() {
         return None;
     }
-    let (down, end) =
-        until_unstable(base, &Begin::At(st.clone()), st.formulation(), -1.0, s).ok()?;
-    let up = OrbitBranch {
-        points: vec![],
-        special: vec![],
-        end: End::Open,
-    };
-    Some(lower_end(
-        (&down, &end),
-        &up,
-        v,
-        format!(
-            "the {} family the down ramp reaches at {v:.2} m/s",
-            st.symmetry_name()
-        ),
-    ))
+    // Chased down as the family used is: on through pitchforks, rejoins and jumps to the
+    // stable period-1 motion just beyond, to the last loss.
+    let mut scratch = Instability::empty();
+    let loss = chase(base, &st, st.formulation(), -1.0, s, &mut scratch).ok()?;
+    let lowest = lowest_stable(scratch.branches.iter().flat_map(|(_, b)| b.points.iter()));
+    let family = format!(
+        "the {} family the down ramp reaches at {v:.2} m/s",
+        st.symmetry_name()
+    );
+    Some(match loss {
+        Some((kind, v, precision)) => LowerEnd {
+            v,
+            kind: NonlinearCriticalKind::of_end(&kind),
+            precision,
+            family,
+            lowest_stable: lowest,
+        },
+        None => LowerEnd {
+            v: lowest.as_ref().map_or(s.v_min, |l| l.0),
+            kind: Some(NonlinearCriticalKind::Range),
+            precision: 0.0,
+            family,
+            lowest_stable: lowest,
+        },
+    })
 }
 
 /// Whether an orbit (symmetric?, period) and the candidate `st` found at the same speed are

@@ -120,9 +120,11 @@ pub fn lowest_stable<'a>(
 }
 
 /// Below a lower end, the first ramp speed: this far below it (relative, at least
-/// [`CONFIRM_MIN`] m/s).
-const CONFIRM_REL: f64 = 1e-3;
-const CONFIRM_MIN: f64 = 0.1;
+/// [`CONFIRM_MIN`] m/s). Far enough that the motion leaves the ghost of a fold's orbit within
+/// the settling time, near enough that no other hunting hides in between at the precision the
+/// scans and the match resolve (their refinement is 0.25 m/s).
+const CONFIRM_REL: f64 = 2.5e-3;
+const CONFIRM_MIN: f64 = 0.2;
 
 fn just_below(v: f64) -> f64 {
     v - (CONFIRM_REL * v).max(CONFIRM_MIN)
@@ -172,7 +174,8 @@ struct Fate {
 }
 
 /// Where the motion from x at v goes ([`ramp_sim`]; with `careful`, [`SETTLE`] s more where it
-/// is neither periodic nor centred).
+/// is not centred, without the early stop: on the ghost of a fold's orbit the section points
+/// drift so slowly that they look periodic).
 fn fate(base: &Params, v: f64, x: &[f64; DIM], careful: bool) -> Result<Fate, AnalysisError> {
     let b = Bogie::new(at_speed(base, v)?);
     let cls = ClassifySettings::default();
@@ -181,13 +184,12 @@ fn fate(base: &Params, v: f64, x: &[f64; DIM], careful: bool) -> Result<Fate, An
         Outcome::Finished(rec) => rec.final_state,
         _ => *x,
     };
-    let unsure = !matches!(
-        a.kind,
-        AKind::Diverged | AKind::Periodic | AKind::Stationary
-    );
-    if unsure && (careful || a.kind == AKind::Unresolved && a.amplitude() < 1e-3) {
+    let alive = !matches!(a.kind, AKind::Diverged | AKind::Stationary);
+    let small_unresolved = a.kind == AKind::Unresolved && a.amplitude() < 1e-3;
+    if alive && (careful || small_unresolved) {
         let longer = SimSettings {
             transient: SETTLE,
+            early_stop: None,
             ..ramp_sim()
         };
         (a, o) = attractor_split(&b, &end, &longer, &cls, false)?;
@@ -340,6 +342,21 @@ pub fn nonlinear_critical(
     simulations: usize,
 ) -> Result<Option<NonlinearCritical>, AnalysisError> {
     let mut sims = simulations;
+    // An end that is not one of hunting (an asymmetric orbit back on the symmetric family, a
+    // step limit): hunting goes on from its lowest stable orbit, chased down.
+    let ends: Vec<LowerEnd> = ends
+        .iter()
+        .map(|e| match (&e.kind, &e.lowest_stable) {
+            (None, Some((p, x))) => {
+                let mut s = [0.0; DIM];
+                s.copy_from_slice(x);
+                refine(*p, &s)
+                    .filter(|r| r.v <= *p + 1e-9)
+                    .unwrap_or_else(|| e.clone())
+            }
+            _ => e.clone(),
+        })
+        .collect();
     let onset_end = match (ends.is_empty(), onset) {
         // Hunting at the onset, no family: the ramp down from there decides.
         (true, Some(o)) => ramp_down(
