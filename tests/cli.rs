@@ -22,6 +22,35 @@ fn json(o: &Output) -> serde_json::Value {
     serde_json::from_slice(&o.stdout).expect("JSON on stdout")
 }
 
+/// v_L is located once (Newton on the Hopf condition to 1e-9 m/s) and every command reports
+/// that value, to the last bit.
+#[test]
+fn every_command_reports_the_same_linear_critical_speed() {
+    for preset in ["new", "worn"] {
+        let critical = json(&huntmap(&["critical", "--preset", preset, "--json"]));
+        let inst = json(&huntmap(&[
+            "instability",
+            "--preset",
+            preset,
+            "--no-families",
+            "--json",
+        ]));
+        let v = if preset == "new" { "100" } else { "60" };
+        let dist = json(&huntmap(&[
+            "disturbance",
+            "--preset",
+            preset,
+            "--v",
+            v,
+            "--no-orbit-check",
+            "--json",
+        ]));
+        let v_l = critical["v_linear"].as_f64().unwrap();
+        assert_eq!(inst["v_linear"].as_f64(), Some(v_l), "{preset}");
+        assert_eq!(dist["v_linear"].as_f64(), Some(v_l), "{preset}");
+    }
+}
+
 #[test]
 fn critical_json_brackets_a_stability_change() {
     let v: Vec<f64> = ["new", "worn"]

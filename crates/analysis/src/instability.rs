@@ -67,6 +67,9 @@ pub struct Instability {
     /// per wheelset.
     pub v_onset: Option<f64>,
     pub onset_class: Vec<String>,
+    /// How the onset attractor was found: `continuation` (the stable family of a supercritical
+    /// Hopf point) or `simulation`.
+    pub onset_by: Option<OnsetBy>,
     /// The family v_instability was read on ("the period-1 orbit reached at the onset ...").
     pub family_used: Option<String>,
     /// The other stable period-1 families found in the window.
@@ -109,6 +112,7 @@ impl Instability {
             instability_kind: None,
             v_onset: None,
             onset_class: vec![],
+            onset_by: None,
             family_used: None,
             other_families: vec![],
             v_symmetry_breaking: None,
@@ -529,6 +533,7 @@ fn family_start(
             out.v_onset = Some(o.v);
             out.onset_class = o.classes.clone();
             out.onset_state = o.state.map(|x| (o.v, x));
+            out.onset_by = Some(o.by);
             match o.start {
                 Some(st) => {
                     out.family_used = Some(format!(
@@ -622,6 +627,16 @@ fn both_ways<R: Send>(
             .branches
             .iter()
             .any(|(n, b)| n.starts_with("down") && matches!(b.end, End::Degenerate { .. }));
+        // The last branch down ended by a numerical failure, not at the window's end.
+        let failed = out_down
+            .branches
+            .iter()
+            .rev()
+            .find(|(n, _)| n.starts_with("down"))
+            .and_then(|(_, b)| match &b.end {
+                End::Failed { error } => Some(error.clone()),
+                _ => None,
+            });
         let family = "the family used".to_string();
         out.lower_ends.push(match &down {
             Some((kind, v, prec)) => LowerEnd {
@@ -629,7 +644,7 @@ fn both_ways<R: Send>(
                 kind: NonlinearCriticalKind::of_end(kind),
                 precision: *prec,
                 family,
-                lowest_stable: lowest,
+                lowest_stable: lowest.clone(),
             },
             // Stable down to where it shrinks onto the centred state: born stable at v_L.
             None if shrank => LowerEnd {
@@ -637,14 +652,18 @@ fn both_ways<R: Send>(
                 kind: Some(NonlinearCriticalKind::Hopf),
                 precision: 0.0,
                 family,
-                lowest_stable: lowest,
+                lowest_stable: lowest.clone(),
             },
             None => LowerEnd {
                 v: lowest.as_ref().map_or(s.v_min, |l| l.0),
-                kind: Some(NonlinearCriticalKind::Range),
+                kind: Some(if failed.is_some() {
+                    NonlinearCriticalKind::ContinuationFailed
+                } else {
+                    NonlinearCriticalKind::Range
+                }),
                 precision: 0.0,
                 family,
-                lowest_stable: lowest,
+                lowest_stable: lowest.clone(),
             },
         });
         match down {
@@ -657,6 +676,11 @@ fn both_ways<R: Send>(
                 out.v_nonlinear_critical = Some(v);
                 precision = precision.max(prec);
             }
+            None if failed.is_some() => out_down.notes.push(format!(
+                "the continuation down failed after the stable orbit at {:.6} m/s ({}): followed no farther",
+                lowest.as_ref().map_or(f64::NAN, |l| l.0),
+                failed.unwrap_or_default()
+            )),
             None => out_down.notes.push(format!(
                 "period-1 hunting stays stable down to {} m/s",
                 s.v_min
@@ -676,20 +700,85 @@ fn both_ways<R: Send>(
     Ok(side)
 }
 
-/// The onset attractor: the motion 0.5 % (at least 0.3 m/s) above v_L from 1 mm along the
-/// unstable mode.
+/// How the onset attractor was found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum OnsetBy {
+    /// The stable family born at a supercritical Hopf point, followed by branch switching.
+    Continuation,
+    /// A simulation from 1 mm along the unstable mode (the Hopf point is subcritical, or its
+    /// family is not stable there).
+    Simulation,
+    /// That simulation, still spiralling out slowly without flange contact, closed by
+    /// shooting onto the stable orbit it approaches.
+    Shooting,
+}
+
+/// The onset attractor: the family born at v_L where it is stable there (a supercritical Hopf
+/// point, [`onset_by_continuation`]), else the motion 0.5 % (at least 0.3 m/s) above v_L from
+/// 1 mm along the unstable mode.
 struct Onset {
     v: f64,
     classes: Vec<String>,
     start: Option<Start>,
+    by: OnsetBy,
     /// Where the simulation ended, if the motion hunts (not the centred state).
     state: Option<[f64; DIM]>,
+}
+
+/// The family born at the Hopf point followed by branch switching up to the onset speed `v`:
+/// the stable period-1 orbit there where the Hopf point is supercritical (the family grows
+/// from v_L upwards and is stable); None where it is not (subcritical: the family turns down
+/// first, or the orbit at `v` is unstable), where the simulation decides.
+fn onset_by_continuation(base: &Params, v_linear: f64, v: f64) -> Option<Start> {
+    let begin = crate::switching::hopf_begin(base, Param::v, v_linear, 2e-4).ok()?;
+    let mut reached: Option<OrbitPoint> = None;
+    let mut went_down = false;
+    follow_from(
+        base,
+        Param::v,
+        &begin,
+        Formulation::Symmetric,
+        1,
+        1.0,
+        (v_linear - 1.0, v + 1.0),
+        vec![],
+        Some(vec![]),
+        crate::branches::STEPS,
+        &mut |o, _| {
+            if o.p < v_linear - 1e-9 {
+                went_down = true;
+                return false;
+            }
+            if o.p >= v {
+                reached = Some(o.clone());
+                return false;
+            }
+            true
+        },
+    )
+    .ok()?;
+    let o = reached.filter(|o| !went_down && o.stable)?;
+    let st = start_orbit(&bogie_at(base, v).ok()?, &o.x, v).ok()?;
+    st.is_stable().then_some(st)
 }
 
 fn onset(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Result<Onset, AnalysisError> {
     use huntmap_scan::diagram::attractor_at;
     use huntmap_scan::{ClassifySettings, EarlyStop, Kind as AKind, Outcome, SimSettings};
     let v = (v_linear + (0.005 * v_linear).max(0.3)).min(s.v_max);
+    // A supercritical Hopf point: its stable family is the onset attractor (just above v_L
+    // the growth onto it is so slow that a simulation can end while still spiralling out).
+    if let Some(st) = onset_by_continuation(base, v_linear, v) {
+        let (classes, state) = orbit_classes(&bogie_at(base, v)?, &st)?;
+        return Ok(Onset {
+            v,
+            classes,
+            start: Some(st),
+            state,
+            by: OnsetBy::Continuation,
+        });
+    }
     let p = at_speed(base, v)?;
     let mode = huntmap_model::linear::least_stable_mode(&p)?;
     let b = Bogie::new(p);
@@ -719,27 +808,70 @@ fn onset(base: &Params, v_linear: f64, s: &InstabilitySettings) -> Result<Onset,
     }
     let classes: Vec<String> = (0..3).map(|i| huntmap_scan::region_label(&a, i)).collect();
     let mut start = None;
-    if a.kind == AKind::Periodic && a.n == Some(1) {
+    let mut by = OnsetBy::Simulation;
+    // Still spiralling out slowly without flange contact (a supercritical Hopf point whose
+    // family the continuation could not follow): the orbit it approaches, closed by shooting.
+    let spiralling = !matches!(
+        a.kind,
+        AKind::Periodic | AKind::Stationary | AKind::Diverged
+    ) && a.amplitude() < base.eta;
+    if (a.kind == AKind::Periodic && a.n == Some(1)) || spiralling {
         if let Outcome::Finished(rec) = &o {
             if let Ok(g) = section_point(&b, &rec.final_state, 0.1) {
-                if let Ok(st) = start_orbit(&b, &g, v) {
-                    if st.is_stable() {
+                match start_orbit(&b, &g, v) {
+                    Ok(st) if st.is_stable() => {
+                        if spiralling {
+                            by = OnsetBy::Shooting;
+                        }
                         start = Some(st);
                     }
+                    _ => {}
                 }
             }
         }
     }
-    let state = match &o {
-        Outcome::Finished(rec) if a.kind != AKind::Stationary => Some(rec.final_state),
-        _ => None,
+    let (classes, state) = match (&start, by) {
+        (Some(st), OnsetBy::Shooting) => orbit_classes(&b, st)?,
+        _ => (
+            classes,
+            match &o {
+                Outcome::Finished(rec) if a.kind != AKind::Stationary => Some(rec.final_state),
+                _ => None,
+            },
+        ),
     };
     Ok(Onset {
         v,
         classes,
         start,
         state,
+        by,
     })
+}
+
+/// The class per wheelset of a periodic orbit, from a short simulation started on it, and the
+/// state it ended in.
+fn orbit_classes(
+    b: &Bogie,
+    st: &Start,
+) -> Result<(Vec<String>, Option<[f64; DIM]>), AnalysisError> {
+    use huntmap_scan::diagram::attractor_at;
+    use huntmap_scan::{ClassifySettings, Outcome, SimSettings};
+    let mut x0 = [0.0; DIM];
+    x0.copy_from_slice(&st.orbit.x0);
+    let sim = SimSettings {
+        transient: 1.0,
+        record: 10.0,
+        lyapunov: false,
+        ..SimSettings::default()
+    };
+    let (a, o) = attractor_at(b, &x0, &sim, &ClassifySettings::default())?;
+    let classes = a.wheelsets.iter().map(|w| w.symbol.clone()).collect();
+    let state = match &o {
+        Outcome::Finished(rec) => Some(rec.final_state),
+        _ => None,
+    };
+    Ok((classes, state))
 }
 
 /// Distance of `x` at speed `p` from a followed branch (interpolated at p), scaled by the

@@ -93,6 +93,56 @@ fn criterion_new_wheels_against_simulation() {
     assert_eq!(just_below.kind, Kind::Stationary, "{just_below:?}");
 }
 
+/// The nonlinear critical speed by True's definition, the lowest speed at which stable hunting
+/// exists over every family found: at K_py = 4 MN/m (new wheels) the family reached at the
+/// onset ends at its fold near 106.6 m/s, but a large-amplitude family that the ramp from above
+/// reaches hunts lower, to its fold at the speed the quick map's critical.csv gives for that
+/// line (`results/quick-vkpy/critical.csv`, v_fold 87.95676 m/s, found from the scan's own down
+/// ramp). Simulations agree: from that family's lowest stable orbit the bogie hunts just above
+/// v_nc and the motion dies out 0.3 m/s below it.
+#[test]
+fn nonlinear_critical_is_the_lowest_stable_hunting_of_any_family() {
+    use huntmap_analysis::nonlinear_critical::NonlinearCriticalKind;
+    let mut p = Params::criterion();
+    p.set(huntmap_model::Param::K_py, 4e6).unwrap();
+    let with_families = InstabilitySettings {
+        families: true,
+        ..InstabilitySettings::default()
+    };
+    let r = instability(&p, &with_families).unwrap();
+    let vnc = r.v_nonlinear_critical.unwrap();
+    assert_eq!(r.nonlinear_critical_kind, Some(NonlinearCriticalKind::Fold));
+    let scan_fold = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../results/quick-vkpy/critical.csv"
+    ))
+    .unwrap()
+    .lines()
+    .find(|l| l.starts_with("4e6,"))
+    .and_then(|l| l.split(',').nth(2).map(|v| v.parse::<f64>().unwrap()))
+    .unwrap();
+    assert!((vnc - scan_fold).abs() < 1e-3, "{vnc} vs {scan_fold}");
+    // The family used alone ends far higher: an upper bound only.
+    let alone = instability(&p, &InstabilitySettings::default()).unwrap();
+    assert!(alone.v_nonlinear_critical.unwrap() > 100.0, "{alone:?}");
+    // Simulations from the lowest stable orbit of the family that ends lowest.
+    let (from, x) = r
+        .lower_ends
+        .iter()
+        .filter(|e| (e.v - vnc).abs() < 1e-9)
+        .find_map(|e| e.lowest_stable.clone())
+        .expect("the lowest family's lowest stable orbit");
+    assert!(from >= vnc && from < vnc + 0.5, "{from} vs {vnc}");
+    let above = attractor_of(&p, from, &x, 40.0);
+    assert_eq!(
+        (above.kind, above.n),
+        (Kind::Periodic, Some(1)),
+        "{above:?}"
+    );
+    let below = attractor_of(&p, vnc - 0.3, &x, 100.0);
+    assert_eq!(below.kind, Kind::Stationary, "{below:?}");
+}
+
 /// The built-in ramp cross-check agrees within its step (a long test: `make test-long`).
 #[test]
 #[ignore]

@@ -270,49 +270,6 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
                 }
             )
         })?;
-    // Nelder-Mead from the best cell and its neighbours on the grid.
-    let refine_started = std::time::Instant::now();
-    let (bi, bj) = (best_k % nx, best_k / nx);
-    let step = |i: usize, n: usize| if i + 1 < n { i + 1 } else { i - 1 };
-    let simplex = [
-        (xs[bi], ys[bj]),
-        (xs[step(bi, nx)], ys[bj]),
-        (xs[bi], ys[step(bj, ny)]),
-    ];
-    let refined = if a.refine >= 3 {
-        nelder_mead(
-            &|x, y| evaluate(&states, x, y, &objective),
-            simplex,
-            kpx,
-            kpy,
-            a.refine,
-            1e-3,
-        )
-    } else {
-        vec![]
-    };
-    let refine_wall = refine_started.elapsed().as_secs_f64();
-    let all: Vec<Design> = designs.iter().chain(&refined).cloned().collect();
-    let top = best(&all, 6);
-    let optimum = top.first().cloned().expect("the grid has a best design");
-    let v_opt = optimum.objective.unwrap_or(f64::NAN);
-    // Regions within 1 and 5 m/s of the optimum: contours of the grid's objective [MN/m].
-    let (sx, _) = Param::K_px.display();
-    let (sy, _) = Param::K_py.display();
-    let gx: Vec<f64> = xs.iter().map(|x| x * sx).collect();
-    let gy: Vec<f64> = ys.iter().map(|y| y * sy).collect();
-    let values: Vec<Option<f64>> = designs.iter().map(|d| d.objective).collect();
-    let region = |margin: f64| {
-        let lines = contour_lines(&gx, &gy, &values, v_opt - margin);
-        let cells: Vec<(f64, f64)> = designs
-            .iter()
-            .filter(|d| d.objective.is_some_and(|o| o >= v_opt - margin))
-            .map(|d| (d.k_px, d.k_py))
-            .collect();
-        (lines, cells)
-    };
-    let (r1, c1) = region(1.0);
-    let (r5, c5) = region(5.0);
     // The paper's matched box (centre and corners) and the criterion design (the parameters'
     // own K_px, K_py), evaluated beside the grid.
     let corners = [
@@ -350,6 +307,83 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
             &objective,
         ),
     );
+    // Nelder-Mead from the best design known (the grid's best cell, or the paper's box or the
+    // criterion design where they are better and inside the box), with its neighbours one grid
+    // step away.
+    let refine_started = std::time::Instant::now();
+    let (bi, bj) = (best_k % nx, best_k / nx);
+    let inside =
+        |d: &Design| (kpx.0..=kpx.1).contains(&d.k_px) && (kpy.0..=kpy.1).contains(&d.k_py);
+    let seed = paper
+        .iter()
+        .chain(std::iter::once(&criterion))
+        .map(|r| &r.design)
+        .filter(|d| inside(d))
+        .chain(std::iter::once(&designs[best_k]))
+        .max_by(|p, q| {
+            p.objective
+                .unwrap_or(f64::NEG_INFINITY)
+                .total_cmp(&q.objective.unwrap_or(f64::NEG_INFINITY))
+        })
+        .map(|d| (d.k_px, d.k_py))
+        .unwrap_or((xs[bi], ys[bj]));
+    let (dx, dy) = (
+        (kpx.1 - kpx.0) / (nx - 1) as f64,
+        (kpy.1 - kpy.0) / (ny - 1) as f64,
+    );
+    let next = |v: f64, d: f64, hi: f64| if v + d <= hi { v + d } else { v - d };
+    let simplex = [
+        seed,
+        (next(seed.0, dx, kpx.1), seed.1),
+        (seed.0, next(seed.1, dy, kpy.1)),
+    ];
+    let refined = if a.refine >= 3 {
+        nelder_mead(
+            &|x, y| evaluate(&states, x, y, &objective),
+            simplex,
+            kpx,
+            kpy,
+            a.refine,
+            1e-3,
+        )
+    } else {
+        vec![]
+    };
+    let refine_wall = refine_started.elapsed().as_secs_f64();
+    // The optimum: the best design evaluated (grid, refinement, and the paper's box and the
+    // criterion design where they lie in the box).
+    let references: Vec<Design> = paper
+        .iter()
+        .chain(std::iter::once(&criterion))
+        .map(|r| r.design.clone())
+        .filter(|d| inside(d))
+        .collect();
+    let all: Vec<Design> = designs
+        .iter()
+        .chain(&refined)
+        .chain(&references)
+        .cloned()
+        .collect();
+    let top = best(&all, 6);
+    let optimum = top.first().cloned().expect("the grid has a best design");
+    let v_opt = optimum.objective.unwrap_or(f64::NAN);
+    // Regions within 1 and 5 m/s of the optimum: contours of the grid's objective [MN/m].
+    let (sx, _) = Param::K_px.display();
+    let (sy, _) = Param::K_py.display();
+    let gx: Vec<f64> = xs.iter().map(|x| x * sx).collect();
+    let gy: Vec<f64> = ys.iter().map(|y| y * sy).collect();
+    let values: Vec<Option<f64>> = designs.iter().map(|d| d.objective).collect();
+    let region = |margin: f64| {
+        let lines = contour_lines(&gx, &gy, &values, v_opt - margin);
+        let cells: Vec<(f64, f64)> = designs
+            .iter()
+            .filter(|d| d.objective.is_some_and(|o| o >= v_opt - margin))
+            .map(|d| (d.k_px, d.k_py))
+            .collect();
+        (lines, cells)
+    };
+    let (r1, c1) = region(1.0);
+    let (r5, c5) = region(5.0);
     let optimum_r = Reported::new("optimum", optimum.clone());
     let margins = vec![
         margin(&optimum_r, &paper[0]),
@@ -437,7 +471,7 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         "k_py_box": kpy,
         "grid": a.grid,
         "optimum": optimum_r,
-        "optimum_from": if designs.iter().any(|d| d.k_px == optimum.k_px && d.k_py == optimum.k_py) { "grid" } else { "refinement" },
+        "optimum_from": if designs.iter().any(|d| d.k_px == optimum.k_px && d.k_py == optimum.k_py) { "grid" } else if refined.iter().any(|d| d.k_px == optimum.k_px && d.k_py == optimum.k_py) { "refinement" } else { "reference design" },
         "best_designs": rows.iter().skip(3).collect::<Vec<_>>(),
         "criterion_design": criterion,
         "margins": margins,
