@@ -35,15 +35,26 @@ fn a_match_is_the_same_on_one_and_two_threads_and_after_a_resume() {
     let one = tmpdir("one");
     let o = run_match(&one, &["--threads", "1"]);
     let surface = read(&one.join("surface.csv"));
-    // Four designs, each with a speed and a kind (the up-ramp rule is total).
+    assert!(surface.starts_with("K_px,K_py,objective,v_L_new,v_nc_new,v_nc_kind_new,v_instability_new,v_instability_kind_new\n"), "{surface}");
+    // Four designs, each with every speed and its kind (each definition is total), ordered
+    // v_nc <= v_L (hunting exists just above v_L), and the objective is the nonlinear
+    // critical speed.
     let rows = csv_rows(&surface);
     assert_eq!(rows.len(), 4, "{surface}");
     for r in &rows {
-        let v: f64 = r[3]
-            .parse()
-            .unwrap_or_else(|_| panic!("no speed: {surface}"));
-        assert!(v > 50.0 && v <= 400.0, "{surface}");
-        assert!(!r[4].is_empty() && !r[4].starts_with("error"), "{surface}");
+        let v: Vec<f64> = [2, 3, 4, 6]
+            .iter()
+            .map(|&k| {
+                r[k].parse()
+                    .unwrap_or_else(|_| panic!("no speed in column {k}: {surface}"))
+            })
+            .collect();
+        assert!(v.iter().all(|v| *v > 40.0 && *v <= 400.0), "{surface}");
+        assert_eq!(v[0], v[2], "objective = v_nc: {surface}");
+        assert!(v[2] <= v[1] + 1e-9, "v_nc <= v_L: {surface}");
+        for k in [5, 7] {
+            assert!(!r[k].is_empty() && !r[k].starts_with("error"), "{surface}");
+        }
     }
     let json: serde_json::Value = serde_json::from_str(&read(&one.join("match.json"))).unwrap();
     assert!(json["optimum"]["objective"].as_f64().is_some());
@@ -57,8 +68,13 @@ fn a_match_is_the_same_on_one_and_two_threads_and_after_a_resume() {
     are_files(
         &one,
         &[
-            "surface_new.png",
-            "surface_min.png",
+            "surface_nonlinear-critical_new.png",
+            "surface_linear-critical_new.png",
+            "surface_instability_new.png",
+            "summary.md",
+            "pareto.csv",
+            "pareto_kpx.csv",
+            "pareto.png",
             "new/scan.toml",
             "new/values.csv",
         ],
@@ -67,7 +83,7 @@ fn a_match_is_the_same_on_one_and_two_threads_and_after_a_resume() {
     // Where families end: exactly the neighbour pairs of the 2x2 grid whose speeds differ by
     // more than the default 10 m/s (designs in rows of K_px: 0-1 and 2-3 along K_px, 0-2 and
     // 1-3 along K_py).
-    let v: Vec<f64> = rows.iter().map(|r| r[3].parse().unwrap()).collect();
+    let v: Vec<f64> = rows.iter().map(|r| r[2].parse().unwrap()).collect();
     let want = [(0, 1), (2, 3), (0, 2), (1, 3)]
         .iter()
         .filter(|(a, b)| (v[*a] - v[*b]).abs() > 10.0)
@@ -93,6 +109,46 @@ fn a_match_is_the_same_on_one_and_two_threads_and_after_a_resume() {
     let o = run_match(&resumed, &[]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("resuming"));
     assert_eq!(read(&resumed.join("surface.csv")), surface);
+    // Another objective re-reads the grid (the same cells, not recomputed), with the
+    // Nelder-Mead refinement and the tolerance box around the best design, end to end.
+    let o = run_match(
+        &resumed,
+        &[
+            "--objective",
+            "instability",
+            "--refine",
+            "3",
+            "--tolerance",
+            "0.1",
+            "--robust-candidates",
+            "1",
+        ],
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("2 of 2 lines done"), "{err}");
+    let paper = read(&resumed.join("surface.csv"));
+    let rows2 = csv_rows(&paper);
+    for (a, b) in rows.iter().zip(&rows2) {
+        assert_eq!(a[3..], b[3..], "the same cells");
+        assert_eq!(b[2], b[6], "objective = v_instability");
+    }
+    let json: serde_json::Value = serde_json::from_str(&read(&resumed.join("match.json"))).unwrap();
+    assert_eq!(json["objective"]["speed"], "instability");
+    assert_eq!(json["refinement"]["evaluations"], 3);
+    let r = &json["robust"]["best"];
+    let (nominal, robust) = (
+        r["nominal_value"].as_f64().unwrap(),
+        r["robust_value"].as_f64().unwrap(),
+    );
+    assert!(robust <= nominal, "{r}");
+    assert_eq!(
+        json["robust"]["candidates"][0]["corners"]
+            .as_array()
+            .unwrap()
+            .len(),
+        4
+    );
+    assert!(read(&resumed.join("summary.md")).contains("robust optimum"));
 }
 
 #[test]
@@ -107,6 +163,12 @@ fn bad_match_input_is_one_line_naming_it() {
         (vec!["--kpx", "5e6"], "--kpx"),
         (vec!["--kpy", "6e6,2e6"], "--kpy"),
         (vec!["--jump", "0"], "--jump"),
+        (vec!["--objective", "fast"], "--objective"),
+        (vec!["--require", "linear-critical>120"], "--require"),
+        (vec!["--require", "v_L>=120"], "--require"),
+        (vec!["--tolerance", "0.9"], "--tolerance"),
+        (vec!["--pareto", "instability"], "--pareto"),
+        (vec!["--pareto", "instability,speed"], "--pareto"),
     ] {
         let mut a = vec!["match", "--out", o];
         a.extend(&args);

@@ -144,6 +144,132 @@ pub fn evaluate(states: &[Params], k_px: f64, k_py: f64, o: &Objective) -> Desig
     Design::new(k_px, k_py, r, o)
 }
 
+/// An axis of a trade-off: a speed's worst case over the wheel states (the more the better),
+/// or the primary yaw stiffness K_px itself (the less the better: curving wants it soft).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TradeOff {
+    Speed(Speed),
+    KPx,
+}
+
+impl TradeOff {
+    /// `nonlinear-critical`, `linear-critical`, `instability` or `K_px`.
+    pub fn parse(s: &str) -> Option<TradeOff> {
+        if s == "K_px" {
+            return Some(TradeOff::KPx);
+        }
+        Speed::parse(s).map(TradeOff::Speed)
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            TradeOff::Speed(s) => s.name(),
+            TradeOff::KPx => "K_px",
+        }
+    }
+
+    /// The value to maximise (K_px counts negatively).
+    fn score(self, d: &Design) -> Option<f64> {
+        match self {
+            TradeOff::Speed(s) => d.worst(s),
+            TradeOff::KPx => Some(-d.k_px),
+        }
+    }
+
+    /// The value as reported (K_px in N/m, a speed in m/s).
+    pub fn value(self, d: &Design) -> Option<f64> {
+        match self {
+            TradeOff::Speed(s) => d.worst(s),
+            TradeOff::KPx => Some(d.k_px),
+        }
+    }
+}
+
+/// The designs no other design beats on both axes (at least as good on each, better on one),
+/// among those with both values and meeting the objective's requirements (`objective` is
+/// Some), ordered by the first axis, best first; each (K_px, K_py) once.
+pub fn pareto_front(designs: &[Design], a: TradeOff, b: TradeOff) -> Vec<Design> {
+    let scored: Vec<(&Design, f64, f64)> = designs
+        .iter()
+        .filter(|d| d.objective.is_some())
+        .filter_map(|d| Some((d, a.score(d)?, b.score(d)?)))
+        .collect();
+    let mut front: Vec<(&Design, f64, f64)> = scored
+        .iter()
+        .filter(|(_, x, y)| {
+            !scored
+                .iter()
+                .any(|(_, u, v)| u >= x && v >= y && (u > x || v > y))
+        })
+        .copied()
+        .collect();
+    front.sort_by(|p, q| q.1.total_cmp(&p.1).then(q.2.total_cmp(&p.2)));
+    let mut out: Vec<Design> = vec![];
+    for (d, _, _) in front {
+        if !out.iter().any(|o| o.k_px == d.k_px && o.k_py == d.k_py) {
+            out.push(d.clone());
+        }
+    }
+    out
+}
+
+/// A design and its worst case over a tolerance box: the corners and centre of +-`tolerance`
+/// (relative) around (K_px, K_py), each clamped into the match's box.
+#[derive(Clone, Debug, Serialize)]
+pub struct Robust {
+    pub nominal: Design,
+    pub tolerance: f64,
+    /// The box's corners (the centre is the nominal design).
+    pub corners: Vec<Design>,
+    /// The smallest objective over the centre and corners (None where one has none).
+    pub robust: Option<f64>,
+}
+
+/// The tolerance box of a design: its four corners at (1 +- tolerance) K_px, (1 +- tolerance)
+/// K_py, clamped into [x0, x1] x [y0, y1].
+pub fn tolerance_corners(
+    (k_px, k_py): (f64, f64),
+    tolerance: f64,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> [(f64, f64); 4] {
+    let x = |f: f64| (k_px * f).clamp(x0, x1);
+    let y = |f: f64| (k_py * f).clamp(y0, y1);
+    let (lo, hi) = (1.0 - tolerance, 1.0 + tolerance);
+    [
+        (x(lo), y(lo)),
+        (x(hi), y(lo)),
+        (x(lo), y(hi)),
+        (x(hi), y(hi)),
+    ]
+}
+
+/// The worst case of `nominal` over its tolerance box, the corners evaluated by `eval`.
+pub fn robust(
+    eval: &(dyn Fn(f64, f64) -> Design + Sync),
+    nominal: &Design,
+    tolerance: f64,
+    boxes: ((f64, f64), (f64, f64)),
+) -> Robust {
+    let corners: Vec<Design> =
+        tolerance_corners((nominal.k_px, nominal.k_py), tolerance, boxes.0, boxes.1)
+            .par_iter()
+            .map(|&(x, y)| eval(x, y))
+            .collect();
+    let robust = std::iter::once(nominal)
+        .chain(&corners)
+        .map(|d| d.objective)
+        .collect::<Option<Vec<f64>>>()
+        .and_then(|v| v.into_iter().reduce(f64::min));
+    Robust {
+        nominal: nominal.clone(),
+        tolerance,
+        corners,
+        robust,
+    }
+}
+
 /// Where the surface jumps: two neighbouring designs of the grid (along K_px or K_py) whose
 /// speeds (the objective's) for one wheel state differ by more than the threshold. On a smooth part
 /// of the surface neighbours lie on one family and differ little; a jump is where the family
@@ -362,6 +488,56 @@ mod tests {
         none.v_nonlinear_critical = None;
         assert_eq!(o.value(&[new, none]), None);
         assert_eq!(o.value(&[]), None);
+    }
+
+    fn two(k_px: f64, v_nc: f64, v_i: f64) -> Design {
+        let s = speeds(100.0, v_nc, v_i);
+        Design::new(k_px, 5e6, vec![s], &Objective::default())
+    }
+
+    #[test]
+    fn the_pareto_front_keeps_the_designs_nothing_beats_on_both_axes() {
+        let ds = vec![
+            two(10e6, 90.0, 100.0),
+            two(20e6, 95.0, 95.0),
+            two(30e6, 85.0, 120.0),
+            two(40e6, 84.0, 110.0), // beaten by 30e6 on both
+            two(50e6, 95.0, 90.0),  // beaten by 20e6 on both
+        ];
+        let nc = TradeOff::parse("nonlinear-critical").unwrap();
+        let inst = TradeOff::parse("instability").unwrap();
+        let f = pareto_front(&ds, nc, inst);
+        assert_eq!(
+            f.iter().map(|d| d.k_px).collect::<Vec<_>>(),
+            vec![20e6, 10e6, 30e6]
+        );
+        // Against K_px (the softer the better) the softest design always belongs.
+        let k = TradeOff::parse("K_px").unwrap();
+        let f = pareto_front(&ds, nc, k);
+        assert_eq!(
+            f.iter().map(|d| d.k_px).collect::<Vec<_>>(),
+            vec![20e6, 10e6]
+        );
+        assert!(TradeOff::parse("kpx").is_none());
+    }
+
+    #[test]
+    fn the_robust_value_is_the_worst_over_the_tolerance_box_clamped_into_the_box() {
+        let c = tolerance_corners((20e6, 9.5e6), 0.1, (2e6, 100e6), (2e6, 10e6));
+        assert_eq!(c[0], (18e6, 8.55e6));
+        assert_eq!(c[3], (22e6, 10e6)); // clamped to the box's K_py 10 MN/m
+                                        // A ridge: the objective falls off with K_py away from 9 MN/m.
+        let eval = |x: f64, y: f64| {
+            let v = 150.0 - 20.0 * ((y - 9e6) / 1e6).abs();
+            Design::new(x, y, vec![speeds(100.0, v, v)], &Objective::default())
+        };
+        let nominal = eval(20e6, 9e6);
+        let r = robust(&eval, &nominal, 0.1, ((2e6, 100e6), (2e6, 10e6)));
+        assert_eq!(r.corners.len(), 4);
+        assert!(
+            (r.robust.unwrap() - (150.0 - 20.0 * 0.9)).abs() < 1e-9,
+            "{r:?}"
+        );
     }
 
     #[test]

@@ -15,7 +15,8 @@ use crate::scalar_out::{field, Field};
 use clap::Args;
 use huntmap_analysis::match_report::{best, margin, summary_markdown, Reported};
 use huntmap_analysis::matching::{
-    evaluate, jumps, nelder_mead, speed_names, Design, Jump, Objective, Requirement,
+    evaluate, jumps, nelder_mead, pareto_front, robust, speed_names, Design, Jump, Objective,
+    Requirement, Robust, TradeOff,
 };
 use huntmap_analysis::speeds::{Speed, StateSpeeds};
 use huntmap_model::{Param, Params, Preset};
@@ -38,6 +39,22 @@ pub struct MatchArgs {
     /// linear-critical>=120 (repeatable).
     #[arg(long, value_name = "SPEED>=V")]
     pub require: Vec<String>,
+    /// Worst case over a manufacturing tolerance: the objective's minimum over the corners and
+    /// centre of +-TOL (relative) around each of the best candidates, e.g. 0.1 (0: off).
+    #[arg(long, value_name = "TOL", default_value_t = 0.0)]
+    pub tolerance: f64,
+    /// How many of the best designs the tolerance box is evaluated around.
+    #[arg(long, default_value_t = 5)]
+    pub robust_candidates: usize,
+    /// The trade-off drawn as a Pareto front: two of nonlinear-critical, linear-critical,
+    /// instability (each its worst case over the wheel states, the more the better) and K_px
+    /// (the less the better).
+    #[arg(
+        long,
+        value_name = "A,B",
+        default_value = "nonlinear-critical,instability"
+    )]
+    pub pareto: String,
     /// K_px range [N/m], e.g. 2e6,100e6.
     #[arg(long, default_value = "2e6,100e6")]
     pub kpx: String,
@@ -152,6 +169,25 @@ pub fn objective_of(a: &MatchArgs) -> Result<Objective, String> {
     Ok(Objective { speed, require })
 }
 
+/// The two axes of `--pareto A,B`.
+fn pareto_of(s: &str) -> Result<(TradeOff, TradeOff), String> {
+    let axes: Vec<&str> = s.split(',').map(str::trim).collect();
+    let parse = |n: &str| {
+        TradeOff::parse(n).ok_or_else(|| {
+            format!(
+                "--pareto {s:?}: unknown axis {n:?} (expected two of {}, K_px)",
+                speed_names()
+            )
+        })
+    };
+    match axes.as_slice() {
+        [x, y] if x != y => Ok((parse(x)?, parse(y)?)),
+        _ => Err(format!(
+            "--pareto {s:?}: expected two different axes A,B, e.g. nonlinear-critical,instability"
+        )),
+    }
+}
+
 /// A wheel state's cell as the study's speeds.
 fn state_of(c: Option<&huntmap_scan::objective::ScalarCell>) -> StateSpeeds {
     match c {
@@ -184,6 +220,19 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
     if a.refine > 200 {
         return Err(format!("--refine = {}: at most 200", a.refine));
     }
+    if !(a.tolerance.is_finite() && (0.0..=0.5).contains(&a.tolerance)) {
+        return Err(format!(
+            "--tolerance = {}: must lie in [0, 0.5] (a relative tolerance; 0: off)",
+            a.tolerance
+        ));
+    }
+    if a.robust_candidates == 0 || a.robust_candidates > 50 {
+        return Err(format!(
+            "--robust-candidates = {}: must lie in [1, 50]",
+            a.robust_candidates
+        ));
+    }
+    let pareto_axes = pareto_of(&a.pareto)?;
     let names: Vec<&str> = match a.wheels.as_str() {
         "new" => vec!["new"],
         "worn" => vec!["worn"],
@@ -384,12 +433,48 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
     };
     let (r1, c1) = region(1.0);
     let (r5, c5) = region(5.0);
+    // Worst cases over the tolerance box around the best candidates.
+    let robust_started = std::time::Instant::now();
+    let robust_of: Vec<Robust> = if a.tolerance > 0.0 {
+        top.iter()
+            .take(a.robust_candidates)
+            .map(|d| {
+                robust(
+                    &|x, y| evaluate(&states, x, y, &objective),
+                    d,
+                    a.tolerance,
+                    (kpx, kpy),
+                )
+            })
+            .collect()
+    } else {
+        vec![]
+    };
+    let robust_wall = robust_started.elapsed().as_secs_f64();
+    let robust_best = robust_of
+        .iter()
+        .filter(|r| r.robust.is_some())
+        .max_by(|p, q| {
+            p.robust
+                .unwrap_or(f64::NEG_INFINITY)
+                .total_cmp(&q.robust.unwrap_or(f64::NEG_INFINITY))
+        })
+        .cloned();
+    // The trade-offs: the Pareto fronts of the two axes, and of the objective against K_px.
+    let front = pareto_front(&all, pareto_axes.0, pareto_axes.1);
+    let front_kpx = pareto_front(&all, TradeOff::Speed(objective.speed), TradeOff::KPx);
     let optimum_r = Reported::new("optimum", optimum.clone());
     let margins = vec![
         margin(&optimum_r, &paper[0]),
         margin(&optimum_r, &criterion),
     ];
     let mut rows = vec![optimum_r.clone(), paper[0].clone(), criterion.clone()];
+    if let Some(r) = &robust_best {
+        rows.push(Reported::new(
+            format!("robust optimum (+-{:.0} %)", 100.0 * a.tolerance),
+            r.nominal.clone(),
+        ));
+    }
     rows.extend(
         top.iter()
             .skip(1)
@@ -472,7 +557,22 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         "grid": a.grid,
         "optimum": optimum_r,
         "optimum_from": if designs.iter().any(|d| d.k_px == optimum.k_px && d.k_py == optimum.k_py) { "grid" } else if refined.iter().any(|d| d.k_px == optimum.k_px && d.k_py == optimum.k_py) { "refinement" } else { "reference design" },
-        "best_designs": rows.iter().skip(3).collect::<Vec<_>>(),
+        "best_designs": rows.iter().skip(3).filter(|r| r.label.starts_with("design")).collect::<Vec<_>>(),
+        "robust": if a.tolerance > 0.0 { serde_json::json!({
+            "tolerance": a.tolerance,
+            "candidates": robust_of,
+            "best": robust_best.as_ref().map(|r| serde_json::json!({
+                "k_px": r.nominal.k_px, "k_py": r.nominal.k_py,
+                "robust_value": r.robust, "nominal_value": r.nominal.objective,
+                "loss_against_best_nominal": r.robust.zip(optimum.objective).map(|(x, y)| y - x),
+            })),
+            "wall_time_s": robust_wall,
+        }) } else { serde_json::Value::Null },
+        "pareto": {
+            "axes": [pareto_axes.0.name(), pareto_axes.1.name()],
+            "front": front.iter().map(|d| (d.k_px, d.k_py, pareto_axes.0.value(d), pareto_axes.1.value(d))).collect::<Vec<_>>(),
+            "against_k_px": front_kpx.iter().map(|d| (d.k_px, d.k_py, d.worst(objective.speed))).collect::<Vec<_>>(),
+        },
         "criterion_design": criterion,
         "margins": margins,
         "within_1_ms": { "contours_N_per_m": polys(&r1), "grid_cells": c1 },
@@ -484,7 +584,19 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         "wall_time_s": started.elapsed().as_secs_f64(),
     });
     crate::output::write_json(&a.output.out.join("match.json"), &json)?;
-    let md = summary_markdown(&objective, &names, &rows, &margins);
+    let mut md = summary_markdown(&objective, &names, &rows, &margins);
+    if let (Some(r), Some(best)) = (&robust_best, optimum.objective) {
+        md.push_str(&format!(
+            "\nWith a tolerance of +-{:.0} % on K_px and K_py (the worst of the box's corners and centre, over the {} best designs), the robust optimum is K_px = {:.2}, K_py = {:.2} MN/m: {} m/s at worst, {} m/s below the best nominal design.\n",
+            100.0 * a.tolerance,
+            robust_of.len(),
+            r.nominal.k_px * 1e-6,
+            r.nominal.k_py * 1e-6,
+            r.robust.map_or("-".into(), |v| format!("{v:.2}")),
+            r.robust.map_or("-".into(), |v| format!("{:.2}", best - v)),
+        ));
+    }
+    write_pareto(a, pareto_axes, &all, &front, &front_kpx, objective.speed)?;
     write_atomic(&a.output.out.join("summary.md"), md.as_bytes())?;
     draw(a, &names, &grids, &designs, &rows, &r1)?;
     crate::output::write_run_meta(&a.output.out, "match")?;
@@ -551,6 +663,65 @@ pub fn run(a: &MatchArgs) -> Result<(), String> {
         refined.len(),
         a.output.out.display()
     );
+    Ok(())
+}
+
+/// `pareto.csv` (the front of the two axes), `pareto_kpx.csv` (the objective's speed against
+/// K_px) and their pictures: every design evaluated as a grey point, the front joined.
+fn write_pareto(
+    a: &MatchArgs,
+    (ax, ay): (TradeOff, TradeOff),
+    all: &[Design],
+    front: &[Design],
+    front_kpx: &[Design],
+    speed: Speed,
+) -> Result<(), String> {
+    use huntmap_plot::{save_figure, Figure, Series};
+    let unit = |t: TradeOff, v: f64| if t == TradeOff::KPx { v * 1e-6 } else { v };
+    let label = |t: TradeOff| match t {
+        TradeOff::KPx => "K_px [MN/m]".to_string(),
+        TradeOff::Speed(s) => format!("worst-case {} [m/s]", s.symbol()),
+    };
+    for ((x, y), designs, file) in [
+        ((ax, ay), front, "pareto"),
+        (
+            (TradeOff::KPx, TradeOff::Speed(speed)),
+            front_kpx,
+            "pareto_kpx",
+        ),
+    ] {
+        let mut csv = Csv::new(&["K_px", "K_py", x.name(), y.name()]);
+        for d in designs {
+            csv.row([
+                f(d.k_px),
+                f(d.k_py),
+                opt(x.value(d).map(f)),
+                opt(y.value(d).map(f)),
+            ]);
+        }
+        csv.write(&a.output.out.join(format!("{file}.csv")))?;
+        let pts = |ds: &[Design]| -> Vec<(f64, f64)> {
+            ds.iter()
+                .filter(|d| d.objective.is_some())
+                .filter_map(|d| Some((unit(x, x.value(d)?), unit(y, y.value(d)?))))
+                .collect()
+        };
+        let mut line = pts(designs);
+        line.sort_by(|p, q| p.0.total_cmp(&q.0));
+        let fig = Figure::new(
+            format!("Trade-off: {} against {}", y.name(), x.name()),
+            label(x),
+            label(y),
+        )
+        .with_series(
+            Series::points(pts(all), 3)
+                .with_color((170, 170, 170))
+                .with_label("designs evaluated"),
+        )
+        .with_series(Series::line(line.clone()).with_label("Pareto front"))
+        .with_series(Series::markers(line, 6));
+        save_figure(&fig, &a.output.out.join(file)).map_err(|e| e.to_string())?;
+    }
     Ok(())
 }
 
