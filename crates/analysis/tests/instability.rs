@@ -317,6 +317,10 @@ fn other_families_are_listed_once_confirmed_and_independent_of_threads() {
     };
     assert_eq!(key(&one), key(&two));
     assert_eq!(one.v_instability, two.v_instability);
+    // The nonlinear critical speed over every family (and the ramp from above, run beside
+    // them) is the same too, and with the family search it is no higher than the family used's.
+    assert_eq!(one.v_nonlinear_critical, two.v_nonlinear_critical);
+    assert_eq!(one.nonlinear_critical_kind, two.nonlinear_critical_kind);
     let fams = &one.other_families;
     eprintln!("{fams:#?}");
     assert!(
