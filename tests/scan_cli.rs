@@ -102,11 +102,20 @@ fn stopped_and_killed_scans_resume_to_identical_bytes() {
     );
     same_results(&a, &c);
 
-    // plot redraws from the stored map.
+    // plot redraws from the stored map and the critical curves stored beside it (computed
+    // once, by the scan).
     std::fs::remove_file(a.join("regions_w1.png")).unwrap();
     let o = huntmap(&["plot", a.to_str().unwrap()]);
-    ok(&o);
+    let msg = ok(&o);
     assert!(a.join("regions_w1.png").exists());
+    assert!(!msg.contains("computing"), "{msg}");
+    // Without them (a scan of an older huntmap) it computes them, and says so.
+    std::fs::remove_file(a.join("critical.bin")).unwrap();
+    let msg = ok(&huntmap(&["plot", a.to_str().unwrap()]));
+    assert!(
+        msg.contains("critical.bin are missing: computing them"),
+        "{msg}"
+    );
     let _ = std::fs::remove_dir_all(&root);
 }
 

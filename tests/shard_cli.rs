@@ -1,6 +1,7 @@
 //! `huntmap scan --shard I/N`, `huntmap merge` and `huntmap slurm`: shards merged end with the
-//! bytes of an unsharded scan; a missing, incomplete, foreign, damaged or other-version shard is a
-//! one-line error naming it; the Slurm scripts run the shards as an array with a dependent merge.
+//! bytes of an unsharded scan (its critical curves too: merge reads those the shards stored); a
+//! missing, incomplete, foreign, damaged or other-version shard is a one-line error naming it;
+//! the Slurm scripts run the shards as an array with a dependent merge.
 
 mod common;
 use common::{huntmap, huntmap_into, ok, scan_file};
@@ -32,7 +33,14 @@ fn same_results(a: &Path, b: &Path) {
     common::same_files(
         a,
         b,
-        &["map.bin", "cells.csv", "boundaries.csv", "regions_w1.svg"],
+        &[
+            "map.bin",
+            "critical.bin",
+            "cells.csv",
+            "boundaries.csv",
+            "critical.csv",
+            "regions_w1.svg",
+        ],
     );
 }
 

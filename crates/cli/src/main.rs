@@ -9,6 +9,7 @@
 
 mod continue_cmd;
 mod critical;
+mod curves_out;
 mod diagram;
 mod disturbance;
 mod instability;

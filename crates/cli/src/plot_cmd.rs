@@ -1,10 +1,11 @@
 //! `huntmap plot results/<name>`: redraws a scan's region maps from its stored map (`map.bin`),
-//! one picture per mapped wheelset: cells coloured by class, the refined boundaries as lines.
+//! one picture per mapped wheelset: cells coloured by class, the refined boundaries as lines,
+//! the critical curves the scan stored beside its map (`critical.bin`).
 
 use clap::Args;
-use huntmap_analysis::critical_curves::{critical_curves, hopf_samples, CriticalCurves};
 use huntmap_model::Param;
 use huntmap_plot::{save_region_map, ClassStyle, MapAxes, MapCurve, RegionMap};
+use huntmap_scan::critical::StoredCurves;
 use huntmap_scan::scanfile::{parse, Which};
 use huntmap_scan::{region_label, set_label, store, Boundary, LineResult, ScanSpec};
 use std::path::{Path, PathBuf};
@@ -22,9 +23,8 @@ pub fn run(a: &PlotArgs) -> Result<(), String> {
         .ok_or_else(|| format!("{} not found (run huntmap scan first)", path.display()))?;
     let spec = parse(&map.spec_text).map_err(|e| format!("{}: scan file: {e}", path.display()))?;
     let files = if spec.objective.is_classes() {
-        let done: Vec<LineResult> = map.lines.iter().flatten().cloned().collect();
-        let curves = critical_curves(&spec, &done);
-        draw(&a.dir, &spec, &map.lines, curves.as_ref())?
+        let curves = crate::curves_out::stored_or_computed(&a.dir, &spec, &map);
+        draw(&a.dir, &spec, &map.lines, Some(&curves))?
     } else {
         crate::scalar_out::draw(&a.dir, &spec, &map.lines)?
     };
@@ -72,12 +72,12 @@ impl MapKind {
 
 /// Region-map pictures `regions_w<k>.png/.svg` (primary ramp), `regions_w<k>_down` and
 /// `regions_w<k>_coexist` for every mapped wheelset, with the Hopf curve (v_L) where v is an
-/// axis and the fold curve (nonlinear critical speed) where `curves` has it.
+/// axis and the fold curve (nonlinear critical speed) where `curves` has them.
 pub fn draw(
     dir: &Path,
     spec: &ScanSpec,
     lines: &[Option<LineResult>],
-    curves: Option<&CriticalCurves>,
+    curves: Option<&StoredCurves>,
 ) -> Result<Vec<PathBuf>, String> {
     let over = curves_of(spec, curves);
     let mut files = Vec::new();
@@ -101,7 +101,7 @@ pub fn draw(
 
 /// The Hopf curve v_L (41 values of the other axis) and, where the scan has a down ramp in v,
 /// the fold of the period-1 family per line, in picture coordinates.
-fn curves_of(spec: &ScanSpec, curves: Option<&CriticalCurves>) -> Vec<MapCurve> {
+fn curves_of(spec: &ScanSpec, curves: Option<&StoredCurves>) -> Vec<MapCurve> {
     let (sx, _) = spec.x.param.display();
     let (sy, _) = spec.y.param.display();
     let v_is_x = spec.x.param == Param::v;
@@ -113,18 +113,19 @@ fn curves_of(spec: &ScanSpec, curves: Option<&CriticalCurves>) -> Vec<MapCurve> 
         }
     };
     let mut out = Vec::new();
-    if let Some(h) = hopf_samples(spec, 41) {
+    let Some(c) = curves else {
+        return out;
+    };
+    if let Some(h) = &c.hopf {
         out.push(MapCurve::hopf(
             h.iter().map(|&(o, v)| point(v, o)).collect(),
         ));
     }
-    if let Some(c) = curves {
-        if c.v_fold.iter().any(Option::is_some) {
-            let pts = c
-                .line_values
+    if let Some(rows) = c.per_line() {
+        if rows.iter().any(|r| r.v_fold.is_some()) {
+            let pts = rows
                 .iter()
-                .zip(&c.v_fold)
-                .map(|(&o, v)| point(v.unwrap_or(f64::NAN), o))
+                .map(|r| point(r.v_fold.unwrap_or(f64::NAN), r.line_value))
                 .collect();
             out.push(MapCurve::fold(pts));
         }

@@ -1,18 +1,20 @@
-//! `huntmap scan scans/X.toml`: a parameter plane into a region map. Lines of the ramped axis run
-//! in parallel, each finished line is checkpointed in `map.bin`; a stopped scan rerun with the
-//! same command resumes and ends with the same bytes as an uninterrupted one.
+//! `huntmap scan scans/X.toml`: a parameter plane into a region map. The scan engine
+//! (`huntmap_scan::request`) runs it: lines of the ramped axis in parallel, each finished line
+//! checkpointed in `map.bin`, a stopped scan resumed by the same command to the same bytes as an
+//! uninterrupted one, the critical curves computed once at the end and stored beside the map.
+//! This parses the command, calls the engine and writes the outputs.
 
-use crate::output::{claim, f, f7, git_commit, opt, staged, write_json, Csv};
+use crate::output::{claim, f, f7, git_commit, opt, staged, write_json, Csv, LOCK_FILE};
 use clap::Args;
-use huntmap_scan::grid::{evaluations, run_lines_with, Control};
+use huntmap_scan::grid::evaluations;
+use huntmap_scan::request::{
+    default_out, merge_shards, Finished, Progress, RunInfo, ScanHooks, ScanOutcome, ScanRequest,
+};
 use huntmap_scan::scanfile::parse;
-use huntmap_scan::shard::{self, ShardFile, ShardId};
-use huntmap_scan::store::{self, Journal, StoreError, StoredMap};
-use huntmap_scan::{region_label, set_label, LineResult, ScanError, ScanSpec};
+use huntmap_scan::{region_label, set_label, LineResult, ScanSpec};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
-use std::time::Instant;
+use std::sync::OnceLock;
 
 /// The scan file and the output directory of a command that runs a scan (`scan`, and `slurm`,
 /// whose jobs run it as shards).
@@ -36,9 +38,7 @@ impl ScanFile {
 
     /// --out, or `results/<name>` of the scan `spec`.
     pub fn out_dir(&self, spec: &ScanSpec) -> PathBuf {
-        self.out
-            .clone()
-            .unwrap_or_else(|| Path::new("results").join(&spec.name))
+        self.out.clone().unwrap_or_else(|| default_out(spec))
     }
 }
 
@@ -78,348 +78,82 @@ pub struct MergeArgs {
     pub force: bool,
 }
 
-/// The most worker threads: 4 per core, and never above 1024.
-fn max_threads() -> usize {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    (4 * cores).min(1024)
-}
+/// The engine's notes on stderr and its progress as a bar (drawn only on a terminal).
+#[derive(Default)]
+struct Bar(OnceLock<ProgressBar>);
 
-/// CPU seconds per second of simulated time, measured on scans/quick-vkpy.toml (253 cells of
-/// 10 s transient + 10 s record, 11 first transients of 40 s: 10.5 s on one thread, with the
-/// refinement), about 2e-3.
-const CPU_PER_SIMULATED_S: f64 = 2e-3;
-
-/// Cells above which a scan runs only with --yes.
-const MAX_CELLS_UNASKED: f64 = 1e6;
-
-/// Refuses a scan of more than `MAX_CELLS_UNASKED` cells without --yes, saying how long it would
-/// take; prints the estimate for one above 1e5 cells.
-fn check_size(spec: &ScanSpec, lines: usize, threads: usize, yes: bool) -> Result<(), String> {
-    let (ramp, _) = spec.axes();
-    let cells = lines as f64 * ramp.points as f64;
-    let simulated =
-        cells * (spec.sim.transient + spec.sim.record) + lines as f64 * spec.first_transient;
-    let hours = simulated * CPU_PER_SIMULATED_S / 3600.0;
-    let estimate = format!(
-        "{} cells, about {} CPU hours ({} h on {threads} threads, at {CPU_PER_SIMULATED_S:e} s of CPU per simulated second)",
-        huntmap_model::error::short(cells),
-        huntmap_model::error::short((hours * 10.0).round() / 10.0),
-        huntmap_model::error::short((hours / threads as f64 * 10.0).round() / 10.0),
-    );
-    if cells > MAX_CELLS_UNASKED && !yes {
-        return Err(format!(
-            "scan of {estimate}: more than 1e6 cells; add --yes to run it, or use fewer points"
-        ));
+impl Progress for Bar {
+    fn note(&self, line: &str) {
+        eprintln!("{line}");
     }
-    if cells > 1e5 {
-        eprintln!("scan: {estimate}");
+    fn start(&self, total: u64, done: u64) {
+        let bar = ProgressBar::new(total);
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} cells  {per_sec}  {elapsed} elapsed, {eta} left",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        bar.set_position(done);
+        bar.reset_eta();
+        let _ = self.0.set(bar);
     }
-    Ok(())
+    fn cell(&self) {
+        if let Some(b) = self.0.get() {
+            b.inc(1);
+        }
+    }
+    fn finish(&self) {
+        if let Some(b) = self.0.get() {
+            b.finish_and_clear();
+        }
+    }
 }
 
 pub fn run(a: &ScanArgs) -> Result<(), String> {
     let (text, spec) = a.scan.read()?;
-    if a.threads == Some(0) {
-        return Err("--threads 0: must be at least 1".into());
+    let bar = Bar::default();
+    let plan = ScanRequest {
+        text,
+        spec,
+        scan_file: a.scan.file.display().to_string(),
+        out: a.scan.out.clone(),
+        threads: a.threads,
+        fresh: a.fresh,
+        force: a.force,
+        max_lines: a.max_lines,
+        shard: a.shard.clone(),
+        yes: a.yes,
     }
-    if let Some(t) = a.threads.filter(|&t| t > max_threads()) {
-        return Err(format!(
-            "--threads {t}: at most {} (4 per core of this machine, at most 1024)",
-            max_threads()
-        ));
-    }
-    let shard_id = a.shard.as_deref().map(ShardId::parse).transpose()?;
-    let n_lines = spec.axes().1.points;
-    if let Some(id) = shard_id.filter(|id| id.count > n_lines) {
-        return Err(format!(
-            "--shard {id}: N = {} is above the scan's {n_lines} lines (a shard would own no line)",
-            id.count
-        ));
-    }
-    let n_owned_lines =
-        shard_id.map_or(n_lines, |id| (n_lines + id.count - 1 - id.index) / id.count);
-    let threads_est = a.threads.unwrap_or_else(|| rayon::current_num_threads());
-    check_size(&spec, n_owned_lines, threads_est, a.yes)?;
-    let out = a.scan.out_dir(&spec);
+    .check(&bar)?;
     // Held until the scan returns: a second run into the same folder is refused.
-    let lock = shard_id.map_or(crate::output::LOCK_FILE.to_string(), |id| {
-        format!(".{}.lock", id.file_name())
-    });
-    let _claim = claim(&out, "scan", &lock, a.force)?;
-    let map_path = match shard_id {
-        Some(id) => out.join(id.file_name()),
-        None => out.join("map.bin"),
+    let lock = plan.lock().unwrap_or_else(|| LOCK_FILE.to_string());
+    let _claim = claim(&plan.out, "scan", &lock, a.force)?;
+    let hooks = ScanHooks {
+        objective: objective(&plan.req.spec),
+        curves: &crate::curves_out::compute,
+        progress: &bar,
     };
-    let fingerprint = spec.fingerprint();
-    let mut lines: Vec<Option<LineResult>> = vec![None; n_lines];
-    // Never overwrite another scan's results unasked (a damaged map.bin is recomputed below).
-    if !a.force {
-        if let Ok(Some(m)) = store::load(&out.join("map.bin")) {
-            if m.fingerprint != fingerprint {
-                return Err(format!(
-                    "{} holds the results of another scan (its map.bin was made from a different scan file); use --force to replace them, or another --out",
-                    out.display()
-                ));
-            }
-        }
-        // Nor mix shards of two scan files in one folder (merge would refuse them only later).
-        if let Some(other) = shard::shard_paths(&out)?
-            .into_iter()
-            .find(|p| *p != map_path)
-        {
-            if let Ok(Some(s)) = shard::load(&other) {
-                if s.map.fingerprint != fingerprint {
-                    return Err(format!(
-                        "{} holds shards of another scan ({} was made from a different scan file); use --force to add to them anyway, or another --out",
-                        out.display(),
-                        other.display()
-                    ));
-                }
-            }
-        }
-    }
-    if !a.fresh {
-        let loaded = match shard_id {
-            None => store::load(&map_path),
-            Some(id) => shard::load(&map_path).map(|s| {
-                s.filter(|s| {
-                    let same = s.version == shard::VERSION && s.shard == id;
-                    if !same {
-                        eprintln!(
-                            "scan: {} was written by huntmap {} as shard {}; starting it afresh",
-                            map_path.display(),
-                            s.version,
-                            s.shard
-                        );
-                    }
-                    same
-                })
-                .map(|s| s.map)
-            }),
-        };
-        match loaded {
-            Ok(Some(m)) if m.fingerprint == fingerprint && m.lines.len() == n_lines => {
-                let done = m.lines.iter().filter(|l| l.is_some()).count();
-                if done > 0 {
-                    eprintln!(
-                        "scan: resuming from {}: {done} of {n_lines} lines done",
-                        map_path.display()
-                    );
-                }
-                lines = m.lines;
-            }
-            Ok(Some(_)) => eprintln!(
-                "scan: {} holds another scan (the scan file changed); starting afresh",
-                map_path.display()
-            ),
-            Ok(None) => {}
-            Err(e @ StoreError::Corrupt { .. }) => {
-                eprintln!("scan: warning: {e}; its lines are recomputed")
-            }
-            Err(e) => return Err(e.to_string()),
-        }
-    }
-    // Lines finished after the checkpoint was last written whole.
-    let replayed = if a.fresh {
-        store::Replayed::default()
-    } else {
-        store::replay(&map_path, fingerprint, &mut lines).map_err(|e| e.to_string())?
-    };
-    if let Some(d) = &replayed.damaged {
-        eprintln!("scan: warning: {d}; the lines after it are recomputed");
-    }
-    if replayed.applied > 0 {
-        eprintln!(
-            "scan: {} lines from {}",
-            replayed.applied,
-            store::journal_path(&map_path).display()
-        );
-    }
-    if let Some(id) = shard_id {
-        // Only the shard's own lines count (a shard file never holds others).
-        for (j, l) in lines.iter_mut().enumerate() {
-            if !id.owns(j) {
-                *l = None;
-            }
-        }
-    }
-    let owned = |j: usize| shard_id.map_or(true, |id| id.owns(j));
-    let n_owned = (0..n_lines).filter(|&j| owned(j)).count();
-    let threads = a.threads.unwrap_or(0);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| format!("--threads: {e}"))?;
-    let threads = pool.current_num_threads();
-    let cells_per_line = spec.axes().0.points * (1 + usize::from(spec.both) + spec.starts.len());
-    let total = (n_owned * cells_per_line) as u64;
-    let resumed = lines.iter().filter(|l| l.is_some()).count();
-    let bar = ProgressBar::new(total);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} cells  {per_sec}  {elapsed} elapsed, {eta} left",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar.set_position((resumed * cells_per_line) as u64);
-    bar.reset_eta();
-    let scan_file = a.scan.file.display().to_string();
-    let save = |m: &StoredMap| -> Result<(), StoreError> {
-        match shard_id {
-            None => store::save(&map_path, m),
-            Some(id) => shard::save(
-                &map_path,
-                &ShardFile {
-                    version: shard::VERSION.into(),
-                    shard: id,
-                    scan_file: scan_file.clone(),
-                    map: m.clone(),
-                },
-            ),
-        }
-    };
-    let map0 = StoredMap {
-        spec_text: text.clone(),
-        fingerprint,
-        lines: lines.clone(),
-    };
-    // The journal is emptied below: what it held goes into the checkpoint first.
-    if replayed.applied > 0 {
-        save(&map0).map_err(|e| kept(&e, &map_path))?;
-    }
-    let state = Mutex::new(Checkpoint {
-        journal: Journal::create(&map_path).map_err(|e| kept(&e, &map_path))?,
-        map: map0,
-        // What the checkpoint file already holds counts as folded (unless it is replaced).
-        folded: if a.fresh {
-            0
-        } else {
-            std::fs::metadata(&map_path).map_or(0, |m| m.len())
-        },
-    });
-    let line_done = |l: &LineResult| -> Result<(), ScanError> {
-        let mut guard = state
-            .lock()
-            .map_err(|_| ScanError::Other("checkpoint lock poisoned".into()))?;
-        let c = &mut *guard;
-        c.map.lines[l.index] = Some(l.clone());
-        let failed = |e: StoreError| ScanError::Other(kept(&e, &map_path));
-        c.journal.append(fingerprint, l).map_err(failed)?;
-        // Fold the journal into the checkpoint after the first line (so that the results
-        // directory says at once whose it is) and whenever it outgrows what was folded
-        // before: whole rewrites then cost a bounded multiple of the final map's size.
-        if c.folded == 0 || c.journal.bytes() > c.folded.max(JOURNAL_FOLD_MIN) {
-            save(&c.map).map_err(failed)?;
-            c.folded += c.journal.bytes();
-            c.journal = Journal::create(&map_path).map_err(failed)?;
-        }
-        Ok(())
-    };
-    let control = match a.max_lines {
-        Some(n) => Control::with_budget(n),
-        None => Control::default(),
-    };
-    let started = Instant::now();
-    let w0 = huntmap_ode::work();
-    let x0 = huntmap_scan::cell::extension_cpu_s();
-    let lines = pool
-        .install(|| {
-            run_lines_with(
-                &spec,
-                lines,
-                &owned,
-                objective(&spec),
-                &control,
-                &|| bar.inc(1),
-                &line_done,
-            )
-        })
-        .map_err(|e| e.to_string())?;
-    bar.finish_and_clear();
-    let wall = started.elapsed().as_secs_f64();
-    let map = StoredMap {
-        spec_text: text,
-        fingerprint,
-        lines,
-    };
-    save(&map).map_err(|e| kept(&e, &map_path))?;
-    let journal = state
-        .into_inner()
-        .map_err(|_| "checkpoint lock poisoned".to_string())?
-        .journal;
-    journal.remove().map_err(|e| e.to_string())?;
-    let done = (0..n_lines)
-        .filter(|&j| owned(j) && map.lines[j].is_some())
-        .count();
-    let computed = done - resumed;
-    if done < n_owned {
-        eprintln!(
-            "scan: stopped with {done} of {n_owned} lines done ({:.1} s); run the same command to resume",
-            wall
-        );
-        return Ok(());
-    }
-    if let Some(id) = shard_id {
-        eprintln!(
+    match plan.run(&hooks)? {
+        ScanOutcome::Stopped { done, owned, wall } => eprintln!(
+            "scan: stopped with {done} of {owned} lines done ({wall:.1} s); run the same command to resume"
+        ),
+        ScanOutcome::ShardDone {
+            id,
+            done,
+            computed,
+            wall,
+        } => eprintln!(
             "scan {}: shard {id} done ({done} lines, {computed} computed in {wall:.1} s), written to {}; combine the shards with huntmap merge {}",
-            spec.name,
-            map_path.display(),
-            out.display()
-        );
-        return Ok(());
+            plan.req.spec.name,
+            plan.map_path.display(),
+            plan.out.display()
+        ),
+        ScanOutcome::Finished(f) => {
+            write_results(&plan.out, &f).map_err(|e| plan.outputs_failed(&e))?
+        }
     }
-    let run = RunInfo {
-        scan_file: scan_file.clone(),
-        threads: Some(threads),
-        wall,
-        resumed,
-        computed,
-        shards: None,
-        rhs_evaluations: Some(huntmap_ode::work().since(w0)),
-        extension_cpu_s: Some(huntmap_scan::cell::extension_cpu_s() - x0),
-    };
-    write_results(&out, &spec, &map, &run).map_err(|e| {
-        format!(
-            "{e}; the finished map is saved in {}: run the same command again to write the outputs",
-            map_path.display()
-        )
-    })
-}
-
-/// The journal is folded into the checkpoint file when it is larger than this and than all
-/// the journal bytes folded before.
-const JOURNAL_FOLD_MIN: u64 = 1 << 20;
-
-/// A scan's checkpoint while it runs: the map so far, the journal of the lines finished since
-/// the checkpoint file was last written whole, and the journal bytes folded into it so far.
-struct Checkpoint {
-    map: StoredMap,
-    journal: Journal,
-    folded: u64,
-}
-
-/// A failed checkpoint write, in one line: what failed, and that the previous checkpoint (if
-/// any) is untouched, so the same command resumes from it.
-fn kept(e: &StoreError, map_path: &Path) -> String {
-    format!(
-        "{e}; {} keeps the lines saved before: run the same command again to resume",
-        map_path.display()
-    )
-}
-
-/// How a finished map came about, for meta.json.
-struct RunInfo {
-    scan_file: String,
-    threads: Option<usize>,
-    wall: f64,
-    resumed: usize,
-    computed: usize,
-    shards: Option<usize>,
-    /// Right-hand-side evaluations of this run (the lines computed; none for a merge).
-    rhs_evaluations: Option<huntmap_ode::Work>,
-    /// Thread time (summed over workers) after each cell's first simulation (centre checks, extensions, Lyapunov split)
-    /// in this run (none for a merge) [s].
-    extension_cpu_s: Option<f64>,
+    Ok(())
 }
 
 /// What the centre check and the extension did, over every cell of every start: cells the
@@ -463,7 +197,7 @@ fn objective(spec: &ScanSpec) -> Option<&'static huntmap_scan::grid::LineObjecti
 fn write_meta(
     out: &Path,
     spec: &ScanSpec,
-    map: &StoredMap,
+    map: &huntmap_scan::StoredMap,
     run: &RunInfo,
     own: serde_json::Value,
 ) -> Result<(), String> {
@@ -497,7 +231,7 @@ fn write_meta(
 fn write_scalar_results(
     out: &Path,
     spec: &ScanSpec,
-    map: &StoredMap,
+    map: &huntmap_scan::StoredMap,
     run: &RunInfo,
 ) -> Result<(), String> {
     crate::scalar_out::write_tables(out, spec, &map.lines)?;
@@ -546,13 +280,10 @@ fn write_scalar_results(
     Ok(())
 }
 
-/// The outputs of a finished scan: cells.csv, boundaries.csv, the region maps and meta.json.
-fn write_results(
-    out: &Path,
-    spec: &ScanSpec,
-    map: &StoredMap,
-    run: &RunInfo,
-) -> Result<(), String> {
+/// The outputs of a finished scan: cells.csv, boundaries.csv, critical.csv, the region maps
+/// and meta.json.
+fn write_results(out: &Path, f: &Finished) -> Result<(), String> {
+    let (spec, map, run) = (&f.spec, &f.map, &f.run);
     if !spec.objective.is_classes() {
         return write_scalar_results(out, spec, map, run);
     }
@@ -561,13 +292,11 @@ fn write_results(
     let ev = evaluations(spec, &map.lines);
     write_cells(out, spec, &map.lines)?;
     write_boundaries(out, spec, &map.lines)?;
-    let done: Vec<LineResult> = map.lines.iter().flatten().cloned().collect();
-    let curves = huntmap_analysis::critical_curves::critical_curves(spec, &done);
-    if let Some(c) = &curves {
-        write_critical(out, spec, c)?;
+    if let Some(c) = &f.curves {
+        crate::curves_out::write_critical(out, spec, c)?;
     }
     staged(out, |dir| {
-        crate::plot_cmd::draw(dir, spec, &map.lines, curves.as_ref())
+        crate::plot_cmd::draw(dir, spec, &map.lines, f.curves.as_ref())
     })?;
     let cells_computed = run.computed * cells_per_line;
     let own = serde_json::json!({
@@ -607,49 +336,18 @@ fn write_results(
     Ok(())
 }
 
-/// `huntmap merge results/<name>`: checks the shards and writes map.bin and the usual outputs,
-/// the same bytes as an unsharded scan.
+/// `huntmap merge results/<name>`: checks the shards and writes map.bin, critical.bin and the
+/// usual outputs, the same bytes as an unsharded scan.
 pub fn merge(a: &MergeArgs) -> Result<(), String> {
-    let started = Instant::now();
     if !a.dir.is_dir() {
         return Err(format!(
             "cannot read {}: no such directory",
             a.dir.display()
         ));
     }
-    let _claim = claim(&a.dir, "scan", crate::output::LOCK_FILE, a.force)?;
-    let (map, scan_file) = shard::merge(&a.dir)?;
-    // Never replace another scan's finished map unasked (as scan refuses the same).
-    if !a.force {
-        if let Ok(Some(m)) = store::load(&a.dir.join("map.bin")) {
-            if m.fingerprint != map.fingerprint {
-                return Err(format!(
-                    "{} holds the results of another scan (its map.bin was made from a different scan file than the shards); use --force to replace them",
-                    a.dir.display()
-                ));
-            }
-        }
-    }
-    let spec = parse(&map.spec_text).map_err(|e| format!("scan file stored in the shards: {e}"))?;
-    if spec.fingerprint() != map.fingerprint {
-        return Err(format!(
-            "the shards in {} were made from a scan that this huntmap reads differently; rerun them",
-            a.dir.display()
-        ));
-    }
-    let n = shard::shard_paths(&a.dir)?.len();
-    store::save(&a.dir.join("map.bin"), &map).map_err(|e| e.to_string())?;
-    let run = RunInfo {
-        scan_file,
-        threads: None,
-        wall: started.elapsed().as_secs_f64(),
-        resumed: map.lines.len(),
-        computed: 0,
-        shards: Some(n),
-        rhs_evaluations: None,
-        extension_cpu_s: None,
-    };
-    write_results(&a.dir, &spec, &map, &run)
+    let _claim = claim(&a.dir, "scan", LOCK_FILE, a.force)?;
+    let merged = merge_shards(&a.dir, a.force)?;
+    write_results(&a.dir, &merged)
 }
 
 fn joined(v: &[f64]) -> String {
@@ -730,44 +428,6 @@ fn write_cells(dir: &Path, spec: &ScanSpec, lines: &[Option<LineResult>]) -> Res
         }
     }
     csv.write(&dir.join("cells.csv"))
-}
-
-/// `critical.csv`: per line, the linear critical speed v_L (Hopf of the centred equilibrium)
-/// and the fold of the period-1 family (nonlinear critical speed, by continuation), beside the
-/// scan's own boundaries where the centred state gives way (up ramp) and where hunting stops
-/// (down ramp; the lowest hunting cell where the refinement stopped at an intermediate class,
-/// `fold_scan_refined` false), and the width of the bistable band (v_L - fold).
-fn write_critical(
-    dir: &Path,
-    spec: &ScanSpec,
-    c: &huntmap_analysis::critical_curves::CriticalCurves,
-) -> Result<(), String> {
-    let (_, line) = spec.axes();
-    let mut csv = Csv::new(&[
-        line.param.name(),
-        "v_linear",
-        "v_fold",
-        "v_leave_scan",
-        "v_fold_scan",
-        "fold_scan_refined",
-        "bistable_width",
-    ]);
-    for k in 0..c.line_values.len() {
-        let width = match (c.v_linear[k], c.v_fold[k]) {
-            (Some(l), Some(f)) => Some(f7(l - f)),
-            _ => None,
-        };
-        csv.row([
-            f(c.line_values[k]),
-            opt(c.v_linear[k].map(f7)),
-            opt(c.v_fold[k].map(f7)),
-            opt(c.v_leave_scan[k].map(f7)),
-            opt(c.v_fold_scan[k].map(f7)),
-            c.fold_scan_refined[k].to_string(),
-            opt(width),
-        ]);
-    }
-    csv.write(&dir.join("critical.csv"))
 }
 
 /// `boundaries.csv`: every refined class change.

@@ -17,7 +17,10 @@
 //! - `refine`: bisection of class changes along the ramped axis;
 //! - `checksum`: FNV-1a, the map files' checksum and the scan files' fingerprint;
 //! - `store`: the map and checkpoint file (bincode with a checksum);
-//! - `shard`: slices of a scan for clusters (`--shard I/N`) and their merge.
+//! - `shard`: slices of a scan for clusters (`--shard I/N`) and their merge;
+//! - `critical`: the critical curves beside a scan, as stored (`critical.bin`, and in shards);
+//! - `request`: a scan as a command runs it: its checks, resumption, checkpoints and the
+//!   critical curves computed once at its end, and the merge of its shards.
 //!
 //! Data and leaf algorithms sit below those that use them (error, checksum, recording, period,
 //! classify, simulate, ...): no module imports one that imports it back.
@@ -25,6 +28,7 @@
 pub mod cell;
 pub mod checksum;
 pub mod classify;
+pub mod critical;
 pub mod diagram;
 pub mod diagram_spec;
 pub mod error;
@@ -34,6 +38,7 @@ pub mod objective;
 pub mod period;
 pub mod recording;
 pub mod refine;
+pub mod request;
 pub mod scanfile;
 pub mod shard;
 pub mod simulate;

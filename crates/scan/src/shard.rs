@@ -2,13 +2,16 @@
 //! warm-started lines, so a line's result is the same whichever process computes it). A shard's
 //! results and checkpoint are one file, `shard-<i>-of-<n>.bin` in the results directory, in the
 //! container of `store.rs` with its own magic; [`merge`] checks a set of shards and combines them
-//! into the [`StoredMap`] an unsharded scan writes.
+//! into the [`StoredMap`] an unsharded scan writes, and the critical curves each finished shard
+//! stores for its lines into those of the whole scan.
 
+use crate::critical::StoredCurves;
 use crate::store::{self, StoreError, StoredMap};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-const SHARD_MAGIC: &[u8; 8] = b"HUNTSHD\x02";
+/// Version 3: a finished shard holds the critical curves of its lines.
+const SHARD_MAGIC: &[u8; 8] = b"HUNTSHD\x03";
 
 /// The huntmap version written into (and required of) every shard.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
@@ -65,6 +68,9 @@ pub struct ShardFile {
     /// The scan file's path as given to `huntmap scan`.
     pub scan_file: String,
     pub map: StoredMap,
+    /// The critical curves of its lines, once they are all done (a scan of classes; `None`
+    /// before, and for a scalar objective).
+    pub curves: Option<StoredCurves>,
 }
 
 impl ShardFile {
@@ -116,10 +122,25 @@ pub fn shard_paths(dir: &Path) -> Result<Vec<PathBuf>, String> {
     Ok(v)
 }
 
+/// A scan combined from its shards.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Merged {
+    /// The map an unsharded scan stores.
+    pub map: StoredMap,
+    /// The scan file's path recorded in the shards.
+    pub scan_file: String,
+    /// How many shards.
+    pub shards: usize,
+    /// The critical curves of the shards that hold them, combined.
+    pub curves: Option<StoredCurves>,
+    /// The first shard without critical curves, if any.
+    pub without_curves: Option<PathBuf>,
+}
+
 /// Checks the shards (same scan file and fingerprint, same huntmap version, the same N, every
-/// shard present once and complete) and combines them into the map an unsharded scan stores.
-/// Returns the map and the scan file's path recorded in the shards.
-pub fn merge(dir: &Path) -> Result<(StoredMap, String), String> {
+/// shard present once and complete) and combines them into the map an unsharded scan stores,
+/// and their critical curves into the scan's.
+pub fn merge(dir: &Path) -> Result<Merged, String> {
     let paths = shard_paths(dir)?;
     if paths.is_empty() {
         return Err(format!(
@@ -223,7 +244,18 @@ pub fn merge(dir: &Path) -> Result<(StoredMap, String), String> {
         fingerprint: first.map.fingerprint,
         lines,
     };
-    Ok((map, first.scan_file.clone()))
+    let mut by_index: Vec<&(PathBuf, ShardFile)> = shards.iter().collect();
+    by_index.sort_by_key(|(_, s)| s.shard.index);
+    Ok(Merged {
+        map,
+        scan_file: first.scan_file.clone(),
+        shards: paths.len(),
+        curves: StoredCurves::combine(by_index.iter().filter_map(|(_, s)| s.curves.as_ref())),
+        without_curves: by_index
+            .iter()
+            .find(|(_, s)| s.curves.is_none())
+            .map(|(p, _)| p.clone()),
+    })
 }
 
 #[cfg(test)]
@@ -252,6 +284,7 @@ mod tests {
                 fingerprint: 7,
                 lines: vec![None; 3],
             },
+            curves: None,
         };
         let b = encode(&f);
         assert_eq!(decode(&b).unwrap(), f);
