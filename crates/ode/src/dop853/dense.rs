@@ -1,9 +1,10 @@
 //! Dense output: the coefficients of the 7th-order interpolant of a step (3 more stages), or
 //! of the cubic Hermite interpolant where the step does not need the 7th-order one, and their
-//! evaluation at a fraction θ of the step.
+//! evaluation at a fraction θ of the step; [`Dense`] holds them with the step they cover.
 
 use super::rk::stage;
-use super::Dop853;
+use super::state::State;
+use super::stats::Stats;
 use crate::tableau as tb;
 use huntmap_system::{Mode, VectorField};
 
@@ -62,48 +63,88 @@ pub(super) fn dense_state(cont: &[f64], theta: f64, out: &mut [f64]) {
     }
 }
 
-impl<F: VectorField> Dop853<F> {
-    /// The dense output of the last accepted step at time t (7th order; cubic Hermite when
-    /// `dense_output` is off and nothing else needed it). Extrapolates outside
-    /// `t_prev()..t()`. Before any step it is the current state.
-    ///
-    /// # Panics
-    /// If `out` is shorter than the dimension.
-    pub fn interpolate(&self, t: f64, out: &mut [f64]) {
-        let out = &mut out[..self.n];
-        if self.h_dense == 0.0 {
-            out.copy_from_slice(&self.x);
-        } else {
-            dense_state(&self.cont, (t - self.t_old) / self.h_dense, out);
+/// The dense output of the last accepted step: its coefficients and the step they cover.
+#[derive(Debug, Clone)]
+pub(super) struct Dense {
+    /// Dense-output coefficients, 8 per component.
+    pub(super) cont: Vec<f64>,
+    /// Start of the step the dense output covers.
+    pub(super) t_old: f64,
+    /// Signed size of the step the dense output covers (0: none yet).
+    pub(super) h: f64,
+}
+
+impl Dense {
+    /// Zero coefficients for dimension n, covering no step, at t0.
+    #[inline]
+    pub(super) fn new(n: usize, t0: f64) -> Self {
+        Dense {
+            cont: vec![0.0; tb::N_CONT * n],
+            t_old: t0,
+            h: 0.0,
         }
     }
 
-    /// One component of [`Dop853::interpolate`].
-    pub fn interpolate_component(&self, t: f64, index: usize) -> f64 {
-        if self.h_dense == 0.0 {
-            self.x[index]
-        } else {
-            let c = &self.cont[index * tb::N_CONT..(index + 1) * tb::N_CONT];
-            dense_value(c, (t - self.t_old) / self.h_dense)
+    /// No step covered: at (t, x), the constant polynomial x.
+    #[inline]
+    pub(super) fn restart(&mut self, t: f64, x: &[f64]) {
+        self.t_old = t;
+        self.h = 0.0;
+        for (i, c) in self.cont.chunks_exact_mut(tb::N_CONT).enumerate() {
+            c.fill(0.0);
+            c[0] = x[i];
         }
     }
-    /// Dense-output coefficients of the step of size h held in `x_old`, `x_new`, `k`.
-    pub(super) fn dense(&mut self, h: f64, full: bool) {
+
+    /// The dense output at time t (the current state `x` before any step). Extrapolates
+    /// outside the step covered.
+    #[inline]
+    pub(super) fn interpolate(&self, x: &[f64], t: f64, out: &mut [f64]) {
+        let out = &mut out[..x.len()];
+        if self.h == 0.0 {
+            out.copy_from_slice(x);
+        } else {
+            dense_state(&self.cont, (t - self.t_old) / self.h, out);
+        }
+    }
+
+    /// One component of [`Dense::interpolate`].
+    #[inline]
+    pub(super) fn interpolate_component(&self, x: &[f64], t: f64, index: usize) -> f64 {
+        if self.h == 0.0 {
+            x[index]
+        } else {
+            let c = &self.cont[index * tb::N_CONT..(index + 1) * tb::N_CONT];
+            dense_value(c, (t - self.t_old) / self.h)
+        }
+    }
+
+    /// Dense-output coefficients of the trial step of size h held in `st` (`x_old`, `x_new`,
+    /// `k`); with `full` the 7th-order ones (3 evaluations).
+    #[inline]
+    pub(super) fn compute<F: VectorField>(
+        &mut self,
+        field: &F,
+        st: &mut State,
+        h: f64,
+        full: bool,
+        stats: &mut Stats,
+    ) {
         dense_coeffs(
-            &self.field,
-            self.mode,
-            self.t,
+            field,
+            st.mode,
+            st.t,
             h,
-            &self.x_old,
-            &self.x_new,
-            &mut self.k,
-            &mut self.y,
+            &st.x_old,
+            &st.x_new,
+            &mut st.k,
+            &mut st.y,
             &mut self.cont,
             full,
         );
         if full {
-            self.tally.stats.rhs_evals += 3;
-            self.tally.stats.dense += 1;
+            stats.rhs_evals += 3;
+            stats.dense += 1;
         }
     }
 }

@@ -21,23 +21,35 @@
 //! All buffers are allocated in [`Dop853::new`] (and [`Dop853::set_sections`]); `step()` does
 //! not allocate.
 //!
-//! One part of the method per file:
+//! One part of the method per file: each part owns a small state of its own and works on the
+//! shared `state::State` (a leaf) through free functions or methods of its own type; this file
+//! composes them into [`Dop853`]. No part imports this file, and the parts import one another
+//! one way only (`state`, `crossing`, `stats` ← `rk` ← `dense` ← `sections` ← `surfaces` ←
+//! `screen`):
+//! * `state` — what every part reads: time, direction, mode, the state and f, the trial step
+//!   and its stages;
 //! * `rk` — the Runge–Kutta core: the stages, the step, Hairer's error norm, the step-size
-//!   controller (`attempt`), the initial step (`hinit`) and the per-piece first-step memory;
-//! * `dense` — the dense-output coefficients and their evaluation (`interpolate`);
+//!   controller (`Control`: the next step size, `attempt`, the per-piece first-step memory)
+//!   and the initial step (`hinit`);
+//! * `dense` — the dense-output coefficients and their evaluation (`Dense`: the coefficients
+//!   and the step they cover);
+//! * `crossing` — a crossing found on a trial step's dense output, and its tolerance in θ;
+//! * `sections` — Poincaré sections (`Sections`): setting them, the crossing of a terminal
+//!   section that cuts a step, the crossings of the others queued in time order;
+//! * `surfaces` — switching surfaces (`Surfaces`): the initial mode, the crossing and grazing
+//!   search on the dense output, the redo that lands a step on a surface (or a terminal
+//!   section) and the flip of the mode bit;
 //! * `screen` — the cubic Hermite screen that decides which steps need the dense output;
-//! * `surfaces` — switching surfaces: the initial mode, the crossing and grazing search on
-//!   the dense output, the redo that lands a step on a surface (or a terminal section) and
-//!   the flip of the mode bit;
-//! * `sections` — Poincaré sections: setting them, the crossing of a terminal section that
-//!   cuts a step, the crossings of the others queued in time order;
 //! * `stats` — the work counters ([`Stats`]) and their hand-over to [`crate::work`];
-//! * this file — the stepper's state, construction, `reset` and the step loop ([`Dop853::step`]).
+//! * this file — the stepper ([`Dop853`]: the parts' states side by side), construction,
+//!   `reset`, the accessors and the step loop ([`Dop853::step`]).
 
+mod crossing;
 mod dense;
 mod rk;
 mod screen;
 mod sections;
+mod state;
 mod stats;
 mod surfaces;
 #[cfg(test)]
@@ -45,14 +57,17 @@ mod tests;
 
 pub use stats::Stats;
 
-use crate::events::{Pending, PendingKind, Queue, Section, GRID};
-use crate::tableau as tb;
+use crate::events::{Pending, PendingKind, Queue, Section};
 use crate::{DimensionMismatch, InvalidSetting, OdeError, Settings};
-use dense::dense_state;
+use crossing::{Crossing, Cut};
+use dense::Dense;
 use huntmap_system::{Mode, VectorField, MAX_SWITCH};
-use rk::{check_blowup, ENTRY_SLOTS, NO_ENTRY};
+use rk::{blowup_dim, check_blowup, initial_step, Control};
+use screen::{needs_dense, sections_need_dense};
+use sections::Sections;
+use state::State;
 use stats::Tally;
-use surfaces::Cut;
+use surfaces::{apply_cut, Surfaces};
 
 /// What a call to [`Dop853::step`] did.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -107,51 +122,17 @@ pub enum StopReason {
 pub struct Dop853<F: VectorField> {
     field: F,
     settings: Settings,
-    n: usize,
-    n_switch: usize,
-    t: f64,
-    t_old: f64,
-    t_end: f64,
-    /// +1 forward, −1 backward.
-    dir: f64,
-    /// Signed size of the next step attempt.
-    h: f64,
-    /// Signed size of the step the dense output covers (0: none yet).
-    h_dense: f64,
-    mode: Mode,
-    /// Switching surfaces the state lies on by construction (landed on, or g_k(x0) = 0 at
-    /// the start), on the side the mode says.
-    on_surface: Mode,
-    /// Components the switching functions read.
-    switch_dim: usize,
-    x: Vec<f64>,
-    x_old: Vec<f64>,
-    x_new: Vec<f64>,
-    /// f(t, x) on the current mode (first same as last).
-    f: Vec<f64>,
-    /// Stages, 16 × n.
-    k: Vec<f64>,
-    /// Stage argument / scratch.
-    y: Vec<f64>,
-    /// Scratch for interior dense-output states.
-    scratch: Vec<f64>,
-    /// s·g_k at the sample points of a trial step, per switching function.
-    samples: Vec<[f64; GRID.len()]>,
-    /// Dense-output coefficients, 8 per component.
-    cont: Vec<f64>,
-    event_x: Vec<f64>,
-    sections: Vec<Section>,
-    has_terminal: bool,
-    /// Section functions at the start of the next step (0 = just landed on it).
-    g_prev: Vec<f64>,
+    state: State,
+    control: Control,
+    dense: Dense,
+    surfaces: Surfaces,
+    sections: Sections,
     queue: Queue,
-    tally: Tally,
-    /// Attempts since the last new/reset/set_t_end.
-    steps_run: u64,
+    /// The state at the last reported `Event` or `Switch`.
+    event_x: Vec<f64>,
+    /// f is to be re-evaluated before the next step (the field changed).
     fsal_stale: bool,
-    /// Per piece (by [`entry_slot`]): the mode and the step size the controller proposed
-    /// after the first step on it, the last time the integration entered it at a switch.
-    entry_step: [(Mode, f64); ENTRY_SLOTS],
+    tally: Tally,
 }
 
 impl<F: VectorField> Dop853<F> {
@@ -181,46 +162,23 @@ impl<F: VectorField> Dop853<F> {
             return Err(InvalidSetting::new("t_end", t_end, "must not be NaN").into());
         }
         let columns = field.tangent_columns();
+        let switch_dim = if settings.switch_dim == 0 {
+            n
+        } else {
+            settings.switch_dim.min(n)
+        };
         let mut s = Dop853 {
             field,
             settings,
-            n,
-            n_switch,
-            t: t0,
-            t_old: t0,
-            t_end,
-            dir: 1.0,
-            h: 0.0,
-            h_dense: 0.0,
-            mode: 0,
-            on_surface: 0,
-            switch_dim: if settings.switch_dim == 0 {
-                n
-            } else {
-                settings.switch_dim.min(n)
-            },
-            x: vec![0.0; n],
-            x_old: vec![0.0; n],
-            x_new: vec![0.0; n],
-            f: vec![0.0; n],
-            k: vec![0.0; tb::N_STAGES_EXTENDED * n],
-            y: vec![0.0; n],
-            scratch: vec![0.0; n],
-            samples: vec![[0.0; GRID.len()]; n_switch],
-            cont: vec![0.0; tb::N_CONT * n],
-            event_x: vec![0.0; n],
-            sections: Vec::new(),
-            has_terminal: false,
-            g_prev: Vec::new(),
+            state: State::new(n, t0, t_end),
+            control: Control::new(),
+            dense: Dense::new(n, t0),
+            surfaces: Surfaces::new(n_switch, switch_dim, n),
+            sections: Sections::new(),
             queue: Queue::with_capacity(2),
-            tally: Tally {
-                columns,
-                stats: Stats::default(),
-                flushed: Stats::default(),
-            },
-            steps_run: 0,
+            event_x: vec![0.0; n],
             fsal_stale: false,
-            entry_step: [NO_ENTRY; ENTRY_SLOTS],
+            tally: Tally::new(columns),
         };
         s.reset(t0, x0)?;
         Ok(s)
@@ -230,67 +188,63 @@ impl<F: VectorField> Dop853<F> {
     /// integration is a function of (t, x) alone, not of history) and the section signs;
     /// drops queued reports. Statistics are kept.
     pub fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), OdeError> {
-        DimensionMismatch::check(self.n, x.len())?;
+        let st = &mut self.state;
+        DimensionMismatch::check(st.n, x.len())?;
         if !t.is_finite() {
             return Err(InvalidSetting::new("t0", t, "must be finite").into());
         }
         check_blowup(x, f64::INFINITY, 0, t)?;
-        self.x.copy_from_slice(x);
-        self.x_old.copy_from_slice(x);
+        st.x.copy_from_slice(x);
+        st.x_old.copy_from_slice(x);
         self.event_x.copy_from_slice(x);
-        self.t = t;
-        self.t_old = t;
-        self.h_dense = 0.0;
-        self.dir = if self.t_end >= t { 1.0 } else { -1.0 };
+        st.t = t;
+        st.dir = if st.t_end >= t { 1.0 } else { -1.0 };
         self.queue.clear();
-        self.steps_run = 0;
+        self.control.restart();
         self.fsal_stale = false;
-        self.entry_step = [NO_ENTRY; ENTRY_SLOTS];
-        (self.mode, self.on_surface) = self.initial_mode();
-        self.field.rhs(t, &self.x, self.mode, &mut self.f);
-        self.tally.stats.rhs_evals += 1;
-        for (i, c) in self.cont.chunks_exact_mut(tb::N_CONT).enumerate() {
-            c.fill(0.0);
-            c[0] = self.x[i];
-        }
-        self.init_section_signs();
-        self.h = self.initial_step();
+        let stats = &mut self.tally.stats;
+        (st.mode, st.on_surface) = self.surfaces.initial_mode(&self.field, st, stats);
+        self.field.rhs(t, &st.x, st.mode, &mut st.f);
+        stats.rhs_evals += 1;
+        self.dense.restart(t, &st.x);
+        self.sections.init_signs(&st.x, &st.f, &self.settings);
+        self.control.h = initial_step(&self.field, &self.settings, st, stats);
         Ok(())
     }
 
     /// Current time.
     pub fn t(&self) -> f64 {
-        self.t
+        self.state.t
     }
 
     /// Start of the last accepted step (the dense output covers `t_prev()..t()`).
     pub fn t_prev(&self) -> f64 {
-        self.t_old
+        self.dense.t_old
     }
 
     /// The end of the integration.
     pub fn t_end(&self) -> f64 {
-        self.t_end
+        self.state.t_end
     }
 
     /// Current state.
     pub fn state(&self) -> &[f64] {
-        &self.x
+        &self.state.x
     }
 
     /// f(t, x) on the current mode.
     pub fn derivative(&self) -> &[f64] {
-        &self.f
+        &self.state.f
     }
 
     /// Current mode (bit k set: g_k taken positive).
     pub fn mode(&self) -> Mode {
-        self.mode
+        self.state.mode
     }
 
     /// Signed size of the next step attempt.
     pub fn h(&self) -> f64 {
-        self.h
+        self.control.h
     }
 
     /// The field.
@@ -303,7 +257,7 @@ impl<F: VectorField> Dop853<F> {
     pub fn field_mut(&mut self) -> &mut F {
         self.fsal_stale = true;
         // The surfaces may move.
-        self.on_surface = 0;
+        self.state.on_surface = 0;
         &mut self.field
     }
 
@@ -322,20 +276,65 @@ impl<F: VectorField> Dop853<F> {
         &self.event_x
     }
 
+    /// The dense output of the last accepted step at time t (7th order; cubic Hermite when
+    /// `dense_output` is off and nothing else needed it). Extrapolates outside
+    /// `t_prev()..t()`. Before any step it is the current state.
+    ///
+    /// # Panics
+    /// If `out` is shorter than the dimension.
+    pub fn interpolate(&self, t: f64, out: &mut [f64]) {
+        self.dense.interpolate(&self.state.x, t, out);
+    }
+
+    /// One component of [`Dop853::interpolate`].
+    pub fn interpolate_component(&self, t: f64, index: usize) -> f64 {
+        self.dense.interpolate_component(&self.state.x, t, index)
+    }
+
+    /// Builder form of [`Dop853::set_sections`].
+    pub fn with_sections(mut self, sections: Vec<Section>) -> Result<Self, OdeError> {
+        self.set_sections(sections)?;
+        Ok(self)
+    }
+
+    /// Watches these sections from now on (replacing any before). A section on which the
+    /// current state lies (within `event_tol` in t) does not fire at the start.
+    pub fn set_sections(&mut self, sections: Vec<Section>) -> Result<(), OdeError> {
+        let st = &self.state;
+        self.sections
+            .set(sections, &st.x, &st.f, &self.settings, &mut self.queue)
+    }
+
+    /// The sections watched.
+    pub fn sections(&self) -> &[Section] {
+        &self.sections.list
+    }
+
+    /// Work counters.
+    pub fn stats(&self) -> Stats {
+        self.tally.stats
+    }
+
+    /// Zeroes the work counters.
+    pub fn reset_stats(&mut self) {
+        self.tally.reset();
+    }
+
     /// Moves the end of the integration (either side of t; infinite allowed) and renews the
     /// `max_steps` budget. A `Done` still queued is dropped.
     pub fn set_t_end(&mut self, t_end: f64) -> Result<(), OdeError> {
         if t_end.is_nan() {
             return Err(InvalidSetting::new("t_end", t_end, "must not be NaN").into());
         }
-        self.t_end = t_end;
-        let dir = if t_end >= self.t { 1.0 } else { -1.0 };
-        if dir != self.dir {
-            self.dir = dir;
-            self.h = -self.h;
+        let st = &mut self.state;
+        st.t_end = t_end;
+        let dir = if t_end >= st.t { 1.0 } else { -1.0 };
+        if dir != st.dir {
+            st.dir = dir;
+            self.control.h = -self.control.h;
         }
         self.queue.remove_done();
-        self.steps_run = 0;
+        self.control.steps_run = 0;
         Ok(())
     }
 
@@ -363,7 +362,7 @@ impl<F: VectorField> Dop853<F> {
         match p.kind {
             PendingKind::Done => StopReason::Done,
             PendingKind::Switch { index, rising } => {
-                self.event_x.copy_from_slice(&self.x);
+                self.event_x.copy_from_slice(&self.state.x);
                 StopReason::Switch {
                     t: p.t,
                     index,
@@ -375,11 +374,11 @@ impl<F: VectorField> Dop853<F> {
                 rising,
                 at_state,
             } => {
-                if at_state || self.h_dense == 0.0 {
-                    self.event_x.copy_from_slice(&self.x);
+                if at_state {
+                    self.event_x.copy_from_slice(&self.state.x);
                 } else {
-                    let theta = (p.t - self.t_old) / self.h_dense;
-                    dense_state(&self.cont, theta, &mut self.event_x);
+                    self.dense
+                        .interpolate(&self.state.x, p.t, &mut self.event_x);
                 }
                 StopReason::Event {
                     t: p.t,
@@ -390,66 +389,79 @@ impl<F: VectorField> Dop853<F> {
         }
     }
 
+    /// Acts on a crossing the step has landed on (see [`surfaces::apply_cut`]).
+    fn apply_cut(&mut self, c: &Crossing) {
+        let control = &mut self.control;
+        let (st, queue, stats) = (&mut self.state, &mut self.queue, &mut self.tally.stats);
+        apply_cut(&self.field, &self.settings, st, control, queue, stats, c);
+    }
+
+    /// The next queued report, or `Step`.
+    fn next_report(&mut self) -> StopReason {
+        self.queue
+            .pop()
+            .map_or(StopReason::Step, |p| self.report(p))
+    }
+
     /// Takes one accepted step, or returns the next queued report. See the module docs.
     pub fn step(&mut self) -> Result<StopReason, OdeError> {
         if let Some(p) = self.queue.pop() {
             return Ok(self.report(p));
         }
-        if self.t == self.t_end {
+        let field = &self.field;
+        let settings = &self.settings;
+        let st = &mut self.state;
+        let stats = &mut self.tally.stats;
+        if st.t == st.t_end {
             return Ok(StopReason::Done);
         }
-        let n = self.n;
         if self.fsal_stale {
-            self.field.rhs(self.t, &self.x, self.mode, &mut self.f);
-            self.tally.stats.rhs_evals += 1;
+            field.rhs(st.t, &st.x, st.mode, &mut st.f);
+            stats.rhs_evals += 1;
             self.fsal_stale = false;
         }
-        self.x_old.copy_from_slice(&self.x);
-        let (h, last) = self.attempt()?;
-        check_blowup(
-            &self.x_new,
-            self.settings.blowup,
-            self.blowup_dim(),
-            self.t + h,
-        )?;
-        let full = self.settings.dense_output || self.needs_dense(h);
-        self.dense(h, full);
+        st.x_old.copy_from_slice(&st.x);
+        let (h, last) = self.control.attempt(field, settings, st, stats)?;
+        let blowup_dim = blowup_dim(settings, st.n);
+        check_blowup(&st.x_new, settings.blowup, blowup_dim, st.t + h)?;
+        let sections = &self.sections.list;
+        let full =
+            settings.dense_output || needs_dense(field, settings, st, &self.surfaces, sections, h);
+        self.dense.compute(field, st, h, full, stats);
 
         // Cut the step at the earliest switch or terminal-section crossing.
         let mut cut = None;
         let mut h_step = h;
         let mut theta_end = 1.0;
-        if full && (self.n_switch > 0 || self.has_terminal) {
-            if let Some(c) = self.find_cut(h) {
-                match self.refine_cut(&c, h, last) {
+        if full && (self.surfaces.n_switch > 0 || self.sections.has_terminal) {
+            let found =
+                self.surfaces
+                    .find_cut(field, settings, st, &self.dense.cont, &self.sections, h);
+            if let Some(c) = found {
+                let refined = self
+                    .surfaces
+                    .refine_cut(field, settings, st, sections, stats, &c, h, last);
+                match refined {
                     None => {
                         // The crossing is at the start: no step, only the flip / report.
-                        self.t_old = self.t;
-                        self.h_dense = 0.0;
-                        self.x_new.copy_from_slice(&self.x);
+                        self.dense.t_old = st.t;
+                        self.dense.h = 0.0;
+                        st.x_new.copy_from_slice(&st.x);
                         self.apply_cut(&c);
                         if let Cut::Section(s) = c.cut {
-                            self.g_prev[s] = 0.0;
+                            self.sections.g_prev[s] = 0.0;
                         }
-                        return Ok(self
-                            .queue
-                            .pop()
-                            .map_or(StopReason::Step, |p| self.report(p)));
+                        return Ok(self.next_report());
                     }
                     Some(theta) => {
                         h_step = theta * h;
                         theta_end = theta;
-                        check_blowup(
-                            &self.x_new,
-                            self.settings.blowup,
-                            self.blowup_dim(),
-                            self.t + h_step,
-                        )?;
+                        check_blowup(&st.x_new, settings.blowup, blowup_dim, st.t + h_step)?;
                         // An earlier switch crossing would have been the cut: only the
                         // sections may need the dense output of the shortened step.
-                        let full_cut =
-                            self.settings.dense_output || self.sections_need_dense(h_step);
-                        self.dense(h_step, full_cut);
+                        let full_cut = settings.dense_output
+                            || sections_need_dense(sections, st, h_step, settings.atol);
+                        self.dense.compute(field, st, h_step, full_cut, stats);
                         cut = Some(c);
                     }
                 }
@@ -458,18 +470,15 @@ impl<F: VectorField> Dop853<F> {
 
         // Accept.
         let reached_end = last && theta_end >= 1.0;
-        self.t_old = self.t;
-        self.t = if reached_end {
-            self.t_end
-        } else {
-            self.t + h_step
-        };
-        self.h_dense = h_step;
-        std::mem::swap(&mut self.x, &mut self.x_new);
-        self.f.copy_from_slice(&self.k[12 * n..13 * n]);
-        self.tally.stats.accepted += 1;
+        self.dense.t_old = st.t;
+        st.t = if reached_end { st.t_end } else { st.t + h_step };
+        self.dense.h = h_step;
+        std::mem::swap(&mut st.x, &mut st.x_new);
+        let n = st.n;
+        st.f.copy_from_slice(&st.k[12 * n..13 * n]);
+        stats.accepted += 1;
         // Off every surface but the one the step may be cut on (apply_cut marks it).
-        self.on_surface = 0;
+        st.on_surface = 0;
 
         let cut_section = match cut {
             Some(c) => {
@@ -481,40 +490,22 @@ impl<F: VectorField> Dop853<F> {
             }
             None => None,
         };
-        self.locate_section_events(cut_section);
+        let st = &self.state;
+        // Most integrations watch no section: no call for them.
+        if !self.sections.list.is_empty() {
+            let (dense, settings) = (&self.dense, &self.settings);
+            self.sections
+                .locate_events(dense, st, settings, cut_section, &mut self.queue);
+        }
         if reached_end {
             self.queue.push(
                 Pending {
-                    t: self.t,
+                    t: st.t,
                     kind: PendingKind::Done,
                 },
-                self.dir,
+                st.dir,
             );
         }
-        Ok(self
-            .queue
-            .pop()
-            .map_or(StopReason::Step, |p| self.report(p)))
-    }
-
-    /// `event_tol` as a fraction of a step of size h (at least a few ulps of θ).
-    fn theta_tol(&self, h: f64) -> f64 {
-        (self.settings.event_tol / h.abs()).max(4.0 * f64::EPSILON)
-    }
-
-    fn error_dim(&self) -> usize {
-        if self.settings.error_dim == 0 {
-            self.n
-        } else {
-            self.settings.error_dim.min(self.n)
-        }
-    }
-
-    fn blowup_dim(&self) -> usize {
-        if self.settings.blowup_dim == 0 {
-            self.n
-        } else {
-            self.settings.blowup_dim.min(self.n)
-        }
+        Ok(self.next_report())
     }
 }

@@ -1,11 +1,13 @@
 //! The Runge–Kutta core of the stepper: the stages and the step of the Dormand–Prince 8(5,3)
 //! pair, Hairer's scaled error of a step (the 5th- and 3rd-order estimators combined), his
 //! step-size controller (`attempt`: step attempts until one is accepted), his initial-step
-//! heuristic `hinit`, and the per-piece memory of first-step sizes.
+//! heuristic `hinit`, and the per-piece memory of first-step sizes: the controller's own state
+//! is [`Control`]; the step itself lives in the shared [`State`].
 
-use super::Dop853;
+use super::state::State;
+use super::stats::Stats;
 use crate::tableau as tb;
-use crate::OdeError;
+use crate::{OdeError, Settings};
 use huntmap_system::{Mode, VectorField};
 
 /// Hairer's safety factor.
@@ -17,13 +19,13 @@ const FAC_MAX: f64 = 6.0;
 /// Error exponent 1/8 (Hairer's `expo1` with `beta = 0`).
 const EXPO: f64 = 0.125;
 /// Slots of the per-piece memory of first-step sizes (pieces beyond share slots).
-pub(super) const ENTRY_SLOTS: usize = 64;
+const ENTRY_SLOTS: usize = 64;
 /// An empty slot (no piece has all bits set).
-pub(super) const NO_ENTRY: (Mode, f64) = (Mode::MAX, 0.0);
+const NO_ENTRY: (Mode, f64) = (Mode::MAX, 0.0);
 
 /// The slot of piece `mode` in the first-step memory.
 #[inline]
-pub(super) fn entry_slot(mode: Mode) -> usize {
+fn entry_slot(mode: Mode) -> usize {
     (mode % ENTRY_SLOTS as Mode) as usize
 }
 
@@ -149,107 +151,98 @@ pub(super) fn check_blowup(
     Ok(())
 }
 
-impl<F: VectorField> Dop853<F> {
-    /// `h_init` if given, else Hairer's `hinit` for an 8th-order method. Needs f at x.
-    pub(super) fn initial_step(&mut self) -> f64 {
-        let s = self.settings;
-        if s.h_init > 0.0 {
-            let h = if s.fixed_step {
-                s.h_init
-            } else {
-                s.h_init.min(s.h_max)
-            };
-            return self.dir * h;
+/// The state of the step-size controller.
+#[derive(Debug, Clone)]
+pub(super) struct Control {
+    /// Signed size of the next step attempt.
+    pub(super) h: f64,
+    /// Attempts since the last new/reset/set_t_end.
+    pub(super) steps_run: u64,
+    /// Per piece (by [`entry_slot`]): the mode and the step size the controller proposed
+    /// after the first step on it, the last time the integration entered it at a switch.
+    entry_step: [(Mode, f64); ENTRY_SLOTS],
+}
+
+impl Control {
+    /// No step proposed yet, nothing remembered.
+    #[inline]
+    pub(super) fn new() -> Self {
+        Control {
+            h: 0.0,
+            steps_run: 0,
+            entry_step: [NO_ENTRY; ENTRY_SLOTS],
         }
-        self.hinit()
     }
 
-    /// Hairer's `hinit` at the current state (1 evaluation).
-    pub(super) fn hinit(&mut self) -> f64 {
-        let s = self.settings;
-        let (mut dnf, mut dny) = (0.0, 0.0);
-        for (&x, &f) in self.x.iter().zip(&self.f) {
-            let sk = s.atol + s.rtol * x.abs();
-            dnf += (f / sk) * (f / sk);
-            dny += (x / sk) * (x / sk);
-        }
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-            1e-6
-        } else {
-            (dny / dnf).sqrt() * 0.01
-        };
-        h = h.min(s.h_max);
-        let hs = self.dir * h;
-        for ((y, &x), &f) in self.y.iter_mut().zip(&self.x).zip(&self.f) {
-            *y = x + hs * f;
-        }
-        let n = self.n;
-        let f1 = &mut self.k[n..2 * n];
-        self.field.rhs(self.t + hs, &self.y, self.mode, f1);
-        self.tally.stats.rhs_evals += 1;
-        let mut der2 = 0.0;
-        for ((&f1, &f0), &x) in f1.iter().zip(&self.f).zip(&self.x) {
-            let sk = s.atol + s.rtol * x.abs();
-            der2 += ((f1 - f0) / sk) * ((f1 - f0) / sk);
-        }
-        let der2 = der2.sqrt() / h;
-        let der12 = der2.abs().max(dnf.sqrt());
-        let h1 = if der12 <= 1e-15 {
-            (h * 1e-3).max(1e-6)
-        } else {
-            (0.01 / der12).powf(EXPO)
-        };
-        let h = (100.0 * h).min(h1).min(s.h_max);
-        self.dir * h
+    /// Forgets the attempts and the first-step memory (a restart).
+    #[inline]
+    pub(super) fn restart(&mut self) {
+        self.steps_run = 0;
+        self.entry_step = [NO_ENTRY; ENTRY_SLOTS];
     }
+
+    /// The (unsigned) step size proposed after the first step on piece `mode` the last time
+    /// the integration entered it, if remembered.
+    #[inline]
+    pub(super) fn entry_step(&self, mode: Mode) -> Option<f64> {
+        let (m, he) = self.entry_step[entry_slot(mode)];
+        (m == mode && he > 0.0).then_some(he)
+    }
+
     /// Step attempts until one is accepted (always, with fixed steps): leaves the step in
     /// `x_new` and `k`, returns its signed size and whether it ends at t_end.
-    pub(super) fn attempt(&mut self) -> Result<(f64, bool), OdeError> {
-        let n = self.n;
-        let s = self.settings;
+    #[inline]
+    pub(super) fn attempt<F: VectorField>(
+        &mut self,
+        field: &F,
+        s: &Settings,
+        st: &mut State,
+        stats: &mut Stats,
+    ) -> Result<(f64, bool), OdeError> {
+        let n = st.n;
         let mut rejected = false;
         loop {
             if self.steps_run >= s.max_steps {
                 return Err(OdeError::MaxSteps {
-                    t: self.t,
+                    t: st.t,
                     steps: self.steps_run,
                 });
             }
             self.steps_run += 1;
             let mut h = self.h;
             if !s.fixed_step {
-                let floor = s.h_min.max(10.0 * f64::EPSILON * self.t.abs());
+                let floor = s.h_min.max(10.0 * f64::EPSILON * st.t.abs());
                 if h.is_nan() || h == 0.0 || h.abs() < floor {
-                    return Err(OdeError::StepSizeUnderflow { t: self.t, h });
+                    return Err(OdeError::StepSizeUnderflow { t: st.t, h });
                 }
             }
-            let last = self.dir * (self.t + 1.01 * h - self.t_end) > 0.0;
+            let last = st.dir * (st.t + 1.01 * h - st.t_end) > 0.0;
             if last {
-                h = self.t_end - self.t;
+                h = st.t_end - st.t;
             }
-            self.k[..n].copy_from_slice(&self.f);
+            st.k[..n].copy_from_slice(&st.f);
             rk_step(
-                &self.field,
-                self.mode,
-                self.t,
+                field,
+                st.mode,
+                st.t,
                 h,
-                &self.x_old,
-                &mut self.k,
-                &mut self.y,
-                &mut self.x_new,
+                &st.x_old,
+                &mut st.k,
+                &mut st.y,
+                &mut st.x_new,
             );
-            self.tally.stats.rhs_evals += 12;
+            stats.rhs_evals += 12;
             if s.fixed_step {
                 return Ok((h, last));
             }
             let err = error_norm(
-                &self.k,
-                self.n,
-                self.error_dim(),
+                &st.k,
+                n,
+                error_dim(s, n),
                 s.tail_tol_factor,
                 h,
-                &self.x_old,
-                &self.x_new,
+                &st.x_old,
+                &st.x_new,
                 s.rtol,
                 s.atol,
             );
@@ -260,15 +253,96 @@ impl<F: VectorField> Dop853<F> {
                 if rejected {
                     h_new = h_new.min(h.abs());
                 }
-                if self.on_surface != 0 {
-                    self.entry_step[entry_slot(self.mode)] = (self.mode, h_new);
+                if st.on_surface != 0 {
+                    self.entry_step[entry_slot(st.mode)] = (st.mode, h_new);
                 }
-                self.h = self.dir * h_new;
+                self.h = st.dir * h_new;
                 return Ok((h, last));
             }
             self.h = h / (1.0 / FAC_MIN).min(fac11 / SAFE);
-            self.tally.stats.rejected += 1;
+            stats.rejected += 1;
             rejected = true;
         }
+    }
+}
+
+/// `h_init` if given, else Hairer's `hinit` for an 8th-order method. Needs f at x.
+pub(super) fn initial_step<F: VectorField>(
+    field: &F,
+    s: &Settings,
+    st: &mut State,
+    stats: &mut Stats,
+) -> f64 {
+    if s.h_init > 0.0 {
+        let h = if s.fixed_step {
+            s.h_init
+        } else {
+            s.h_init.min(s.h_max)
+        };
+        return st.dir * h;
+    }
+    hinit(field, s, st, stats)
+}
+
+/// Hairer's `hinit` at the current state (1 evaluation).
+pub(super) fn hinit<F: VectorField>(
+    field: &F,
+    s: &Settings,
+    st: &mut State,
+    stats: &mut Stats,
+) -> f64 {
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for (&x, &f) in st.x.iter().zip(&st.f) {
+        let sk = s.atol + s.rtol * x.abs();
+        dnf += (f / sk) * (f / sk);
+        dny += (x / sk) * (x / sk);
+    }
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(s.h_max);
+    let hs = st.dir * h;
+    for ((y, &x), &f) in st.y.iter_mut().zip(&st.x).zip(&st.f) {
+        *y = x + hs * f;
+    }
+    let n = st.n;
+    let f1 = &mut st.k[n..2 * n];
+    field.rhs(st.t + hs, &st.y, st.mode, f1);
+    stats.rhs_evals += 1;
+    let mut der2 = 0.0;
+    for ((&f1, &f0), &x) in f1.iter().zip(&st.f).zip(&st.x) {
+        let sk = s.atol + s.rtol * x.abs();
+        der2 += ((f1 - f0) / sk) * ((f1 - f0) / sk);
+    }
+    let der2 = der2.sqrt() / h;
+    let der12 = der2.abs().max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(EXPO)
+    };
+    let h = (100.0 * h).min(h1).min(s.h_max);
+    st.dir * h
+}
+
+/// The components the error norm counts in full (`Settings::error_dim`; 0: all n).
+#[inline]
+fn error_dim(s: &Settings, n: usize) -> usize {
+    if s.error_dim == 0 {
+        n
+    } else {
+        s.error_dim.min(n)
+    }
+}
+
+/// The components checked against `Settings::blowup` (`Settings::blowup_dim`; 0: all n).
+#[inline]
+pub(super) fn blowup_dim(s: &Settings, n: usize) -> usize {
+    if s.blowup_dim == 0 {
+        n
+    } else {
+        s.blowup_dim.min(n)
     }
 }

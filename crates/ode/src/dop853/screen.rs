@@ -2,9 +2,10 @@
 //! surface, decided from the values and slopes of the section and switching functions at the
 //! step's ends (no evaluation of f). Only those steps get the 7th-order dense output.
 
-use super::surfaces::{directional_derivative, sigma};
-use super::Dop853;
-use crate::events::GRAZE_REL;
+use super::state::State;
+use super::surfaces::{directional_derivative, sigma, Surfaces};
+use crate::events::{Section, GRAZE_REL};
+use crate::Settings;
 use huntmap_system::VectorField;
 
 /// Margin of the screen [`hermite_near_zero`], as a fraction of the interpolant's range over
@@ -75,67 +76,68 @@ pub(super) fn hermite_near_zero(
     !(lo.is_finite() && hi.is_finite()) || lo <= SCREEN_REL * range || lo <= 10.0 * atol
 }
 
-impl<F: VectorField> Dop853<F> {
-    /// Whether the trial step of size h (in `x_old`, `x_new`, `k`) may cross a section or
-    /// cross or graze a switching surface, and so needs the 7th-order dense output to be
-    /// searched: the cubic Hermite interpolant of each section function and each s·g_k
-    /// (values and slopes at both ends, no evaluation of f) comes near zero (see
-    /// [`hermite_near_zero`]), or the step starts on a switching surface. The other steps
-    /// cannot hold a crossing that the search on the dense output would find, and skip its 3
-    /// evaluations. `x_old`'s slopes are `f`, `x_new`'s the last stage.
-    pub(super) fn needs_dense(&mut self, h: f64) -> bool {
-        let n = self.n;
-        let atol = self.settings.atol;
-        let f_old = &self.f;
-        let f_new = &self.k[12 * n..13 * n];
-        let dim = self.switch_dim;
-        for k in 0..self.n_switch {
-            let s = sigma(self.mode, k);
-            let landed = self.on_surface & (1 << k) != 0;
-            let g0 = s * self.field.switch_fn(k, &self.x_old[..dim]);
-            let g1 = s * self.field.switch_fn(k, &self.x_new[..dim]);
-            if !((g0 > 0.0 || landed) && g1 > 0.0) {
-                return true;
-            }
-            let y = &mut self.y[..dim];
-            let d0 = s
-                * h
-                * directional_derivative(&self.field, k, &self.x_old[..dim], &f_old[..dim], y);
-            let d1 = s
-                * h
-                * directional_derivative(&self.field, k, &self.x_new[..dim], &f_new[..dim], y);
-            let near = if landed {
-                // Leaving the surface the step starts on: only a return to it counts.
-                d0.is_nan() || d0 <= 0.0 || hermite_near_zero(0.0, g1, d0, d1, atol, true)
-            } else {
-                hermite_near_zero(g0, g1, d0, d1, atol, false)
-            };
-            if near {
-                return true;
-            }
+/// Whether the trial step of size h (in `st`: `x_old`, `x_new`, `k`) may cross a section or
+/// cross or graze a switching surface, and so needs the 7th-order dense output to be
+/// searched: the cubic Hermite interpolant of each section function and each s·g_k (values
+/// and slopes at both ends, no evaluation of f) comes near zero (see [`hermite_near_zero`]),
+/// or the step starts on a switching surface. The other steps cannot hold a crossing that the
+/// search on the dense output would find, and skip its 3 evaluations. `x_old`'s slopes are
+/// `f`, `x_new`'s the last stage.
+pub(super) fn needs_dense<F: VectorField>(
+    field: &F,
+    settings: &Settings,
+    st: &mut State,
+    surfaces: &Surfaces,
+    sections: &[Section],
+    h: f64,
+) -> bool {
+    let n = st.n;
+    let atol = settings.atol;
+    let f_old = &st.f;
+    let f_new = &st.k[12 * n..13 * n];
+    let dim = surfaces.switch_dim;
+    for k in 0..surfaces.n_switch {
+        let s = sigma(st.mode, k);
+        let landed = st.on_surface & (1 << k) != 0;
+        let g0 = s * field.switch_fn(k, &st.x_old[..dim]);
+        let g1 = s * field.switch_fn(k, &st.x_new[..dim]);
+        if !((g0 > 0.0 || landed) && g1 > 0.0) {
+            return true;
         }
-        self.sections_need_dense(h)
+        let y = &mut st.y[..dim];
+        let d0 = s * h * directional_derivative(field, k, &st.x_old[..dim], &f_old[..dim], y);
+        let d1 = s * h * directional_derivative(field, k, &st.x_new[..dim], &f_new[..dim], y);
+        let near = if landed {
+            // Leaving the surface the step starts on: only a return to it counts.
+            d0.is_nan() || d0 <= 0.0 || hermite_near_zero(0.0, g1, d0, d1, atol, true)
+        } else {
+            hermite_near_zero(g0, g1, d0, d1, atol, false)
+        };
+        if near {
+            return true;
+        }
     }
+    sections_need_dense(sections, st, h, atol)
+}
 
-    /// The part of [`Dop853::needs_dense`] for the sections.
-    pub(super) fn sections_need_dense(&self, h: f64) -> bool {
-        let n = self.n;
-        let atol = self.settings.atol;
-        let f_old = &self.f;
-        let f_new = &self.k[12 * n..13 * n];
-        for sec in &self.sections {
-            let (g0, g1) = (sec.g(&self.x_old), sec.g(&self.x_new));
-            // A sign change, a zero or a NaN.
-            let prod = g0 * g1;
-            if prod.is_nan() || prod <= 0.0 {
-                return true;
-            }
-            let s = g0.signum();
-            let (d0, d1) = (h * f_old[sec.index], h * f_new[sec.index]);
-            if hermite_near_zero(s * g0, s * g1, s * d0, s * d1, atol, false) {
-                return true;
-            }
+/// The part of [`needs_dense`] for the sections.
+#[inline]
+pub(super) fn sections_need_dense(sections: &[Section], st: &State, h: f64, atol: f64) -> bool {
+    let n = st.n;
+    let f_old = &st.f;
+    let f_new = &st.k[12 * n..13 * n];
+    for sec in sections {
+        let (g0, g1) = (sec.g(&st.x_old), sec.g(&st.x_new));
+        // A sign change, a zero or a NaN.
+        let prod = g0 * g1;
+        if prod.is_nan() || prod <= 0.0 {
+            return true;
         }
-        false
+        let s = g0.signum();
+        let (d0, d1) = (h * f_old[sec.index], h * f_new[sec.index]);
+        if hermite_near_zero(s * g0, s * g1, s * d0, s * d1, atol, false) {
+            return true;
+        }
     }
+    false
 }

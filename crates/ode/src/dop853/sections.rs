@@ -1,71 +1,98 @@
 //! Poincaré sections: setting them and their signs at a start, the crossing of a terminal
 //! section that cuts a trial step (located on its dense output), and the crossings of the
-//! other sections within an accepted step, queued in time order.
+//! other sections within an accepted step, queued in time order. Their state is [`Sections`].
 
-use super::dense::dense_value;
-use super::surfaces::{Crossing, Cut};
-use super::Dop853;
-use crate::events::{crossing, illinois, Pending, PendingKind, Section, GRID};
+use super::crossing::{theta_tol, Crossing, Cut};
+use super::dense::{dense_value, Dense};
+use super::state::State;
+use crate::events::{crossing, illinois, Pending, PendingKind, Queue, Section, GRID};
 use crate::tableau as tb;
-use crate::OdeError;
-use huntmap_system::VectorField;
+use crate::{OdeError, Settings};
 
-impl<F: VectorField> Dop853<F> {
-    /// Builder form of [`Dop853::set_sections`].
-    pub fn with_sections(mut self, sections: Vec<Section>) -> Result<Self, OdeError> {
-        self.set_sections(sections)?;
-        Ok(self)
+/// The sections watched and their signs.
+#[derive(Debug, Clone)]
+pub(super) struct Sections {
+    pub(super) list: Vec<Section>,
+    pub(super) has_terminal: bool,
+    /// Section functions at the start of the next step (0 = just landed on it).
+    pub(super) g_prev: Vec<f64>,
+}
+
+impl Sections {
+    /// None.
+    #[inline]
+    pub(super) fn new() -> Self {
+        Sections {
+            list: Vec::new(),
+            has_terminal: false,
+            g_prev: Vec::new(),
+        }
     }
 
-    /// Watches these sections from now on (replacing any before). A section on which the
-    /// current state lies (within `event_tol` in t) does not fire at the start.
-    pub fn set_sections(&mut self, sections: Vec<Section>) -> Result<(), OdeError> {
+    /// Watches `sections` from now on (replacing any before), with their signs at the state
+    /// `x` with derivative `f`; room in `queue` for the reports of one step.
+    #[inline]
+    pub(super) fn set(
+        &mut self,
+        sections: Vec<Section>,
+        x: &[f64],
+        f: &[f64],
+        settings: &Settings,
+        queue: &mut Queue,
+    ) -> Result<(), OdeError> {
         for s in &sections {
-            s.check(self.n)?;
+            s.check(x.len())?;
         }
         self.has_terminal = sections.iter().any(|s| s.terminal);
         self.g_prev = vec![0.0; sections.len()];
         // A section can cross at most once per sample interval; plus a switch and Done.
-        self.queue.reserve_total(4 * sections.len() + 2);
-        self.sections = sections;
-        self.init_section_signs();
+        queue.reserve_total(4 * sections.len() + 2);
+        self.list = sections;
+        self.init_signs(x, f, settings);
         Ok(())
     }
 
-    /// The sections watched.
-    pub fn sections(&self) -> &[Section] {
-        &self.sections
-    }
-
-    pub(super) fn init_section_signs(&mut self) {
-        let tol = 2.0 * self.settings.event_tol;
-        for (gp, s) in self.g_prev.iter_mut().zip(&self.sections) {
-            let g = s.g(&self.x);
-            *gp = if g.abs() <= tol * self.f[s.index].abs() {
+    /// The section functions at the state `x` with derivative `f`, 0 for a section the state
+    /// lies on (within `event_tol` in t).
+    #[inline]
+    pub(super) fn init_signs(&mut self, x: &[f64], f: &[f64], settings: &Settings) {
+        let tol = 2.0 * settings.event_tol;
+        for (gp, s) in self.g_prev.iter_mut().zip(&self.list) {
+            let g = s.g(x);
+            *gp = if g.abs() <= tol * f[s.index].abs() {
                 0.0
             } else {
                 g
             };
         }
     }
-    /// The earliest crossing of a terminal section (in its direction) within the trial step,
-    /// tested at the step's end and its interior sample points, located on the dense output;
-    /// it replaces `best` where it comes first.
-    pub(super) fn find_terminal_cut(&self, tol: f64, best: &mut Option<Crossing>) {
+
+    /// The earliest crossing of a terminal section (in its direction) within the trial step
+    /// ending at `x_new` with dense-output coefficients `cont`, tested at the step's end and
+    /// its interior sample points, located on the dense output; it replaces `best` where it
+    /// comes first.
+    #[inline]
+    pub(super) fn find_terminal_cut(
+        &self,
+        cont: &[f64],
+        x_new: &[f64],
+        tol: f64,
+        best: &mut Option<Crossing>,
+    ) {
         let mut consider = |c: Crossing| {
             if best.is_none_or(|b| c.theta < b.theta) {
                 *best = Some(c);
             }
         };
-        for (s, sec) in self.sections.iter().enumerate() {
+        for (s, sec) in self.list.iter().enumerate() {
             if !sec.terminal {
                 continue;
             }
-            let c = &self.cont[sec.index * tb::N_CONT..(sec.index + 1) * tb::N_CONT];
+            let c = &cont[sec.index * tb::N_CONT..(sec.index + 1) * tb::N_CONT];
             let mut gl = self.g_prev[s];
             for j in 1..GRID.len() {
                 let gr = if j == GRID.len() - 1 {
-                    sec.g(&self.x_new)
+                    sec.g(x_new)
                 } else {
                     dense_value(c, GRID[j]) - sec.value
                 };
@@ -77,8 +104,7 @@ impl<F: VectorField> Dop853<F> {
                         consider(Crossing {
                             cut: Cut::Section(s),
                             theta,
-                            lo,
-                            hi,
+                            bracket: (lo, hi),
                             rising,
                         });
                         break;
@@ -90,19 +116,26 @@ impl<F: VectorField> Dop853<F> {
     }
 
     /// Queues the crossings of the sections (but the one the step was cut on) within the
-    /// accepted step, located on its dense output; updates the section signs.
-    pub(super) fn locate_section_events(&mut self, cut_section: Option<usize>) {
-        if self.sections.is_empty() {
-            return;
-        }
-        let tol = self.theta_tol(self.h_dense);
-        for (s, sec) in self.sections.iter().enumerate() {
-            let g_end = sec.g(&self.x);
+    /// accepted step that ended at `st` and that `dense` covers, located on its dense output;
+    /// updates the section signs. (Not called where no section is watched.) Inlined into its
+    /// one caller, the step, as it was as a method of the stepper.
+    #[inline(always)]
+    pub(super) fn locate_events(
+        &mut self,
+        dense: &Dense,
+        st: &State,
+        settings: &Settings,
+        cut_section: Option<usize>,
+        queue: &mut Queue,
+    ) {
+        let tol = theta_tol(settings, dense.h);
+        for (s, sec) in self.list.iter().enumerate() {
+            let g_end = sec.g(&st.x);
             if Some(s) == cut_section {
                 self.g_prev[s] = 0.0;
                 continue;
             }
-            let c = &self.cont[sec.index * tb::N_CONT..(sec.index + 1) * tb::N_CONT];
+            let c = &dense.cont[sec.index * tb::N_CONT..(sec.index + 1) * tb::N_CONT];
             let mut gl = self.g_prev[s];
             for j in 1..GRID.len() {
                 let gr = if j == GRID.len() - 1 {
@@ -121,11 +154,11 @@ impl<F: VectorField> Dop853<F> {
                             tol,
                         );
                         let t = if theta >= 1.0 {
-                            self.t
+                            st.t
                         } else {
-                            self.t_old + theta * self.h_dense
+                            dense.t_old + theta * dense.h
                         };
-                        self.queue.push(
+                        queue.push(
                             Pending {
                                 t,
                                 kind: PendingKind::Event {
@@ -134,7 +167,7 @@ impl<F: VectorField> Dop853<F> {
                                     at_state: false,
                                 },
                             },
-                            self.dir,
+                            st.dir,
                         );
                     }
                 }

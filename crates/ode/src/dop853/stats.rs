@@ -1,9 +1,6 @@
 //! The stepper's work counters ([`Stats`]) and their hand-over to the process-wide counters
 //! of [`crate::work`].
 
-use super::Dop853;
-use huntmap_system::VectorField;
-
 pub use crate::work::Stats;
 
 /// A stepper's [`Stats`] and the part of them already added to the process-wide counters
@@ -12,13 +9,31 @@ pub use crate::work::Stats;
 #[derive(Debug)]
 pub(super) struct Tally {
     /// The field's tangent columns.
-    pub(super) columns: usize,
+    columns: usize,
     pub(super) stats: Stats,
-    pub(super) flushed: Stats,
+    flushed: Stats,
 }
 
 impl Tally {
-    pub(super) fn flush(&mut self) {
+    /// Zero counters for a field with `columns` tangent columns.
+    #[inline]
+    pub(super) fn new(columns: usize) -> Self {
+        Tally {
+            columns,
+            stats: Stats::default(),
+            flushed: Stats::default(),
+        }
+    }
+
+    /// Adds the counts not yet added to the process-wide counters and zeroes them.
+    #[inline]
+    pub(super) fn reset(&mut self) {
+        self.flush();
+        self.stats = Stats::default();
+        self.flushed = Stats::default();
+    }
+
+    fn flush(&mut self) {
         crate::work::add(&self.stats.since(self.flushed), self.columns);
         self.flushed = self.stats;
     }
@@ -38,19 +53,5 @@ impl Clone for Tally {
 impl Drop for Tally {
     fn drop(&mut self) {
         self.flush();
-    }
-}
-
-impl<F: VectorField> Dop853<F> {
-    /// Work counters.
-    pub fn stats(&self) -> Stats {
-        self.tally.stats
-    }
-
-    /// Zeroes the work counters.
-    pub fn reset_stats(&mut self) {
-        self.tally.flush();
-        self.tally.stats = Stats::default();
-        self.tally.flushed = Stats::default();
     }
 }

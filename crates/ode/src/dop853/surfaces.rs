@@ -1,34 +1,33 @@
 //! Switching surfaces: the mode at a start on a surface, the search of a trial step's dense
 //! output for the earliest crossing or grazing excursion of a switching surface (and, through
-//! [`Dop853::find_terminal_cut`], of a terminal section), the redo that lands the step on the
+//! [`Sections::find_terminal_cut`], of a terminal section), the redo that lands the step on the
 //! crossing (Newton on the crossing function, or a closing Euler step), and the flip of the
-//! mode bit there.
+//! mode bit there. Their own state is [`Surfaces`].
 
+use super::crossing::{theta_tol, Crossing, Cut};
 use super::dense::dense_state;
-use super::rk::{entry_slot, rk_step};
-use super::Dop853;
-use crate::events::{brent_min, illinois, Pending, PendingKind, GRAZE_REL, GRID};
+use super::rk::{hinit, rk_step, Control};
+use super::sections::Sections;
+use super::state::State;
+use super::stats::Stats;
+use crate::events::{brent_min, illinois, Pending, PendingKind, Queue, Section, GRAZE_REL, GRID};
+use crate::Settings;
 use huntmap_system::{mode_of, Mode, VectorField};
 
 /// Redos allowed to pin a crossing.
 const MAX_REDO: usize = 8;
 
-/// The surface on which a trial step is cut.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) enum Cut {
-    Switch(usize),
-    Section(usize),
-}
-
-/// A crossing found on the dense output of a trial step: `theta` is its fraction of the step,
-/// `lo..hi` the sample interval that brackets it.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Crossing {
-    pub(super) cut: Cut,
-    pub(super) theta: f64,
-    pub(super) lo: f64,
-    pub(super) hi: f64,
-    pub(super) rising: bool,
+/// The switching functions: how many, the components they read, and the buffers of the
+/// search for a crossing.
+#[derive(Debug, Clone)]
+pub(super) struct Surfaces {
+    pub(super) n_switch: usize,
+    /// Components the switching functions read.
+    pub(super) switch_dim: usize,
+    /// s·g_k at the sample points of a trial step, per switching function.
+    samples: Vec<[f64; GRID.len()]>,
+    /// Scratch for interior dense-output states.
+    scratch: Vec<f64>,
 }
 
 /// The derivative of g_k along f at x: the field's [`VectorField::switch_rate`] where it
@@ -91,47 +90,68 @@ fn vertex(v0: f64, s0: f64, v1: f64, w: f64) -> Option<f64> {
     (t > 0.0 && t < w).then_some(t)
 }
 
-impl<F: VectorField> Dop853<F> {
+impl Surfaces {
+    /// `n_switch` switching functions reading the first `switch_dim` of n components.
+    #[inline]
+    pub(super) fn new(n_switch: usize, switch_dim: usize, n: usize) -> Self {
+        Surfaces {
+            n_switch,
+            switch_dim,
+            samples: vec![[0.0; GRID.len()]; n_switch],
+            scratch: vec![0.0; n],
+        }
+    }
+
     /// mode_of(x), with the bits of the g_k that vanish exactly at x set to the side the flow
-    /// moves to; and the mask of those g_k (the surfaces the state lies on).
-    pub(super) fn initial_mode(&mut self) -> (Mode, Mode) {
+    /// moves to; and the mask of those g_k (the surfaces the state lies on). Evaluates f at x
+    /// (on the mode_of piece) only where some g_k vanishes.
+    pub(super) fn initial_mode<F: VectorField>(
+        &self,
+        field: &F,
+        st: &mut State,
+        stats: &mut Stats,
+    ) -> (Mode, Mode) {
         let d = self.switch_dim;
-        let mut mode = mode_of(&self.field, &self.x[..d]);
+        let mut mode = mode_of(field, &st.x[..d]);
         let mut zero: Mode = 0;
         for k in 0..self.n_switch {
-            if self.field.switch_fn(k, &self.x[..d]) == 0.0 {
+            if field.switch_fn(k, &st.x[..d]) == 0.0 {
                 zero |= 1 << k;
             }
         }
         if zero != 0 {
-            self.field.rhs(self.t, &self.x, mode, &mut self.f);
-            self.tally.stats.rhs_evals += 1;
+            field.rhs(st.t, &st.x, mode, &mut st.f);
+            stats.rhs_evals += 1;
             for k in (0..self.n_switch).filter(|k| zero & (1 << k) != 0) {
-                let dg = directional_derivative(
-                    &self.field,
-                    k,
-                    &self.x[..d],
-                    &self.f[..d],
-                    &mut self.y[..d],
-                );
-                if dg * self.dir > 0.0 {
+                let dg = directional_derivative(field, k, &st.x[..d], &st.f[..d], &mut st.y[..d]);
+                if dg * st.dir > 0.0 {
                     mode |= 1 << k;
                 }
             }
         }
         (mode, zero)
     }
-    /// The earliest crossing, within the trial step of size h, of a switching surface (g_k
-    /// taking the sign opposite to mode bit k) or of a terminal section (in its direction),
-    /// tested at the step's end and its interior sample points, located on the dense output.
-    pub(super) fn find_cut(&mut self, h: f64) -> Option<Crossing> {
-        let tol = self.theta_tol(h);
+
+    /// The earliest crossing, within the trial step of size h (in `st`, its dense output in
+    /// `cont`), of a switching surface (g_k taking the sign opposite to mode bit k) or of a
+    /// terminal section (in its direction), tested at the step's end and its interior sample
+    /// points, located on the dense output.
+    pub(super) fn find_cut<F: VectorField>(
+        &mut self,
+        field: &F,
+        settings: &Settings,
+        st: &mut State,
+        cont: &[f64],
+        sections: &Sections,
+        h: f64,
+    ) -> Option<Crossing> {
+        let tol = theta_tol(settings, h);
         let mut best: Option<Crossing> = None;
         if self.n_switch > 0 {
-            best = self.find_switch_cut(h, tol);
+            best = self.find_switch_cut(field, settings, st, cont, h, tol);
         }
-        if self.has_terminal {
-            self.find_terminal_cut(tol, &mut best);
+        if sections.has_terminal {
+            sections.find_terminal_cut(cont, &st.x_new, tol, &mut best);
         }
         best
     }
@@ -152,26 +172,34 @@ impl<F: VectorField> Dop853<F> {
     /// the side the mode says: if its s·g_k is negative at the first interior sample, the flow
     /// has come back within it; the crossing back is bracketed after the maximum of s·g_k
     /// there (Brent), or is at the start when the maximum is not positive.
-    fn find_switch_cut(&mut self, h: f64, tol: f64) -> Option<Crossing> {
+    fn find_switch_cut<F: VectorField>(
+        &mut self,
+        field: &F,
+        settings: &Settings,
+        st: &mut State,
+        cont: &[f64],
+        h: f64,
+        tol: f64,
+    ) -> Option<Crossing> {
         let dim = self.switch_dim;
-        let mode = self.mode;
+        let mode = st.mode;
         let end = GRID.len() - 1;
         // v[k][j] = s·g_k at GRID[j], for j up to `last`.
         let v = &mut self.samples;
         for (k, vk) in v.iter_mut().enumerate() {
-            vk[0] = sigma(mode, k) * self.field.switch_fn(k, &self.x_old[..dim]);
+            vk[0] = sigma(mode, k) * field.switch_fn(k, &st.x_old[..dim]);
         }
         let mut last = end;
         for j in 1..GRID.len() {
             let xj: &[f64] = if j == end {
-                &self.x_new[..dim]
+                &st.x_new[..dim]
             } else {
-                dense_state(&self.cont, GRID[j], &mut self.scratch[..dim]);
+                dense_state(cont, GRID[j], &mut self.scratch[..dim]);
                 &self.scratch[..dim]
             };
             let mut any = false;
             for (k, vk) in v.iter_mut().enumerate() {
-                vk[j] = sigma(mode, k) * self.field.switch_fn(k, xj);
+                vk[j] = sigma(mode, k) * field.switch_fn(k, xj);
                 any |= vk[j] < 0.0;
             }
             if any {
@@ -180,18 +208,17 @@ impl<F: VectorField> Dop853<F> {
             }
         }
 
-        let n = self.n;
-        let atol = self.settings.atol;
-        let on_surface = self.on_surface;
-        let field = &self.field;
-        let x_old = &self.x_old[..dim];
-        let x_new = &self.x_new[..dim];
-        let f_old = &self.f[..dim];
-        let f_new = &self.k[12 * n..12 * n + dim];
-        let y = &mut self.y[..dim];
+        let n = st.n;
+        let atol = settings.atol;
+        let on_surface = st.on_surface;
+        let x_old = &st.x_old[..dim];
+        let x_new = &st.x_new[..dim];
+        let f_old = &st.f[..dim];
+        let f_new = &st.k[12 * n..12 * n + dim];
+        let y = &mut st.y[..dim];
         let mut probe = Probe {
             field,
-            cont: &self.cont,
+            cont,
             x: &mut self.scratch[..dim],
             mode,
         };
@@ -212,8 +239,7 @@ impl<F: VectorField> Dop853<F> {
             let make = |theta: f64, lo: f64, hi: f64| Crossing {
                 cut: Cut::Switch(k),
                 theta,
-                lo,
-                hi,
+                bracket: (lo, hi),
                 rising,
             };
             let mut found: Option<Crossing> = None;
@@ -340,11 +366,18 @@ impl<F: VectorField> Dop853<F> {
     }
 
     /// The function whose zero is the crossing, positive before it.
-    fn cut_fn(&self, c: &Crossing, x: &[f64]) -> f64 {
+    fn cut_fn<F: VectorField>(
+        &self,
+        field: &F,
+        mode: Mode,
+        sections: &[Section],
+        c: &Crossing,
+        x: &[f64],
+    ) -> f64 {
         match c.cut {
-            Cut::Switch(k) => sigma(self.mode, k) * self.field.switch_fn(k, &x[..self.switch_dim]),
+            Cut::Switch(k) => sigma(mode, k) * field.switch_fn(k, &x[..self.switch_dim]),
             Cut::Section(s) => {
-                let g = self.sections[s].g(x);
+                let g = sections[s].g(x);
                 if c.rising {
                     -g
                 } else {
@@ -359,48 +392,59 @@ impl<F: VectorField> Dop853<F> {
     /// sample bracket where Newton has no usable slope (grazing). Leaves the step at the
     /// returned θ in `x_new`, `k`; `None` when the crossing is at the step's start (no step to
     /// take).
-    pub(super) fn refine_cut(&mut self, c: &Crossing, h: f64, last: bool) -> Option<f64> {
-        let tol = self.theta_tol(h);
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn refine_cut<F: VectorField>(
+        &self,
+        field: &F,
+        settings: &Settings,
+        st: &mut State,
+        sections: &[Section],
+        stats: &mut Stats,
+        c: &Crossing,
+        h: f64,
+        last: bool,
+    ) -> Option<f64> {
+        let tol = theta_tol(settings, h);
         // Past the trial step only slightly, and never past t_end.
         let theta_max = if last { 1.0 } else { 1.0 + 1e-3 };
-        let n = self.n;
-        let (mut lo, mut hi) = (c.lo, c.hi);
+        let n = st.n;
+        let (mut lo, mut hi) = c.bracket;
         let mut theta = c.theta;
         let mut theta_state = f64::NAN;
         for _ in 0..MAX_REDO {
-            if theta * h.abs() <= self.settings.event_tol {
+            if theta * h.abs() <= settings.event_tol {
                 return None;
             }
             rk_step(
-                &self.field,
-                self.mode,
-                self.t,
+                field,
+                st.mode,
+                st.t,
                 theta * h,
-                &self.x_old,
-                &mut self.k,
-                &mut self.y,
-                &mut self.x_new,
+                &st.x_old,
+                &mut st.k,
+                &mut st.y,
+                &mut st.x_new,
             );
-            self.tally.stats.rhs_evals += 12;
-            self.tally.stats.redos += 1;
+            stats.rhs_evals += 12;
+            stats.redos += 1;
             theta_state = theta;
-            let p = self.cut_fn(c, &self.x_new);
-            let f_new = &self.k[12 * n..13 * n];
+            let p = self.cut_fn(field, st.mode, sections, c, &st.x_new);
+            let f_new = &st.k[12 * n..13 * n];
             // d(cut_fn)/dθ at the step's end.
             let d = h * match c.cut {
                 Cut::Switch(k) => {
                     let d = self.switch_dim;
-                    sigma(self.mode, k)
+                    sigma(st.mode, k)
                         * directional_derivative(
-                            &self.field,
+                            field,
                             k,
-                            &self.x_new[..d],
+                            &st.x_new[..d],
                             &f_new[..d],
-                            &mut self.y[..d],
+                            &mut st.y[..d],
                         )
                 }
                 Cut::Section(s) => {
-                    let i = self.sections[s].index;
+                    let i = sections[s].index;
                     if c.rising {
                         -f_new[i]
                     } else {
@@ -424,16 +468,16 @@ impl<F: VectorField> Dop853<F> {
             if matches!(c.cut, Cut::Switch(_))
                 && theta + newton > 0.0
                 && theta + newton <= theta_max
-                && self.euler_is_exact(newton * h, theta * h)
+                && euler_is_exact(settings, st, newton * h, theta * h)
             {
                 // Close enough for one Euler step along f to land on the surface as
                 // accurately as the step itself (f is re-evaluated there at the flip).
                 let dt = newton * h;
-                let (x_new, k) = (&mut self.x_new, &self.k[12 * n..13 * n]);
+                let (x_new, k) = (&mut st.x_new, &st.k[12 * n..13 * n]);
                 for (x, &f) in x_new.iter_mut().zip(k) {
                     *x += dt * f;
                 }
-                self.tally.stats.euler += 1;
+                stats.euler += 1;
                 return Some(theta + newton);
             }
             let mut next = theta + newton;
@@ -456,70 +500,76 @@ impl<F: VectorField> Dop853<F> {
         }
         Some(theta_state)
     }
+}
 
-    /// Whether moving the end of the step just taken (of size `h_step`, in `x_new` with its
-    /// slope the last stage) by `dt` along f is exact to well within the step's tolerance: the
-    /// Euler error ½dt²|f'|, with f' estimated from the slopes at both ends of the step, is
-    /// below 1 % of atol + rtol·|x| in every component.
-    fn euler_is_exact(&self, dt: f64, h_step: f64) -> bool {
-        let n = self.n;
-        let s = self.settings;
-        let (f0, f1) = (&self.k[..n], &self.k[12 * n..13 * n]);
-        let c = 0.5 * dt * dt / h_step.abs();
-        self.x_new
-            .iter()
-            .zip(f0)
-            .zip(f1)
-            .all(|((&x, &a), &b)| c * (b - a).abs() <= 0.01 * (s.atol + s.rtol * x.abs()))
-    }
+/// Whether moving the end of the step just taken (of size `h_step`, in `x_new` with its
+/// slope the last stage) by `dt` along f is exact to well within the step's tolerance: the
+/// Euler error ½dt²|f'|, with f' estimated from the slopes at both ends of the step, is
+/// below 1 % of atol + rtol·|x| in every component.
+#[inline]
+fn euler_is_exact(s: &Settings, st: &State, dt: f64, h_step: f64) -> bool {
+    let n = st.n;
+    let (f0, f1) = (&st.k[..n], &st.k[12 * n..13 * n]);
+    let c = 0.5 * dt * dt / h_step.abs();
+    st.x_new
+        .iter()
+        .zip(f0)
+        .zip(f1)
+        .all(|((&x, &a), &b)| c * (b - a).abs() <= 0.01 * (s.atol + s.rtol * x.abs()))
+}
 
-    /// Acts on a crossing the step has landed on: flips the mode bit and re-evaluates f, or
-    /// queues the terminal event.
-    pub(super) fn apply_cut(&mut self, c: &Crossing) {
-        match c.cut {
-            Cut::Switch(k) => {
-                let rising = self.mode & (1 << k) == 0;
-                self.mode ^= 1 << k;
-                self.on_surface |= 1 << k;
-                self.field.rhs(self.t, &self.x, self.mode, &mut self.f);
-                self.tally.stats.rhs_evals += 1;
-                if !self.settings.fixed_step {
-                    // The controller knows only the old piece. In a periodic motion the same
-                    // piece is entered again and again under much the same conditions: cap
-                    // its proposal by what it proposed after the first step the last time
-                    // the integration entered this piece; the first time, by the
-                    // initial-step estimate on it (1 evaluation, saves rejections).
-                    let (m, he) = self.entry_step[entry_slot(self.mode)];
-                    let cap = if m == self.mode && he > 0.0 {
-                        self.dir * he
-                    } else {
-                        self.hinit()
-                    };
-                    if cap.abs() < self.h.abs() {
-                        self.h = cap;
-                    }
+/// Acts on a crossing the step has landed on: flips the mode bit and re-evaluates f, or
+/// queues the terminal event.
+pub(super) fn apply_cut<F: VectorField>(
+    field: &F,
+    settings: &Settings,
+    st: &mut State,
+    control: &mut Control,
+    queue: &mut Queue,
+    stats: &mut Stats,
+    c: &Crossing,
+) {
+    match c.cut {
+        Cut::Switch(k) => {
+            let rising = st.mode & (1 << k) == 0;
+            st.mode ^= 1 << k;
+            st.on_surface |= 1 << k;
+            field.rhs(st.t, &st.x, st.mode, &mut st.f);
+            stats.rhs_evals += 1;
+            if !settings.fixed_step {
+                // The controller knows only the old piece. In a periodic motion the same
+                // piece is entered again and again under much the same conditions: cap
+                // its proposal by what it proposed after the first step the last time
+                // the integration entered this piece; the first time, by the
+                // initial-step estimate on it (1 evaluation, saves rejections).
+                let cap = match control.entry_step(st.mode) {
+                    Some(he) => st.dir * he,
+                    None => hinit(field, settings, st, stats),
+                };
+                if cap.abs() < control.h.abs() {
+                    control.h = cap;
                 }
-                self.queue.push(
-                    Pending {
-                        t: self.t,
-                        kind: PendingKind::Switch { index: k, rising },
-                    },
-                    self.dir,
-                );
             }
-            Cut::Section(s) => {
-                self.queue.push(
-                    Pending {
-                        t: self.t,
-                        kind: PendingKind::Event {
-                            section: s,
-                            rising: c.rising,
-                            at_state: true,
-                        },
+            queue.push(
+                Pending {
+                    t: st.t,
+                    kind: PendingKind::Switch { index: k, rising },
+                },
+                st.dir,
+            );
+        }
+        Cut::Section(s) => {
+            queue.push(
+                Pending {
+                    t: st.t,
+                    kind: PendingKind::Event {
+                        section: s,
+                        rising: c.rising,
+                        at_state: true,
                     },
-                    self.dir,
-                );
-            }
+                },
+                st.dir,
+            );
         }
     }
 }
