@@ -2,7 +2,7 @@
 //! parameter, equations the closed orbit and a local extremum of a switching coordinate at its
 //! level (derivatives of the extremum by central differences of plain flows).
 
-use super::{in_box, walk_curve};
+use super::walk::{in_box, walk_curve};
 use crate::orbits::GrazingSurface;
 use huntmap_continuation::{
     Bordered, ContError, ContSettings, End, Palc, PeriodicProblem, TestFunction,

@@ -4,7 +4,7 @@
 //! of the Jacobian at x_eq, followed by pseudo-arclength continuation in the plane (u = p2,
 //! p = p1; dg by central differences).
 
-use super::walk_curve;
+use super::walk::walk_curve;
 use crate::spectrum::{eigenvalues, hopf_test};
 use huntmap_continuation::{
     central_difference, ContError, ContSettings, End, Linearization, Palc, Problem,

@@ -3,7 +3,7 @@
 //! bordered test function of a [`Singularity`]'s test matrix (F_u + sigma I for a real
 //! multiplier 1 - sigma, the bialternate product DM ⊙ DM - I for a pair with product 1).
 
-use super::{in_box, walk_curve};
+use super::walk::{in_box, walk_curve};
 use crate::spectrum::eigenvalues;
 use huntmap_continuation::{
     Bordered, ContError, ContSettings, End, Linearization, Palc, Problem, TestFunction,

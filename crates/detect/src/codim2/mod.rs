@@ -11,44 +11,16 @@
 //!   I for a real multiplier 1 - sigma, the bialternate product DM ⊙ DM - I for a pair with
 //!   product 1).
 //!
-//! This file holds what they share: the walk along a curve and the box test.
+//! What they share, the walk along a curve and the box test, is the leaf `walk`; this file
+//! only declares the parts and re-exports their curves.
 
 pub mod grazing;
 pub mod hopf;
 pub mod minaug;
+mod walk;
 
 pub use grazing::{grazing_curve, GrazingCurve, GrazingCurvePoint};
 pub use hopf::{hopf_curve, HopfCurve, HopfCurvePoint};
 pub use minaug::{
     singular_curve, singular_curve_of, SingularCurve, SingularCurvePoint, Singularity,
 };
-
-use huntmap_continuation::{End, Palc, Problem, Step};
-
-/// Steps `palc` until its branch ends, appending `make(palc, point)` for each point; returns
-/// why it ended (the step's end, a failure, or `make`'s refusal, e.g. leaving the box).
-fn walk_curve<P: Problem, T>(
-    palc: &mut Palc<P>,
-    points: &mut Vec<T>,
-    mut make: impl FnMut(&mut Palc<P>, &huntmap_continuation::Point) -> Result<T, End>,
-) -> End {
-    loop {
-        match palc.step() {
-            Ok(Step::Point(pt)) => match make(palc, &pt) {
-                Ok(q) => points.push(q),
-                Err(why) => return why,
-            },
-            Ok(Step::Done(r)) => return r.into(),
-            Err(e) => return e.into(),
-        }
-    }
-}
-
-/// p1 if it lies in the box, else why the curve ends.
-fn in_box(p1: f64, (lo, hi): (f64, f64)) -> Result<f64, End> {
-    if p1 < lo || p1 > hi {
-        Err(End::left_box("p1", p1))
-    } else {
-        Ok(p1)
-    }
-}
