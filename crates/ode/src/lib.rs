@@ -17,9 +17,9 @@
 //!
 //! Modules, one per part of the method: [`tableau`] (coefficients), [`settings`], [`error`],
 //! [`events`] (sections, crossing tests, root finder), [`dop853`] (the stepper, itself one
-//! file per part: the Runge–Kutta core and step-size control, dense output, the Hermite
-//! screen, switching surfaces, sections, statistics), [`variational`], [`work`] (process-wide
-//! counters).
+//! file per part, each with its own state beside a shared one: the Runge–Kutta core and
+//! step-size control, dense output, the Hermite screen, switching surfaces, sections,
+//! statistics), [`variational`], [`work`] (process-wide counters).
 //!
 //! # Shooting to a Poincaré section
 //!
