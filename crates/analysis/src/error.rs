@@ -31,11 +31,40 @@ pub enum AnalysisError {
     /// A simulation or classification of the scan layer failed.
     #[error(transparent)]
     Scan(#[from] ScanError),
+    /// A study's setting refused, named by its field (the CLI words it as its flag, a scan file
+    /// as its key).
+    #[error(transparent)]
+    Setting(#[from] InvalidSetting),
     /// The study's own answer: a refused request, or what it did not find (e.g. "no stable
     /// period-1 hunting found by simulation").
     #[error("{0}")]
     Study(String),
 }
+
+/// A study's setting out of its range: the field's name (`max_amplitude`), its value and what
+/// it must be.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InvalidSetting {
+    pub field: &'static str,
+    /// Its value (counts given as f64).
+    pub value: f64,
+    pub reason: &'static str,
+}
+
+impl InvalidSetting {
+    /// "`key(field)` = value: reason", the field named by the caller (a flag, a scan key).
+    pub fn text(&self, key: impl Fn(&'static str) -> String) -> String {
+        format!("{} = {}: {}", key(self.field), self.value, self.reason)
+    }
+}
+
+impl std::fmt::Display for InvalidSetting {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.text(|field| field.to_string()))
+    }
+}
+
+impl std::error::Error for InvalidSetting {}
 
 impl From<String> for AnalysisError {
     fn from(text: String) -> Self {

@@ -5,7 +5,7 @@
 //! separates the basins.
 
 use huntmap_analysis::disturbance::{
-    band, disturbance_at, Band, Disturbance, DisturbanceSettings, Family, Fate,
+    band, disturbance_at, Band, Disturbance, DisturbanceSettings, Family, FamilyError, Fate,
 };
 use huntmap_model::state::{y_w, DIM};
 use huntmap_model::{Bogie, Param, Params, Preset};
@@ -110,7 +110,7 @@ fn a_min_falls_as_the_speed_rises_towards_v_l() {
     let s = DisturbanceSettings::default();
     let at = |v: f64| {
         let r = leading_at(v, &s);
-        assert_eq!(r.status, "found", "{}", r.summary());
+        assert_eq!(r.status, "found", "{:?}", r.notes);
         r.a_min.unwrap()
     };
     let a: Vec<f64> = [100.0, 103.0, 106.0, 107.0]
@@ -128,14 +128,19 @@ fn families_and_settings_are_checked_by_name() {
         .unwrap_err()
         .to_string()
         .contains("\"sideways\""));
-    assert!(Family::parse("direction", None)
-        .unwrap_err()
-        .to_string()
-        .contains("--direction"));
-    assert!(Family::parse("leading", Some("y_w1=1"))
-        .unwrap_err()
-        .to_string()
-        .contains("--direction"));
+    // Typed, the inputs named by their keys, which the caller words.
+    let e = Family::parse("direction", None).unwrap_err();
+    assert_eq!(e, FamilyError::NoDirection);
+    assert_eq!(
+        e.text(|k| format!("--{k}")),
+        "--family direction needs --direction, e.g. --direction y_w1=1,psi_w1=0.002"
+    );
+    let e = Family::parse("leading", Some("y_w1=1")).unwrap_err();
+    assert_eq!(e, FamilyError::DirectionNotUsed("leading".into()));
+    assert_eq!(
+        e.to_string(),
+        "direction is for family direction, not family leading"
+    );
     let Family::Direction(d) = Family::parse("direction", Some("y_w1=2,psi_w1=-4")).unwrap() else {
         panic!("a direction")
     };

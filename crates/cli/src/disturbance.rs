@@ -5,11 +5,12 @@ use crate::output::{f, opt, AxisCurve, Csv};
 use crate::params::ParamArgs;
 use clap::Args;
 use huntmap_analysis::disturbance::{
-    band, disturbance_at, Disturbance, DisturbanceSettings, Family,
+    self as dist, disturbance, disturbance_curve, Disturbance, DisturbanceCurveRequest,
+    DisturbanceSettings, Family,
 };
 use huntmap_model::error::short;
 use huntmap_model::Param;
-use rayon::prelude::*;
+use serde::Serialize;
 
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
@@ -69,9 +70,28 @@ fn settings(a: &DisturbanceArgs) -> Result<DisturbanceSettings, String> {
         orbit_check: !a.no_orbit_check && a.curve.axis.is_none(),
         ..DisturbanceSettings::default()
     };
-    s.validate()
-        .map_err(|e| format!("--{}", e.to_string().replace('_', "-")))?;
+    s.validate().map_err(|e| e.text(flag))?;
     Ok(s)
+}
+
+/// The flag of a setting or input named by its field (`max_amplitude`: `--max-amplitude`).
+fn flag(field: &str) -> String {
+    format!("--{}", field.replace('_', "-"))
+}
+
+/// An answer as the command writes it (JSON): its fields, then its notes worded with the flags.
+#[derive(Serialize)]
+struct Written<'a> {
+    #[serde(flatten)]
+    r: &'a Disturbance,
+    notes: Vec<String>,
+}
+
+fn written(r: &Disturbance) -> Written<'_> {
+    Written {
+        r,
+        notes: r.notes.iter().map(|n| n.text(flag)).collect(),
+    }
 }
 
 /// The speed range of the model, checked as the other commands check v.
@@ -83,7 +103,7 @@ fn check_speed(a: &DisturbanceArgs, name: &str, v: f64) -> Result<(), String> {
 
 pub fn run(a: &DisturbanceArgs) -> Result<(), String> {
     let p = a.params.resolve()?;
-    let family = Family::parse(&a.family, a.direction.as_deref())?;
+    let family = Family::parse(&a.family, a.direction.as_deref()).map_err(|e| e.text(flag))?;
     let s = settings(a)?;
     if let Some(axis) = &a.curve.axis {
         if axis != "v" {
@@ -99,16 +119,15 @@ pub fn run(a: &DisturbanceArgs) -> Result<(), String> {
     let v = a.v.ok_or("give --v (one speed) or --axis v --from --to")?;
     check_speed(a, "--v", v)?;
     let claim = a.curve.output.claim("disturbance")?;
-    let b = band(&p, v)?;
-    let r = disturbance_at(&p, &b, v, &family, &s)?;
+    let r = disturbance(&p, v, &family, &s)?;
     if let Some((out, _)) = &claim {
-        crate::output::write_json(&out.join("disturbance.json"), &r)?;
+        crate::output::write_json(&out.join("disturbance.json"), &written(&r))?;
         separatrix_picture(out, &p, &family, &r)?;
         crate::output::write_run_meta(out, "disturbance")?;
     }
     drop(claim);
     if a.json {
-        crate::output::print_json(&r)?;
+        crate::output::print_json(&written(&r))?;
     } else {
         print_one(&r);
     }
@@ -123,27 +142,17 @@ fn separatrix_picture(
     family: &Family,
     r: &Disturbance,
 ) -> Result<(), String> {
-    use huntmap_analysis::disturbance::trajectories;
-    use huntmap_model::state::DIM;
     use huntmap_plot::{save_panels, Figure, Series};
-    let (Some(sep), Some(ends)) = (&r.separatrix, r.bracket_states(p, family)?) else {
+    let (Some(sep), Some(sides)) = (&r.separatrix, dist::basin_sides(p, family, r)?) else {
         return Ok(());
     };
-    let delta = r.orbit_check.as_ref().map_or(0.05, |c| c.delta);
+    let delta = sides.delta;
     // What the orbit check found (the pictures simulate the same starts).
     let (inside, outside) = r
         .orbit_check
         .as_ref()
         .map_or(("-", "-"), |c| (c.inside.name(), c.outside.name()));
-    let mut on = [[0.0; DIM]; 2];
-    for (k, f) in [(0, 1.0 - delta), (1, 1.0 + delta)] {
-        for (o, x) in on[k].iter_mut().zip(&sep.x0) {
-            *o = f * x;
-        }
-    }
-    let t_end = 30.0;
-    let ab = trajectories(p, r.v, 0, &ends, t_end, 0.01)?;
-    let cd = trajectories(p, r.v, 0, &on, t_end, 0.01)?;
+    let (ab, cd) = (&sides.bracket, &sides.orbit);
     let mm = |v: &[(f64, f64)]| v.iter().map(|(t, y)| (*t, y * 1e3)).collect::<Vec<_>>();
     let (lo, hi) = (r.bracket.0.unwrap_or(0.0), r.bracket.1.unwrap_or(0.0));
     let u = if r.unit == "m" { 1e3 } else { 1.0 };
@@ -192,8 +201,57 @@ fn separatrix_picture(
     Ok(())
 }
 
+/// The one-line summary of an answer.
+fn summary(r: &Disturbance) -> String {
+    let u = if r.unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {}", r.unit)
+    };
+    let fold = r
+        .v_fold
+        .map(|f| format!("{f:.4}"))
+        .unwrap_or_else(|| "-".into());
+    let band = format!("fold {fold} m/s, v_L {:.4} m/s", r.v_linear);
+    match r.status.as_str() {
+        "zero-above-linear-critical" => format!(
+            "v = {} m/s: A_min = 0 (above v_L: the centred state is unstable; {band})",
+            r.v
+        ),
+        "none-below-fold" => format!(
+            "v = {} m/s: no A_min (below the fold of period-1 hunting; {band})",
+            r.v
+        ),
+        "not-reached" => format!(
+            "v = {} m/s: no hunting up to A = {:.4e}{u} ({band})",
+            r.v, r.a_max
+        ),
+        _ => {
+            let (lo, hi) = r.bracket;
+            let class = r
+                .class_reached
+                .as_ref()
+                .map(|c| format!(", reaches {}", c.join(" / ")))
+                .unwrap_or_default();
+            let sep = r
+                .separatrix
+                .as_ref()
+                .map(|s| format!(", separatrix extent {:.4e}{u}", s.extent))
+                .unwrap_or_default();
+            format!(
+                "v = {} m/s: A_min = {:.4e}{u} in [{}, {}]{class}{sep}; {} simulations ({band})",
+                r.v,
+                r.a_min.unwrap_or(f64::NAN),
+                lo.map(|a| format!("{a:.4e}")).unwrap_or("-".into()),
+                hi.map(|a| format!("{a:.4e}")).unwrap_or("-".into()),
+                r.simulations
+            )
+        }
+    }
+}
+
 fn print_one(r: &Disturbance) {
-    crate::say!("{}", r.summary());
+    crate::say!("{}", summary(r));
     crate::say!("disturbance: {}", r.family_description);
     if let Some(sep) = &r.separatrix {
         crate::say!(
@@ -223,7 +281,7 @@ fn print_one(r: &Disturbance) {
         );
     }
     for n in &r.notes {
-        crate::say!("note: {n}");
+        crate::say!("note: {}", n.text(flag));
     }
 }
 
@@ -247,11 +305,18 @@ fn curve(
     }
     let (speeds, out, _claim) = a.curve.values_into("disturbance", (from, to))?;
     let started = std::time::Instant::now();
-    let b = band(p, to)?;
-    let results: Vec<Result<Disturbance, String>> = speeds
-        .par_iter()
-        .with_max_len(1)
-        .map(|&v| disturbance_at(p, &b, v, family, s).map_err(String::from))
+    let req = DisturbanceCurveRequest {
+        // The family continued to the range's top as given.
+        v_top: to,
+        settings: s.clone(),
+        ..DisturbanceCurveRequest::new(p.clone(), family.clone(), speeds.clone())
+    };
+    let curve = disturbance_curve(&req)?;
+    let b = &curve.band;
+    let results: Vec<Result<Disturbance, String>> = curve
+        .results
+        .into_iter()
+        .map(|r| r.map_err(String::from))
         .collect();
     let mut csv = Csv::new(&[
         "v",
@@ -289,7 +354,7 @@ fn curve(
                     r.simulations.to_string(),
                     String::new(),
                 ]);
-                rows.push(serde_json::to_value(r).map_err(|e| e.to_string())?);
+                rows.push(serde_json::to_value(written(r)).map_err(|e| e.to_string())?);
             }
             Err(e) => {
                 let mut cells = vec![f(*v), "error".into()];
@@ -310,14 +375,14 @@ fn curve(
         "speeds": rows,
     });
     crate::output::write_json(&out.join("disturbance.json"), &json)?;
-    plot(out, family, &b, &speeds, &results)?;
+    plot(out, family, b, &speeds, &results)?;
     crate::output::write_run_meta(out, "disturbance")?;
     if a.json {
         crate::output::print_json(&json)?;
     } else {
         for r in &results {
             match r {
-                Ok(r) => crate::say!("{}", r.summary()),
+                Ok(r) => crate::say!("{}", summary(r)),
                 Err(e) => crate::say!("error: {e}"),
             }
         }

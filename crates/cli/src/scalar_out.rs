@@ -189,7 +189,8 @@ pub fn scalar_map(spec: &ScanSpec, lines: &[Option<LineResult>]) -> Result<Scala
             };
             let fl = field(spec, lines, scale);
             let family =
-                huntmap_analysis::disturbance::Family::parse(&o.family, o.direction.as_deref())?;
+                huntmap_analysis::disturbance::Family::parse(&o.family, o.direction.as_deref())
+                    .map_err(|e| format!("disturbance: {e}"))?;
             let mut map = ScalarMap::new(
                 MapAxes::new(
                     &format!(
