@@ -29,26 +29,26 @@ pub struct DisturbanceArgs {
     /// The disturbance: `leading` (y_w1 = A), `wheelsets` (y_w1 = y_w2 = y_w3 = A), `bogie`
     /// (y_w1..3 = y_t = A), `velocity` (ydot_w1 = A), `mode` (the least damped linear mode,
     /// max |y_wi| = A) or `direction` (A times the state vector of --direction).
-    #[arg(long, default_value = "leading")]
+    #[arg(long, default_value = dist::DEFAULT_FAMILY)]
     pub family: String,
     /// With --family direction: the state vector, e.g. y_w1=1,psi_w1=0.002 (names of Eq.(13)).
     #[arg(long)]
     pub direction: Option<String>,
     /// Narrow the amplitude bracket to this relative width.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = dist::DEFAULT_REL_TOL)]
     pub rel_tol: f64,
     /// Ratio of the walk that brackets the first hunting amplitude.
-    #[arg(long, default_value_t = 1.05)]
+    #[arg(long, default_value_t = dist::DEFAULT_RATIO)]
     pub ratio: f64,
     /// Simulations allowed per speed.
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = dist::DEFAULT_MAX_SIMULATIONS)]
     pub max_simulations: usize,
     /// Largest amplitude tried (default: 3 eta for a displacement, 4 times the unstable orbit's
     /// extent otherwise).
     #[arg(long)]
     pub max_amplitude: Option<f64>,
     /// Simulated time after which a motion that neither returns nor hunts is undecided [s].
-    #[arg(long, default_value_t = 300.0)]
+    #[arg(long, default_value_t = dist::DEFAULT_CAP)]
     pub cap: f64,
     /// Skip the two simulations started on the unstable orbit (shrunk and grown by 5 %).
     #[arg(long)]
