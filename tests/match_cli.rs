@@ -111,18 +111,22 @@ fn a_match_is_the_same_on_one_and_two_threads_and_after_a_resume() {
     assert_eq!(read(&resumed.join("surface.csv")), surface);
     // Another objective re-reads the grid (the same cells, not recomputed), with the
     // Nelder-Mead refinement and the tolerance box around the best design, end to end.
-    let o = run_match(
+    let o = huntmap_into_ok(
         &resumed,
         &[
-            "--objective",
-            "instability",
-            "--refine",
-            "3",
-            "--tolerance",
-            "0.1",
-            "--robust-candidates",
-            "1",
-        ],
+            &BOX[..9],
+            &[
+                "--objective",
+                "instability",
+                "--refine",
+                "3",
+                "--tolerance",
+                "0.1",
+                "--robust-candidates",
+                "1",
+            ],
+        ]
+        .concat(),
     );
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("2 of 2 lines done"), "{err}");

@@ -1467,7 +1467,14 @@ fn jump_beyond(
         ..huntmap_ode::Settings::default()
     };
     let guess = crate::branches::section_point_with(&b, &x, 40.0, settings)?;
-    let st = start_orbit(&b, &guess, v)?;
+    // Still on its way (leaving the ghost of a small orbit's fold takes long): 60 s more, once.
+    let st = match start_orbit(&b, &guess, v) {
+        Ok(st) => st,
+        Err(_) => {
+            let later = crate::branches::section_point_with(&b, &guess, 60.0, settings)?;
+            start_orbit(&b, &later, v)?
+        }
+    };
     if !st.is_stable() {
         return Err(format!(
             "the orbit near the attractor at {v:.4} m/s is unstable (not period 1)"

@@ -122,9 +122,18 @@ fn nonlinear_critical_is_the_lowest_stable_hunting_of_any_family() {
     .and_then(|l| l.split(',').nth(2).map(|v| v.parse::<f64>().unwrap()))
     .unwrap();
     assert!((vnc - scan_fold).abs() < 1e-3, "{vnc} vs {scan_fold}");
-    // The family used alone ends far higher: an upper bound only.
+    // The family reached at the onset ends far higher, at its fold near 106.6 m/s: the check
+    // below the lowest end is what finds the lower hunting, even without the family search.
+    let used = r
+        .lower_ends
+        .iter()
+        .find(|e| e.family == "the family used")
+        .unwrap();
+    assert!(used.v > 100.0, "{used:?}");
     let alone = instability(&p, &InstabilitySettings::default()).unwrap();
-    assert!(alone.v_nonlinear_critical.unwrap() > 100.0, "{alone:?}");
+    let check = &alone.nonlinear_critical.as_ref().unwrap().ramp;
+    assert!(check.hunting_below && check.checked_at > 100.0, "{check:?}");
+    assert!((alone.v_nonlinear_critical.unwrap() - vnc).abs() < 1e-3);
     // Simulations from the lowest stable orbit of the family that ends lowest.
     let (from, x) = r
         .lower_ends

@@ -1,9 +1,9 @@
 //! The grid axes: the tables `[x]` and `[y]`, each a parameter with evenly spaced values
 //! (`from`, `to`, `points`) or a list of increasing `values`.
 
+use super::error::{key_err, SpecError, MIN_RELATIVE_RANGE, MIN_RELATIVE_SPACING};
 use super::spec::Axis;
 use super::table::Table;
-use super::{key_err, SpecError, MIN_RELATIVE_RANGE, MIN_RELATIVE_SPACING};
 use huntmap_model::error::short;
 use huntmap_model::Param;
 

@@ -53,6 +53,7 @@
 //! `[[starts]]`), `objectives.rs` (`objective` and its table); `spec.rs` holds what they make.
 
 mod axes;
+mod error;
 mod objectives;
 mod simulation;
 mod spec;
@@ -61,31 +62,9 @@ mod sweep;
 mod table;
 mod top;
 
+pub use error::{SpecError, MIN_RELATIVE_RANGE, MIN_RELATIVE_SPACING};
 pub use spec::{Axis, ScanSpec, Which};
 use table::Table;
-use thiserror::Error;
-
-/// A scan file that cannot be used; the message names the key.
-#[derive(Debug, Error, Clone, PartialEq)]
-pub enum SpecError {
-    #[error("{key}: {reason}")]
-    Key { key: String, reason: String },
-    #[error("{0}")]
-    Syntax(String),
-}
-
-fn key_err(key: &str, reason: impl Into<String>) -> SpecError {
-    SpecError::Key {
-        key: key.to_string(),
-        reason: reason.into(),
-    }
-}
-
-/// The narrowest axis range, relative to its largest value.
-pub const MIN_RELATIVE_RANGE: f64 = 1e-9;
-/// The finest spacing of axis values and the finest refinement tolerance, relative to the
-/// axis' largest value (about 4500 float spacings).
-pub const MIN_RELATIVE_SPACING: f64 = 1e-12;
 
 /// Parses and checks a scan file's text.
 pub fn parse(text: &str) -> Result<ScanSpec, SpecError> {

@@ -2,8 +2,8 @@
 //! (`[disturbance]`, `[instability]`), which excludes the class objective's refinement and
 //! starts.
 
+use super::error::{key_err, SpecError};
 use super::table::Table;
-use super::{key_err, SpecError};
 use crate::objective::{DisturbanceObjective, InstabilityObjective, Objective, FAMILIES};
 use huntmap_model::error::{cut, short, toml_value};
 use huntmap_model::state::DIM;

@@ -2,8 +2,8 @@
 //! tolerances, the early stop and the caps of a cell's extension and centre check, and the
 //! classification's tolerances, checked together.
 
+use super::error::{key_err, SpecError};
 use super::table::Table;
-use super::{key_err, SpecError};
 use crate::classify::ClassifySettings;
 use crate::simulate::{EarlyStop, SimSettings, MAX_SIMULATED};
 use huntmap_model::error::short;

@@ -1,8 +1,8 @@
 //! The initial states: `[init]`, the start of every line's first cell, and `[[starts]]`, the
 //! extra starts tried cold at every cell, each by Eq.(13) names.
 
+use super::error::{key_err, SpecError};
 use super::table::Table;
-use super::{key_err, SpecError};
 use huntmap_model::error::{cut, toml_value};
 use huntmap_model::state::{self, DIM};
 

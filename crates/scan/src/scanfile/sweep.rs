@@ -1,9 +1,9 @@
 //! The `[sweep]` table (the ramped axis and the direction of the ramps) and the `[refine]`
 //! table (the tolerance of the class boundaries along the ramped axis).
 
+use super::error::{key_err, SpecError, MIN_RELATIVE_SPACING};
 use super::spec::{Axis, Which};
 use super::table::Table;
-use super::{key_err, SpecError, MIN_RELATIVE_SPACING};
 use huntmap_model::error::{cut, short};
 
 /// `[sweep]`: the ramped axis, and whether the primary ramp goes up (`up`) and each line is

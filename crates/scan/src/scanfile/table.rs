@@ -1,7 +1,7 @@
 //! One table of a scan file, its keys pulled out one by one with their types, defaults and
 //! ranges checked (the message names the key); whatever is left at the end is an unknown key.
 
-use super::{key_err, SpecError};
+use super::error::{key_err, SpecError};
 use huntmap_model::error::{cut, short, toml_value};
 
 /// Pulls keys out of one table; whatever is left at the end is an unknown key.

@@ -1,8 +1,8 @@
 //! The top-level keys of a scan file: its name, the preset with the `[params]` overrides, and
 //! the mapped wheelsets.
 
+use super::error::{key_err, SpecError};
 use super::table::Table;
-use super::{key_err, SpecError};
 use huntmap_model::error::{cut, toml_value};
 use huntmap_model::{Params, Preset};
 
