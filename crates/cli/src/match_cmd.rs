@@ -726,7 +726,7 @@ fn write_pareto(
 }
 
 /// Per speed (v_L, v_nc, v_instability), per wheel state and for their minimum: the colour map
-/// (one colour scale for all of them) with contours every 5 m/s, the optimum, the criterion
+/// (one colour scale per speed across its panels) with contours every 5 m/s, the optimum, the criterion
 /// design and the paper's box marked, the 1 m/s region of the objective drawn; on the
 /// instability maps the cells whose value is an onset that is not period 1 marked.
 fn draw(
@@ -741,16 +741,17 @@ fn draw(
     let (sy, _) = Param::K_py.display();
     let optimum = &rows[0].design;
     let criterion = &rows[2].design;
-    // One colour scale across the panels.
-    let all: Vec<f64> = designs
-        .iter()
-        .flat_map(|d| d.states.iter())
-        .flat_map(|s| Speed::ALL.map(|sp| s.get(sp)))
-        .flatten()
-        .collect();
-    let lo = all.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let decorate = |m: ScalarMap| -> ScalarMap {
+    // One colour scale per speed across its panels (the wheel states and their minimum).
+    let range_of = |sp: Speed| {
+        designs
+            .iter()
+            .flat_map(|d| d.states.iter())
+            .filter_map(|s| s.get(sp))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            })
+    };
+    let decorate = |m: ScalarMap, (lo, hi): (f64, f64)| -> ScalarMap {
         let mut m = m
             .with_contour_step(5.0)
             .with_point(
@@ -800,7 +801,7 @@ fn draw(
             } else {
                 m
             };
-            decorate(m)
+            decorate(m, range_of(sp))
         };
         let onset_not_p1 = |state: Option<usize>| -> Vec<Marker> {
             designs
