@@ -13,6 +13,10 @@ use huntmap_model::{Param, Params};
 use rayon::prelude::*;
 use serde::Serialize;
 
+/// The paper's matched box (section 4): K_px 18-22 MN/m, K_py 6-6.5 MN/m [N/m].
+pub const PAPER_KPX: (f64, f64) = (18e6, 22e6);
+pub const PAPER_KPY: (f64, f64) = (6e6, 6.5e6);
+
 /// A requirement on a design: `speed` at least `min` [m/s] for every wheel state.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Requirement {

@@ -14,6 +14,7 @@ mod diagram;
 mod disturbance;
 mod instability;
 mod match_cmd;
+mod match_pictures;
 mod output;
 mod params;
 mod plot_cmd;
